@@ -1,0 +1,127 @@
+//! What a model provides to the FMI layer: a variable table and a handful of hooks.
+//!
+//! A model is plain Rust: it never sees a C pointer, a status code of the C API or the
+//! FMI state machine. The layer (see [`crate::instance`]) owns all of that.
+
+use std::path::PathBuf;
+
+use crate::variables::VariableTable;
+
+/// How bad a failure inside a model hook is; mapped to `fmi2Discard` / `fmi2Error`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Severity {
+    /// The step could not be completed, the instance stays usable (`fmi2Discard`).
+    Discard,
+    /// The instance cannot go on (`fmi2Error`).
+    Error,
+}
+
+/// An error raised by a model hook; the layer logs `message` through the logger callback.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ModelError {
+    pub severity: Severity,
+    pub message: String,
+}
+
+impl ModelError {
+    pub fn error(message: impl Into<String>) -> Self {
+        Self { severity: Severity::Error, message: message.into() }
+    }
+    pub fn discard(message: impl Into<String>) -> Self {
+        Self { severity: Severity::Discard, message: message.into() }
+    }
+}
+
+impl std::fmt::Display for ModelError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl std::error::Error for ModelError {}
+
+pub type ModelResult<T = ()> = Result<T, ModelError>;
+
+/// Information the layer hands to a model when it is created.
+#[derive(Debug, Clone, Default)]
+pub struct Environment {
+    /// The FMU's `resources/` folder, decoded from `fmuResourceLocation` (a `file:` URI);
+    /// `None` when the importer passed none.
+    pub resource_dir: Option<PathBuf>,
+    /// The instance name the importer chose.
+    pub instance_name: String,
+}
+
+/// Messages a model wants logged; the layer forwards them to the logger callback after the
+/// hook returns (category `logEvents` for info, `logStatusWarning` for warnings).
+#[derive(Debug, Default)]
+pub struct Log {
+    pub(crate) entries: Vec<(LogLevel, String)>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LogLevel {
+    Info,
+    Warning,
+}
+
+impl Log {
+    pub fn info(&mut self, message: impl Into<String>) {
+        self.entries.push((LogLevel::Info, message.into()));
+    }
+    pub fn warning(&mut self, message: impl Into<String>) {
+        self.entries.push((LogLevel::Warning, message.into()));
+    }
+    pub fn take(&mut self) -> Vec<(LogLevel, String)> {
+        std::mem::take(&mut self.entries)
+    }
+}
+
+/// `DefaultExperiment` of the model description.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DefaultExperiment {
+    pub start_time: f64,
+    pub stop_time: f64,
+    pub step_size: f64,
+}
+
+/// Static facts about a model that go into `modelDescription.xml`.
+#[derive(Debug, Clone)]
+pub struct ModelInfo {
+    pub model_name: &'static str,
+    /// Also the name of the shared library in `binaries/<platform>/`.
+    pub model_identifier: &'static str,
+    pub description: &'static str,
+    pub author: &'static str,
+    pub version: &'static str,
+    pub copyright: &'static str,
+    pub license: &'static str,
+    pub generation_tool: &'static str,
+    pub default_experiment: Option<DefaultExperiment>,
+    /// `canHandleVariableCommunicationStepSize`.
+    pub variable_step_size: bool,
+}
+
+/// A co-simulation model.
+///
+/// `Clone` is required so that the layer can implement `fmi2GetFMUstate` /
+/// `fmi2SetFMUstate` by snapshotting the whole model, without any model code.
+pub trait Model: Clone + Send + 'static {
+    fn info() -> ModelInfo;
+
+    /// The one declaration of every variable. Value references are the table positions;
+    /// the dispatch of get/set and `modelDescription.xml` are both derived from it.
+    /// Start values are read from a freshly created model, so they are never written twice.
+    fn variables() -> VariableTable<Self>;
+
+    /// A model in its start state: every variable at its start value.
+    fn new(env: &Environment) -> ModelResult<Self>;
+
+    /// Called by `fmi2ExitInitializationMode`, after all parameters and start values
+    /// have been set; `start_time` is the `tStart` of `fmi2SetupExperiment`.
+    fn initialize(&mut self, start_time: f64, log: &mut Log) -> ModelResult;
+
+    /// Advances the model from `time` by `step` seconds. The layer has already checked that
+    /// `time` is the end of the previous step and that `step` is finite and positive.
+    fn do_step(&mut self, time: f64, step: f64, log: &mut Log) -> ModelResult;
+}
