@@ -1,0 +1,294 @@
+//! The tripod gait of Sec. 3 and Fig. 5.
+//!
+//! Support sets A = (I, IV, V) and B = (II, III, VI) alternate every half cycle T/2.
+//! In each half cycle the other tripod swings for T/2 − t_sw and then all six feet stand
+//! for the support-switching interval t_sw. The body reference moves at a constant speed
+//! `stride / period` along +y; a foot lands where it will sit symmetrically under its
+//! neutral position during its coming support phase (duration T/2 + t_sw), so support feet
+//! stay put in the world while the body passes over them. See `docs/decisions.md` for what
+//! "10 cm per step" was taken to mean.
+
+use nalgebra::{Rotation3, Vector3};
+
+use crate::kinematics::{LegAngles, feet_positions, inverse};
+use crate::params::{Geometry, LEGS};
+
+/// Support sets as leg indices (0-based): A = (I, IV, V), B = (II, III, VI).
+pub const SUPPORT_SETS: [[usize; 3]; 2] = [[0, 3, 4], [1, 2, 5]];
+
+/// Which support set (0 = A, 1 = B) a leg belongs to.
+pub fn tripod_of(leg: usize) -> usize {
+    if SUPPORT_SETS[0].contains(&leg) { 0 } else { 1 }
+}
+
+/// Gait parameters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GaitParams {
+    /// Walking cycle period T, s.
+    pub period: f64,
+    /// Distance the body travels per walking cycle, m.
+    pub stride: f64,
+    /// Height the sole rises above the ground in swing, m.
+    pub swing_height: f64,
+    /// Support-switching interval with all six feet down, s.
+    pub switch_time: f64,
+    /// Number of walking cycles; 0 stands still.
+    pub cycles: u32,
+    /// Time at which walking starts, s.
+    pub start_time: f64,
+    /// Neutral rotating angle of the front legs (I, II), rad; the rear legs (V, VI) use its
+    /// negative and the middle legs 0.
+    pub neutral_front_angle: f64,
+}
+
+impl Default for GaitParams {
+    fn default() -> Self {
+        Self {
+            period: 10.0,
+            stride: 0.1,
+            swing_height: 0.055,
+            switch_time: 1.0,
+            cycles: 4,
+            start_time: 0.0,
+            neutral_front_angle: 15f64.to_radians(),
+        }
+    }
+}
+
+/// Body reference pose: position in the world (m) and yaw, pitch, roll (rad).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct BodyPose {
+    pub x: f64,
+    pub y: f64,
+    pub z: f64,
+    pub yaw: f64,
+    pub pitch: f64,
+    pub roll: f64,
+}
+
+impl BodyPose {
+    /// Rotation body → world. Pitch is about the body x axis, roll about y, yaw about z
+    /// (applied as yaw · pitch · roll, i.e. R = Rz(yaw) Rx(pitch) Ry(roll)).
+    pub fn rotation(&self) -> Rotation3<f64> {
+        Rotation3::from_axis_angle(&Vector3::z_axis(), self.yaw)
+            * Rotation3::from_axis_angle(&Vector3::x_axis(), self.pitch)
+            * Rotation3::from_axis_angle(&Vector3::y_axis(), self.roll)
+    }
+    pub fn position(&self) -> Vector3<f64> {
+        Vector3::new(self.x, self.y, self.z)
+    }
+}
+
+/// What the gait prescribes at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GaitState {
+    /// Phase within the walking cycle, 0 ≤ phase < 1 (0 while standing before the start).
+    pub phase: f64,
+    /// Current support set (0 = A, 1 = B).
+    pub support_set: usize,
+    /// Whether each leg is in its swing phase.
+    pub swinging: [bool; LEGS],
+    /// Body reference.
+    pub body: BodyPose,
+    /// Sole targets in the world frame, m.
+    pub feet_world: [Vector3<f64>; LEGS],
+}
+
+/// The tripod gait planner.
+#[derive(Debug, Clone)]
+pub struct Gait {
+    pub params: GaitParams,
+    pub geometry: Geometry,
+    /// Body reference height above the ground, m.
+    pub body_height: f64,
+    /// Neutral sole positions in the body frame, m.
+    neutral: [Vector3<f64>; LEGS],
+}
+
+impl Gait {
+    pub fn new(params: GaitParams, geometry: Geometry, body_height: f64) -> Self {
+        let neutral = feet_positions(&geometry, &neutral_angles(&params));
+        Self { params, geometry, body_height, neutral }
+    }
+
+    fn half(&self) -> f64 {
+        0.5 * self.params.period
+    }
+
+    fn swing_duration(&self) -> f64 {
+        self.half() - self.params.switch_time
+    }
+
+    fn walk_end(&self) -> f64 {
+        self.params.start_time + self.params.cycles as f64 * self.params.period
+    }
+
+    /// Body speed along +y, m/s.
+    pub fn speed(&self) -> f64 {
+        self.params.stride / self.params.period
+    }
+
+    /// Body reference at time t: moves at constant speed while walking.
+    pub fn body_reference(&self, t: f64) -> BodyPose {
+        let walking = (t.min(self.walk_end()) - self.params.start_time).max(0.0);
+        BodyPose { y: self.speed() * walking, z: self.body_height, ..BodyPose::default() }
+    }
+
+    /// Start time of swing number m (0-based) of tripod `set`. Tripod B swings first.
+    fn swing_start(&self, set: usize, m: u32) -> f64 {
+        let k = 2 * m + if set == 1 { 0 } else { 1 };
+        self.params.start_time + k as f64 * self.half()
+    }
+
+    /// Number of swings a tripod makes in the whole walk.
+    fn swing_count(&self) -> u32 {
+        self.params.cycles
+    }
+
+    /// Foothold (world) of `leg` before its swing number m (m = 0: the initial stance).
+    fn foothold(&self, leg: usize, m: u32) -> Vector3<f64> {
+        let t = if m == 0 {
+            self.params.start_time
+        } else {
+            let land = self.swing_start(tripod_of(leg), m - 1) + self.swing_duration();
+            land + 0.5 * (self.half() + self.params.switch_time)
+        };
+        let body = self.body_reference(t);
+        let mut p = body.position() + body.rotation() * self.neutral[leg];
+        p.z = 0.0;
+        p
+    }
+
+    /// The gait at time t (s).
+    pub fn state(&self, t: f64) -> GaitState {
+        let p = &self.params;
+        let body = self.body_reference(t);
+        let since_start = t - p.start_time;
+        let walking = p.cycles > 0 && since_start >= 0.0 && t < self.walk_end();
+        let phase = if walking { (since_start / p.period).fract() } else { 0.0 };
+        let support_set = if walking { ((since_start / self.half()) as u64 % 2) as usize } else { 0 };
+        let mut swinging = [false; LEGS];
+        let feet_world = std::array::from_fn(|leg| {
+            let set = tripod_of(leg);
+            // Swings of this tripod that have started by t.
+            let mut m = 0;
+            while m < self.swing_count() && self.swing_start(set, m) <= t {
+                m += 1;
+            }
+            if m == 0 {
+                return self.foothold(leg, 0);
+            }
+            let start = self.swing_start(set, m - 1);
+            let s = (t - start) / self.swing_duration();
+            if s >= 1.0 {
+                return self.foothold(leg, m);
+            }
+            swinging[leg] = true;
+            let from = self.foothold(leg, m - 1);
+            let to = self.foothold(leg, m);
+            swing_point(&from, &to, s, p.swing_height)
+        });
+        GaitState { phase, support_set, swinging, body, feet_world }
+    }
+
+    /// Joint-angle references at time t: the gait's sole targets seen from the reference
+    /// body, through inverse kinematics.
+    pub fn joint_references(&self, state: &GaitState) -> [LegAngles; LEGS] {
+        let rot_t = state.body.rotation().transpose();
+        let pos = state.body.position();
+        std::array::from_fn(|leg| {
+            let target = rot_t * (state.feet_world[leg] - pos);
+            inverse(leg, &self.geometry, &target).unwrap_or_else(|_| neutral_angles(&self.params)[leg])
+        })
+    }
+}
+
+/// A swing from `from` to `to`: a cycloid in the horizontal plane (zero speed at lift-off
+/// and touch-down) and a raised-cosine lift of height `height`, for 0 ≤ s < 1.
+pub fn swing_point(from: &Vector3<f64>, to: &Vector3<f64>, s: f64, height: f64) -> Vector3<f64> {
+    use std::f64::consts::PI;
+    let blend = s - (2.0 * PI * s).sin() / (2.0 * PI);
+    let mut p = from + (to - from) * blend;
+    p.z = from.z + (to.z - from.z) * blend + height * 0.5 * (1.0 - (2.0 * PI * s).cos());
+    p
+}
+
+/// Neutral joint angles: front legs at +θ_f, middle 0, rear −θ_f; thighs level, shanks
+/// vertical.
+pub fn neutral_angles(p: &GaitParams) -> [LegAngles; LEGS] {
+    let f = p.neutral_front_angle;
+    [[f, 0.0, 0.0], [f, 0.0, 0.0], [0.0; 3], [0.0; 3], [-f, 0.0, 0.0], [-f, 0.0, 0.0]]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn gait() -> Gait {
+        let g = Geometry::default();
+        Gait::new(GaitParams::default(), g, g.nominal_height())
+    }
+
+    #[test]
+    fn standing_start_matches_neutral_angles() {
+        let gait = gait();
+        let st = gait.state(0.0);
+        let q = gait.joint_references(&st);
+        let n = neutral_angles(&gait.params);
+        for leg in 0..LEGS {
+            for j in 0..3 {
+                assert!((q[leg][j] - n[leg][j]).abs() < 1e-9, "leg {leg} joint {j}");
+            }
+        }
+    }
+
+    #[test]
+    fn support_feet_stay_put_and_swing_feet_rise() {
+        let gait = gait();
+        let dt = 0.01;
+        let mut t = 0.0;
+        let mut prev = gait.state(0.0);
+        while t < 40.0 {
+            t += dt;
+            let st = gait.state(t);
+            for leg in 0..LEGS {
+                if !st.swinging[leg] && !prev.swinging[leg] {
+                    assert!((st.feet_world[leg] - prev.feet_world[leg]).norm() < 1e-12, "t {t} leg {leg}");
+                }
+                if st.swinging[leg] {
+                    assert!(st.feet_world[leg].z >= 0.0 && st.feet_world[leg].z <= 0.055 + 1e-12);
+                    assert_ne!(tripod_of(leg), st.support_set, "a support leg swings at t {t}");
+                }
+            }
+            prev = st;
+        }
+    }
+
+    #[test]
+    fn body_travels_stride_per_cycle_and_feet_follow() {
+        let gait = gait();
+        let end = gait.state(45.0);
+        assert!((end.body.y - 0.4).abs() < 1e-12);
+        for leg in 0..LEGS {
+            let rel = end.feet_world[leg] - end.body.position();
+            let n = gait.neutral[leg];
+            assert!((rel.x - n.x).abs() < 1e-9);
+            assert!((rel.y - n.y).abs() < 0.04, "leg {leg} is {} m off neutral", rel.y - n.y);
+        }
+    }
+
+    #[test]
+    fn references_stay_inside_the_joint_ranges() {
+        let gait = gait();
+        let mut t = 0.0;
+        while t < 45.0 {
+            let q = gait.joint_references(&gait.state(t));
+            for leg in q {
+                for j in 0..3 {
+                    assert!(leg[j].abs() < crate::params::JOINT_LIMITS[j], "t {t}: {leg:?}");
+                }
+            }
+            t += 0.05;
+        }
+    }
+}
