@@ -1,0 +1,189 @@
+"""Command line: ``python -m hexapod_cosim {run,plot,info} ...``.
+
+Examples::
+
+    python -m hexapod_cosim run --plant build/fmu/HexapodPlant.fmu \\
+        --controller build/fmu/HexapodController.fmu --stop 40 --step 0.01 \\
+        --set plant.contact.friction=0.35 --set controller.control.mode=1 --out build/run.csv
+    python -m hexapod_cosim run --scenario walk_pd --out build/walk_pd.csv
+    python -m hexapod_cosim plot build/run.csv --out report/
+    python -m hexapod_cosim info build/fmu/HexapodPlant.fmu
+
+Errors in the input (a missing file, an unknown variable, a bad scenario, a step an FMU refuses)
+print one line ``error: ...`` on stderr and exit with status 2 (bad input) or 1 (the simulation
+failed); ``--debug`` shows the traceback instead.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from .errors import ConfigError, CosimError, HexapodCosimError
+
+DEFAULT_PLANT = Path("build/fmu/HexapodPlant.fmu")
+DEFAULT_CONTROLLER = Path("build/fmu/HexapodController.fmu")
+
+EXIT_FAILED = 1
+EXIT_BAD_INPUT = 2
+
+
+def _assignment(text: str) -> tuple[str, str]:
+    name, eq, value = text.partition("=")
+    if not eq or not name.strip():
+        raise argparse.ArgumentTypeError(f"expected ROLE.NAME=VALUE, got '{text}'")
+    return name.strip(), value.strip()
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse that reports errors in one line and exits with EXIT_BAD_INPUT."""
+
+    def error(self, message):  # noqa: D401 - argparse API
+        self.exit(EXIT_BAD_INPUT, f"error: {message} (see {self.prog} --help)\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="python -m hexapod_cosim", description="Hexapod FMU co-simulation master")
+    parser.add_argument("--debug", action="store_true", help="show tracebacks")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    run = sub.add_parser("run", help="co-simulate the plant and the controller FMU")
+    run.add_argument("--scenario", help="scenario name (scenarios/NAME.toml) or a .toml file")
+    run.add_argument("--plant", type=Path, help=f"plant FMU (default {DEFAULT_PLANT})")
+    run.add_argument("--controller", type=Path, help=f"controller FMU (default {DEFAULT_CONTROLLER})")
+    run.add_argument("--connections", type=Path, help="connection table (default: the package's hexapod.toml)")
+    run.add_argument("--start", type=float, help="start time [s] (default 0)")
+    run.add_argument("--stop", type=float, help="stop time [s] (required without a scenario)")
+    run.add_argument("--step", type=float, help="communication step [s] (default: controller control.period)")
+    run.add_argument(
+        "--set", dest="sets", action="append", default=[], type=_assignment, metavar="ROLE.NAME=VALUE",
+        help="set a parameter, e.g. plant.contact.friction=0.35 (repeatable; overrides the scenario)",
+    )
+    run.add_argument(
+        "--quantize", action="append", default=[], type=_assignment, metavar="SELECTOR=RESOLUTION",
+        help="quantise an exchanged value, e.g. plant.body.pitch=0.001 (repeatable)",
+    )
+    run.add_argument("--out", type=Path, help="write the result as CSV to this file")
+    bar = run.add_mutually_exclusive_group()
+    bar.add_argument("--progress", dest="progress", action="store_true", default=None, help="always show a progress bar")
+    bar.add_argument("--no-progress", dest="progress", action="store_false", help="never show a progress bar")
+    run.add_argument("--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS)
+
+    plot = sub.add_parser("plot", help="PNG plots of a result CSV")
+    plot.add_argument("csv", type=Path, help="result CSV of 'run'")
+    plot.add_argument("--out", type=Path, default=Path("report"), help="output folder (default report/)")
+    plot.add_argument("--leg", type=int, action="append", help="leg(s) whose joints to plot (default 1)")
+    plot.add_argument("--title", help="title prefix (default: the CSV's name)")
+    plot.add_argument("--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS)
+
+    info = sub.add_parser("info", help="list the variables of an FMU")
+    info.add_argument("fmu", type=Path)
+    info.add_argument("--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS)
+    return parser
+
+
+def _cmd_run(args) -> int:
+    from .master import run_cosimulation
+    from .scenario import load_scenario
+
+    scenario = load_scenario(args.scenario) if args.scenario else None
+    fmus = {
+        "plant": args.plant or (scenario and scenario.fmus.get("plant")) or DEFAULT_PLANT,
+        "controller": args.controller or (scenario and scenario.fmus.get("controller")) or DEFAULT_CONTROLLER,
+    }
+    if scenario is not None:
+        unknown = set(scenario.fmus) - set(fmus)
+        if unknown:
+            raise ConfigError(f"scenario {scenario.path}: unknown FMU role(s) {', '.join(sorted(unknown))}")
+    for role, path in fmus.items():
+        if not Path(path).is_file():
+            raise ConfigError(
+                f"{role} FMU not found: {path} (build the FMUs with the packaging command first)"
+            )
+    stop = args.stop if args.stop is not None else (scenario.stop if scenario else None)
+    if stop is None:
+        raise ConfigError("no stop time: give --stop SECONDS or --scenario NAME")
+    start = args.start if args.start is not None else (scenario.start if scenario else 0.0)
+    step = args.step if args.step is not None else (scenario.step if scenario else None)
+    connections = args.connections or (scenario.connections if scenario else None)
+
+    parameters: dict = {}
+    if scenario is not None:
+        for role, values in scenario.parameters.items():
+            if role not in fmus:
+                raise ConfigError(f"scenario {scenario.path}: [parameters.{role}] names no FMU role")
+            for name, value in values.items():
+                parameters[f"{role}.{name}"] = value
+    for name, value in args.sets:
+        parameters[name] = value
+    quantize = dict(scenario.quantize) if scenario else {}
+    quantize.update(dict(args.quantize))
+
+    result = run_cosimulation(
+        fmus,
+        stop_time=stop,
+        step=step,
+        start_time=start,
+        parameters=parameters,
+        connections=connections,
+        quantize=quantize,
+        progress=args.progress,
+        output=args.out,
+    )
+    where = f", written to {args.out}" if args.out else ""
+    print(
+        f"simulated {result.stop_time - result.start_time:g} s in {len(result.data) - 1} steps of "
+        f"{result.step:g} s ({result.wall_time:.1f} s wall time){where}",
+        file=sys.stderr,
+    )
+    return 0
+
+
+def _cmd_plot(args) -> int:
+    from .plot import plot_result
+
+    files = plot_result(args.csv, args.out, legs=args.leg or [1], title=args.title)
+    for path in files:
+        print(path)
+    return 0
+
+
+def _cmd_info(args) -> int:
+    from .fmu import Fmu
+
+    with Fmu(args.fmu, "fmu") as fmu:
+        md = fmu.model_description
+        print(f"{md.modelName}  FMI {md.fmiVersion}  guid {md.guid}")
+        for v in md.modelVariables:
+            unit = v.unit or (v.declaredType.unit if v.declaredType is not None else None) or ""
+            start = "" if v.start is None else f"start={v.start}"
+            print(f"  {v.valueReference:4d}  {v.causality:<12} {v.variability:<10} {v.type:<8} {v.name:<32} {unit:<8} {start}")
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    debug = args.debug
+    try:
+        if args.command == "run":
+            return _cmd_run(args)
+        if args.command == "plot":
+            return _cmd_plot(args)
+        return _cmd_info(args)
+    except HexapodCosimError as exc:
+        if debug:
+            raise
+        text = " ".join(str(exc).split())
+        print(f"error: {text}", file=sys.stderr)
+        return EXIT_BAD_INPUT if isinstance(exc, ConfigError) else EXIT_FAILED
+    except KeyboardInterrupt:
+        print("error: interrupted", file=sys.stderr)
+        return 130
+    except Exception as exc:  # an unexpected failure: still one line unless --debug
+        if debug:
+            raise
+        text = " ".join(f"{type(exc).__name__}: {exc}".split())
+        print(f"error: {text} (run with --debug for the traceback)", file=sys.stderr)
+        return EXIT_FAILED

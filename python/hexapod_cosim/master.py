@@ -1,0 +1,424 @@
+"""A fixed-step FMI 2.0 Co-Simulation master (Jacobi scheme).
+
+Sequence of FMI calls, for every FMU (the roles in the order given):
+
+1. ``fmi2Instantiate`` (with a logger that keeps the FMU's messages),
+2. ``fmi2Set<Type>`` of the parameters (typed by the model description),
+3. ``fmi2SetupExperiment(tStart, tStop)``, ``fmi2EnterInitializationMode``,
+   ``fmi2ExitInitializationMode``,
+4. the loop over the communication points ``t_k = t_start + k*h``, ``k = 0 .. N-1``:
+
+   a. read **all** outputs of **all** FMUs at ``t_k`` (they are also the recorded row ``k``),
+   b. set **all** connected inputs from those values (quantised where asked),
+   c. ``fmi2DoStep(t_k, t_{k+1} - t_k)`` on every FMU,
+
+5. read and record the outputs at ``t_N``, ``fmi2Terminate``, ``fmi2FreeInstance``.
+
+This is the *Jacobi* (parallel) scheme: during the step ``[t_k, t_{k+1}]`` every FMU sees only
+values that the other FMUs produced at ``t_k`` -- no FMU sees a value of the same step, and the
+result does not depend on the order in which the FMUs are stepped. For the hexapod loop it means
+that the currents the plant applies during ``[t_k, t_{k+1}]`` are the controller's outputs at
+``t_k``, which the controller computed in its step ``[t_{k-1}, t_k]`` from the angles at
+``t_{k-1}``: one communication step of computation delay, as in a digital controller that
+writes its output one sample after it read the sensors. The communication points are computed as
+``t_start + k*h`` (as :func:`fmpy.simulate_fmu` does), not by summing ``h``, so that no error
+accumulates over a long run.
+
+Every output of every FMU is recorded (column ``"<role>.<name>"``, plus ``"time"``) into a numpy
+structured array of ``float64``; Integer and Boolean outputs are stored as their numeric values.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time as _time
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from . import connections as _conn
+from .errors import ConfigError, CosimError
+from .fmu import Fmu, claim_logger
+from .quantize import Quantization, resolve
+from .table import write_csv
+
+#: Below this many communication steps no progress bar is shown.
+PROGRESS_MIN_STEPS = 500
+#: A progress bar appears only after the run has taken this long (wall-clock seconds).
+PROGRESS_DELAY_S = 2.0
+
+
+@dataclass
+class CosimResult:
+    """What :func:`run_cosimulation` returns.
+
+    Attributes:
+        data: structured array, one row per communication point; fields ``"time"`` (s) and
+            ``"<role>.<output name>"`` for every output of every FMU.
+        step: the communication step (s).
+        start_time, stop_time: the simulated interval (s).
+        parameters: the parameters that were set, per role (typed values).
+        quantize: connection (as text) -> the quantisation applied to it.
+        wall_time: wall-clock duration of the run (s).
+        start_values: the start values of every parameter of every FMU (role -> name -> value)
+            from the model descriptions (e.g. the controller's ``gait.stride``).
+    """
+
+    data: np.ndarray
+    step: float
+    start_time: float
+    stop_time: float
+    parameters: dict[str, dict[str, Any]] = field(default_factory=dict)
+    quantize: dict[str, Quantization] = field(default_factory=dict)
+    wall_time: float = 0.0
+    start_values: dict[str, dict[str, Any]] = field(default_factory=dict)
+
+    @property
+    def columns(self) -> list[str]:
+        return list(self.data.dtype.names)
+
+    @property
+    def time(self) -> np.ndarray:
+        return self.data["time"]
+
+    def __getitem__(self, column: str) -> np.ndarray:
+        try:
+            return self.data[column]
+        except (KeyError, ValueError):
+            raise KeyError(f"no column '{column}' in the result") from None
+
+    def parameter(self, qualified: str) -> Any:
+        """The value a parameter had in the run: the one set, else its start value."""
+        role, name = _conn.split_qualified(qualified, self.start_values)
+        if name in self.parameters.get(role, {}):
+            return self.parameters[role][name]
+        return self.start_values[role][name]
+
+    def write_csv(self, path: str | Path) -> Path:
+        return write_csv(self.data, path)
+
+
+def normalize_parameters(parameters: Mapping[str, Any] | None, roles: Iterable[str]) -> dict[str, dict[str, Any]]:
+    """Accept ``{"plant": {"contact.friction": 0.35}}`` and/or flat ``{"plant.contact.friction":
+    0.35}``; return the nested form. Raises :class:`ConfigError` for an unknown role."""
+    roles = set(roles)
+    nested: dict[str, dict[str, Any]] = {role: {} for role in roles}
+    for key, value in (parameters or {}).items():
+        if key in roles and isinstance(value, Mapping):
+            nested[key].update(value)
+        else:
+            role, name = _conn.split_qualified(key, roles, context="parameter")
+            nested[role][name] = value
+    return nested
+
+
+class Master:
+    """The co-simulation of several FMUs joined by a connection table.
+
+    Args:
+        fmus: role -> path of the ``.fmu`` (e.g. ``{"plant": ..., "controller": ...}``); the FMUs
+            are stepped in this order (irrelevant for the result, see the module doc).
+        connections: a :class:`~hexapod_cosim.connections.ConnectionTable`, a path to one, or
+            ``None`` for the hexapod table shipped with the package.
+        parameters: values to set before initialisation, ``{role: {name: value}}`` or flat
+            ``{"role.name": value}``; strings are converted by the variable's type.
+        quantize: quantisation of exchanged values (see :mod:`hexapod_cosim.quantize`).
+
+    Construction loads the FMUs and validates every name (connections, parameters, quantisation
+    selectors); nothing is instantiated until :meth:`initialize`. Use as a context manager or call
+    :meth:`close`.
+    """
+
+    def __init__(
+        self,
+        fmus: Mapping[str, str | Path],
+        connections: _conn.ConnectionTable | str | Path | None = None,
+        parameters: Mapping[str, Any] | None = None,
+        quantize: Mapping[str, Any] | None = None,
+    ):
+        if not fmus:
+            raise ConfigError("no FMU given")
+        self.table = (
+            connections
+            if isinstance(connections, _conn.ConnectionTable)
+            else _conn.load_table(connections)
+        )
+        self.fmus: dict[str, Fmu] = {}
+        try:
+            for role, path in fmus.items():
+                self.fmus[role] = Fmu(path, role)
+            _conn.validate(self.table, self.fmus)
+            self.parameters = self._check_parameters(normalize_parameters(parameters, self.fmus))
+            self._build_exchange(quantize)
+        except BaseException:
+            self.close()
+            raise
+        self.time: float | None = None
+
+    # -- set-up ----------------------------------------------------------------------------------
+
+    def _check_parameters(self, nested: dict[str, dict[str, Any]]) -> dict[str, dict[str, Any]]:
+        from .fmu import coerce_value
+
+        typed: dict[str, dict[str, Any]] = {}
+        for role, values in nested.items():
+            fmu = self.fmus[role]
+            typed[role] = {}
+            for name, value in values.items():
+                var = fmu.variable(name, context="parameter setting")
+                if var.causality not in ("parameter", "input") or var.variability == "constant":
+                    raise ConfigError(
+                        f"'{role}.{name}' is a {var.variability} {var.causality} of the "
+                        f"{fmu.label} FMU and cannot be set"
+                    )
+                typed[role][name] = coerce_value(var, value, fmu.label)
+        return typed
+
+    def _build_exchange(self, quantize) -> None:
+        # Columns: time, then every output of every FMU in model-description order.
+        self.columns = ["time"]
+        self._out_buffers: list[tuple[Fmu, Any, np.ndarray]] = []  # (fmu, buffer, column idx)
+        col_of: dict[str, int] = {}
+        for role, fmu in self.fmus.items():
+            outputs = [n for n in fmu.names("output") if fmu.variables[n].type != "String"]
+            first = len(self.columns)
+            for offset, name in enumerate(outputs):
+                col_of[f"{role}.{name}"] = first + offset
+            self.columns += [f"{role}.{n}" for n in outputs]
+            for kind in ("Real", "Integer", "Boolean"):
+                names = [n for n in outputs if fmu.variables[n].type == kind]
+                if names:
+                    idx = np.array([col_of[f"{role}.{n}"] for n in names], dtype=np.intp)
+                    self._out_buffers.append((fmu, fmu.buffer(names, kind), idx))
+        self._real_outputs = {
+            role: [n for n in fmu.names("output") if fmu.variables[n].type == "Real"]
+            for role, fmu in self.fmus.items()
+        }
+
+        types = [self.fmus[c.src_role].variables[c.src_name].type for c in self.table]
+        self.quantization = resolve(quantize, self.table.connections, types)
+
+        # Inputs: per destination FMU and type, a gather from the recorded row.
+        self._in_buffers: list[tuple[Fmu, Any, np.ndarray, list[tuple[int, Quantization]]]] = []
+        for role, fmu in self.fmus.items():
+            for kind in ("Real", "Integer", "Boolean"):
+                conns = [
+                    (k, c)
+                    for k, c in enumerate(self.table)
+                    if c.dst_role == role and fmu.variables[c.dst_name].type == kind
+                ]
+                if not conns:
+                    continue
+                buf = fmu.buffer([c.dst_name for _, c in conns], kind)
+                src = np.array([col_of[c.source] for _, c in conns], dtype=np.intp)
+                quant = [(j, self.quantization[k]) for j, (k, _) in enumerate(conns) if k in self.quantization]
+                self._in_buffers.append((fmu, buf, src, quant))
+
+    def default_step(self) -> float:
+        """The communication step (s) the connection table names (e.g. the value of
+        ``controller.control.period``, as set or as its start value)."""
+        ref = self.table.default_step
+        if ref is None:
+            raise ConfigError(
+                f"no communication step given and the connection table {self.table.source} names none"
+            )
+        if isinstance(ref, (int, float)):
+            return float(ref)
+        role, name = _conn.split_qualified(ref, self.fmus, context=f"{self.table.source}, master.step")
+        if name in self.parameters.get(role, {}):
+            value = self.parameters[role][name]
+        else:
+            value = self.fmus[role].start_value(name)
+        if not isinstance(value, (int, float)) or isinstance(value, bool) or not value > 0:
+            raise ConfigError(f"the default step '{ref}' = {value!r} is not a positive number")
+        return float(value)
+
+    def start_values(self) -> dict[str, dict[str, Any]]:
+        """role -> parameter name -> start value (typed) from the model descriptions."""
+        return {
+            role: {n: fmu.start_value(n) for n in fmu.names("parameter")}
+            for role, fmu in self.fmus.items()
+        }
+
+    # -- running ---------------------------------------------------------------------------------
+
+    def initialize(self, start_time: float = 0.0, stop_time: float | None = None) -> None:
+        """Instantiate, set parameters, set up the experiment and initialise every FMU."""
+        for role, fmu in self.fmus.items():
+            fmu.instantiate()
+            fmu.set(self.parameters.get(role, {}))
+            fmu.setup_experiment(start_time, stop_time)
+            fmu.enter_initialization_mode()
+            fmu.exit_initialization_mode()
+        self.time = float(start_time)
+
+    def read_outputs(self, row: np.ndarray) -> np.ndarray:
+        """Fill ``row`` (length ``len(columns)``) with all outputs at :attr:`time`."""
+        row[0] = self.time
+        for fmu, buf, idx in self._out_buffers:
+            row[idx] = fmu.read(buf)
+        return row
+
+    def _check_finite(self, row: np.ndarray) -> None:
+        bad = ~np.isfinite(row)
+        if bad.any():
+            names = [self.columns[i] for i in np.flatnonzero(bad)]
+            role = names[0].partition(".")[0]
+            raise CosimError(
+                self.fmus[role].label,
+                "fmi2GetReal",
+                None,
+                self.fmus[role].new_messages(),
+                time=self.time,
+                detail="non-finite output(s): " + ", ".join(n.partition(".")[2] for n in names[:6]),
+            )
+
+    def exchange(self, row: np.ndarray) -> None:
+        """Set every connected input from the outputs in ``row`` (quantised where asked)."""
+        for fmu, buf, src, quant in self._in_buffers:
+            values = row[src]
+            for j, q in quant:
+                values[j] = q.apply(values[j])
+            if buf.kind == "Real":
+                buf.values[:] = values
+            else:
+                buf.values[:] = np.rint(values)
+            fmu.write(buf)
+
+    def step(self, t_now: float, t_next: float) -> None:
+        """``fmi2DoStep(t_now, t_next - t_now)`` on every FMU."""
+        h = t_next - t_now
+        for fmu in self.fmus.values():
+            fmu.do_step(t_now, h)
+        self.time = t_next
+
+    def run(
+        self,
+        stop_time: float,
+        step: float | None = None,
+        start_time: float = 0.0,
+        progress: bool | None = None,
+    ) -> CosimResult:
+        """Initialise and run from ``start_time`` to ``stop_time`` (s) with the fixed
+        communication step ``step`` (s; default :meth:`default_step`).
+
+        ``progress``: ``True``/``False`` forces the tqdm bar on/off; ``None`` shows it only on a
+        terminal, for runs of more than :data:`PROGRESS_MIN_STEPS` steps that take longer than
+        :data:`PROGRESS_DELAY_S` seconds.
+        """
+        h = self.default_step() if step is None else float(step)
+        if not (math.isfinite(h) and h > 0):
+            raise ConfigError(f"the communication step must be a positive number of seconds, got {step}")
+        span = float(stop_time) - float(start_time)
+        if not (math.isfinite(span) and span > 0):
+            raise ConfigError(f"the stop time {stop_time} s must be after the start time {start_time} s")
+        n_steps = round(span / h)
+        if n_steps < 1 or abs(n_steps * h - span) > 1e-9 * max(1.0, abs(span)):
+            raise ConfigError(
+                f"the simulated time {span:g} s is not a whole number of communication steps of {h:g} s"
+            )
+
+        claim_logger()
+        wall0 = _time.perf_counter()
+        rows = np.empty((n_steps + 1, len(self.columns)), dtype=np.float64)
+        self.initialize(start_time, float(stop_time))
+        self.read_outputs(rows[0])
+        self._check_finite(rows[0])
+
+        from tqdm import tqdm
+
+        if progress is None:
+            enabled = n_steps > PROGRESS_MIN_STEPS and sys.stderr.isatty()
+        else:
+            enabled = bool(progress)
+        bar = tqdm(
+            total=n_steps,
+            disable=not enabled,
+            delay=PROGRESS_DELAY_S if progress is None else 0.0,
+            unit="step",
+            desc="co-simulation",
+            leave=False,
+            file=sys.stderr,
+        )
+        k = 0
+        try:
+            for k in range(n_steps):
+                t_now = start_time + k * h
+                t_next = start_time + (k + 1) * h
+                self.time = t_now
+                self.exchange(rows[k])
+                self.step(t_now, t_next)
+                self.read_outputs(rows[k + 1])
+                self._check_finite(rows[k + 1])
+                bar.update(1)
+        except CosimError as exc:
+            exc.partial = self._structured(rows[: k + 1])
+            raise
+        finally:
+            bar.close()
+        for fmu in self.fmus.values():
+            fmu.terminate()
+        return CosimResult(
+            data=self._structured(rows),
+            step=h,
+            start_time=float(start_time),
+            stop_time=float(stop_time),
+            parameters=self.parameters,
+            quantize={str(self.table.connections[k]): q for k, q in self.quantization.items()},
+            wall_time=_time.perf_counter() - wall0,
+            start_values=self.start_values(),
+        )
+
+    def _structured(self, rows: np.ndarray) -> np.ndarray:
+        dtype = np.dtype([(name, np.float64) for name in self.columns])
+        return np.ascontiguousarray(rows).view(dtype).reshape(rows.shape[0])
+
+    # -- teardown --------------------------------------------------------------------------------
+
+    def close(self) -> None:
+        for fmu in self.fmus.values():
+            fmu.close()
+
+    def __enter__(self) -> "Master":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+
+def run_cosimulation(
+    fmus: Mapping[str, str | Path],
+    stop_time: float,
+    step: float | None = None,
+    start_time: float = 0.0,
+    parameters: Mapping[str, Any] | None = None,
+    connections: _conn.ConnectionTable | str | Path | None = None,
+    quantize: Mapping[str, Any] | None = None,
+    progress: bool | None = None,
+    output: str | Path | None = None,
+) -> CosimResult:
+    """Run one co-simulation and return its :class:`CosimResult`.
+
+    Example::
+
+        result = run_cosimulation(
+            {"plant": "build/fmu/HexapodPlant.fmu", "controller": "build/fmu/HexapodController.fmu"},
+            stop_time=40.0,
+            parameters={"controller": {"control.mode": 1}, "plant.contact.friction": 0.35},
+            quantize={"plant.body.pitch": 0.001},
+            output="build/run.csv",
+        )
+        result["plant.body.y"]     # numpy array, m
+
+    ``output``: also write the result as CSV to this path.
+    Raises :class:`ConfigError` for bad input and :class:`CosimError` when an FMI call fails.
+    """
+    with Master(fmus, connections, parameters, quantize) as master:
+        result = master.run(stop_time, step, start_time, progress)
+    if output is not None:
+        result.write_csv(output)
+    return result
