@@ -29,6 +29,7 @@ from __future__ import annotations
 import ctypes
 import itertools
 import math
+import re
 import shutil
 import sys
 import tempfile
@@ -106,6 +107,25 @@ def _make_callbacks(env_key: int) -> fmi2CallbackFunctions:
 def claim_logger() -> None:
     """Point fmpy's process-wide native logger proxy at this module's dispatcher again."""
     _make_callbacks(0)
+
+
+_ESCAPE = re.compile(r"##|#([ribs])(\d+)#")
+_ESCAPE_TYPES = {"r": "Real", "i": "Integer", "b": "Boolean", "s": "String"}
+
+
+class _LogSink(list):
+    """The message list of one FMU; resolves value-reference escapes as messages arrive."""
+
+    def __init__(self, resolve):
+        super().__init__()
+        self._resolve = resolve
+
+    def append(self, msg: LogMessage) -> None:
+        try:
+            msg = LogMessage(msg.instance, msg.status, msg.category, self._resolve(msg.message))
+        except Exception:  # pragma: no cover - keep the raw message
+            pass
+        super().append(msg)
 
 
 # --------------------------------------------------------------------------------------------
@@ -215,7 +235,7 @@ class Fmu:
             raise ConfigError(f"{role} FMU {self.path} has no Co-Simulation interface")
         self.label = f"{role} ({md.modelName})"
         self.variables = {v.name: v for v in md.modelVariables}
-        self.log: list[LogMessage] = []
+        self.log: list[LogMessage] = _LogSink(self._resolve_escapes)
         self._log_mark = 0
         self._env_key = next(_ENV_KEYS)
         self._callbacks = None
@@ -281,9 +301,27 @@ class Fmu:
         self._log_mark = len(self.log)
         return new
 
+    def _resolve_escapes(self, text: str) -> str:
+        """Replace the FMI 2.0 value-reference escapes ``#r12#`` (type r/i/b/s, value
+        reference) by the variable's name and ``##`` by ``#``."""
+        if "#" not in text:
+            return text
+
+        def name_of(match: re.Match) -> str:
+            if match.group(0) == "##":
+                return "#"
+            kind = _ESCAPE_TYPES[match.group(1)]
+            vr = int(match.group(2))
+            for var in self.model_description.modelVariables:
+                if var.type == kind and var.valueReference == vr:
+                    return var.name
+            return match.group(0)
+
+        return _ESCAPE.sub(name_of, text)
+
     # -- checked FMI calls -----------------------------------------------------------------------
 
-    def _call(self, name: str, *args, detail: str | None = None) -> None:
+    def _call(self, name: str, *args, detail: str | None = None, time: float | None = None) -> None:
         self.new_messages()
         try:
             status = getattr(self.slave, name)(self.slave.component, *args)
@@ -291,7 +329,12 @@ class Fmu:
             status = exc.status
         if status != 0:
             raise CosimError(
-                self.label, name, status, self.new_messages(), time=self.time, detail=detail
+                self.label,
+                name,
+                status,
+                self.new_messages(),
+                time=self.time if time is None else time,
+                detail=detail,
             )
 
     def instantiate(self, logging_on: bool = False, visible: bool = False) -> None:
@@ -342,8 +385,9 @@ class Fmu:
 
     def do_step(self, time: float, step: float) -> None:
         """``fmi2DoStep(time, step)``; afterwards :attr:`time` is ``time + step``."""
-        self.time = time
-        self._call("fmi2DoStep", float(time), float(step), fmi2True, detail=f"step {step:.6g} s")
+        self._call(
+            "fmi2DoStep", float(time), float(step), fmi2True, detail=f"step {step:.6g} s", time=time
+        )
         self.time = time + step
 
     def terminate(self) -> None:

@@ -1,0 +1,57 @@
+"""Shared fixtures of the Python test suite.
+
+``plant_fmu`` / ``controller_fmu`` are the FMUs the packaging command writes to ``build/fmu/``.
+A test that needs them FAILS (never skips) when they are missing: a green suite must mean that the
+FMUs were tested. ``mock_pair`` builds two small C FMUs with the hexapod's variable names
+(tests/mockfmu.py) for testing the master itself without the Rust FMUs.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[1]
+FMU_DIR = REPO / "build" / "fmu"
+PLANT_FMU = FMU_DIR / "HexapodPlant.fmu"
+CONTROLLER_FMU = FMU_DIR / "HexapodController.fmu"
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+
+def _require(path: Path) -> Path:
+    if not path.is_file():
+        pytest.fail(
+            f"{path} is missing: build the FMUs first with the packaging command "
+            f"(the xtask that writes build/fmu/HexapodPlant.fmu and build/fmu/HexapodController.fmu)",
+            pytrace=False,
+        )
+    return path
+
+
+@pytest.fixture(scope="session")
+def plant_fmu() -> Path:
+    """Path of build/fmu/HexapodPlant.fmu (fails the test if missing)."""
+    return _require(PLANT_FMU)
+
+
+@pytest.fixture(scope="session")
+def controller_fmu() -> Path:
+    """Path of build/fmu/HexapodController.fmu (fails the test if missing)."""
+    return _require(CONTROLLER_FMU)
+
+
+@pytest.fixture(scope="session")
+def fmus(plant_fmu, controller_fmu) -> dict[str, Path]:
+    """The role -> path mapping the master takes."""
+    return {"plant": plant_fmu, "controller": controller_fmu}
+
+
+@pytest.fixture(scope="session")
+def mock_pair(tmp_path_factory) -> dict[str, Path]:
+    """Mock plant and controller FMUs (C, compiled here) with the hexapod's variable names."""
+    from mockfmu import build_hexapod_mocks
+
+    return build_hexapod_mocks(tmp_path_factory.mktemp("mockfmu"))

@@ -1,0 +1,149 @@
+"""The master itself, on two mock C FMUs with the hexapod's variable names (tests/mockfmu.py).
+
+These tests do not need the Rust FMUs: they check the Jacobi exchange exactly, quantisation,
+parameter typing, error reports with the FMU's log messages, the CSV and the CLI's exit codes.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from hexapod_cosim import ConfigError, CosimError, Master, read_csv, run_cosimulation
+from hexapod_cosim.cli import main
+from mockfmu import JOINTS, LEGS, MOCK_GAIN
+
+H = 0.01  # s, the mock controller's control.period
+
+
+@pytest.fixture(scope="module")
+def mock_run(mock_pair, tmp_path_factory):
+    out = tmp_path_factory.mktemp("run") / "mock.csv"
+    result = run_cosimulation(mock_pair, stop_time=1.0, output=out, progress=False)
+    return result, out
+
+
+def test_default_step_is_the_controllers_control_period(mock_run):
+    result, _ = mock_run
+    assert result.step == pytest.approx(H)
+    assert len(result.data) == 101
+    assert np.allclose(result.time, np.arange(101) * H)
+
+
+def test_columns_are_time_and_every_output(mock_run, mock_pair):
+    result, _ = mock_run
+    cols = result.columns
+    assert cols[0] == "time"
+    assert "plant.leg[3].thigh.angle" in cols and "plant.body.height" in cols
+    assert "controller.leg[6].shank.current" in cols and "controller.gait.support_set" in cols
+    assert not any(c.endswith(".current") and c.startswith("plant.") for c in cols)  # inputs
+    assert len(cols) == 1 + (18 * 2 + 7 + 12) + (1 + 18 * 2 + 6)
+
+
+def test_jacobi_exchange(mock_run):
+    """angle[k+1] = angle[k] + h * u_plant[k] with u_plant[k] = controller output at t_k, and the
+    controller output at t_{k+1} = -K * angle[k] (the input it got at t_k)."""
+    result, _ = mock_run
+    for i in LEGS:
+        for j in JOINTS:
+            angle = result[f"plant.leg[{i}].{j}.angle"]
+            current = result[f"controller.leg[{i}].{j}.current"]
+            assert current[0] == 0.0
+            assert np.allclose(current[1:], -MOCK_GAIN * angle[:-1], rtol=0, atol=1e-15)
+            assert np.allclose(angle[1:], angle[:-1] + H * current[:-1], rtol=0, atol=1e-15)
+    support = result["controller.gait.support_set"]
+    assert list(support[:4]) == [1, 2, 1, 2]  # Integer output recorded
+
+
+def test_csv_round_trip(mock_run):
+    result, path = mock_run
+    header = path.read_text().splitlines()[0].split(",")
+    assert header == result.columns
+    back = read_csv(path)
+    assert back.dtype.names == result.data.dtype.names
+    for name in ("time", "plant.leg[1].rotating.angle", "controller.gait.support_set"):
+        assert np.allclose(back[name], result[name], rtol=1e-11, atol=1e-15)
+
+
+def test_quantized_exchange(mock_pair):
+    res = 0.004
+    result = run_cosimulation(
+        mock_pair, stop_time=0.2, quantize={"plant.leg[*].*.angle": res}, progress=False
+    )
+    assert len(result.quantize) == 18
+    angle = result["plant.leg[2].thigh.angle"]
+    current = result["controller.leg[2].thigh.current"]
+    q = np.sign(angle / res) * np.floor(np.abs(angle / res) + 0.5) * res
+    assert np.allclose(current[1:], -MOCK_GAIN * q[:-1], rtol=0, atol=1e-15)
+    assert not np.allclose(current[1:], -MOCK_GAIN * angle[:-1], rtol=0, atol=1e-9)
+
+
+def test_parameters_are_typed_and_applied(mock_pair):
+    result = run_cosimulation(
+        mock_pair,
+        stop_time=0.1,
+        parameters={"controller": {"control.mode": "2", "control.period": 0.02},
+                    "plant.terrain.bump.enabled": "true"},
+        progress=False,
+    )
+    assert result.step == pytest.approx(0.02)  # the default step follows control.period
+    assert result.parameters["controller"]["control.mode"] == 2
+    assert result.parameters["plant"]["terrain.bump.enabled"] is True
+    assert result.parameter("controller.gait.stride") == pytest.approx(0.1)  # start value
+
+
+@pytest.mark.parametrize(
+    "parameters, message",
+    [
+        ({"plant.contact.frction": 0.3}, r"unknown variable 'contact.frction'.*did you mean 'contact.friction'"),
+        ({"controller.control.mode": 1.5}, "is Integer"),
+        ({"plant.terrain.bump.enabled": "maybe"}, "is Boolean"),
+        ({"plant.body.x": 1.0}, "output .* cannot be set"),
+        ({"robot.x": 1.0}, "unknown FMU role 'robot'"),
+    ],
+)
+def test_bad_parameters(mock_pair, parameters, message):
+    with pytest.raises(ConfigError, match=message):
+        Master(mock_pair, parameters=parameters)
+
+
+def test_refused_step_reports_the_fmu_message(mock_pair):
+    with pytest.raises(CosimError) as info:
+        run_cosimulation(mock_pair, stop_time=0.03, step=0.0015, progress=False)
+    err = info.value
+    assert err.call == "fmi2DoStep" and err.status == 3
+    assert "plant (MockPlant)" in str(err)
+    assert any("not a multiple of physics.step" in m.message for m in err.messages)
+    assert "not a multiple of physics.step" in str(err)
+
+
+def test_stop_not_a_multiple_of_the_step(mock_pair):
+    with pytest.raises(ConfigError, match="whole number of communication steps"):
+        run_cosimulation(mock_pair, stop_time=0.015, step=0.01)
+
+
+def test_cli_run_and_errors(mock_pair, tmp_path, capsys):
+    out = tmp_path / "cli.csv"
+    args = ["run", "--plant", str(mock_pair["plant"]), "--controller", str(mock_pair["controller"])]
+    assert main(args + ["--stop", "0.1", "--out", str(out), "--set", "controller.gait.cycles=2"]) == 0
+    assert read_csv(out)["time"][-1] == pytest.approx(0.1)
+    capsys.readouterr()
+
+    assert main(args + ["--stop", "0.1", "--set", "plant.no.such=1"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "unknown variable 'no.such'" in err[0]
+
+    assert main(args + ["--stop", "0.03", "--step", "0.0015"]) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "fmi2DoStep" in err[0] and "physics.step" in err[0]
+
+    assert main(args + ["--stop", "0.1", "--quantize", "plant.nothing=0.1"]) == 2
+    assert "matches no exchanged variable" in capsys.readouterr().err
+
+
+def test_cli_plot(mock_run, tmp_path, capsys):
+    _, csv = mock_run
+    assert main(["plot", str(csv), "--out", str(tmp_path / "report"), "--leg", "1", "--leg", "4"]) == 0
+    names = sorted(p.name for p in (tmp_path / "report").iterdir())
+    assert names == ["body_6dof.png", "foot_forces.png", "leg1_joints.png", "leg4_joints.png"]
+    assert all((tmp_path / "report" / n).stat().st_size > 10_000 for n in names)
