@@ -8,13 +8,15 @@ FMUs were tested. ``mock_pair`` builds two small C FMUs with the hexapod's varia
 
 from __future__ import annotations
 
+import os
 import sys
 from pathlib import Path
 
 import pytest
 
 REPO = Path(__file__).resolve().parents[1]
-FMU_DIR = REPO / "build" / "fmu"
+#: where the FMUs are looked for; HEXAPOD_FMU_DIR overrides build/fmu (e.g. for a CI artefact)
+FMU_DIR = Path(os.environ.get("HEXAPOD_FMU_DIR", REPO / "build" / "fmu"))
 PLANT_FMU = FMU_DIR / "HexapodPlant.fmu"
 CONTROLLER_FMU = FMU_DIR / "HexapodController.fmu"
 
@@ -55,3 +57,14 @@ def mock_pair(tmp_path_factory) -> dict[str, Path]:
     from mockfmu import build_hexapod_mocks
 
     return build_hexapod_mocks(tmp_path_factory.mktemp("mockfmu"))
+
+
+def pytest_terminal_summary(terminalreporter):
+    """Say once, at the end, why the FMU tests failed when the FMUs are missing."""
+    missing = [p for p in (PLANT_FMU, CONTROLLER_FMU) if not p.is_file()]
+    if missing:
+        terminalreporter.write_line(
+            "FMUs missing: " + ", ".join(str(p) for p in missing)
+            + " -- run the packaging command that writes build/fmu/*.fmu, then rerun the tests.",
+            red=True,
+        )

@@ -1,0 +1,220 @@
+"""Misuse of the FMI 2.0 API through fmpy's low-level FMU2Slave: every wrong call must return an
+error status AND log a message saying why (through the logger callback)."""
+
+from __future__ import annotations
+
+import itertools
+import math
+import shutil
+from ctypes import byref
+
+import pytest
+from fmpy import extract, read_model_description
+from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import (
+    FMU2Slave,
+    defaultCallbacks,
+    fmi2CallbackFunctions,
+    fmi2CallbackLoggerTYPE,
+    fmi2Error,
+)
+from fmpy.logging import addLoggerProxy
+
+ROLES = ["plant_fmu", "controller_fmu"]
+
+
+# fmpy's native proxy (needed to format the variadic message) forwards to ONE process-wide
+# Python function, so all instances share this logger, which files messages by instance name.
+_RECORDS: dict[str, list] = {}
+_COUNT = itertools.count()
+
+
+def _record(env, instance, status, category, message):
+    sink = _RECORDS.setdefault(instance.decode(errors="replace"), [])
+    sink.append((status, category.decode(errors="replace"), message.decode(errors="replace")))
+
+
+_LOGGER = fmi2CallbackLoggerTYPE(_record)
+
+
+class LoggedSlave:
+    """An FMU2Slave whose logger records (status, category, message) tuples."""
+
+    def __init__(self, path, guid=None, instance="misuse"):
+        instance = f"{instance}{next(_COUNT)}"
+        self.path = path
+        self.md = read_model_description(str(path))
+        self.unzipdir = extract(str(path))
+        self.slave = FMU2Slave(
+            guid=self.md.guid if guid is None else guid,
+            unzipDirectory=self.unzipdir,
+            modelIdentifier=self.md.coSimulation.modelIdentifier,
+            instanceName=instance,
+        )
+        self.messages: list[tuple[int, str, str]] = _RECORDS.setdefault(instance, [])
+        self.callbacks = fmi2CallbackFunctions()
+        self.callbacks.logger = _LOGGER
+        self.callbacks.allocateMemory = defaultCallbacks.allocateMemory
+        self.callbacks.freeMemory = defaultCallbacks.freeMemory
+        self.instantiated = False
+
+    def instantiate(self):
+        addLoggerProxy(byref(self.callbacks))  # (re)claims the proxy, see above
+        self.slave.instantiate(callbacks=self.callbacks)
+        self.instantiated = True
+
+    def initialize(self, stop=None, parameters=None):
+        self.slave.setupExperiment(startTime=0.0, stopTime=stop)
+        for name, value in (parameters or {}).items():
+            self.slave.setReal([self.vr(name)], [value])
+        self.slave.enterInitializationMode()
+        self.slave.exitInitializationMode()
+
+    def var(self, name):
+        return next(v for v in self.md.modelVariables if v.name == name)
+
+    def vr(self, name):
+        return self.var(name).valueReference
+
+    def first(self, causality, kind="Real"):
+        return next(v for v in self.md.modelVariables if v.causality == causality and v.type == kind)
+
+    def expect_error(self, call, *args):
+        """Run ``call(*args)``; assert it failed with fmi2Error and logged an error message."""
+        before = len(self.messages)
+        with pytest.raises(FMICallException) as info:
+            call(*args)
+        assert info.value.status == fmi2Error, f"status {info.value.status}, expected fmi2Error (3)"
+        new = self.messages[before:]
+        assert new, f"{info.value.function} returned an error but logged no message"
+        assert any(status >= fmi2Error for status, _, _ in new), new
+        return new
+
+    def close(self):
+        if self.instantiated:
+            self.slave.freeInstance()
+        else:
+            self.slave.freeLibrary()
+        shutil.rmtree(self.unzipdir, ignore_errors=True)
+
+
+@pytest.fixture(params=ROLES)
+def fmu(request):
+    logged = LoggedSlave(request.getfixturevalue(request.param))
+    logged.instantiate()
+    yield logged
+    logged.close()
+
+
+@pytest.fixture
+def plant(plant_fmu):
+    logged = LoggedSlave(plant_fmu)
+    logged.instantiate()
+    yield logged
+    logged.close()
+
+
+def _step(fmu):
+    """A communication step the FMU accepts (s): its control.period or physics.step * 10."""
+    names = {v.name for v in fmu.md.modelVariables}
+    if "control.period" in names:
+        return float(fmu.var("control.period").start)
+    return 10 * float(fmu.var("physics.step").start)
+
+
+def test_do_step_before_initialization(fmu):
+    fmu.expect_error(fmu.slave.doStep, 0.0, _step(fmu))
+
+
+def test_set_real_on_an_output(fmu):
+    fmu.initialize()
+    fmu.expect_error(fmu.slave.setReal, [fmu.first("output").valueReference], [1.0])
+
+
+def test_unknown_value_reference(fmu):
+    fmu.initialize()
+    unknown = max(v.valueReference for v in fmu.md.modelVariables) + 1000
+    fmu.expect_error(fmu.slave.getReal, [unknown])
+    fmu.expect_error(fmu.slave.setReal, [unknown], [0.0])
+
+
+def test_nan_input(fmu):
+    fmu.initialize()
+    fmu.expect_error(fmu.slave.setReal, [fmu.first("input").valueReference], [math.nan])
+
+
+def test_do_step_not_at_the_end_of_the_previous_step(fmu):
+    fmu.initialize()
+    h = _step(fmu)
+    fmu.slave.doStep(0.0, h)
+    fmu.expect_error(fmu.slave.doStep, 5 * h, h)
+
+
+@pytest.mark.parametrize("size", [0.0, -0.01])
+def test_do_step_with_zero_or_negative_step(fmu, size):
+    fmu.initialize()
+    fmu.expect_error(fmu.slave.doStep, 0.0, size)
+
+
+def test_plant_step_not_a_multiple_of_physics_step(plant):
+    assert float(plant.var("physics.step").start) == pytest.approx(0.001)
+    plant.initialize()
+    plant.expect_error(plant.slave.doStep, 0.0, 0.0015)
+
+
+@pytest.mark.parametrize("role", ROLES)
+def test_wrong_guid_at_instantiate(role, request):
+    logged = LoggedSlave(request.getfixturevalue(role), guid="{00000000-0000-0000-0000-000000000000}")
+    try:
+        with pytest.raises(Exception, match="Failed to instantiate"):
+            logged.instantiate()
+        assert logged.messages, "fmi2Instantiate failed without logging why"
+        assert any(s >= fmi2Error for s, _, _ in logged.messages)
+    finally:
+        logged.instantiated = False
+        logged.close()
+
+
+def test_reset_returns_to_start_values(fmu):
+    md = fmu.md
+    tunable = [v for v in md.modelVariables
+               if v.type == "Real" and v.causality == "parameter" and v.variability == "tunable"]
+    inputs = [v for v in md.modelVariables if v.type == "Real" and v.causality == "input"]
+    outputs = [v.valueReference for v in md.modelVariables if v.type == "Real" and v.causality == "output"]
+    with_start = [v for v in md.modelVariables if v.type == "Real" and v.start is not None
+                  and v.causality in ("parameter", "input")]
+
+    # a reference: the outputs right after initialisation with the start values
+    reference = LoggedSlave(fmu.path, instance="reference")
+    try:
+        reference.instantiate()
+        reference.initialize()
+        initial_outputs = reference.slave.getReal(outputs)
+    finally:
+        reference.close()
+
+    # change tunable parameters (before initialisation) and inputs, advance the time
+    for v in tunable:
+        fmu.slave.setReal([v.valueReference], [float(v.start) * 1.05])
+    fmu.initialize()
+    for v in inputs:
+        fmu.slave.setReal([v.valueReference], [float(v.start or 0.0) + 0.1])
+    h = _step(fmu)
+    for k in range(5):
+        fmu.slave.doStep(k * h, h)
+
+    fmu.slave.reset()
+    fmu.slave.setupExperiment(startTime=0.0)
+    fmu.slave.enterInitializationMode()
+    values = fmu.slave.getReal([v.valueReference for v in with_start])
+    for v, value in zip(with_start, values):
+        assert value == pytest.approx(float(v.start)), f"{v.name} = {value} after reset, start {v.start}"
+    fmu.slave.exitInitializationMode()
+    assert fmu.slave.getReal(outputs) == pytest.approx(initial_outputs, abs=1e-12)
+    fmu.slave.doStep(0.0, h)  # time is back at 0
+
+
+def test_set_debug_logging_with_unknown_category(fmu):
+    fmu.expect_error(fmu.slave.setDebugLogging, True, ["logNoSuchCategory"])
+    names = [c.name for c in fmu.md.logCategories]
+    fmu.slave.setDebugLogging(True, names[:1])  # a known one is fine
