@@ -178,6 +178,9 @@ def main(argv: list[str] | None = None) -> int:
         text = " ".join(str(exc).split())
         print(f"error: {text}", file=sys.stderr)
         return EXIT_BAD_INPUT if isinstance(exc, ConfigError) else EXIT_FAILED
+    except BrokenPipeError:  # e.g. `info ... | head`
+        sys.stderr.close()
+        return 0
     except KeyboardInterrupt:
         print("error: interrupted", file=sys.stderr)
         return 130

@@ -46,9 +46,9 @@ from .fmu import Fmu, claim_logger
 from .quantize import Quantization, resolve
 from .table import write_csv
 
-#: Below this many communication steps no progress bar is shown.
-PROGRESS_MIN_STEPS = 500
-#: A progress bar appears only after the run has taken this long (wall-clock seconds).
+#: On a terminal, a run of more than this many communication steps shows its progress bar at once;
+PROGRESS_MIN_STEPS = 20_000
+#: a shorter one only once it has taken this long (wall-clock seconds).
 PROGRESS_DELAY_S = 2.0
 
 
@@ -306,9 +306,9 @@ class Master:
         """Initialise and run from ``start_time`` to ``stop_time`` (s) with the fixed
         communication step ``step`` (s; default :meth:`default_step`).
 
-        ``progress``: ``True``/``False`` forces the tqdm bar on/off; ``None`` shows it only on a
-        terminal, for runs of more than :data:`PROGRESS_MIN_STEPS` steps that take longer than
-        :data:`PROGRESS_DELAY_S` seconds.
+        ``progress``: ``True``/``False`` forces the tqdm bar on/off; ``None`` shows it only when
+        stderr is a terminal, and then at once for runs of more than :data:`PROGRESS_MIN_STEPS`
+        steps, else once the run has taken :data:`PROGRESS_DELAY_S` seconds of wall time.
         """
         h = self.default_step() if step is None else float(step)
         if not (math.isfinite(h) and h > 0):
@@ -331,14 +331,12 @@ class Master:
 
         from tqdm import tqdm
 
-        if progress is None:
-            enabled = n_steps > PROGRESS_MIN_STEPS and sys.stderr.isatty()
-        else:
-            enabled = bool(progress)
+        enabled = sys.stderr.isatty() if progress is None else bool(progress)
+        delay = PROGRESS_DELAY_S if progress is None and n_steps <= PROGRESS_MIN_STEPS else 0.0
         bar = tqdm(
             total=n_steps,
             disable=not enabled,
-            delay=PROGRESS_DELAY_S if progress is None else 0.0,
+            delay=delay,
             unit="step",
             desc="co-simulation",
             leave=False,
