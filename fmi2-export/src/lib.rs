@@ -1,9 +1,27 @@
 //! A generic FMI 2.0 Co-Simulation export layer. It knows nothing of any particular model:
 //! a model implements [`Model`] (a variable table and a few hooks) and a cdylib crate calls
 //! [`export_fmi2!`] once to get every FMI 2.0 common and Co-Simulation C function.
+//!
+//! * [`model`], [`variables`]: what a model provides;
+//! * [`units`]: the SI units a variable may carry;
+//! * [`xml`]: `modelDescription.xml` and its content-derived GUID;
+//! * [`instance`]: the FMI 2.0 Co-Simulation state machine (safe Rust);
+//! * [`ffi`]: the C functions behind the symbols that [`export_fmi2!`] generates.
 
+pub mod ffi;
+pub mod instance;
 pub mod model;
+pub mod units;
 pub mod variables;
+pub mod xml;
 
+#[cfg(test)]
+mod testing;
+
+/// The FMI type definitions used by the generated functions (`fmi_rs::fmi2::types`).
+pub use fmi_rs;
+
+pub use instance::{Instance, Logger, State};
 pub use model::{DefaultExperiment, Environment, Log, LogLevel, Model, ModelError, ModelInfo, ModelResult, Severity};
 pub use variables::{Access, Causality, Initial, VarBuilder, VarType, Variability, Variable, VariableTable};
+pub use xml::{guid, model_description};

@@ -1,0 +1,1100 @@
+//! One FMU instance: the FMI 2.0 Co-Simulation state machine around a [`Model`].
+//!
+//! [`Instance`] is safe Rust: the C layer ([`crate::ffi`]) turns pointers into slices and
+//! calls the methods below, one per FMI function. Each method
+//!
+//! 1. traces the call (category `logCalls`, only when debug logging is on for it),
+//! 2. checks that the call is allowed in the current [`State`] (FMI 2.0, section 4.2.4),
+//! 3. checks its arguments (value references, types, finite values, min/max, ...),
+//! 4. calls the model and forwards the model's [`Log`] entries.
+//!
+//! Every rejected call returns `fmi2Error` and logs why, e.g.
+//! `fmi2DoStep: not allowed in state Instantiated`. As the standard defines `fmi2Error`
+//! ("the simulation cannot be continued with this FMU instance"), the instance then is in
+//! state [`State::Error`]; from there only getters (for debugging), `fmi2SetFMUstate`,
+//! `fmi2Reset` and `fmi2FreeInstance` help. A panic inside the model (caught by the C layer)
+//! puts it into [`State::Fatal`], where every call but `fmi2FreeInstance` is refused.
+//!
+//! Messages to the logger callback: errors, discards, warnings and fatal errors are always
+//! sent, so that the user sees why a call failed; `logCalls` and `logEvents` (the model's
+//! information messages) only when `fmi2SetDebugLogging` (or `loggingOn` of
+//! `fmi2Instantiate`) enabled them.
+
+use std::any::Any;
+use std::collections::HashMap;
+use std::ffi::{CString, c_char, c_void};
+use std::fmt::{self, Debug};
+use std::path::PathBuf;
+
+use fmi_rs::fmi2::types::{
+    fmi2CallbackFunctions, fmi2ComponentEnvironment, fmi2FMUstate, fmi2Status, fmi2StatusKind, fmi2String,
+    fmi2Type,
+};
+
+use crate::model::{Environment, Log, LogLevel, Model, ModelError, Severity};
+use crate::variables::{Access, Causality, Getter, Initial, Setter, VarType, Variability, Variable, VariableTable};
+
+/// The log categories of `modelDescription.xml` (name, description), all accepted by
+/// `fmi2SetDebugLogging`.
+pub const LOG_CATEGORIES: [(&str, &str); 7] = [
+    ("logEvents", "Information messages of the model"),
+    ("logStatusWarning", "Warnings (fmi2Warning); always logged"),
+    ("logStatusDiscard", "Discarded steps and calls (fmi2Discard); always logged"),
+    ("logStatusError", "Errors (fmi2Error), e.g. a call in the wrong state or an invalid value; always logged"),
+    ("logStatusFatal", "Fatal errors (fmi2Fatal), e.g. a panic in the model; always logged"),
+    ("logCalls", "Trace of every FMI function call with its arguments"),
+    ("logAll", "All categories"),
+];
+
+/// A log category, by its position in [`LOG_CATEGORIES`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Category {
+    Events = 0,
+    StatusWarning = 1,
+    StatusDiscard = 2,
+    StatusError = 3,
+    StatusFatal = 4,
+    Calls = 5,
+    All = 6,
+}
+
+impl Category {
+    pub fn name(self) -> &'static str {
+        LOG_CATEGORIES[self as usize].0
+    }
+
+    fn c_name(self) -> &'static std::ffi::CStr {
+        match self {
+            Category::Events => c"logEvents",
+            Category::StatusWarning => c"logStatusWarning",
+            Category::StatusDiscard => c"logStatusDiscard",
+            Category::StatusError => c"logStatusError",
+            Category::StatusFatal => c"logStatusFatal",
+            Category::Calls => c"logCalls",
+            Category::All => c"logAll",
+        }
+    }
+
+    /// The category of a message sent with `status`; `None` for `fmi2OK` / `fmi2Pending`.
+    fn of_status(status: fmi2Status) -> Option<Self> {
+        match status {
+            fmi2Status::Warning => Some(Category::StatusWarning),
+            fmi2Status::Discard => Some(Category::StatusDiscard),
+            fmi2Status::Error => Some(Category::StatusError),
+            fmi2Status::Fatal => Some(Category::StatusFatal),
+            fmi2Status::Ok | fmi2Status::Pending => None,
+        }
+    }
+
+    fn by_name(name: &str) -> Option<Self> {
+        use Category::*;
+        [Events, StatusWarning, StatusDiscard, StatusError, StatusFatal, Calls, All]
+            .into_iter()
+            .find(|c| c.name() == name)
+    }
+}
+
+/// The logger callback of the C API as C declares it (variadic: `message` is a printf
+/// format). `fmi_rs` declares it without the `...`; calling with the fixed arguments only
+/// is ABI-compatible with both.
+pub type CLogger = unsafe extern "C" fn(
+    component_environment: fmi2ComponentEnvironment,
+    instance_name: fmi2String,
+    status: fmi2Status,
+    category: fmi2String,
+    message: fmi2String,
+    ...
+);
+
+/// `fmi2CallbackFunctions` with a nullable logger (an importer may pass NULL, which a Rust
+/// function pointer cannot hold) and opaque memory callbacks (the layer never uses them:
+/// `canNotUseMemoryManagementFunctions="true"`).
+#[repr(C)]
+#[derive(Clone, Copy)]
+pub struct CallbackFunctions {
+    pub logger: Option<CLogger>,
+    pub allocate_memory: *const c_void,
+    pub free_memory: *const c_void,
+    pub step_finished: *const c_void,
+    pub component_environment: fmi2ComponentEnvironment,
+}
+
+const _: () = {
+    assert!(size_of::<CallbackFunctions>() == size_of::<fmi2CallbackFunctions>());
+    assert!(align_of::<CallbackFunctions>() == align_of::<fmi2CallbackFunctions>());
+};
+
+/// Where log messages go.
+enum Sink {
+    /// The importer's callback and its `componentEnvironment`.
+    C { logger: CLogger, environment: fmi2ComponentEnvironment },
+    /// A Rust closure (status, category, message); used by tests and Rust importers.
+    Rust(Box<dyn Fn(fmi2Status, &str, &str)>),
+    /// Nowhere (the importer passed a NULL logger).
+    None,
+}
+
+/// The logger of an instance: the callback plus the per-category debug-logging switches.
+pub struct Logger {
+    sink: Sink,
+    instance_name: CString,
+    enabled: [bool; LOG_CATEGORIES.len()],
+}
+
+impl Logger {
+    /// A logger calling the importer's callback (`functions` copied by the caller).
+    pub fn from_callbacks(functions: &CallbackFunctions, instance_name: &str) -> Self {
+        let sink = match functions.logger {
+            Some(logger) => Sink::C { logger, environment: functions.component_environment },
+            None => Sink::None,
+        };
+        Self::with_sink(sink, instance_name)
+    }
+
+    /// A logger calling a Rust closure with (status, category, message); messages are not
+    /// escaped for it.
+    pub fn from_fn(instance_name: &str, f: impl Fn(fmi2Status, &str, &str) + 'static) -> Self {
+        Self::with_sink(Sink::Rust(Box::new(f)), instance_name)
+    }
+
+    /// A logger that drops every message.
+    pub fn silent(instance_name: &str) -> Self {
+        Self::with_sink(Sink::None, instance_name)
+    }
+
+    fn with_sink(sink: Sink, instance_name: &str) -> Self {
+        let instance_name = CString::new(instance_name.replace('\0', "\\0")).unwrap_or_default();
+        Self { sink, instance_name, enabled: [false; LOG_CATEGORIES.len()] }
+    }
+
+    /// Whether `fmi2OK` messages of `category` are sent.
+    pub fn enabled(&self, category: Category) -> bool {
+        self.enabled[category as usize] || self.enabled[Category::All as usize]
+    }
+
+    fn set_all(&mut self, on: bool) {
+        self.enabled = [on; LOG_CATEGORIES.len()];
+    }
+
+    /// Sends `message`; `fmi2OK` messages only if `category` is enabled, all others always.
+    pub fn log(&self, status: fmi2Status, category: Category, message: &str) {
+        if matches!(status, fmi2Status::Ok | fmi2Status::Pending) && !self.enabled(category) {
+            return;
+        }
+        match &self.sink {
+            Sink::None => {}
+            Sink::Rust(f) => f(status, category.name(), message),
+            Sink::C { logger, environment } => {
+                let text = CString::new(escape_message(message)).unwrap_or_default();
+                // SAFETY: the importer guarantees that its logger may be called with its
+                // environment and NUL-terminated strings until fmi2FreeInstance.
+                unsafe {
+                    logger(*environment, self.instance_name.as_ptr(), status, category.c_name().as_ptr(), text.as_ptr());
+                }
+            }
+        }
+    }
+}
+
+/// A message as the FMI logger expects it: `#` is the start of a value-reference escape
+/// (`#r12#`), so a literal one is written `##`; the message is a printf format, so `%` is
+/// written `%%`; NUL characters cannot be passed at all.
+pub fn escape_message(message: &str) -> String {
+    let mut out = String::with_capacity(message.len() + 8);
+    for c in message.chars() {
+        match c {
+            '#' => out.push_str("##"),
+            '%' => out.push_str("%%"),
+            '\0' => out.push_str("\\0"),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+/// States of the FMI 2.0 Co-Simulation state machine (section 4.2.4). `stepInProgress` and
+/// `stepCanceled` do not exist: steps are never asynchronous.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum State {
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    /// `fmi2DoStep` returned `fmi2Discard`; the status functions tell the last good time.
+    StepFailed,
+    Terminated,
+    Error,
+    Fatal,
+}
+
+impl fmt::Display for State {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        Debug::fmt(self, f)
+    }
+}
+
+use State::*;
+
+/// States in which `fmi2GetReal` & co. may be called (in `StepFailed` and `Error` the values
+/// are for debugging only).
+const GET_STATES: &[State] = &[InitializationMode, StepComplete, StepFailed, Terminated, Error];
+/// States in which some variables may be set; which ones: [`settable_in`].
+const SET_STATES: &[State] = &[Instantiated, InitializationMode, StepComplete];
+/// States of `fmi2GetFMUstate` / `fmi2SetFMUstate`.
+const FMU_STATE_STATES: &[State] = &[Instantiated, InitializationMode, StepComplete, StepFailed, Terminated, Error];
+/// States of `fmi2GetXxxStatus`.
+const STATUS_STATES: &[State] = &[StepComplete, StepFailed, Terminated];
+/// Every state but `Fatal`.
+const ALIVE_STATES: &[State] = &[Instantiated, InitializationMode, StepComplete, StepFailed, Terminated, Error];
+
+/// Whether `var` may be set in `state` (FMI 2.0, table of section 4.2.4, notes 1, 3, 6):
+/// * Instantiated: inputs and every non-constant variable with initial exact or approx;
+/// * InitializationMode: inputs and every non-constant variable with initial exact;
+/// * StepComplete: inputs and tunable parameters.
+///
+/// Outputs, locals and calculated parameters with initial calculated are never settable.
+pub fn settable_in<M>(var: &Variable<M>, state: State) -> bool {
+    if var.variability == Variability::Constant || !var.access.settable() {
+        return false;
+    }
+    let input = var.causality == Causality::Input;
+    let initial = var.effective_initial();
+    match state {
+        Instantiated => input || matches!(initial, Some(Initial::Exact | Initial::Approx)),
+        InitializationMode => input || initial == Some(Initial::Exact),
+        StepComplete => input || (var.causality == Causality::Parameter && var.variability == Variability::Tunable),
+        _ => false,
+    }
+}
+
+/// Decodes `fmuResourceLocation`: `file:///path`, `file:/path` and `file://localhost/path`
+/// with percent-escapes. `Ok(None)` for an empty location; `Err` for anything else.
+pub fn decode_file_uri(uri: &str) -> Result<Option<PathBuf>, String> {
+    if uri.is_empty() {
+        return Ok(None);
+    }
+    let Some(rest) = uri.strip_prefix("file:").or_else(|| uri.strip_prefix("FILE:")) else {
+        return Err(format!("fmuResourceLocation '{uri}' is not a file: URI"));
+    };
+    let path = if let Some(authority_and_path) = rest.strip_prefix("//") {
+        let (host, path) = authority_and_path.split_at(authority_and_path.find('/').unwrap_or(authority_and_path.len()));
+        if host.is_empty() || host.eq_ignore_ascii_case("localhost") {
+            path.to_owned()
+        } else if cfg!(windows) {
+            format!("//{host}{path}")
+        } else {
+            return Err(format!("fmuResourceLocation '{uri}' names the remote host '{host}'"));
+        }
+    } else {
+        rest.to_owned()
+    };
+    if !path.starts_with('/') {
+        return Err(format!("fmuResourceLocation '{uri}' has no absolute path"));
+    }
+    let bytes = percent_decode(&path).ok_or_else(|| format!("fmuResourceLocation '{uri}' has an invalid percent escape"))?;
+    let mut decoded = bytes_to_path(bytes).ok_or_else(|| format!("fmuResourceLocation '{uri}' is not valid UTF-8"))?;
+    if cfg!(windows) {
+        // file:///C:/dir -> C:/dir
+        let s = decoded.to_string_lossy().into_owned();
+        let b = s.as_bytes();
+        if b.len() >= 3 && b[0] == b'/' && b[1].is_ascii_alphabetic() && b[2] == b':' {
+            decoded = PathBuf::from(&s[1..]);
+        }
+    }
+    Ok(Some(decoded))
+}
+
+fn percent_decode(s: &str) -> Option<Vec<u8>> {
+    let b = s.as_bytes();
+    let mut out = Vec::with_capacity(b.len());
+    let mut i = 0;
+    while i < b.len() {
+        if b[i] == b'%' {
+            let hex = b.get(i + 1..i + 3)?;
+            let hex = std::str::from_utf8(hex).ok()?;
+            out.push(u8::from_str_radix(hex, 16).ok()?);
+            i += 3;
+        } else {
+            out.push(b[i]);
+            i += 1;
+        }
+    }
+    Some(out)
+}
+
+#[cfg(unix)]
+fn bytes_to_path(bytes: Vec<u8>) -> Option<PathBuf> {
+    use std::os::unix::ffi::OsStringExt;
+    Some(PathBuf::from(std::ffi::OsString::from_vec(bytes)))
+}
+
+#[cfg(not(unix))]
+fn bytes_to_path(bytes: Vec<u8>) -> Option<PathBuf> {
+    String::from_utf8(bytes).ok().map(PathBuf::from)
+}
+
+/// Text of a panic payload.
+pub fn panic_message(payload: &(dyn Any + Send)) -> String {
+    if let Some(s) = payload.downcast_ref::<&str>() {
+        (*s).to_owned()
+    } else if let Some(s) = payload.downcast_ref::<String>() {
+        s.clone()
+    } else {
+        "(panic payload is not a string)".to_owned()
+    }
+}
+
+/// `fmi2GetFMUstate`: everything needed to resume, the model included.
+#[derive(Clone)]
+struct Snapshot<M> {
+    model: M,
+    state: State,
+    time: f64,
+    start_time: f64,
+    stop_time: Option<f64>,
+}
+
+/// Accessors of one scalar type, so that get/set are written once for Real/Integer/Boolean.
+trait Scalar<M>: Copy + Debug + Sized {
+    const TYPE: VarType;
+    fn getter(access: &Access<M>) -> Option<&Getter<M, Self>>;
+    /// `None`: another type; `Some(None)`: no setter.
+    fn setter(access: &Access<M>) -> Option<Option<&Setter<M, Self>>>;
+    /// Checks a value to be set against the variable's declaration.
+    fn check(self, var: &Variable<M>) -> Result<(), String>;
+}
+
+fn range_text<M>(var: &Variable<M>) -> String {
+    let lo = var.min.map_or("-inf".to_owned(), |v| format!("{v:?}"));
+    let hi = var.max.map_or("inf".to_owned(), |v| format!("{v:?}"));
+    format!("[{lo}, {hi}]{}", var.unit.map(|u| format!(" {u}")).unwrap_or_default())
+}
+
+fn in_range<M>(var: &Variable<M>, v: f64) -> bool {
+    var.min.is_none_or(|lo| v >= lo) && var.max.is_none_or(|hi| v <= hi)
+}
+
+impl<M> Scalar<M> for f64 {
+    const TYPE: VarType = VarType::Real;
+    fn getter(access: &Access<M>) -> Option<&Getter<M, Self>> {
+        match access {
+            Access::Real { get, .. } => Some(get),
+            _ => None,
+        }
+    }
+    fn setter(access: &Access<M>) -> Option<Option<&Setter<M, Self>>> {
+        match access {
+            Access::Real { set, .. } => Some(set.as_ref()),
+            _ => None,
+        }
+    }
+    fn check(self, var: &Variable<M>) -> Result<(), String> {
+        if !self.is_finite() {
+            Err(format!("value {self:?} for variable '{}' is not finite", var.name))
+        } else if !in_range(var, self) {
+            Err(format!("value {self:?} for variable '{}' is outside {}", var.name, range_text(var)))
+        } else {
+            Ok(())
+        }
+    }
+}
+
+impl<M> Scalar<M> for i32 {
+    const TYPE: VarType = VarType::Integer;
+    fn getter(access: &Access<M>) -> Option<&Getter<M, Self>> {
+        match access {
+            Access::Integer { get, .. } => Some(get),
+            _ => None,
+        }
+    }
+    fn setter(access: &Access<M>) -> Option<Option<&Setter<M, Self>>> {
+        match access {
+            Access::Integer { set, .. } => Some(set.as_ref()),
+            _ => None,
+        }
+    }
+    fn check(self, var: &Variable<M>) -> Result<(), String> {
+        if in_range(var, f64::from(self)) {
+            Ok(())
+        } else {
+            Err(format!("value {self} for variable '{}' is outside {}", var.name, range_text(var)))
+        }
+    }
+}
+
+impl<M> Scalar<M> for bool {
+    const TYPE: VarType = VarType::Boolean;
+    fn getter(access: &Access<M>) -> Option<&Getter<M, Self>> {
+        match access {
+            Access::Boolean { get, .. } => Some(get),
+            _ => None,
+        }
+    }
+    fn setter(access: &Access<M>) -> Option<Option<&Setter<M, Self>>> {
+        match access {
+            Access::Boolean { set, .. } => Some(set.as_ref()),
+            _ => None,
+        }
+    }
+    fn check(self, _var: &Variable<M>) -> Result<(), String> {
+        Ok(())
+    }
+}
+
+/// Looks `vr` up as a variable of type `T`.
+fn lookup<M, T: Scalar<M>>(table: &VariableTable<M>, vr: u32) -> Result<&Variable<M>, String> {
+    let var = table.get(vr).ok_or_else(|| {
+        format!("unknown value reference {vr} (the model has {} variables, value references 0 to {})", table.len(), table.len().saturating_sub(1))
+    })?;
+    if var.access.var_type() != T::TYPE {
+        return Err(format!(
+            "value reference {vr} is the {} variable '{}', not a {} variable",
+            var.access.var_type().as_str(),
+            var.name,
+            T::TYPE.as_str()
+        ));
+    }
+    Ok(var)
+}
+
+/// A short text of an argument list for the call trace.
+fn list<T: Debug>(items: &[T]) -> String {
+    const MAX: usize = 32;
+    let shown: Vec<String> = items.iter().take(MAX).map(|v| format!("{v:?}")).collect();
+    let more = if items.len() > MAX { format!(", ... ({} in all)", items.len()) } else { String::new() };
+    format!("[{}{more}]", shown.join(", "))
+}
+
+const MAGIC: u64 = u64::from_be_bytes(*b"FMI2EXPT");
+
+/// An FMU instance; `fmi2Component` points to one (boxed).
+#[repr(C)]
+pub struct Instance<M: Model> {
+    /// Checked by the C layer to catch foreign or freed component pointers early.
+    magic: u64,
+    env: Environment,
+    logger: Logger,
+    table: VariableTable<M>,
+    model: M,
+    state: State,
+    /// Current communication point, s: the end of the last successful step.
+    time: f64,
+    /// `tStart` of fmi2SetupExperiment, s.
+    start_time: f64,
+    /// `tStop` of fmi2SetupExperiment when defined, s.
+    stop_time: Option<f64>,
+    /// FMU states handed out by fmi2GetFMUstate, by address; only these are accepted back.
+    snapshots: HashMap<usize, Box<Snapshot<M>>>,
+}
+
+impl<M: Model> Instance<M> {
+    /// `fmi2Instantiate`: checks the arguments, creates the model with `M::new`.
+    /// `guid` must equal [`crate::xml::guid`] of `M`. Problems are logged through `logger`
+    /// and give `None`; an unusable `fmuResourceLocation` is only a warning.
+    pub fn instantiate(
+        instance_name: Option<&str>,
+        fmu_type: fmi2Type,
+        guid: Option<&str>,
+        resource_location: Option<&str>,
+        mut logger: Logger,
+        logging_on: bool,
+    ) -> Option<Box<Self>> {
+        const F: &str = "fmi2Instantiate";
+        logger.set_all(logging_on);
+        if logger.enabled(Category::Calls) {
+            logger.log(
+                fmi2Status::Ok,
+                Category::Calls,
+                &format!(
+                    "{F}(instanceName = {instance_name:?}, fmuType = {fmu_type:?}, fmuGUID = {guid:?}, fmuResourceLocation = {resource_location:?}, loggingOn = {logging_on})"
+                ),
+            );
+        }
+        let error = |message: String| {
+            logger.log(fmi2Status::Error, Category::StatusError, &format!("{F}: {message}"));
+            None
+        };
+        let Some(instance_name) = instance_name else {
+            return error("instanceName is NULL".into());
+        };
+        if fmu_type != fmi2Type::CoSimulation {
+            return error(format!("fmuType is {fmu_type:?}; this FMU supports Co-Simulation only"));
+        }
+        let expected = match crate::xml::guid::<M>() {
+            Ok(g) => g,
+            Err(e) => return error(format!("cannot derive the model description: {e}")),
+        };
+        match guid {
+            Some(g) if g == expected => {}
+            Some(g) => {
+                return error(format!(
+                    "fmuGUID '{g}' does not match the GUID '{expected}' of this binary; the modelDescription.xml belongs to another version of the model"
+                ));
+            }
+            None => return error("fmuGUID is NULL".into()),
+        }
+        let resource_dir = match resource_location.map(decode_file_uri).transpose() {
+            Ok(dir) => dir.flatten(),
+            Err(e) => {
+                logger.log(
+                    fmi2Status::Warning,
+                    Category::StatusWarning,
+                    &format!("{F}: {e}; the model gets no resource folder"),
+                );
+                None
+            }
+        };
+        let env = Environment { resource_dir, instance_name: instance_name.to_owned() };
+        let model = match M::new(&env) {
+            Ok(m) => m,
+            Err(e) => return error(format!("the model could not be created: {e}")),
+        };
+        Some(Box::new(Self {
+            magic: MAGIC,
+            env,
+            logger,
+            table: M::variables(),
+            model,
+            state: Instantiated,
+            time: 0.0,
+            start_time: 0.0,
+            stop_time: None,
+            snapshots: HashMap::new(),
+        }))
+    }
+
+    /// Whether `self` looks like an instance made by [`Instance::instantiate`].
+    pub fn is_valid(&self) -> bool {
+        self.magic == MAGIC
+    }
+
+    pub(crate) fn invalidate(&mut self) {
+        self.magic = 0;
+    }
+
+    pub fn state(&self) -> State {
+        self.state
+    }
+
+    /// Current communication point, s.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    pub fn model(&self) -> &M {
+        &self.model
+    }
+
+    pub fn environment(&self) -> &Environment {
+        &self.env
+    }
+
+    pub fn logger(&self) -> &Logger {
+        &self.logger
+    }
+
+    /// Takes the logger out (leaving a silent one), for `fmi2FreeInstance` to report a
+    /// panic while the model is dropped.
+    pub(crate) fn take_logger(&mut self) -> Logger {
+        let name = self.logger.instance_name.to_string_lossy().into_owned();
+        std::mem::replace(&mut self.logger, Logger::silent(&name))
+    }
+
+    // ----------------------------------------------------------------- helpers
+
+    /// Logs a trace of the call (category `logCalls`); `args` is only evaluated when enabled.
+    fn trace(&self, function: &str, args: impl FnOnce() -> String) {
+        if self.logger.enabled(Category::Calls) {
+            self.logger.log(fmi2Status::Ok, Category::Calls, &format!("{function}({})", args()));
+        }
+    }
+
+    /// Logs `function: message` with `status` and returns `status`. `fmi2Error` moves the
+    /// instance to state Error (unless it is Fatal), `fmi2Fatal` to Fatal.
+    pub fn report(&mut self, function: &str, status: fmi2Status, message: impl fmt::Display) -> fmi2Status {
+        let category = Category::of_status(status).unwrap_or(Category::Events);
+        self.logger.log(status, category, &format!("{function}: {message}"));
+        match status {
+            fmi2Status::Error if self.state != Fatal => self.state = Error,
+            fmi2Status::Fatal => self.state = Fatal,
+            _ => {}
+        }
+        status
+    }
+
+    /// Rejects the call with `fmi2Error`.
+    pub fn fail(&mut self, function: &str, message: impl fmt::Display) -> fmi2Status {
+        self.report(function, fmi2Status::Error, message)
+    }
+
+    /// `fmi2Fatal` after a panic inside the model, with the panic message.
+    pub fn panicked(&mut self, function: &str, payload: &(dyn Any + Send)) -> fmi2Status {
+        let message = panic_message(payload);
+        self.report(function, fmi2Status::Fatal, format!("the model panicked: {message}; the instance is unusable (state Fatal)"))
+    }
+
+    /// A function the layer does not implement; logs and returns `fmi2Error`.
+    pub fn not_supported(&mut self, function: &str, what: &str) -> fmi2Status {
+        self.trace(function, String::new);
+        self.fail(function, format!("not supported: {what}"))
+    }
+
+    fn require(&mut self, function: &str, allowed: &[State]) -> Result<(), fmi2Status> {
+        if allowed.contains(&self.state) {
+            Ok(())
+        } else {
+            Err(self.fail(function, format!("not allowed in state {}", self.state)))
+        }
+    }
+
+    /// Forwards the model's log entries; returns whether a warning was among them.
+    fn forward(&mut self, function: &str, log: &mut Log) -> bool {
+        let mut warned = false;
+        for (level, message) in log.take() {
+            match level {
+                LogLevel::Info => self.logger.log(fmi2Status::Ok, Category::Events, &message),
+                LogLevel::Warning => {
+                    warned = true;
+                    self.logger.log(fmi2Status::Warning, Category::StatusWarning, &format!("{function}: {message}"));
+                }
+            }
+        }
+        warned
+    }
+
+    /// The status of a model hook's result (after its log was forwarded).
+    fn model_result(&mut self, function: &str, result: Result<(), ModelError>, warned: bool) -> fmi2Status {
+        match result {
+            Ok(()) if warned => fmi2Status::Warning,
+            Ok(()) => fmi2Status::Ok,
+            Err(e) => match e.severity {
+                Severity::Discard => self.report(function, fmi2Status::Discard, e.message),
+                Severity::Error => self.fail(function, e.message),
+            },
+        }
+    }
+
+    // ----------------------------------------------------------------- common functions
+
+    /// `fmi2SetDebugLogging`: switches the `fmi2OK` messages of `categories` (all when
+    /// empty; `logAll` switches all). Unknown names are an error, and nothing is changed.
+    pub fn set_debug_logging(&mut self, logging_on: bool, categories: &[&str]) -> fmi2Status {
+        const F: &str = "fmi2SetDebugLogging";
+        self.trace(F, || format!("loggingOn = {logging_on}, categories = {categories:?}"));
+        if let Err(s) = self.require(F, ALIVE_STATES) {
+            return s;
+        }
+        let mut parsed = Vec::with_capacity(categories.len());
+        for name in categories {
+            match Category::by_name(name) {
+                Some(c) => parsed.push(c),
+                None => {
+                    let known: Vec<&str> = LOG_CATEGORIES.iter().map(|c| c.0).collect();
+                    return self.fail(F, format!("unknown log category '{name}' (known: {})", known.join(", ")));
+                }
+            }
+        }
+        if parsed.is_empty() {
+            self.logger.set_all(logging_on);
+        }
+        for c in parsed {
+            if c == Category::All {
+                self.logger.set_all(logging_on);
+            } else {
+                self.logger.enabled[c as usize] = logging_on;
+            }
+        }
+        fmi2Status::Ok
+    }
+
+    /// `fmi2SetupExperiment`: start time (s) and optional stop time (s); the tolerance is
+    /// accepted and ignored (the model integrates with its own fixed scheme).
+    pub fn setup_experiment(&mut self, tolerance: Option<f64>, start_time: f64, stop_time: Option<f64>) -> fmi2Status {
+        const F: &str = "fmi2SetupExperiment";
+        self.trace(F, || format!("tolerance = {tolerance:?}, startTime = {start_time:?}, stopTime = {stop_time:?}"));
+        if let Err(s) = self.require(F, &[Instantiated]) {
+            return s;
+        }
+        if !start_time.is_finite() {
+            return self.fail(F, format!("startTime = {start_time:?} is not finite"));
+        }
+        if let Some(stop) = stop_time
+            && !(stop.is_finite() && stop >= start_time)
+        {
+            return self.fail(F, format!("stopTime = {stop:?} must be finite and not before startTime = {start_time:?}"));
+        }
+        if let Some(tol) = tolerance
+            && !(tol.is_finite() && tol > 0.0)
+        {
+            return self.fail(F, format!("tolerance = {tol:?} must be finite and positive"));
+        }
+        self.start_time = start_time;
+        self.stop_time = stop_time;
+        self.time = start_time;
+        fmi2Status::Ok
+    }
+
+    pub fn enter_initialization_mode(&mut self) -> fmi2Status {
+        const F: &str = "fmi2EnterInitializationMode";
+        self.trace(F, String::new);
+        if let Err(s) = self.require(F, &[Instantiated]) {
+            return s;
+        }
+        self.time = self.start_time;
+        self.state = InitializationMode;
+        fmi2Status::Ok
+    }
+
+    /// Calls `model.initialize(start_time)`; on success the instance is in StepComplete
+    /// at time = start time. A `Discard` from the model keeps InitializationMode.
+    pub fn exit_initialization_mode(&mut self) -> fmi2Status {
+        const F: &str = "fmi2ExitInitializationMode";
+        self.trace(F, String::new);
+        if let Err(s) = self.require(F, &[InitializationMode]) {
+            return s;
+        }
+        let mut log = Log::default();
+        let result = self.model.initialize(self.start_time, &mut log);
+        let warned = self.forward(F, &mut log);
+        let ok = result.is_ok();
+        let status = self.model_result(F, result, warned);
+        if ok {
+            self.state = StepComplete;
+            self.time = self.start_time;
+        }
+        status
+    }
+
+    pub fn terminate(&mut self) -> fmi2Status {
+        const F: &str = "fmi2Terminate";
+        self.trace(F, String::new);
+        if let Err(s) = self.require(F, &[StepComplete, StepFailed]) {
+            return s;
+        }
+        self.state = Terminated;
+        fmi2Status::Ok
+    }
+
+    /// Recreates the model with `M::new` (start values), back to Instantiated at time 0.
+    /// Debug-logging switches and FMU states are kept.
+    pub fn reset(&mut self) -> fmi2Status {
+        const F: &str = "fmi2Reset";
+        self.trace(F, String::new);
+        if let Err(s) = self.require(F, ALIVE_STATES) {
+            return s;
+        }
+        match M::new(&self.env) {
+            Ok(model) => {
+                self.model = model;
+                self.state = Instantiated;
+                self.time = 0.0;
+                self.start_time = 0.0;
+                self.stop_time = None;
+                fmi2Status::Ok
+            }
+            Err(e) => self.fail(F, format!("the model could not be recreated: {e}")),
+        }
+    }
+
+    // ----------------------------------------------------------------- get / set
+
+    fn get_values<T: Scalar<M>>(&mut self, function: &str, vrs: &[u32], values: &mut [T]) -> fmi2Status {
+        self.trace(function, || format!("vr = {}", list(vrs)));
+        if let Err(s) = self.require(function, GET_STATES) {
+            return s;
+        }
+        if vrs.len() != values.len() {
+            return self.fail(function, format!("{} value references but {} values", vrs.len(), values.len()));
+        }
+        for (&vr, value) in vrs.iter().zip(values.iter_mut()) {
+            match lookup::<M, T>(&self.table, vr) {
+                Ok(var) => *value = T::getter(&var.access).expect("type checked by lookup")(&self.model),
+                Err(e) => return self.fail(function, e),
+            }
+        }
+        fmi2Status::Ok
+    }
+
+    fn set_values<T: Scalar<M>>(&mut self, function: &str, vrs: &[u32], values: &[T]) -> fmi2Status {
+        self.trace(function, || format!("vr = {}, value = {}", list(vrs), list(values)));
+        if let Err(s) = self.require(function, SET_STATES) {
+            return s;
+        }
+        if vrs.len() != values.len() {
+            return self.fail(function, format!("{} value references but {} values", vrs.len(), values.len()));
+        }
+        // Check every value first, so that a rejected call changes nothing.
+        for (&vr, &value) in vrs.iter().zip(values) {
+            let checked = lookup::<M, T>(&self.table, vr).and_then(|var| {
+                if !settable_in(var, self.state) {
+                    let initial = var.effective_initial().map_or("none", Initial::as_str);
+                    return Err(format!(
+                        "variable '{}' (vr {vr}, causality {}, variability {}, initial {initial}) cannot be set in state {}",
+                        var.name,
+                        var.causality.as_str(),
+                        var.variability.as_str(),
+                        self.state
+                    ));
+                }
+                value.check(var).map_err(|e| format!("{e} (vr {vr})"))
+            });
+            if let Err(e) = checked {
+                return self.fail(function, e);
+            }
+        }
+        for (&vr, &value) in vrs.iter().zip(values) {
+            let Some(var) = self.table.get(vr) else { unreachable!("checked above") };
+            let Some(Some(set)) = T::setter(&var.access) else { unreachable!("checked above") };
+            if let Err(e) = set(&mut self.model, value) {
+                let name = var.name.clone();
+                let e = ModelError { message: format!("setting '{name}' (vr {vr}) to {value:?} failed: {}", e.message), ..e };
+                return self.model_result(function, Err(e), false);
+            }
+        }
+        fmi2Status::Ok
+    }
+
+    pub fn get_real(&mut self, vr: &[u32], values: &mut [f64]) -> fmi2Status {
+        self.get_values("fmi2GetReal", vr, values)
+    }
+
+    pub fn get_integer(&mut self, vr: &[u32], values: &mut [i32]) -> fmi2Status {
+        self.get_values("fmi2GetInteger", vr, values)
+    }
+
+    pub fn get_boolean(&mut self, vr: &[u32], values: &mut [bool]) -> fmi2Status {
+        self.get_values("fmi2GetBoolean", vr, values)
+    }
+
+    /// The layer has no String variables: every value reference is unknown.
+    pub fn get_string(&mut self, vr: &[u32]) -> fmi2Status {
+        const F: &str = "fmi2GetString";
+        self.trace(F, || format!("vr = {}", list(vr)));
+        if let Err(s) = self.require(F, GET_STATES) {
+            return s;
+        }
+        match vr.first() {
+            Some(vr) => self.fail(F, format!("unknown value reference {vr} (the model has no String variables)")),
+            None => fmi2Status::Ok,
+        }
+    }
+
+    pub fn set_real(&mut self, vr: &[u32], values: &[f64]) -> fmi2Status {
+        self.set_values("fmi2SetReal", vr, values)
+    }
+
+    pub fn set_integer(&mut self, vr: &[u32], values: &[i32]) -> fmi2Status {
+        self.set_values("fmi2SetInteger", vr, values)
+    }
+
+    pub fn set_boolean(&mut self, vr: &[u32], values: &[bool]) -> fmi2Status {
+        self.set_values("fmi2SetBoolean", vr, values)
+    }
+
+    /// The layer has no String variables: every value reference is unknown.
+    pub fn set_string(&mut self, vr: &[u32]) -> fmi2Status {
+        const F: &str = "fmi2SetString";
+        self.trace(F, || format!("vr = {}", list(vr)));
+        if let Err(s) = self.require(F, SET_STATES) {
+            return s;
+        }
+        match vr.first() {
+            Some(vr) => self.fail(F, format!("unknown value reference {vr} (the model has no String variables)")),
+            None => fmi2Status::Ok,
+        }
+    }
+
+    // ----------------------------------------------------------------- FMU state
+
+    fn snapshot(&self) -> Snapshot<M> {
+        Snapshot {
+            model: self.model.clone(),
+            state: self.state,
+            time: self.time,
+            start_time: self.start_time,
+            stop_time: self.stop_time,
+        }
+    }
+
+    /// `fmi2GetFMUstate`: a copy of the model, time and state. `*state` NULL → a new FMU
+    /// state; otherwise it must be one of this instance's, and is overwritten.
+    pub fn get_fmu_state(&mut self, state: &mut fmi2FMUstate) -> fmi2Status {
+        const F: &str = "fmi2GetFMUstate";
+        self.trace(F, || format!("FMUstate = {:p}", *state));
+        if let Err(s) = self.require(F, FMU_STATE_STATES) {
+            return s;
+        }
+        let snapshot = self.snapshot();
+        if state.is_null() {
+            let boxed = Box::new(snapshot);
+            let address = &*boxed as *const Snapshot<M> as usize;
+            self.snapshots.insert(address, boxed);
+            *state = address as fmi2FMUstate;
+            fmi2Status::Ok
+        } else if let Some(existing) = self.snapshots.get_mut(&(*state as usize)) {
+            **existing = snapshot;
+            fmi2Status::Ok
+        } else {
+            self.fail(F, format!("FMUstate {:p} was not created by this instance or has been freed", *state))
+        }
+    }
+
+    /// `fmi2SetFMUstate`: restores model, time and state machine state of the snapshot.
+    pub fn set_fmu_state(&mut self, state: fmi2FMUstate) -> fmi2Status {
+        const F: &str = "fmi2SetFMUstate";
+        self.trace(F, || format!("FMUstate = {state:p}"));
+        if let Err(s) = self.require(F, FMU_STATE_STATES) {
+            return s;
+        }
+        match self.snapshots.get(&(state as usize)) {
+            Some(s) => {
+                let s = (**s).clone();
+                self.model = s.model;
+                self.state = s.state;
+                self.time = s.time;
+                self.start_time = s.start_time;
+                self.stop_time = s.stop_time;
+                fmi2Status::Ok
+            }
+            None if state.is_null() => self.fail(F, "FMUstate is NULL"),
+            None => self.fail(F, format!("FMUstate {state:p} was not created by this instance or has been freed")),
+        }
+    }
+
+    /// `fmi2FreeFMUstate`: NULL is ignored; `*state` is set to NULL.
+    pub fn free_fmu_state(&mut self, state: &mut fmi2FMUstate) -> fmi2Status {
+        const F: &str = "fmi2FreeFMUstate";
+        self.trace(F, || format!("FMUstate = {:p}", *state));
+        if state.is_null() {
+            return fmi2Status::Ok;
+        }
+        match self.snapshots.remove(&(*state as usize)) {
+            Some(_) => {
+                *state = std::ptr::null_mut();
+                fmi2Status::Ok
+            }
+            None => self.fail(F, format!("FMUstate {:p} was not created by this instance or has been freed", *state)),
+        }
+    }
+
+    /// Number of FMU states currently allocated (for tests and diagnostics).
+    pub fn fmu_state_count(&self) -> usize {
+        self.snapshots.len()
+    }
+
+    // ----------------------------------------------------------------- Co-Simulation
+
+    /// `fmi2DoStep`: `current` (s) must be the current communication point (relative
+    /// tolerance 1e-9), `step` (s) finite and positive, and the step must not pass the stop
+    /// time. A model `Discard` leaves the time unchanged and the state StepFailed.
+    pub fn do_step(&mut self, current: f64, step: f64, no_set_fmu_state_prior: bool) -> fmi2Status {
+        const F: &str = "fmi2DoStep";
+        self.trace(F, || {
+            format!(
+                "currentCommunicationPoint = {current:?}, communicationStepSize = {step:?}, noSetFMUStatePriorToCurrentPoint = {no_set_fmu_state_prior}"
+            )
+        });
+        if let Err(s) = self.require(F, &[StepComplete]) {
+            return s;
+        }
+        let tolerance = |t: f64| 1e-9 * t.abs().max(1.0);
+        if !current.is_finite() || (current - self.time).abs() > tolerance(self.time) {
+            return self.fail(
+                F,
+                format!(
+                    "currentCommunicationPoint = {current:?} s is not the current communication point {:?} s (the end of the previous step)",
+                    self.time
+                ),
+            );
+        }
+        if !(step.is_finite() && step > 0.0) {
+            return self.fail(F, format!("communicationStepSize = {step:?} s must be finite and positive"));
+        }
+        let end = current + step;
+        if let Some(stop) = self.stop_time
+            && end > stop + tolerance(stop)
+        {
+            return self.fail(F, format!("the step would end at {end:?} s, after the stop time {stop:?} s"));
+        }
+        let mut log = Log::default();
+        let result = self.model.do_step(current, step, &mut log);
+        let warned = self.forward(F, &mut log);
+        match result {
+            Ok(()) => {
+                self.time = end;
+                if warned { fmi2Status::Warning } else { fmi2Status::Ok }
+            }
+            Err(e) if e.severity == Severity::Discard => {
+                self.state = StepFailed;
+                self.report(F, fmi2Status::Discard, format!("step from {current:?} s by {step:?} s discarded: {}", e.message))
+            }
+            Err(e) => self.fail(F, format!("step from {current:?} s by {step:?} s failed: {}", e.message)),
+        }
+    }
+
+    fn status_call(&mut self, function: &str, kind: fmi2StatusKind) -> Result<(), fmi2Status> {
+        self.trace(function, || format!("s = {kind:?}"));
+        self.require(function, STATUS_STATES)
+    }
+
+    /// The answer for a status kind this function does not provide (fmi2Discard, as the
+    /// standard prescribes for "status cannot be retrieved"), or for the asynchronous ones
+    /// (an error: there is never a pending step).
+    fn no_status(&mut self, function: &str, kind: fmi2StatusKind) -> fmi2Status {
+        match kind {
+            fmi2StatusKind::DoStepStatus | fmi2StatusKind::PendingStatus => {
+                self.fail(function, format!("{kind:?} is not available: there are no asynchronous steps"))
+            }
+            _ => self.report(function, fmi2Status::Discard, format!("{kind:?} is not provided by this function")),
+        }
+    }
+
+    pub fn get_status(&mut self, kind: fmi2StatusKind, _value: &mut fmi2Status) -> fmi2Status {
+        const F: &str = "fmi2GetStatus";
+        if let Err(s) = self.status_call(F, kind) {
+            return s;
+        }
+        self.no_status(F, kind)
+    }
+
+    /// `fmi2LastSuccessfulTime`: end of the last successful step, s.
+    pub fn get_real_status(&mut self, kind: fmi2StatusKind, value: &mut f64) -> fmi2Status {
+        const F: &str = "fmi2GetRealStatus";
+        if let Err(s) = self.status_call(F, kind) {
+            return s;
+        }
+        if kind == fmi2StatusKind::LastSuccessfulTime {
+            *value = self.time;
+            return fmi2Status::Ok;
+        }
+        self.no_status(F, kind)
+    }
+
+    pub fn get_integer_status(&mut self, kind: fmi2StatusKind, _value: &mut i32) -> fmi2Status {
+        const F: &str = "fmi2GetIntegerStatus";
+        if let Err(s) = self.status_call(F, kind) {
+            return s;
+        }
+        self.no_status(F, kind)
+    }
+
+    /// `fmi2Terminated`: always false (the model never asks to end the simulation).
+    pub fn get_boolean_status(&mut self, kind: fmi2StatusKind, value: &mut bool) -> fmi2Status {
+        const F: &str = "fmi2GetBooleanStatus";
+        if let Err(s) = self.status_call(F, kind) {
+            return s;
+        }
+        if kind == fmi2StatusKind::Terminated {
+            *value = false;
+            return fmi2Status::Ok;
+        }
+        self.no_status(F, kind)
+    }
+
+    pub fn get_string_status(&mut self, kind: fmi2StatusKind, _value: &mut *const c_char) -> fmi2Status {
+        const F: &str = "fmi2GetStringStatus";
+        if let Err(s) = self.status_call(F, kind) {
+            return s;
+        }
+        self.no_status(F, kind)
+    }
+}

@@ -1,0 +1,6 @@
+//! Shared test helpers: the toy model.
+#![allow(dead_code)]
+
+use fmi2_export::*;
+
+include!("toy.rs");
