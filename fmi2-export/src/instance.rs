@@ -364,8 +364,12 @@ trait Scalar<M>: Copy + Debug + Sized {
 }
 
 fn range_text<M>(var: &Variable<M>) -> String {
-    let lo = var.min.map_or("-inf".to_owned(), |v| format!("{v:?}"));
-    let hi = var.max.map_or("inf".to_owned(), |v| format!("{v:?}"));
+    let show = |v: f64| match var.access.var_type() {
+        VarType::Integer => format!("{}", v as i64),
+        _ => format!("{v:?}"),
+    };
+    let lo = var.min.map_or("-inf".to_owned(), show);
+    let hi = var.max.map_or("inf".to_owned(), show);
     format!("[{lo}, {hi}]{}", var.unit.map(|u| format!(" {u}")).unwrap_or_default())
 }
 
