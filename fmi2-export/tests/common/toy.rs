@@ -145,7 +145,9 @@ impl Model for Toy {
             return Err(ModelError::discard(format!("input u = {} m is too large", self.u)));
         }
         if self.u.abs() > WARN_INPUT {
-            log.warning(format!("input u = {} m is large", self.u));
+            // '%' and '#' test the escaping of logger messages (printf format, #r1# references).
+            let percent = 100.0 * self.u.abs() / WARN_INPUT;
+            log.warning(format!("input u = {} m is large ({percent}% of the warning limit, #1)", self.u));
         }
         if self.enable {
             let target = self.gain * self.u;
