@@ -167,9 +167,10 @@ impl Logger {
         Self { sink, instance_name, enabled: [false; LOG_CATEGORIES.len()] }
     }
 
-    /// Whether `fmi2OK` messages of `category` are sent.
+    /// Whether `fmi2OK` messages of `category` are sent. (`logAll` is no switch of its own:
+    /// `fmi2SetDebugLogging` with it switches every category.)
     pub fn enabled(&self, category: Category) -> bool {
-        self.enabled[category as usize] || self.enabled[Category::All as usize]
+        self.enabled[category as usize]
     }
 
     fn set_all(&mut self, on: bool) {
@@ -1100,5 +1101,129 @@ impl<M: Model> Instance<M> {
             return s;
         }
         self.no_status(F, kind)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::cell::RefCell;
+    use std::rc::Rc;
+
+    use super::*;
+    use crate::testing::{Toy, vr};
+
+    #[test]
+    fn file_uris() {
+        let dir = |uri: &str| decode_file_uri(uri).map(|p| p.map(|p| p.to_string_lossy().into_owned()));
+        assert_eq!(dir("file:///tmp/fmu/resources/"), Ok(Some("/tmp/fmu/resources/".into())));
+        assert_eq!(dir("file:/tmp/fmu/resources"), Ok(Some("/tmp/fmu/resources".into())));
+        assert_eq!(dir("file://localhost/tmp/a%20b/r%C3%A9s"), Ok(Some("/tmp/a b/rés".into())));
+        assert_eq!(dir(""), Ok(None));
+        assert!(dir("http://example.com/x").unwrap_err().contains("not a file: URI"));
+        assert!(dir("file:///tmp/bad%2").unwrap_err().contains("invalid percent escape"));
+        assert!(dir("file:///tmp/bad%zz").is_err());
+        assert!(dir("file:relative/path").is_err());
+        if !cfg!(windows) {
+            assert!(dir("file://server/share").unwrap_err().contains("remote host"));
+        }
+    }
+
+    #[test]
+    fn message_escaping() {
+        assert_eq!(escape_message("50% of #r1# and 100%"), "50%% of ##r1## and 100%%");
+        assert_eq!(escape_message("nul\0here"), "nul\\0here");
+        assert_eq!(escape_message("plain"), "plain");
+    }
+
+    #[test]
+    fn panic_payloads() {
+        let s = std::panic::catch_unwind(|| panic!("static")).unwrap_err();
+        assert_eq!(panic_message(&*s), "static");
+        let s = std::panic::catch_unwind(|| panic!("formatted {}", 1)).unwrap_err();
+        assert_eq!(panic_message(&*s), "formatted 1");
+        let s = std::panic::catch_unwind(|| std::panic::panic_any(7)).unwrap_err();
+        assert!(panic_message(&*s).contains("not a string"));
+    }
+
+    #[test]
+    fn settable_variables_per_state() {
+        let table = Toy::variables();
+        let settable = |state| -> Vec<&str> {
+            table.variables().iter().filter(|v| settable_in(v, state)).map(|v| v.name.as_str()).collect()
+        };
+        let parameters_and_inputs = ["u", "enable", "tau", "gain", "substeps", "y0"];
+        assert_eq!(settable(Instantiated), parameters_and_inputs);
+        assert_eq!(settable(InitializationMode), parameters_and_inputs);
+        assert_eq!(settable(StepComplete), ["u", "enable", "gain"]);
+        for state in [StepFailed, Terminated, Error, Fatal] {
+            assert!(settable(state).is_empty(), "{state}");
+        }
+    }
+
+    type Records = Rc<RefCell<Vec<(fmi2Status, String, String)>>>;
+
+    fn instance(logging_on: bool) -> (Box<Instance<Toy>>, Records) {
+        let records = Records::default();
+        let sink = records.clone();
+        let logger = Logger::from_fn("toy", move |s, c, m| sink.borrow_mut().push((s, c.to_owned(), m.to_owned())));
+        let guid = crate::xml::guid::<Toy>().unwrap();
+        let i = Instance::instantiate(Some("toy"), fmi2Type::CoSimulation, Some(&guid), None, logger, logging_on);
+        (i.expect("instance"), records)
+    }
+
+    #[test]
+    fn rust_level_run() {
+        let (mut i, log) = instance(false);
+        assert_eq!(i.state(), Instantiated);
+        assert_eq!(i.environment().instance_name, "toy");
+        assert_eq!(i.environment().resource_dir, None);
+        assert_eq!(i.setup_experiment(Some(1e-4), 1.0, None), fmi2Status::Ok);
+        assert_eq!(i.enter_initialization_mode(), fmi2Status::Ok);
+        assert_eq!(i.set_real(&[vr::U, vr::TAU], &[1.0, 0.5]), fmi2Status::Ok);
+        assert_eq!(i.exit_initialization_mode(), fmi2Status::Ok);
+        assert_eq!((i.state(), i.time()), (StepComplete, 1.0));
+        assert_eq!(i.do_step(1.0, 0.25, false), fmi2Status::Ok);
+        assert_eq!(i.do_step(1.25, 0.25, false), fmi2Status::Ok);
+        assert_eq!(i.time(), 1.5);
+        let mut y = [0.0];
+        assert_eq!(i.get_real(&[vr::Y], &mut y), fmi2Status::Ok);
+        assert!((y[0] - (1.0 - (-1.0f64).exp())).abs() < 1e-12);
+        assert_eq!(i.model().steps, 2);
+        assert!(log.borrow().is_empty());
+        // Mismatched slice lengths (only possible from Rust) are an error, not a panic.
+        assert_eq!(i.get_real(&[vr::Y, vr::U], &mut y), fmi2Status::Error);
+        assert_eq!(i.state(), Error);
+        assert!(log.borrow()[0].2.contains("2 value references but 1 values"));
+    }
+
+    #[test]
+    fn fmu_states_are_owned_by_the_instance() {
+        let (mut i, _log) = instance(false);
+        let mut a: fmi2FMUstate = std::ptr::null_mut();
+        let mut b: fmi2FMUstate = std::ptr::null_mut();
+        assert_eq!(i.get_fmu_state(&mut a), fmi2Status::Ok);
+        assert_eq!(i.get_fmu_state(&mut b), fmi2Status::Ok);
+        assert_ne!(a, b);
+        assert_eq!(i.fmu_state_count(), 2);
+        assert_eq!(i.free_fmu_state(&mut a), fmi2Status::Ok);
+        assert_eq!(i.fmu_state_count(), 1);
+        // A foreign pointer is refused without being dereferenced.
+        let mut foreign = 0x1234usize as fmi2FMUstate;
+        assert_eq!(i.free_fmu_state(&mut foreign), fmi2Status::Error);
+        assert_eq!(i.fmu_state_count(), 1);
+    }
+
+    #[test]
+    fn debug_logging_switches() {
+        let (mut i, log) = instance(true);
+        assert!(i.logger().enabled(Category::Calls) && i.logger().enabled(Category::Events));
+        log.borrow_mut().clear();
+        assert_eq!(i.set_debug_logging(false, &["logCalls"]), fmi2Status::Ok);
+        assert!(!i.logger().enabled(Category::Calls) && i.logger().enabled(Category::Events));
+        assert_eq!(i.set_debug_logging(false, &[]), fmi2Status::Ok);
+        assert!(!i.logger().enabled(Category::Events));
+        assert_eq!(i.set_debug_logging(true, &["logEvents", "nope"]), fmi2Status::Error);
+        assert!(!i.logger().enabled(Category::Events), "nothing changes on an unknown category");
+        assert!(log.borrow().last().unwrap().2.contains("unknown log category 'nope'"));
     }
 }

@@ -5,9 +5,13 @@
 //! t.real("body.z", |m: &Plant| m.out.z)
 //!     .output().unit("m").description("height of the body's CoG above z = 0");
 //! t.real("contact.stiffness", |m: &Plant| m.p.k)
-//!     .parameter().set(|m, v| { m.p.k = v; Ok(()) }).unit("N/m").min(0.0);
+//!     .parameter().set_real(|m, v| { m.p.k = v; Ok(()) }).unit("N/m").min(0.0);
 //! ```
 //! The value reference of a variable is its position in the table.
+//!
+//! The layer checks the table when it writes `modelDescription.xml` (see [`crate::xml`]):
+//! legal causality/variability/initial combinations, a setter for every parameter and
+//! input, units from [`crate::units`], structured names, start values within min/max.
 
 use crate::model::ModelResult;
 
