@@ -469,6 +469,16 @@ fn check_variable<M>(var: &Variable<M>, p: &mut impl FnMut(String)) {
     if needs_setter && !var.access.settable() {
         p(format!("a {} needs a setter (set_real / set_integer / set_boolean)", c.as_str()));
     }
+    if !needs_setter
+        && v != Variability::Constant
+        && matches!(var.effective_initial(), Some(Initial::Exact | Initial::Approx))
+        && !var.access.settable()
+    {
+        p(format!(
+            "initial {} lets the importer set its start value, so it needs a setter",
+            var.effective_initial().map_or("", Initial::as_str)
+        ));
+    }
     if v == Variability::Constant && var.access.settable() {
         p("a constant cannot have a setter".into());
     }

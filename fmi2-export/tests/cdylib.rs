@@ -59,8 +59,9 @@ fn load(dir: &std::path::Path, guid: &str, log: Arc<Recording>) -> Option<Arc<FM
 #[test]
 fn fmi_rs_importer_runs_the_shared_library() {
     let dir = unzipdir("run");
-    let md = ModelDescription::from_path(&dir.join("modelDescription.xml")).unwrap();
-    assert!(md.validate().is_empty());
+    let text = std::fs::read_to_string(dir.join("modelDescription.xml")).unwrap();
+    assert_eq!(fmi2_export::xml::validate(&text), Ok(()));
+    let md = ModelDescription::from_string(&text).unwrap();
     let log = Arc::new(Recording::default());
     let fmu = load(&dir, &md.guid, log.clone()).expect("instantiation");
     assert_eq!(fmu.getVersion(), "2.0");
