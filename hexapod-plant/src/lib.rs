@@ -1,0 +1,400 @@
+//! HexapodPlant: the paper's six-legged robot (Sec. 2, Table 1) in rapier3d, as an FMI model.
+//!
+//! Inputs are the 18 motor currents; outputs are what the robot's sensors (and a test bench)
+//! can measure. The physics runs on a fixed internal step; a communication step must be a
+//! whole multiple of it.
+
+pub mod actuator;
+pub mod physics;
+pub mod terrain;
+
+use fmi2_export::{DefaultExperiment, Environment, Log, Model, ModelError, ModelInfo, ModelResult, VariableTable};
+use hexapod_model::gait::{BodyPose, GaitParams, neutral_angles};
+use hexapod_model::params::{ACTUATORS, Geometry, JOINT_LIMITS, JOINT_NAMES, JOINTS, LEGS};
+use nalgebra::Vector3;
+
+use actuator::JointActuator;
+use physics::{ContactParams, InitialPose, World};
+use terrain::{Bump, Terrain};
+
+/// Parameters of the plant (all SI).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlantParams {
+    /// Internal physics step, s.
+    pub step: f64,
+    pub contact: ContactParams,
+    pub bump_enabled: bool,
+    pub bump: Bump,
+    pub geometry: Geometry,
+    pub initial: InitialPose,
+}
+
+impl Default for PlantParams {
+    fn default() -> Self {
+        Self {
+            step: 1e-3,
+            contact: ContactParams::default(),
+            bump_enabled: false,
+            bump: Bump { height: 0.05, start_y: 0.425, length: 0.7, width: 2.0 },
+            geometry: Geometry::default(),
+            initial: InitialPose { x: 0.0, y: 0.0, yaw: 0.0, angles: neutral_angles(&GaitParams::default()) },
+        }
+    }
+}
+
+/// Everything the plant outputs, refreshed after initialisation and after every step.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct PlantOutputs {
+    /// Joint angles (rad) and rates (rad/s) as the encoders measure them.
+    pub angle: [[f64; JOINTS]; LEGS],
+    pub rate: [[f64; JOINTS]; LEGS],
+    /// CoG position (m) and velocity (m/s), world frame.
+    pub position: Vector3<f64>,
+    pub velocity: Vector3<f64>,
+    /// Yaw, pitch, roll (rad) and their rates (rad/s).
+    pub yaw: f64,
+    pub pitch: f64,
+    pub roll: f64,
+    pub yaw_rate: f64,
+    pub pitch_rate: f64,
+    pub roll_rate: f64,
+    /// Foot normal forces (N), slip speeds (m/s), sole centres (m), penetrations (m).
+    pub foot_force: [f64; LEGS],
+    pub slip_speed: [f64; LEGS],
+    pub sole: [Vector3<f64>; LEGS],
+    pub penetration: [f64; LEGS],
+}
+
+/// The plant model.
+#[derive(Clone)]
+pub struct Plant {
+    pub params: PlantParams,
+    /// Motor currents, A.
+    pub current: [[f64; JOINTS]; LEGS],
+    actuators: [[JointActuator; JOINTS]; LEGS],
+    world: Option<World>,
+    pub out: PlantOutputs,
+}
+
+impl Plant {
+    /// A plant with the given parameters, already initialised (for Rust tests and benches).
+    pub fn initialized(params: PlantParams) -> Self {
+        let mut p = Self::with_params(params);
+        p.build();
+        p
+    }
+
+    fn with_params(params: PlantParams) -> Self {
+        Self { params, current: [[0.0; JOINTS]; LEGS], actuators: Default::default(), world: None, out: PlantOutputs::default() }
+    }
+
+    fn build(&mut self) {
+        let p = &self.params;
+        let terrain = Terrain { bump: p.bump_enabled.then_some(p.bump) };
+        self.world = Some(World::new(&p.geometry, &p.initial, p.contact, terrain, p.step));
+        for leg in 0..LEGS {
+            for j in 0..JOINTS {
+                self.actuators[leg][j] = JointActuator { angle: p.initial.angles[leg][j], rate: 0.0 };
+            }
+        }
+        self.refresh_outputs();
+    }
+
+    pub fn world(&self) -> Option<&World> {
+        self.world.as_ref()
+    }
+
+    /// Advances by `n` physics steps.
+    pub fn advance(&mut self, n: usize) {
+        let Some(world) = self.world.as_mut() else { return };
+        let h = self.params.step;
+        for _ in 0..n {
+            let mut targets = [[(0.0, 0.0); JOINTS]; LEGS];
+            for leg in 0..LEGS {
+                for j in 0..JOINTS {
+                    let a = &mut self.actuators[leg][j];
+                    a.advance(&ACTUATORS[j], self.current[leg][j], h, JOINT_LIMITS[j]);
+                    targets[leg][j] = (a.angle, a.rate);
+                }
+            }
+            world.step(&targets);
+        }
+        self.refresh_outputs();
+    }
+
+    fn refresh_outputs(&mut self) {
+        let Some(w) = self.world.as_ref() else { return };
+        let o = &mut self.out;
+        for leg in 0..LEGS {
+            for j in 0..JOINTS {
+                let (a, r) = w.joint_state(leg, j);
+                o.angle[leg][j] = a;
+                o.rate[leg][j] = r;
+            }
+            o.foot_force[leg] = w.foot_force(leg);
+            o.slip_speed[leg] = w.slip_speed(leg);
+            o.sole[leg] = w.sole(leg).0;
+            o.penetration[leg] = w.foot_penetration(leg);
+        }
+        let (pos, rot) = w.body_pose();
+        let (vel, omega) = w.body_velocity();
+        o.position = pos;
+        o.velocity = vel;
+        let (yaw, pitch, roll) = BodyPose::angles_of(&rot);
+        o.yaw = yaw;
+        o.pitch = pitch;
+        o.roll = roll;
+        // Euler-angle rates from the body angular velocity: for the small angles of walking
+        // the body-frame components are the rates (pitch about x, roll about −y, yaw about z).
+        let wb = rot.transpose() * omega;
+        o.pitch_rate = wb.x;
+        o.roll_rate = -wb.y;
+        o.yaw_rate = wb.z;
+    }
+
+    fn all_finite(&self) -> bool {
+        let o = &self.out;
+        o.position.iter().chain(o.velocity.iter()).all(|v| v.is_finite())
+            && o.angle.iter().flatten().all(|v| v.is_finite())
+            && o.foot_force.iter().all(|v| v.is_finite())
+    }
+}
+
+/// A setter of a fixed parameter with a positivity check.
+fn positive(name: &'static str, v: f64) -> ModelResult<f64> {
+    if v > 0.0 { Ok(v) } else { Err(ModelError::error(format!("{name} must be > 0, got {v}"))) }
+}
+
+impl Model for Plant {
+    fn info() -> ModelInfo {
+        ModelInfo {
+            model_name: "HexapodPlant",
+            model_identifier: "HexapodPlant",
+            description: "Six-legged robot of the 6-DoF control paper (24.9 kg, 18 worm-gear joints, G(s) = b/(s(s+a))) simulated in rapier3d, with spring-damper foot contacts and Coulomb friction",
+            author: "hexapod-fmu developers",
+            version: env!("CARGO_PKG_VERSION"),
+            copyright: "hexapod-fmu developers",
+            license: "Apache-2.0",
+            generation_tool: concat!("fmi2-export ", env!("CARGO_PKG_VERSION")),
+            default_experiment: Some(DefaultExperiment { start_time: 0.0, stop_time: 10.0, step_size: 0.01 }),
+            variable_step_size: true,
+        }
+    }
+
+    fn variables() -> VariableTable<Self> {
+        let mut t = VariableTable::new();
+        for leg in 0..LEGS {
+            for j in 0..JOINTS {
+                let n = format!("leg[{}].{}", leg + 1, JOINT_NAMES[j]);
+                t.real(format!("{n}.current"), move |m: &Plant| m.current[leg][j])
+                    .input()
+                    .unit("A")
+                    .description(format!("motor current command of the {} joint of leg {}", JOINT_NAMES[j], leg + 1))
+                    .set_real(move |m, v| {
+                        m.current[leg][j] = v;
+                        Ok(())
+                    });
+            }
+        }
+        for leg in 0..LEGS {
+            for j in 0..JOINTS {
+                let n = format!("leg[{}].{}", leg + 1, JOINT_NAMES[j]);
+                t.real(format!("{n}.angle"), move |m: &Plant| m.out.angle[leg][j])
+                    .output()
+                    .unit("rad")
+                    .description("joint angle (encoder)");
+                t.real(format!("{n}.rate"), move |m: &Plant| m.out.rate[leg][j])
+                    .output()
+                    .unit("rad/s")
+                    .description("joint rate");
+            }
+        }
+        let body: [(&str, &str, &str, fn(&PlantOutputs) -> f64); 13] = [
+            ("body.x", "m", "CoG x (world; right of the travel direction)", |o| o.position.x),
+            ("body.y", "m", "CoG y (world; travel direction)", |o| o.position.y),
+            ("body.z", "m", "CoG z (world)", |o| o.position.z),
+            ("body.vx", "m/s", "CoG velocity x", |o| o.velocity.x),
+            ("body.vy", "m/s", "CoG velocity y", |o| o.velocity.y),
+            ("body.vz", "m/s", "CoG velocity z", |o| o.velocity.z),
+            ("body.roll", "rad", "roll angle (positive: right side up)", |o| o.roll),
+            ("body.pitch", "rad", "pitch angle (positive: front up)", |o| o.pitch),
+            ("body.yaw", "rad", "yaw angle (positive: counter-clockwise seen from above)", |o| o.yaw),
+            ("body.roll_rate", "rad/s", "roll rate", |o| o.roll_rate),
+            ("body.pitch_rate", "rad/s", "pitch rate", |o| o.pitch_rate),
+            ("body.yaw_rate", "rad/s", "yaw rate", |o| o.yaw_rate),
+            ("body.height", "m", "body-height sensor: CoG height above the starting ground level z = 0 (see docs/decisions.md)", |o| o.position.z),
+        ];
+        for (name, unit, desc, f) in body {
+            t.real(name, move |m: &Plant| f(&m.out)).output().unit(unit).description(desc);
+        }
+        for leg in 0..LEGS {
+            let n = format!("leg[{}].foot", leg + 1);
+            t.real(format!("{n}.force"), move |m: &Plant| m.out.foot_force[leg])
+                .output()
+                .unit("N")
+                .description("contact normal force on the sole (sum of its four points)");
+            t.real(format!("{n}.slip_speed"), move |m: &Plant| m.out.slip_speed[leg])
+                .output()
+                .unit("m/s")
+                .description("tangential speed of the sole centre while in contact (0 in the air)");
+            for (k, axis) in ["x", "y", "z"].into_iter().enumerate() {
+                t.real(format!("{n}.{axis}"), move |m: &Plant| m.out.sole[leg][k])
+                    .output()
+                    .unit("m")
+                    .description(format!("sole centre {axis} (world)"));
+            }
+            t.real(format!("{n}.penetration"), move |m: &Plant| m.out.penetration[leg])
+                .output()
+                .unit("m")
+                .description("deepest contact point below the ground surface (0 when none)");
+        }
+
+        t.real("physics.step", |m: &Plant| m.params.step)
+            .parameter()
+            .unit("s")
+            .min(1e-5)
+            .max(1e-2)
+            .description("internal physics step; a communication step must be a whole multiple of it")
+            .set_real(|m, v| {
+                m.params.step = positive("physics.step", v)?;
+                Ok(())
+            });
+        t.real("contact.stiffness", |m: &Plant| m.params.contact.stiffness)
+            .parameter()
+            .unit("N/m")
+            .min(0.0)
+            .description("normal spring per contact point (4 per sole; paper: 1e5)")
+            .set_real(|m, v| {
+                m.params.contact.stiffness = positive("contact.stiffness", v)?;
+                Ok(())
+            });
+        t.real("contact.damping", |m: &Plant| m.params.contact.damping)
+            .parameter()
+            .unit("N.s/m")
+            .min(0.0)
+            .description("normal damper per contact point (paper: 1e4)")
+            .set_real(|m, v| {
+                m.params.contact.damping = v;
+                Ok(())
+            });
+        t.real("contact.friction", |m: &Plant| m.params.contact.friction)
+            .parameter()
+            .unit("1")
+            .min(0.0)
+            .description("Coulomb friction coefficient (paper: 0.35)")
+            .set_real(|m, v| {
+                m.params.contact.friction = v;
+                Ok(())
+            });
+        t.real("contact.stick_damping", |m: &Plant| m.params.contact.stick_damping)
+            .parameter()
+            .unit("N.s/m")
+            .min(0.0)
+            .description("tangential damping of a sticking point (creep speed = friction force / this)")
+            .set_real(|m, v| {
+                m.params.contact.stick_damping = positive("contact.stick_damping", v)?;
+                Ok(())
+            });
+        t.boolean("terrain.bump.enabled", |m: &Plant| m.params.bump_enabled)
+            .parameter()
+            .description("put a box bump on the ground (Sec. 5.2)")
+            .set_boolean(|m, v| {
+                m.params.bump_enabled = v;
+                Ok(())
+            });
+        let bump: [(&str, &str, fn(&mut Bump) -> &mut f64); 4] = [
+            ("terrain.bump.height", "bump height (paper: 0.05)", |b| &mut b.height),
+            ("terrain.bump.start_y", "y of the bump's leading edge", |b| &mut b.start_y),
+            ("terrain.bump.length", "bump extent along y", |b| &mut b.length),
+            ("terrain.bump.width", "bump extent along x, centred on x = 0", |b| &mut b.width),
+        ];
+        for (name, desc, field) in bump {
+            t.real(name, move |m: &Plant| *field(&mut m.params.bump.clone()))
+                .parameter()
+                .unit("m")
+                .description(desc)
+                .set_real(move |m, v| {
+                    *field(&mut m.params.bump) = v;
+                    Ok(())
+                });
+        }
+        let geometry: [(&str, &str, fn(&mut Geometry) -> &mut f64); 2] = [
+            ("geometry.l1", "rotating-link length l_1 (blank in Table 1)", |g| &mut g.l1),
+            ("geometry.lis", "knee offset l_is (blank in Table 1)", |g| &mut g.lis),
+        ];
+        for (name, desc, field) in geometry {
+            t.real(name, move |m: &Plant| *field(&mut m.params.geometry.clone()))
+                .parameter()
+                .unit("m")
+                .min(0.0)
+                .description(desc)
+                .set_real(move |m, v| {
+                    *field(&mut m.params.geometry) = v;
+                    Ok(())
+                });
+        }
+        let initial: [(&str, &str, &str, fn(&mut InitialPose) -> &mut f64); 3] = [
+            ("initial.x", "m", "initial CoG x", |p| &mut p.x),
+            ("initial.y", "m", "initial CoG y", |p| &mut p.y),
+            ("initial.yaw", "rad", "initial yaw", |p| &mut p.yaw),
+        ];
+        for (name, unit, desc, field) in initial {
+            t.real(name, move |m: &Plant| *field(&mut m.params.initial.clone()))
+                .parameter()
+                .unit(unit)
+                .description(desc)
+                .set_real(move |m, v| {
+                    *field(&mut m.params.initial) = v;
+                    Ok(())
+                });
+        }
+        for leg in 0..LEGS {
+            for j in 0..JOINTS {
+                t.real(format!("leg[{}].{}.initial_angle", leg + 1, JOINT_NAMES[j]), move |m: &Plant| {
+                    m.params.initial.angles[leg][j]
+                })
+                .parameter()
+                .unit("rad")
+                .min(-JOINT_LIMITS[j])
+                .max(JOINT_LIMITS[j])
+                .description("initial joint angle (the body is placed so that the feet carry its weight)")
+                .set_real(move |m, v| {
+                    m.params.initial.angles[leg][j] = v;
+                    Ok(())
+                });
+            }
+        }
+        t
+    }
+
+    fn new(_env: &Environment) -> ModelResult<Self> {
+        Ok(Self::with_params(PlantParams::default()))
+    }
+
+    fn initialize(&mut self, _start_time: f64, log: &mut Log) -> ModelResult {
+        self.build();
+        if !self.all_finite() {
+            return Err(ModelError::error("the initial state is not finite"));
+        }
+        log.info(format!(
+            "plant built: physics step {} s, contact k = {} N/m, c = {} N s/m, mu = {}",
+            self.params.step, self.params.contact.stiffness, self.params.contact.damping, self.params.contact.friction
+        ));
+        Ok(())
+    }
+
+    fn do_step(&mut self, _time: f64, step: f64, _log: &mut Log) -> ModelResult {
+        let dt = self.params.step;
+        let n = (step / dt).round();
+        if n < 1.0 || (n * dt - step).abs() > 1e-9 * step.max(dt) {
+            return Err(ModelError::error(format!(
+                "communication step {step} s is not a whole multiple of physics.step = {dt} s"
+            )));
+        }
+        self.advance(n as usize);
+        if !self.all_finite() {
+            return Err(ModelError::error("the physics diverged (non-finite state)"));
+        }
+        Ok(())
+    }
+}

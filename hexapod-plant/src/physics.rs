@@ -1,0 +1,544 @@
+//! The robot in rapier3d: 19 rigid bodies (body, and rotating link, thigh, shank per leg)
+//! joined by revolute joints, and a penalty contact model of the feet.
+//!
+//! Joints: the angle of each revolute joint is driven to the state of its actuator
+//! (Eq. 1, [`crate::actuator`]) by a stiff position motor, which is what a self-locking worm
+//! gear does: the load never back-drives it.
+//!
+//! Contacts: four points under each sole, each a spring (k, N/m) and damper (c, N s/m)
+//! along the surface normal and Coulomb friction μ, as in Sec. 2. An explicit penalty force
+//! with c = 10⁴ N s/m on a point that carries ≈ 2 kg diverges at 1 ms, so each active contact
+//! point is a rapier joint between the ground and the shank whose normal axis carries a
+//! force-based spring-damper motor (k, c): rapier integrates it implicitly (backward Euler),
+//! which is stable for any k, c and still yields the static sinking weight / Σk. The two
+//! tangential axes carry velocity motors with target 0 whose force is capped at μ F_n, in
+//! the direction of the previous step's friction force: stick below the cap, slip at it.
+
+use hexapod_model::kinematics::{joint_axes, link_poses, zero_points};
+use rapier3d_f64::dynamics::MultibodyJointHandle;
+use hexapod_model::params::{self, Geometry, JOINTS, LEGS};
+use nalgebra::{Isometry3, Rotation3, UnitQuaternion, Vector3};
+use rapier3d_f64::math::{Pose, Rotation as GRot, Vector as GVec};
+use rapier3d_f64::prelude::*;
+
+use crate::terrain::Terrain;
+
+/// Contact points per sole.
+pub const POINTS: usize = 4;
+
+/// Parameters of the contact model (Sec. 2).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactParams {
+    /// Normal stiffness per point, N/m.
+    pub stiffness: f64,
+    /// Normal damping per point, N s/m.
+    pub damping: f64,
+    /// Coulomb friction coefficient.
+    pub friction: f64,
+    /// Tangential damping of the sticking contact, N s/m: a sticking point creeps at
+    /// (friction force) / this.
+    pub stick_damping: f64,
+}
+
+impl Default for ContactParams {
+    fn default() -> Self {
+        Self { stiffness: 1e5, damping: 1e4, friction: 0.35, stick_damping: 1e6 }
+    }
+}
+
+pub(crate) fn gv(v: &Vector3<f64>) -> GVec {
+    GVec::new(v.x, v.y, v.z)
+}
+pub(crate) fn nv(v: GVec) -> Vector3<f64> {
+    Vector3::new(v.x, v.y, v.z)
+}
+fn gq(q: &UnitQuaternion<f64>) -> GRot {
+    GRot::from_xyzw(q.i, q.j, q.k, q.w)
+}
+pub(crate) fn nq(q: &GRot) -> UnitQuaternion<f64> {
+    UnitQuaternion::new_normalize(nalgebra::Quaternion::new(q.w, q.x, q.y, q.z))
+}
+fn gpose(p: &Isometry3<f64>) -> Pose {
+    Pose::from_parts(gv(&p.translation.vector), gq(&p.rotation))
+}
+
+#[derive(Clone)]
+struct ContactPoint {
+    joint: ImpulseJointHandle,
+    /// Point in the shank's frame, m.
+    local: Vector3<f64>,
+    /// Normal force of the last step, N.
+    force: f64,
+    /// Penetration after the last step, m (0 when not touching).
+    depth: f64,
+    /// Unit direction of the last friction force in the tangent basis.
+    friction_dir: [f64; 2],
+}
+
+/// The rapier world of the robot.
+pub struct World {
+    pipeline: PhysicsPipeline,
+    integration: IntegrationParameters,
+    islands: IslandManager,
+    broad_phase: DefaultBroadPhase,
+    narrow_phase: NarrowPhase,
+    bodies: RigidBodySet,
+    colliders: ColliderSet,
+    joints: ImpulseJointSet,
+    multibody: MultibodyJointSet,
+    soft_bodies: SoftBodySet,
+    ccd: CCDSolver,
+    ground: RigidBodyHandle,
+    body: RigidBodyHandle,
+    links: [[RigidBodyHandle; JOINTS]; LEGS],
+    /// Index of each leg joint's degree of freedom in the multibody's generalized coordinates.
+    dofs: [[usize; JOINTS]; LEGS],
+    multibody_handle: MultibodyJointHandle,
+    axes: [Vector3<f64>; LEGS],
+    contacts: Vec<[ContactPoint; POINTS]>,
+    pub contact: ContactParams,
+    pub terrain: Terrain,
+}
+
+impl Clone for World {
+    fn clone(&self) -> Self {
+        Self {
+            // Workspace only: nothing of the simulation state lives in the pipeline.
+            pipeline: PhysicsPipeline::new(),
+            integration: self.integration,
+            islands: self.islands.clone(),
+            broad_phase: self.broad_phase.clone(),
+            narrow_phase: self.narrow_phase.clone(),
+            bodies: self.bodies.clone(),
+            colliders: self.colliders.clone(),
+            joints: self.joints.clone(),
+            multibody: self.multibody.clone(),
+            soft_bodies: self.soft_bodies.clone(),
+            ccd: self.ccd.clone(),
+            ground: self.ground,
+            body: self.body,
+            links: self.links,
+            dofs: self.dofs,
+            multibody_handle: self.multibody_handle,
+            axes: self.axes,
+            contacts: self.contacts.clone(),
+            contact: self.contact,
+            terrain: self.terrain,
+        }
+    }
+}
+
+
+/// Solver substeps per physics step and PGS sweeps per substep.
+pub const SUBSTEPS: usize = 1;
+pub const PGS_ITERATIONS: usize = 16;
+
+/// Principal inertia of a slender link of mass m along `dir` with length l, about its centre,
+/// with a 2 cm radius.
+fn rod_inertia(m: f64, l: f64, dir: &Vector3<f64>) -> Vector3<f64> {
+    let r = 0.02;
+    let across = m * (3.0 * r * r + l * l) / 12.0;
+    let along = 0.5 * m * r * r;
+    Vector3::new(
+        if dir.x.abs() > 0.5 { along } else { across },
+        if dir.y.abs() > 0.5 { along } else { across },
+        if dir.z.abs() > 0.5 { along } else { across },
+    )
+}
+
+/// Robot pose at the start.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct InitialPose {
+    pub x: f64,
+    pub y: f64,
+    pub yaw: f64,
+    pub angles: [[f64; JOINTS]; LEGS],
+}
+
+impl World {
+    /// Builds the robot standing on the terrain at `pose`, its body lowered so that the
+    /// contact springs carry the weight (static sinking weight / Σk).
+    pub fn new(
+        g: &Geometry,
+        pose: &InitialPose,
+        contact: ContactParams,
+        terrain: Terrain,
+        step: f64,
+    ) -> Self {
+        let mut integration = IntegrationParameters::default();
+        integration.dt = step;
+        // The 24 soft contacts are coupled through the robot; too few PGS sweeps leave them
+        // too soft (4 sweeps: static sinking 45 % off). One substep with 16 sweeps carries the
+        // weight with the paper's static sinking within 2 %; a second substep doubles the cost
+        // (rapier rebuilds the multibody mass matrix per substep). Measured: docs/decisions.md.
+        integration.num_solver_iterations = SUBSTEPS;
+        integration.num_internal_pgs_iterations = PGS_ITERATIONS;
+        let mut bodies = RigidBodySet::new();
+        let mut joints = ImpulseJointSet::new();
+        let ground = bodies.insert(RigidBodyBuilder::fixed());
+
+        // Lowest contact point below the body at the initial angles.
+        let mut lowest = f64::INFINITY;
+        for leg in 0..LEGS {
+            let poses = link_poses(leg, g, &pose.angles[leg]);
+            for p in sole_points(leg, g) {
+                lowest = lowest.min((poses[2] * nalgebra::Point3::from(p)).z);
+            }
+        }
+        let n_points = (LEGS * POINTS) as f64;
+        let sink = params::TOTAL_MASS * params::GRAVITY / (n_points * contact.stiffness);
+        let body_pose = Isometry3::from_parts(
+            Vector3::new(pose.x, pose.y, -lowest - sink).into(),
+            UnitQuaternion::from_axis_angle(&Vector3::z_axis(), pose.yaw),
+        );
+
+        let body_inertia = Vector3::new(params::I_PITCH, params::I_ROLL, params::I_PITCH + params::I_ROLL);
+        let body = bodies.insert(
+            RigidBodyBuilder::dynamic()
+                .pose(gpose(&body_pose))
+                .can_sleep(false)
+                .additional_mass_properties(MassProperties::new(
+                    GVec::ZERO,
+                    params::body_link_mass(),
+                    gv(&body_inertia),
+                )),
+        );
+
+        let mut links = [[body; JOINTS]; LEGS];
+        let mut multibody = MultibodyJointSet::new();
+        let mut joint_handles = [[None; JOINTS]; LEGS];
+        let mut contacts = Vec::with_capacity(LEGS);
+        let mut axes = [Vector3::zeros(); LEGS];
+        for leg in 0..LEGS {
+            let (points, sole) = zero_points(leg, g);
+            let leg_axes = joint_axes(leg);
+            axes[leg] = leg_axes[1].into_inner();
+            let ends = [points[1], points[2], sole];
+            let mut parent = body;
+            let mut parent_origin = Vector3::zeros();
+            for j in 0..JOINTS {
+                let span = ends[j] - points[j];
+                let com = 0.5 * span;
+                let m = params::LINK_MASSES[j];
+                // Built at the zero configuration; the initial angles are applied below.
+                let zero_pose = body_pose * Isometry3::from(nalgebra::Translation3::from(points[j]));
+                let handle = bodies.insert(
+                    RigidBodyBuilder::dynamic()
+                        .pose(gpose(&zero_pose))
+                        .can_sleep(false)
+                        .additional_mass_properties(MassProperties::new(
+                            gv(&com),
+                            m,
+                            gv(&rod_inertia(m, span.norm(), &span.normalize())),
+                        )),
+                );
+                let axis = leg_axes[j].into_inner();
+                let joint = RevoluteJointBuilder::new(gv(&axis))
+                    .local_anchor1(gv(&(points[j] - parent_origin)))
+                    .local_anchor2(GVec::ZERO)
+                    .contacts_enabled(false);
+                // Kinematic: the engine never changes the joint's velocity, the worm gear
+                // (the actuator model) does.
+                joint_handles[leg][j] = multibody.insert_kinematic(parent, handle, joint, true);
+                links[leg][j] = handle;
+                parent = handle;
+                parent_origin = points[j];
+            }
+            let shank = links[leg][2];
+            let knee = points[2];
+            contacts.push(std::array::from_fn(|k| {
+                let local = sole_points(leg, g)[k] - knee;
+                let mut joint = GenericJointBuilder::new(JointAxesMask::empty()).contacts_enabled(false).build();
+                joint.set_enabled(false);
+                let handle = joints.insert(ground, shank, joint, true);
+                ContactPoint { joint: handle, local, force: 0.0, depth: 0.0, friction_dir: [0.0; 2] }
+            }));
+        }
+        let multibody_handle = joint_handles[0][0].expect("the leg joints form one multibody");
+        let mut dofs = [[0; JOINTS]; LEGS];
+        {
+            let (mb, _) = multibody.get_mut(multibody_handle).expect("multibody exists");
+            let mut disp = vec![0.0; mb.ndofs()];
+            for leg in 0..LEGS {
+                for j in 0..JOINTS {
+                    let h = joint_handles[leg][j].expect("leg joint inserted");
+                    let id = multibody.rigid_body_link(RigidBodyHandle(h.0)).expect("link").id;
+                    let (mb, _) = multibody.get_mut(multibody_handle).expect("multibody exists");
+                    let dof = mb.link(id).expect("link").assembly_id();
+                    dofs[leg][j] = dof;
+                    disp[dof] = pose.angles[leg][j];
+                }
+            }
+            let (mb, _) = multibody.get_mut(multibody_handle).expect("multibody exists");
+            mb.apply_displacements(&disp);
+            mb.forward_kinematics(&bodies, true);
+            mb.update_rigid_bodies(&mut bodies, true);
+        }
+
+        Self {
+            pipeline: PhysicsPipeline::new(),
+            integration,
+            islands: IslandManager::new(),
+            broad_phase: DefaultBroadPhase::default(),
+            narrow_phase: NarrowPhase::new(),
+            bodies,
+            colliders: ColliderSet::new(),
+            joints,
+            multibody,
+            soft_bodies: SoftBodySet::new(),
+            ccd: CCDSolver::new(),
+            ground,
+            body,
+            links,
+            dofs,
+            multibody_handle,
+            axes,
+            contacts,
+            contact,
+            terrain,
+        }
+    }
+
+    /// The physics step, s.
+    pub fn step_size(&self) -> f64 {
+        self.integration.dt
+    }
+
+    /// One physics step; the joints are driven to `targets` (angle rad, rate rad/s) by the
+    /// end of it.
+    pub fn step(&mut self, targets: &[[(f64, f64); JOINTS]; LEGS]) {
+        let h = self.integration.dt;
+        let current = self.joint_coordinates();
+        if let Some((mb, _)) = self.multibody.get_mut(self.multibody_handle) {
+            let mut v = mb.generalized_velocity_mut();
+            for leg in 0..LEGS {
+                for j in 0..JOINTS {
+                    // Reach the actuator's angle exactly at the end of the step.
+                    v[self.dofs[leg][j]] = (targets[leg][j].0 - current[leg][j]) / h;
+                }
+            }
+        }
+        self.update_contacts();
+        self.pipeline.step(
+            GVec::new(0.0, 0.0, -params::GRAVITY),
+            &self.integration,
+            &mut self.islands,
+            &mut self.broad_phase,
+            &mut self.narrow_phase,
+            &mut self.bodies,
+            &mut self.colliders,
+            &mut self.joints,
+            &mut self.multibody,
+            &mut self.soft_bodies,
+            &mut self.ccd,
+            &(),
+            &(),
+        );
+        self.measure_contacts();
+    }
+
+    /// World position and velocity of a contact point.
+    fn point_state(&self, leg: usize, local: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+        let rb = &self.bodies[self.links[leg][2]];
+        let p = rb.position().transform_point(gv(local));
+        (nv(p), nv(rb.velocity_at_point(p)))
+    }
+
+    /// Switches each contact joint on or off and sets its frames and motors for the step.
+    fn update_contacts(&mut self) {
+        let c = self.contact;
+        for leg in 0..LEGS {
+            let shank_rot = *self.bodies[self.links[leg][2]].rotation();
+            for k in 0..POINTS {
+                let local = self.contacts[leg][k].local;
+                let (p, v) = self.point_state(leg, &local);
+                let pen = self.terrain.penetration(&p);
+                let active = pen.filter(|pen| c.stiffness * pen.depth - c.damping * v.dot(&pen.normal) > 0.0);
+                let cp = &self.contacts[leg][k];
+                let handle = cp.joint;
+                let dir = cp.friction_dir;
+                let force = cp.force;
+                let Some(joint) = self.joints.get_mut(handle, false) else { continue };
+                let Some(pen) = active else {
+                    joint.data.set_enabled(false);
+                    continue;
+                };
+                let n = pen.normal;
+                let surface = p + pen.depth * n;
+                // Frame 1 on the ground at the surface point, z along the normal.
+                let rot1 = UnitQuaternion::from_rotation_matrix(&tangent_frame(&n));
+                let rot1 = gq(&rot1);
+                let frame1 = Pose::from_parts(gv(&surface), rot1);
+                let frame2 = Pose::from_parts(gv(&local), shank_rot.inverse() * rot1);
+                let data = &mut joint.data;
+                data.set_enabled(true);
+                data.set_local_frame1(frame1);
+                data.set_local_frame2(frame2);
+                // Normal: spring-damper towards the surface.
+                data.set_motor_model(JointAxis::LinZ, MotorModel::ForceBased);
+                data.set_motor(JointAxis::LinZ, 0.0, 0.0, c.stiffness, c.damping);
+                data.set_motor_max_force(JointAxis::LinZ, f64::MAX);
+                // Tangential: stick, or slip at μ F_n.
+                let f_n = force.max(c.stiffness * pen.depth - c.damping * v.dot(&n));
+                let (dx, dy) = if dir == [0.0; 2] {
+                    (std::f64::consts::FRAC_1_SQRT_2, std::f64::consts::FRAC_1_SQRT_2)
+                } else {
+                    (dir[0].abs(), dir[1].abs())
+                };
+                for (axis, share) in [(JointAxis::LinX, dx), (JointAxis::LinY, dy)] {
+                    data.set_motor_model(axis, MotorModel::ForceBased);
+                    data.set_motor(axis, 0.0, 0.0, 0.0, c.stick_damping);
+                    data.set_motor_max_force(axis, c.friction * f_n * share.max(0.05));
+                }
+            }
+        }
+    }
+
+    /// Normal forces and friction directions after a step, from the impulses the solver
+    /// applied in the (last) substep.
+    fn measure_contacts(&mut self) {
+        let dt = self.integration.dt / SUBSTEPS as f64;
+        for leg in 0..LEGS {
+            for k in 0..POINTS {
+                let local = self.contacts[leg][k].local;
+                let (p, _) = self.point_state(leg, &local);
+                let handle = self.contacts[leg][k].joint;
+                let Some(joint) = self.joints.get(handle) else { continue };
+                let enabled = joint.data.is_enabled();
+                let fx = joint.data.motors[0].impulse;
+                let fy = joint.data.motors[1].impulse;
+                // The motor pulls body 2 towards the surface point, so a push is negative.
+                let fz = -joint.data.motors[2].impulse / dt;
+                let cp = &mut self.contacts[leg][k];
+                match self.terrain.penetration(&p) {
+                    Some(pen) if enabled => {
+                        cp.depth = pen.depth;
+                        cp.force = fz.max(0.0);
+                        let f = (fx * fx + fy * fy).sqrt();
+                        cp.friction_dir = if f > 1e-9 * dt { [fx / f, fy / f] } else { [0.0; 2] };
+                    }
+                    Some(pen) => {
+                        cp.depth = pen.depth;
+                        cp.force = 0.0;
+                    }
+                    None => {
+                        cp.depth = 0.0;
+                        cp.force = 0.0;
+                        cp.friction_dir = [0.0; 2];
+                    }
+                }
+            }
+        }
+    }
+
+    /// Body pose: CoG position (m) and rotation body → world.
+    pub fn body_pose(&self) -> (Vector3<f64>, Rotation3<f64>) {
+        let rb = &self.bodies[self.body];
+        (nv(rb.translation()), nq(rb.rotation()).to_rotation_matrix())
+    }
+
+    /// Body linear velocity (m/s) and angular velocity (rad/s), world frame.
+    pub fn body_velocity(&self) -> (Vector3<f64>, Vector3<f64>) {
+        let rb = &self.bodies[self.body];
+        (nv(rb.linvel()), nv(rb.angvel()))
+    }
+
+    /// Joint angles (rad): the multibody's generalized coordinates.
+    fn joint_coordinates(&self) -> [[f64; JOINTS]; LEGS] {
+        let mut q = [[0.0; JOINTS]; LEGS];
+        if let Some((mb, _)) = self.multibody.get(self.multibody_handle) {
+            for link in mb.links().skip(1) {
+                for leg in 0..LEGS {
+                    for j in 0..JOINTS {
+                        if link.assembly_id() == self.dofs[leg][j] {
+                            // A revolute joint's free coordinate is its angular x.
+                            q[leg][j] = link.joint().coords()[3];
+                        }
+                    }
+                }
+            }
+        }
+        q
+    }
+
+    /// Measured joint angle (rad) and rate (rad/s), as an encoder sees them.
+    pub fn joint_state(&self, leg: usize, j: usize) -> (f64, f64) {
+        let q = self.joint_coordinates()[leg][j];
+        let rate = self
+            .multibody
+            .get(self.multibody_handle)
+            .map(|(mb, _)| mb.generalized_velocity()[self.dofs[leg][j]])
+            .unwrap_or(0.0);
+        (q, rate)
+    }
+
+    /// Normal force on a foot (N), the sum over its points.
+    pub fn foot_force(&self, leg: usize) -> f64 {
+        self.contacts[leg].iter().map(|c| c.force).sum()
+    }
+
+    /// Deepest penetration of a foot's points, m (0 when none is below the surface).
+    pub fn foot_penetration(&self, leg: usize) -> f64 {
+        self.contacts[leg].iter().map(|c| c.depth).fold(0.0, f64::max)
+    }
+
+    /// Sole centre (world, m) and its velocity (m/s).
+    pub fn sole(&self, leg: usize) -> (Vector3<f64>, Vector3<f64>) {
+        let centre = self.contacts[leg].iter().map(|c| c.local).sum::<Vector3<f64>>() / POINTS as f64;
+        self.point_state(leg, &centre)
+    }
+
+    /// Tangential speed of a foot in contact, m/s (0 when the foot is in the air).
+    pub fn slip_speed(&self, leg: usize) -> f64 {
+        if self.foot_force(leg) <= 0.0 {
+            return 0.0;
+        }
+        let (p, v) = self.sole(leg);
+        let n = self.terrain.penetration(&p).map(|p| p.normal).unwrap_or_else(Vector3::z);
+        (v - n * v.dot(&n)).norm()
+    }
+
+    /// Whole-robot mass (kg) and inertia about the CoG in the body frame (kg m²) at the
+    /// current configuration.
+    pub fn total_inertia(&self) -> (f64, nalgebra::Matrix3<f64>) {
+        let (pos, rot) = self.body_pose();
+        let mut m_total = 0.0;
+        let mut com = Vector3::zeros();
+        let handles: Vec<_> = std::iter::once(self.body).chain(self.links.iter().flatten().copied()).collect();
+        for &h in &handles {
+            let rb = &self.bodies[h];
+            m_total += rb.mass();
+            com += rb.mass() * nv(rb.center_of_mass());
+        }
+        com /= m_total;
+        let mut inertia = nalgebra::Matrix3::zeros();
+        for &h in &handles {
+            let rb = &self.bodies[h];
+            let mp = rb.mass_properties().local_mprops;
+            let r_link = nq(rb.rotation()).to_rotation_matrix() * nq(&mp.principal_inertia_local_frame).to_rotation_matrix();
+            let pi = nv(mp.principal_inertia());
+            let own = r_link.matrix() * nalgebra::Matrix3::from_diagonal(&pi) * r_link.matrix().transpose();
+            let d = nv(rb.center_of_mass()) - com;
+            let shift = rb.mass() * (d.dot(&d) * nalgebra::Matrix3::identity() - d * d.transpose());
+            inertia += own + shift;
+        }
+        let _ = pos;
+        (m_total, rot.matrix().transpose() * inertia * rot.matrix())
+    }
+}
+
+/// The four contact points of a sole in the body frame at the zero configuration.
+pub fn sole_points(leg: usize, g: &Geometry) -> [Vector3<f64>; POINTS] {
+    let (_, sole) = zero_points(leg, g);
+    let h = g.sole_half;
+    [(-h, -h), (h, -h), (h, h), (-h, h)].map(|(dx, dy)| sole + Vector3::new(dx, dy, 0.0))
+}
+
+/// An orthonormal frame whose z axis is `n`; x and y span the tangent plane (x along world x
+/// when possible).
+fn tangent_frame(n: &Vector3<f64>) -> Rotation3<f64> {
+    let reference = if n.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() };
+    let t1 = (reference - n * n.dot(&reference)).normalize();
+    let t2 = n.cross(&t1);
+    Rotation3::from_basis_unchecked(&[t1, t2, *n])
+}

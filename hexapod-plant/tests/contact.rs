@@ -1,0 +1,25 @@
+//! The contact model behaves as the paper's: static sinking = weight / Σk, no bounce.
+
+use hexapod_model::params::{GRAVITY, LEGS, TOTAL_MASS};
+use hexapod_plant::{Plant, PlantParams};
+
+#[test]
+fn standing_sinks_by_weight_over_total_stiffness_without_bounce() {
+    let mut plant = Plant::initialized(PlantParams::default());
+    let z0 = plant.out.position.z;
+    let mut zs = Vec::new();
+    for _ in 0..200 {
+        plant.advance(10);
+        zs.push(plant.out.position.z);
+    }
+    let k_total = 24.0 * plant.params.contact.stiffness;
+    let expected = TOTAL_MASS * GRAVITY / k_total;
+    let mean_pen: f64 = plant.out.penetration.iter().sum::<f64>() / LEGS as f64;
+    let force: f64 = plant.out.foot_force.iter().sum();
+    eprintln!("z0 {z0} z_end {} sink {mean_pen} expected {expected} force {force}", zs.last().unwrap());
+    eprintln!("pitch {} roll {} yaw {}", plant.out.pitch, plant.out.roll, plant.out.yaw);
+    assert!((mean_pen - expected).abs() < 0.1 * expected, "sinking {mean_pen} m, expected {expected} m");
+    assert!((force - TOTAL_MASS * GRAVITY).abs() < 0.01 * TOTAL_MASS * GRAVITY, "total force {force} N");
+    let span = zs[50..].iter().cloned().fold(f64::NEG_INFINITY, f64::max) - zs[50..].iter().cloned().fold(f64::INFINITY, f64::min);
+    assert!(span < 1e-5, "height moves by {span} m while standing");
+}
