@@ -1,1 +1,154 @@
-fn main() {}
+//! Project tasks: `cargo xtask fmus` builds both FMUs; `cargo xtask check-model-descriptions`
+//! fails when `modelDescription/` differs from what the code generates.
+
+use std::fs;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, ExitCode};
+
+use clap::{Parser, Subcommand};
+use fmi2_export::{Model, model_description};
+use hexapod_controller::Controller;
+use hexapod_plant::Plant;
+
+#[derive(Parser)]
+#[command(about = "Tasks of the hexapod FMU project")]
+struct Cli {
+    #[command(subcommand)]
+    task: Task,
+}
+
+#[derive(Subcommand)]
+enum Task {
+    /// Build both FMUs (release) into OUT (default build/fmu) and write modelDescription/.
+    Fmus {
+        #[arg(long, default_value = "build/fmu")]
+        out: PathBuf,
+    },
+    /// Fail when modelDescription/*.xml differs from what the code generates.
+    CheckModelDescriptions,
+}
+
+/// One FMU of the project: its model and the cdylib crate that exports it.
+struct Fmu {
+    identifier: &'static str,
+    crate_name: &'static str,
+    xml: fn() -> Result<String, String>,
+}
+
+const FMUS: [Fmu; 2] = [
+    Fmu { identifier: "HexapodPlant", crate_name: "fmu-plant", xml: model_description::<Plant> },
+    Fmu { identifier: "HexapodController", crate_name: "fmu-controller", xml: model_description::<Controller> },
+];
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("xtask lives in the workspace").to_path_buf()
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.task {
+        Task::Fmus { out } => build_fmus(&root().join(out)),
+        Task::CheckModelDescriptions => check_model_descriptions(),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("xtask: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn committed_path(fmu: &Fmu) -> PathBuf {
+    root().join("modelDescription").join(format!("{}.xml", fmu.identifier))
+}
+
+fn check_model_descriptions() -> Result<(), String> {
+    let mut stale = Vec::new();
+    for fmu in &FMUS {
+        let generated = (fmu.xml)()?;
+        let path = committed_path(fmu);
+        let committed = fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+        if committed != generated {
+            stale.push(path.display().to_string());
+        }
+    }
+    if stale.is_empty() {
+        println!("modelDescription/ is up to date");
+        Ok(())
+    } else {
+        Err(format!(
+            "{} differ(s) from the generated model description; run `cargo xtask fmus` and commit the result",
+            stale.join(", ")
+        ))
+    }
+}
+
+fn build_fmus(out: &Path) -> Result<(), String> {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let mut cmd = Command::new(cargo);
+    cmd.current_dir(root()).args(["build", "--release"]);
+    for fmu in &FMUS {
+        cmd.args(["-p", fmu.crate_name]);
+    }
+    let status = cmd.status().map_err(|e| format!("cannot run cargo: {e}"))?;
+    if !status.success() {
+        return Err("cargo build of the FMU libraries failed".into());
+    }
+    fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    fs::create_dir_all(root().join("modelDescription")).map_err(|e| e.to_string())?;
+    let target = std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| root().join("target"));
+    for fmu in &FMUS {
+        let xml = (fmu.xml)()?;
+        fs::write(committed_path(fmu), &xml).map_err(|e| e.to_string())?;
+        let lib = target.join("release").join(format!("lib{}.so", fmu.crate_name.replace('-', "_")));
+        let binary = fs::read(&lib).map_err(|e| format!("{}: {e}", lib.display()))?;
+        let path = out.join(format!("{}.fmu", fmu.identifier));
+        write_fmu(&path, &xml, fmu.identifier, &binary)?;
+        println!("{} ({} kB)", path.display(), fs::metadata(&path).map(|m| m.len() / 1024).unwrap_or(0));
+    }
+    Ok(())
+}
+
+fn write_fmu(path: &Path, xml: &str, identifier: &str, binary: &[u8]) -> Result<(), String> {
+    let file = fs::File::create(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut zip = zip::ZipWriter::new(file);
+    let options = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
+    let err = |e: zip::result::ZipError| format!("{}: {e}", path.display());
+    zip.start_file("modelDescription.xml", options).map_err(err)?;
+    zip.write_all(xml.as_bytes()).map_err(|e| e.to_string())?;
+    zip.add_directory("binaries/", options).map_err(err)?;
+    zip.add_directory("binaries/linux64/", options).map_err(err)?;
+    zip.start_file(format!("binaries/linux64/{identifier}.so"), options.unix_permissions(0o755)).map_err(err)?;
+    zip.write_all(binary).map_err(|e| e.to_string())?;
+    zip.add_directory("resources/", options).map_err(err)?;
+    zip.finish().map_err(err)?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The committed model descriptions are what the code generates.
+    #[test]
+    fn committed_model_descriptions_are_current() {
+        check_model_descriptions().unwrap();
+    }
+
+    /// fmi-rs's validation finds no error in either generated model description.
+    #[test]
+    fn model_descriptions_validate() {
+        for fmu in &FMUS {
+            let xml = (fmu.xml)().unwrap();
+            fmi2_export::xml::validate(&xml).unwrap_or_else(|e| panic!("{}: {e:?}", fmu.identifier));
+        }
+    }
+
+    #[test]
+    fn both_fmus_are_co_simulation_with_their_identifier() {
+        assert_eq!(Plant::info().model_identifier, "HexapodPlant");
+        assert_eq!(Controller::info().model_identifier, "HexapodController");
+    }
+}

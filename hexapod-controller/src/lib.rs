@@ -1,0 +1,490 @@
+//! HexapodController: the paper's controller as an FMI model.
+//!
+//! This version runs the tripod gait of Sec. 3 and the PD joint control of Eq. (22)
+//! (mode 1). Posture control (mode 2) and 6-DoF control (mode 3) come with the posture and
+//! walking-directional LQI; until then selecting them is refused at initialisation.
+//!
+//! Timing: the controller samples its inputs every `control.period` seconds, at the sample
+//! times that fall in a communication step [t, t + h), using the inputs set for that step.
+//! The currents computed from the sample at t are the outputs after the step, so a master
+//! that exchanges values between steps applies them during [t + h, t + 2h): a one-period
+//! computation delay, as on the robot's digital controller.
+
+pub mod pd;
+pub mod rate;
+
+use fmi2_export::{DefaultExperiment, Environment, Log, Model, ModelError, ModelInfo, ModelResult, VariableTable};
+use hexapod_model::gait::{Gait, GaitParams, neutral_angles, tripod_of};
+use hexapod_model::params::{Geometry, JOINT_NAMES, JOINTS, KP, KV, LEGS};
+
+use pd::PdGains;
+use rate::RateEstimator;
+
+/// Control modes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mode {
+    /// Gait + PD joint control only.
+    Pd = 1,
+    /// Gait + PD + posture control (Sec. 4.1).
+    Posture = 2,
+    /// Gait + PD + posture and walking-directional control (Sec. 4.2, 4.3).
+    SixDof = 3,
+}
+
+impl Mode {
+    fn from_int(v: i32) -> Option<Self> {
+        match v {
+            1 => Some(Mode::Pd),
+            2 => Some(Mode::Posture),
+            3 => Some(Mode::SixDof),
+            _ => None,
+        }
+    }
+}
+
+/// Table 2 values the LQI designs use (posture model Eq. 3-8, weights of Eq. 14).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DesignParams {
+    /// Imaginary impedance of Eq. (3): spring K_e (N/m) and damper C_e (N s/m).
+    pub ke: f64,
+    pub ce: f64,
+    /// Thigh drive of Eq. (5): inertia J (kg m²), viscous damping c (N m s/rad), torque
+    /// constant K_t (N m/A).
+    pub j: f64,
+    pub c: f64,
+    pub kt: f64,
+    /// Weights of Eq. (14): posture Q on the integrated errors, R on the inputs.
+    pub posture_q: f64,
+    pub posture_r: f64,
+    /// Walking-directional Q and R.
+    pub walking_q: f64,
+    pub walking_r: f64,
+    /// Reference-correction gains of Fig. 13 (Table 2).
+    pub kc1: f64,
+    pub kc3: f64,
+}
+
+impl Default for DesignParams {
+    fn default() -> Self {
+        Self {
+            ke: 1e3,
+            ce: 1e2,
+            j: 8.34,
+            c: 66.2,
+            kt: 6.92,
+            posture_q: 1e3,
+            posture_r: 1.0,
+            walking_q: 1e2,
+            walking_r: 1.0,
+            kc1: 0.035,
+            kc3: 0.035,
+        }
+    }
+}
+
+/// All parameters of the controller.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ControllerParams {
+    /// Sample period, s.
+    pub period: f64,
+    pub mode: i32,
+    pub gait: GaitParams,
+    pub geometry: Geometry,
+    /// Offset of the body-height reference from the nominal height, m.
+    pub height_offset: f64,
+    pub pd: PdGains,
+    pub design: DesignParams,
+    /// Time constant of the low-pass filter on the joint-rate estimate, s.
+    pub rate_filter: f64,
+    /// Current limit of the motor drivers, A.
+    pub current_limit: f64,
+}
+
+impl Default for ControllerParams {
+    fn default() -> Self {
+        Self {
+            period: 0.01,
+            mode: Mode::Pd as i32,
+            gait: GaitParams::default(),
+            geometry: Geometry::default(),
+            height_offset: 0.0,
+            pd: PdGains { kp: KP, kv: KV, case_a_scale: 1.0 },
+            design: DesignParams::default(),
+            rate_filter: 0.02,
+            current_limit: 10.0,
+        }
+    }
+}
+
+/// Sensor inputs (what the robot's sensors measure).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Inputs {
+    /// Encoders, rad.
+    pub angle: [[f64; JOINTS]; LEGS],
+    /// Posture sensor, rad.
+    pub pitch: f64,
+    pub roll: f64,
+    /// Body-height sensor, m.
+    pub height: f64,
+    /// Laser range finder: x, y (m) and yaw (rad).
+    pub x: f64,
+    pub y: f64,
+    pub yaw: f64,
+    /// Foot force sensors, N.
+    pub foot_force: [f64; LEGS],
+}
+
+/// Outputs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Outputs {
+    /// Motor current commands, A.
+    pub current: [[f64; JOINTS]; LEGS],
+    /// Joint-angle references (rad) and the controller's joint-rate estimates (rad/s).
+    pub angle_ref: [[f64; JOINTS]; LEGS],
+    pub rate_estimate: [[f64; JOINTS]; LEGS],
+    /// Body references: x, y, height (m); yaw, pitch, roll (rad).
+    pub ref_x: f64,
+    pub ref_y: f64,
+    pub ref_height: f64,
+    pub ref_yaw: f64,
+    pub ref_pitch: f64,
+    pub ref_roll: f64,
+    /// Phase within the walking cycle (0..1) and support set (1 = I, IV, V; 2 = II, III, VI).
+    pub phase: f64,
+    pub support_set: i32,
+    /// Whether each leg is swinging.
+    pub swinging: [bool; LEGS],
+    /// Feedback quantities of Figs. 16-19: the rotating-link FB torque τ_i1 (N m, Fig. 17),
+    /// the thigh FB current i_ai2 of the posture control (A, Fig. 18) and the FB force F_ixy
+    /// of the walking-directional control (N, Fig. 19). Zero in mode 1 (no feedback).
+    pub fb_torque: [f64; LEGS],
+    pub fb_current: [f64; LEGS],
+    pub fb_force: [f64; LEGS],
+}
+
+impl Default for Outputs {
+    fn default() -> Self {
+        Self {
+            current: [[0.0; JOINTS]; LEGS],
+            angle_ref: neutral_angles(&GaitParams::default()),
+            rate_estimate: [[0.0; JOINTS]; LEGS],
+            ref_x: 0.0,
+            ref_y: 0.0,
+            ref_height: Geometry::default().nominal_height(),
+            ref_yaw: 0.0,
+            ref_pitch: 0.0,
+            ref_roll: 0.0,
+            phase: 0.0,
+            support_set: 1,
+            swinging: [false; LEGS],
+            fb_torque: [0.0; LEGS],
+            fb_current: [0.0; LEGS],
+            fb_force: [0.0; LEGS],
+        }
+    }
+}
+
+/// The controller model.
+#[derive(Clone)]
+pub struct Controller {
+    pub params: ControllerParams,
+    pub inputs: Inputs,
+    pub out: Outputs,
+    gait: Option<Gait>,
+    rates: RateEstimator,
+    /// Time of the next sample, s.
+    next_sample: f64,
+}
+
+impl Controller {
+    fn with_params(params: ControllerParams) -> Self {
+        Self {
+            params,
+            inputs: Inputs::default(),
+            out: Outputs::default(),
+            gait: None,
+            rates: RateEstimator::default(),
+            next_sample: 0.0,
+        }
+    }
+
+    /// One control sample at time t (s), from the current inputs.
+    fn sample(&mut self, t: f64) {
+        let Some(gait) = self.gait.as_ref() else { return };
+        let p = &self.params;
+        let state = gait.state(t);
+        let q_ref = gait.joint_references(&state);
+        // Reference rates: central difference of the reference over one period.
+        let half = 0.5 * p.period;
+        let q_ahead = gait.joint_references(&gait.state(t + half));
+        let q_behind = gait.joint_references(&gait.state((t - half).max(0.0)));
+        let span = if t - half < 0.0 { t + half } else { p.period };
+        let rate_est = self.rates.update(&self.inputs.angle, p.period, p.rate_filter);
+        let o = &mut self.out;
+        for leg in 0..LEGS {
+            for j in 0..JOINTS {
+                let rate_ref = if span > 0.0 { (q_ahead[leg][j] - q_behind[leg][j]) / span } else { 0.0 };
+                let u = p.pd.current(leg, j, q_ref[leg][j] - self.inputs.angle[leg][j], rate_ref - rate_est[leg][j]);
+                o.current[leg][j] = u.clamp(-p.current_limit, p.current_limit);
+                o.angle_ref[leg][j] = q_ref[leg][j];
+                o.rate_estimate[leg][j] = rate_est[leg][j];
+            }
+            o.swinging[leg] = state.swinging[leg];
+        }
+        o.ref_x = state.body.x;
+        o.ref_y = state.body.y;
+        o.ref_height = state.body.z;
+        o.ref_yaw = state.body.yaw;
+        o.ref_pitch = state.body.pitch;
+        o.ref_roll = state.body.roll;
+        o.phase = state.phase;
+        o.support_set = state.support_set as i32 + 1;
+        debug_assert!(o.swinging.iter().enumerate().all(|(l, s)| !s || tripod_of(l) != state.support_set));
+    }
+}
+
+fn positive(name: &str, v: f64) -> ModelResult<f64> {
+    if v > 0.0 && v.is_finite() { Ok(v) } else { Err(ModelError::error(format!("{name} must be > 0, got {v}"))) }
+}
+
+type Field<T> = fn(&mut ControllerParams) -> &mut T;
+
+/// Declares a Real parameter stored in a field of [`ControllerParams`].
+fn real_param(
+    t: &mut VariableTable<Controller>,
+    name: &str,
+    unit: &'static str,
+    description: &str,
+    field: Field<f64>,
+    check: fn(&str, f64) -> ModelResult<f64>,
+) {
+    let owned = name.to_string();
+    t.real(name, move |m: &Controller| *field(&mut m.params.clone()))
+        .parameter()
+        .unit(unit)
+        .description(description)
+        .set_real(move |m, v| {
+            *field(&mut m.params) = check(&owned, v)?;
+            Ok(())
+        });
+}
+
+fn any(_: &str, v: f64) -> ModelResult<f64> {
+    Ok(v)
+}
+
+fn non_negative(name: &str, v: f64) -> ModelResult<f64> {
+    if v >= 0.0 { Ok(v) } else { Err(ModelError::error(format!("{name} must be ≥ 0, got {v}"))) }
+}
+
+impl Model for Controller {
+    fn info() -> ModelInfo {
+        ModelInfo {
+            model_name: "HexapodController",
+            model_identifier: "HexapodController",
+            description: "Controller of the six-legged robot: tripod gait (Sec. 3), PD joint control (Eq. 22); posture and walking-directional LQI (Sec. 4) in later modes",
+            author: "hexapod-fmu developers",
+            version: env!("CARGO_PKG_VERSION"),
+            copyright: "hexapod-fmu developers",
+            license: "Apache-2.0",
+            generation_tool: concat!("fmi2-export ", env!("CARGO_PKG_VERSION")),
+            default_experiment: Some(DefaultExperiment { start_time: 0.0, stop_time: 10.0, step_size: 0.01 }),
+            variable_step_size: true,
+        }
+    }
+
+    fn variables() -> VariableTable<Self> {
+        let mut t = VariableTable::new();
+        // Inputs: the sensors.
+        for leg in 0..LEGS {
+            for j in 0..JOINTS {
+                t.real(format!("leg[{}].{}.angle", leg + 1, JOINT_NAMES[j]), move |m: &Controller| m.inputs.angle[leg][j])
+                    .input()
+                    .unit("rad")
+                    .description("encoder: joint angle")
+                    .set_real(move |m, v| {
+                        m.inputs.angle[leg][j] = v;
+                        Ok(())
+                    });
+            }
+        }
+        let sensors: [(&str, &str, &str, fn(&mut Inputs) -> &mut f64); 6] = [
+            ("body.pitch", "rad", "posture sensor: pitch (front up positive)", |i| &mut i.pitch),
+            ("body.roll", "rad", "posture sensor: roll (right side up positive)", |i| &mut i.roll),
+            ("body.height", "m", "body-height sensor: CoG height above the starting ground level", |i| &mut i.height),
+            ("body.x", "m", "laser range finder: CoG x", |i| &mut i.x),
+            ("body.y", "m", "laser range finder: CoG y (travel direction)", |i| &mut i.y),
+            ("body.yaw", "rad", "laser range finder: yaw", |i| &mut i.yaw),
+        ];
+        for (name, unit, desc, field) in sensors {
+            t.real(name, move |m: &Controller| *field(&mut m.inputs.clone()))
+                .input()
+                .unit(unit)
+                .description(desc)
+                .set_real(move |m, v| {
+                    *field(&mut m.inputs) = v;
+                    Ok(())
+                });
+        }
+        for leg in 0..LEGS {
+            t.real(format!("leg[{}].foot.force", leg + 1), move |m: &Controller| m.inputs.foot_force[leg])
+                .input()
+                .unit("N")
+                .description("foot force sensor: normal force")
+                .set_real(move |m, v| {
+                    m.inputs.foot_force[leg] = v;
+                    Ok(())
+                });
+        }
+
+        // Outputs.
+        for leg in 0..LEGS {
+            for j in 0..JOINTS {
+                let n = format!("leg[{}].{}", leg + 1, JOINT_NAMES[j]);
+                t.real(format!("{n}.current"), move |m: &Controller| m.out.current[leg][j])
+                    .output()
+                    .unit("A")
+                    .description("motor current command");
+                t.real(format!("{n}.angle_ref"), move |m: &Controller| m.out.angle_ref[leg][j])
+                    .output()
+                    .unit("rad")
+                    .description("joint-angle reference (gait through inverse kinematics)");
+                t.real(format!("{n}.rate_estimate"), move |m: &Controller| m.out.rate_estimate[leg][j])
+                    .output()
+                    .unit("rad/s")
+                    .description("joint rate estimated from the encoder angles");
+            }
+        }
+        let refs: [(&str, &str, &str, fn(&Outputs) -> f64); 7] = [
+            ("ref.x", "m", "body x reference", |o| o.ref_x),
+            ("ref.y", "m", "body y reference", |o| o.ref_y),
+            ("ref.yaw", "rad", "yaw reference", |o| o.ref_yaw),
+            ("ref.height", "m", "body-height reference", |o| o.ref_height),
+            ("ref.pitch", "rad", "pitch reference", |o| o.ref_pitch),
+            ("ref.roll", "rad", "roll reference", |o| o.ref_roll),
+            ("gait.phase", "1", "phase within the walking cycle, 0..1", |o| o.phase),
+        ];
+        for (name, unit, desc, f) in refs {
+            t.real(name, move |m: &Controller| f(&m.out)).output().unit(unit).description(desc);
+        }
+        t.integer("gait.support_set", |m: &Controller| m.out.support_set)
+            .output()
+            .description("support set: 1 = legs I, IV, V; 2 = legs II, III, VI");
+        for leg in 0..LEGS {
+            let n = format!("leg[{}]", leg + 1);
+            t.boolean(format!("{n}.swinging"), move |m: &Controller| m.out.swinging[leg])
+                .output()
+                .description("the leg is in its swing phase");
+            t.real(format!("{n}.rotating.fb_torque"), move |m: &Controller| m.out.fb_torque[leg])
+                .output()
+                .unit("N.m")
+                .description("FB torque tau_i1 of the walking-directional control (Fig. 17); 0 in modes 1, 2");
+            t.real(format!("{n}.thigh.fb_current"), move |m: &Controller| m.out.fb_current[leg])
+                .output()
+                .unit("A")
+                .description("thigh FB current i_ai2 of the posture control (Fig. 18); 0 in mode 1");
+            t.real(format!("{n}.fb_force_xy"), move |m: &Controller| m.out.fb_force[leg])
+                .output()
+                .unit("N")
+                .description("FB force F_ixy of the walking-directional control (Fig. 19); 0 in modes 1, 2");
+        }
+
+        // Parameters.
+        real_param(&mut t, "control.period", "s", "sample period (10 ms fits the CAN layout into 26 % of 1 Mbit/s; docs/decisions.md)", |p| &mut p.period, positive);
+        t.integer("control.mode", |m: &Controller| m.params.mode)
+            .parameter()
+            .min(1.0)
+            .max(3.0)
+            .description("1 = gait + PD only; 2 = posture control; 3 = 6-DoF control (2 and 3: not implemented yet)")
+            .set_integer(|m, v| {
+                m.params.mode = v;
+                Ok(())
+            });
+        real_param(&mut t, "control.rate_filter", "s", "time constant of the low-pass filter on the joint-rate estimate", |p| &mut p.rate_filter, non_negative);
+        real_param(&mut t, "control.current_limit", "A", "motor-driver current limit", |p| &mut p.current_limit, positive);
+        real_param(&mut t, "gait.period", "s", "walking cycle period T", |p| &mut p.gait.period, positive);
+        real_param(&mut t, "gait.stride", "m", "body travel per walking cycle (the paper's '10 cm per step'; docs/decisions.md)", |p| &mut p.gait.stride, non_negative);
+        real_param(&mut t, "gait.swing_height", "m", "height the sole rises in swing", |p| &mut p.gait.swing_height, non_negative);
+        real_param(&mut t, "gait.switch_time", "s", "support-switching interval with all six feet down", |p| &mut p.gait.switch_time, non_negative);
+        real_param(&mut t, "gait.start_time", "s", "time walking starts", |p| &mut p.gait.start_time, non_negative);
+        real_param(&mut t, "gait.neutral_front_angle", "rad", "neutral rotating angle of the front legs (rear: its negative)", |p| &mut p.gait.neutral_front_angle, any);
+        real_param(&mut t, "gait.height_offset", "m", "body-height reference minus the nominal height l_is + l_3 + l_4", |p| &mut p.height_offset, any);
+        t.integer("gait.cycles", |m: &Controller| m.params.gait.cycles as i32)
+            .parameter()
+            .min(0.0)
+            .description("number of walking cycles (0: stand still)")
+            .set_integer(|m, v| {
+                m.params.gait.cycles = u32::try_from(v).map_err(|_| ModelError::error(format!("gait.cycles must be ≥ 0, got {v}")))?;
+                Ok(())
+            });
+        real_param(&mut t, "geometry.l1", "m", "rotating-link length l_1 (blank in Table 1)", |p| &mut p.geometry.l1, non_negative);
+        real_param(&mut t, "geometry.lis", "m", "knee offset l_is (blank in Table 1)", |p| &mut p.geometry.lis, non_negative);
+        let gains: [(&str, &str, &str, Field<f64>); 6] = [
+            ("pd.kp[1]", "A/rad", "proportional gain K_p1, rotating link (Table 2)", |p| &mut p.pd.kp[0]),
+            ("pd.kp[2]", "A/rad", "proportional gain K_p2, thigh (Table 2)", |p| &mut p.pd.kp[1]),
+            ("pd.kp[3]", "A/rad", "proportional gain K_p3, shank (Table 2)", |p| &mut p.pd.kp[2]),
+            ("pd.kv[1]", "A.s/rad", "velocity gain K_v1, rotating link (Table 2)", |p| &mut p.pd.kv[0]),
+            ("pd.kv[2]", "A.s/rad", "velocity gain K_v2, thigh (Table 2)", |p| &mut p.pd.kv[1]),
+            ("pd.kv[3]", "A.s/rad", "velocity gain K_v3, shank (Table 2)", |p| &mut p.pd.kv[2]),
+        ];
+        for (name, unit, desc, field) in gains {
+            real_param(&mut t, name, unit, desc, field, non_negative);
+        }
+        real_param(&mut t, "pd.case_a_scale", "1", "factor on K_p1, K_v1 of legs II, IV, VI (Case A: 0.5)", |p| &mut p.pd.case_a_scale, non_negative);
+        let design: [(&str, &str, &str, Field<f64>); 11] = [
+            ("posture.Ke", "N/m", "imaginary spring K_e of Eq. (3) (Table 2)", |p| &mut p.design.ke),
+            ("posture.Ce", "N.s/m", "imaginary damper C_e of Eq. (3) (Table 2)", |p| &mut p.design.ce),
+            ("posture.J", "kg.m2", "thigh drive inertia J of Eq. (5) (Table 2)", |p| &mut p.design.j),
+            ("posture.c", "N.m.s/rad", "thigh drive damping c of Eq. (5) (Table 2)", |p| &mut p.design.c),
+            ("posture.Kt", "N.m/A", "torque constant K_t of Eq. (5) (Table 2: 6.92; Sec. 5 also uses 1)", |p| &mut p.design.kt),
+            ("posture.q", "1", "posture LQI weight on the integrated errors, Eq. (14) (Table 2: 1e3)", |p| &mut p.design.posture_q),
+            ("posture.r", "1", "posture LQI weight on the inputs, Eq. (14) (Table 2: 1)", |p| &mut p.design.posture_r),
+            ("walking.q", "1", "walking LQI weight on the integrated errors, Eq. (14) (Table 2: 1e2)", |p| &mut p.design.walking_q),
+            ("walking.r", "1", "walking LQI weight on the inputs, Eq. (14) (Table 2: 1)", |p| &mut p.design.walking_r),
+            ("correction.Kc1", "1", "reference-correction gain K_c1 of Fig. 13 (Table 2)", |p| &mut p.design.kc1),
+            ("correction.Kc3", "1", "reference-correction gain K_c3 of Fig. 13 (Table 2)", |p| &mut p.design.kc3),
+        ];
+        for (name, unit, desc, field) in design {
+            real_param(&mut t, name, unit, desc, field, positive);
+        }
+        t
+    }
+
+    fn new(_env: &Environment) -> ModelResult<Self> {
+        Ok(Self::with_params(ControllerParams::default()))
+    }
+
+    fn initialize(&mut self, start_time: f64, log: &mut Log) -> ModelResult {
+        let mode = Mode::from_int(self.params.mode)
+            .ok_or_else(|| ModelError::error(format!("control.mode must be 1, 2 or 3, got {}", self.params.mode)))?;
+        if mode != Mode::Pd {
+            return Err(ModelError::error(format!(
+                "control.mode = {} ({mode:?}) is not implemented yet: only mode 1 (gait + PD) is available",
+                self.params.mode
+            )));
+        }
+        if self.params.gait.switch_time >= 0.5 * self.params.gait.period {
+            return Err(ModelError::error("gait.switch_time must be shorter than half of gait.period"));
+        }
+        let height = self.params.geometry.nominal_height() + self.params.height_offset;
+        self.gait = Some(Gait::new(self.params.gait, self.params.geometry, height));
+        self.rates = RateEstimator::default();
+        // The first sample is taken by the first step, from the inputs set for it.
+        self.next_sample = start_time;
+        log.info(format!("controller mode {mode:?}, sample period {} s", self.params.period));
+        Ok(())
+    }
+
+    fn do_step(&mut self, time: f64, step: f64, _log: &mut Log) -> ModelResult {
+        let end = time + step;
+        let period = self.params.period;
+        // Samples due in [time, end): each uses the inputs set for this step.
+        let eps = 1e-9 * period;
+        while self.next_sample < end - eps {
+            let t = self.next_sample;
+            self.sample(t);
+            self.next_sample = t + period;
+        }
+        Ok(())
+    }
+}
