@@ -6,6 +6,8 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
+mod bench;
+
 use clap::{Parser, Subcommand};
 use fmi2_export::{Model, model_description};
 use hexapod_controller::Controller;
@@ -27,6 +29,9 @@ enum Task {
     },
     /// Fail when modelDescription/*.xml differs from what the code generates.
     CheckModelDescriptions,
+    /// Print speed figures: plant real-time factor standing and walking, controller step time
+    /// (run with --release for meaningful numbers).
+    Bench,
 }
 
 /// One FMU of the project: its model and the cdylib crate that exports it.
@@ -50,6 +55,7 @@ fn main() -> ExitCode {
     let result = match cli.task {
         Task::Fmus { out } => build_fmus(&root().join(out)),
         Task::CheckModelDescriptions => check_model_descriptions(),
+        Task::Bench => bench::run(),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,84 @@
+//! Speed figures (printed, never asserted): the plant's real-time factor standing and
+//! walking, and the controller's time per step. Both models are driven in-process through
+//! the same `Model` hooks the FMI layer calls, so the figures exclude the importer.
+
+use std::time::{Duration, Instant};
+
+use fmi2_export::{Environment, Log, Model};
+use hexapod_controller::Controller;
+use hexapod_model::params::{JOINTS, LEGS};
+use hexapod_plant::Plant;
+
+const STEP: f64 = 0.01;
+
+fn connect(plant: &Plant, controller: &mut Controller) {
+    let (o, i) = (&plant.out, &mut controller.inputs);
+    i.angle = o.angle;
+    i.pitch = o.pitch;
+    i.roll = o.roll;
+    i.height = o.position.z;
+    i.x = o.position.x;
+    i.y = o.position.y;
+    i.yaw = o.yaw;
+    i.foot_force = o.foot_force;
+}
+
+fn feed(controller: &Controller, plant: &mut Plant) {
+    for leg in 0..LEGS {
+        for j in 0..JOINTS {
+            plant.current[leg][j] = controller.out.current[leg][j];
+        }
+    }
+}
+
+struct Figures {
+    simulated: f64,
+    plant: Duration,
+    controller_steps: Vec<Duration>,
+}
+
+fn cosimulate(cycles: i32, seconds: f64) -> Result<Figures, String> {
+    let env = Environment::default();
+    let mut log = Log::default();
+    let mut plant = Plant::new(&env).map_err(|e| e.to_string())?;
+    let mut controller = Controller::new(&env).map_err(|e| e.to_string())?;
+    controller.params.gait.cycles = cycles as u32;
+    plant.initialize(0.0, &mut log).map_err(|e| e.to_string())?;
+    controller.initialize(0.0, &mut log).map_err(|e| e.to_string())?;
+    let n = (seconds / STEP).round() as usize;
+    let mut figures = Figures { simulated: seconds, plant: Duration::ZERO, controller_steps: Vec::with_capacity(n) };
+    for k in 0..n {
+        let t = k as f64 * STEP;
+        connect(&plant, &mut controller);
+        feed(&controller, &mut plant);
+        let c0 = Instant::now();
+        controller.do_step(t, STEP, &mut log).map_err(|e| e.to_string())?;
+        figures.controller_steps.push(c0.elapsed());
+        let p0 = Instant::now();
+        plant.do_step(t, STEP, &mut log).map_err(|e| e.to_string())?;
+        figures.plant += p0.elapsed();
+    }
+    Ok(figures)
+}
+
+pub fn run() -> Result<(), String> {
+    if cfg!(debug_assertions) {
+        println!("note: a debug build; run `cargo run --release -p xtask -- bench` for real figures");
+    }
+    println!("physics step 1 ms, communication step {STEP} s, one core");
+    for (label, cycles, seconds) in [("standing", 0, 10.0), ("walking (PD, 4 cycles)", 4, 40.0)] {
+        let mut f = cosimulate(cycles, seconds)?;
+        let rtf = f.simulated / f.plant.as_secs_f64();
+        f.controller_steps.sort();
+        let median = f.controller_steps[f.controller_steps.len() / 2];
+        let p99 = f.controller_steps[f.controller_steps.len() * 99 / 100];
+        println!(
+            "{label:24} plant: {:6.2} s wall for {:5.1} s simulated = {rtf:5.1}x real time; controller doStep median {:6.1} us, p99 {:6.1} us",
+            f.plant.as_secs_f64(),
+            f.simulated,
+            median.as_secs_f64() * 1e6,
+            p99.as_secs_f64() * 1e6
+        );
+    }
+    Ok(())
+}
