@@ -63,6 +63,15 @@ def test_unknown_variable_in_set(fmus):
     assert_one_line_error(done, "contact.no_such_parameter")
 
 
+def test_parameter_out_of_its_range(fmus):
+    done = cli(
+        "run", "--plant", fmus["plant"], "--controller", fmus["controller"], "--stop", "0.1",
+        "--set", "plant.contact.friction=-0.5",
+    )
+    assert_one_line_error(done, "contact.friction", "outside its range")
+    assert done.returncode == 2
+
+
 def test_unknown_variable_in_connection_table(fmus, tmp_path):
     table = tmp_path / "table.toml"
     table.write_text('[[connection]]\nfrom = "plant.leg[7].thigh.angle"\nto = "controller.leg[1].thigh.angle"\n')

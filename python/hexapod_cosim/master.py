@@ -102,6 +102,19 @@ class CosimResult:
         return write_csv(self.data, path)
 
 
+def _check_range(var, value, label: str) -> None:
+    """Reject a value outside the variable's [min, max] of the model description."""
+    if var.type not in ("Real", "Integer"):
+        return
+    low = var.min if var.min is not None else getattr(var.declaredType, "min", None)
+    high = var.max if var.max is not None else getattr(var.declaredType, "max", None)
+    if low is not None and value < float(low) or high is not None and value > float(high):
+        raise ConfigError(
+            f"{label} = {value} is outside its range [{low if low is not None else '-inf'}, "
+            f"{high if high is not None else 'inf'}]"
+        )
+
+
 def normalize_parameters(parameters: Mapping[str, Any] | None, roles: Iterable[str]) -> dict[str, dict[str, Any]]:
     """Accept ``{"plant": {"contact.friction": 0.35}}`` and/or flat ``{"plant.contact.friction":
     0.35}``; return the nested form. Raises :class:`ConfigError` for an unknown role."""
@@ -176,6 +189,7 @@ class Master:
                         f"{fmu.label} FMU and cannot be set"
                     )
                 typed[role][name] = coerce_value(var, value, fmu.label)
+                _check_range(var, typed[role][name], f"'{role}.{name}'")
         return typed
 
     def _build_exchange(self, quantize) -> None:

@@ -85,6 +85,8 @@ def plot_result(
     fig, axes = plt.subplots(3, 2, figsize=(12, 10), sharex=True, constrained_layout=True)
     for ax, (panel_title, measured, reference, ylabel) in zip(axes.flat, BODY_DOF):
         _panel(ax, data, time, panel_title, measured, reference, ylabel, "plant", "reference")
+    for ax in axes.flat:
+        ax.label_outer()
     fig.suptitle(f"{title}: body 6-DoF")
     path = out_dir / "body_6dof.png"
     fig.savefig(path, dpi=100)
@@ -105,6 +107,8 @@ def plot_result(
                 "plant angle",
                 "reference",
             )
+        for ax in axes:
+            ax.label_outer()
         name = LEG_NAMES[leg - 1] if 1 <= leg <= 6 else str(leg)
         fig.suptitle(f"{title}: joint angles of leg {name} (leg[{leg}])")
         path = out_dir / f"leg{leg}_joints.png"
