@@ -26,7 +26,11 @@ fi
 
 "$venv/bin/python" -m pip install --quiet --disable-pip-version-check --upgrade pip
 "$venv/bin/python" -m pip install --quiet --disable-pip-version-check -r "$repo/requirements.txt"
-"$venv/bin/python" -m pip install --quiet --disable-pip-version-check -e "$repo/python"
+# the build backend prints advice about editable installs on stderr: show it only on failure
+if ! log="$("$venv/bin/python" -m pip install --quiet --disable-pip-version-check -e "$repo/python" 2>&1)"; then
+    echo "$log" >&2
+    exit 1
+fi
 "$venv/bin/python" -c "import fmpy, numpy, scipy, matplotlib, tqdm, can, cantools, distributed, hexapod_cosim"
 
 echo "$hash" > "$stamp"
