@@ -499,31 +499,30 @@ impl World {
     }
 
     /// Whole-robot mass (kg) and inertia about the CoG in the body frame (kg m²) at the
-    /// current configuration.
+    /// current configuration, from the links' mass properties (valid after the first step).
     pub fn total_inertia(&self) -> (f64, nalgebra::Matrix3<f64>) {
-        let (pos, rot) = self.body_pose();
-        let mut m_total = 0.0;
-        let mut com = Vector3::zeros();
+        let (_, rot) = self.body_pose();
         let handles: Vec<_> = std::iter::once(self.body).chain(self.links.iter().flatten().copied()).collect();
-        for &h in &handles {
-            let rb = &self.bodies[h];
-            m_total += rb.mass();
-            com += rb.mass() * nv(rb.center_of_mass());
-        }
-        com /= m_total;
+        let parts: Vec<_> = handles
+            .iter()
+            .map(|&h| {
+                let rb = &self.bodies[h];
+                let mp = rb.mass_properties().local_mprops;
+                let com = nv(rb.position().transform_point(mp.local_com));
+                let frame = nq(rb.rotation()) * nq(&mp.principal_inertia_local_frame);
+                let r = frame.to_rotation_matrix();
+                let own = r.matrix() * nalgebra::Matrix3::from_diagonal(&nv(mp.principal_inertia())) * r.matrix().transpose();
+                (mp.mass(), com, own)
+            })
+            .collect();
+        let mass: f64 = parts.iter().map(|p| p.0).sum();
+        let com = parts.iter().map(|p| p.0 * p.1).sum::<Vector3<f64>>() / mass;
         let mut inertia = nalgebra::Matrix3::zeros();
-        for &h in &handles {
-            let rb = &self.bodies[h];
-            let mp = rb.mass_properties().local_mprops;
-            let r_link = nq(rb.rotation()).to_rotation_matrix() * nq(&mp.principal_inertia_local_frame).to_rotation_matrix();
-            let pi = nv(mp.principal_inertia());
-            let own = r_link.matrix() * nalgebra::Matrix3::from_diagonal(&pi) * r_link.matrix().transpose();
-            let d = nv(rb.center_of_mass()) - com;
-            let shift = rb.mass() * (d.dot(&d) * nalgebra::Matrix3::identity() - d * d.transpose());
-            inertia += own + shift;
+        for (m, c, own) in &parts {
+            let d = c - com;
+            inertia += own + *m * (d.dot(&d) * nalgebra::Matrix3::identity() - d * d.transpose());
         }
-        let _ = pos;
-        (m_total, rot.matrix().transpose() * inertia * rot.matrix())
+        (mass, rot.matrix().transpose() * inertia * rot.matrix())
     }
 }
 

@@ -23,3 +23,19 @@ fn standing_sinks_by_weight_over_total_stiffness_without_bounce() {
     let span = zs[50..].iter().cloned().fold(f64::NEG_INFINITY, f64::max) - zs[50..].iter().cloned().fold(f64::INFINITY, f64::min);
     assert!(span < 1e-5, "height moves by {span} m while standing");
 }
+
+#[test]
+fn the_plant_has_the_papers_mass_and_a_physically_valid_inertia() {
+    let mut plant = Plant::initialized(PlantParams::default());
+    plant.advance(1); // rapier computes the mass properties in its first step
+    let (mass, inertia) = plant.world().unwrap().total_inertia();
+    assert!((mass - TOTAL_MASS).abs() < 1e-9, "total mass {mass} kg");
+    let eig = inertia.symmetric_eigen().eigenvalues;
+    eprintln!("whole-robot inertia at the neutral stance (body frame):\n{inertia:.4}");
+    for k in 0..3 {
+        let others = eig[(k + 1) % 3] + eig[(k + 2) % 3];
+        assert!(eig[k] <= others + 1e-9, "triangle inequality violated: {eig:?}");
+    }
+    // The body link itself uses Table 1's pitch and roll inertia.
+    assert!(inertia[(0, 0)] > hexapod_model::params::I_PITCH);
+}

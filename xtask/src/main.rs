@@ -9,7 +9,7 @@ use std::process::{Command, ExitCode};
 mod bench;
 
 use clap::{Parser, Subcommand};
-use fmi2_export::{Model, model_description};
+use fmi2_export::model_description;
 use hexapod_controller::Controller;
 use hexapod_plant::Plant;
 
@@ -136,6 +136,7 @@ fn write_fmu(path: &Path, xml: &str, identifier: &str, binary: &[u8]) -> Result<
 #[cfg(test)]
 mod tests {
     use super::*;
+    use fmi2_export::Model;
 
     /// The committed model descriptions are what the code generates.
     #[test]
