@@ -27,7 +27,7 @@ def _require(path: Path) -> Path:
     if not path.is_file():
         pytest.fail(
             f"{path} is missing: build the FMUs first with the packaging command "
-            f"(the xtask that writes build/fmu/HexapodPlant.fmu and build/fmu/HexapodController.fmu)",
+            f"`cargo xtask fmus` (or `make fmus`)",
             pytrace=False,
         )
     return path
@@ -65,6 +65,6 @@ def pytest_terminal_summary(terminalreporter):
     if missing:
         terminalreporter.write_line(
             "FMUs missing: " + ", ".join(str(p) for p in missing)
-            + " -- run the packaging command that writes build/fmu/*.fmu, then rerun the tests.",
+            + " -- run `cargo xtask fmus` (or `make fmus`), then rerun the tests.",
             red=True,
         )

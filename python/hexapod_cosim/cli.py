@@ -99,7 +99,7 @@ def _cmd_run(args) -> int:
     for role, path in fmus.items():
         if not Path(path).is_file():
             raise ConfigError(
-                f"{role} FMU not found: {path} (build the FMUs with the packaging command first)"
+                f"{role} FMU not found: {path} (build the FMUs first: cargo xtask fmus)"
             )
     stop = args.stop if args.stop is not None else (scenario.stop if scenario else None)
     if stop is None:
