@@ -67,12 +67,22 @@ pub struct BodyPose {
 }
 
 impl BodyPose {
-    /// Rotation body → world. Pitch is about the body x axis, roll about y, yaw about z
-    /// (applied as yaw · pitch · roll, i.e. R = Rz(yaw) Rx(pitch) Ry(roll)).
+    /// Rotation body → world, R = Rz(yaw) Rx(pitch) Ry(−roll). Pitch is about the body x
+    /// axis (nose up positive, as Eq. 2's y_i F_iz moment); roll is about −y, so that a
+    /// positive roll lifts the right side (+x), as Eq. 2's x_i F_iz moment (erratum 10).
     pub fn rotation(&self) -> Rotation3<f64> {
         Rotation3::from_axis_angle(&Vector3::z_axis(), self.yaw)
             * Rotation3::from_axis_angle(&Vector3::x_axis(), self.pitch)
-            * Rotation3::from_axis_angle(&Vector3::y_axis(), self.roll)
+            * Rotation3::from_axis_angle(&Vector3::y_axis(), -self.roll)
+    }
+
+    /// Yaw, pitch and roll of a rotation body → world (inverse of [`BodyPose::rotation`]).
+    pub fn angles_of(r: &Rotation3<f64>) -> (f64, f64, f64) {
+        let m = r.matrix();
+        let pitch = m[(2, 1)].clamp(-1.0, 1.0).asin();
+        let roll = m[(2, 0)].atan2(m[(2, 2)]);
+        let yaw = (-m[(0, 1)]).atan2(m[(1, 1)]);
+        (yaw, pitch, roll)
     }
     pub fn position(&self) -> Vector3<f64> {
         Vector3::new(self.x, self.y, self.z)
@@ -227,6 +237,17 @@ mod tests {
     fn gait() -> Gait {
         let g = Geometry::default();
         Gait::new(GaitParams::default(), g, g.nominal_height())
+    }
+
+    #[test]
+    fn angles_round_trip_and_signs() {
+        let pose = BodyPose { yaw: 0.3, pitch: -0.2, roll: 0.1, ..BodyPose::default() };
+        let (y, p, r) = BodyPose::angles_of(&pose.rotation());
+        assert!((y - 0.3).abs() < 1e-12 && (p + 0.2).abs() < 1e-12 && (r - 0.1).abs() < 1e-12);
+        let nose_up = BodyPose { pitch: 0.1, ..BodyPose::default() }.rotation();
+        assert!((nose_up * Vector3::y()).z > 0.0);
+        let right_up = BodyPose { roll: 0.1, ..BodyPose::default() }.rotation();
+        assert!((right_up * Vector3::x()).z > 0.0);
     }
 
     #[test]
