@@ -23,5 +23,5 @@ pub use fmi_rs;
 
 pub use instance::{Instance, Logger, State};
 pub use model::{DefaultExperiment, Environment, Log, LogLevel, Model, ModelError, ModelInfo, ModelResult, Severity};
-pub use variables::{Access, Causality, Initial, VarBuilder, VarType, Variability, Variable, VariableTable};
+pub use variables::{Access, Lens, Causality, Initial, VarBuilder, VarType, Variability, Variable, VariableTable};
 pub use xml::{guid, model_description};

@@ -93,6 +93,19 @@ impl VarType {
     }
 }
 
+/// Read and write access to one Real field of a struct (a parameter or input kept in the
+/// model), written once with [`lens!`](crate::lens): `(getter, mutable accessor)`.
+pub type Lens<T> = (fn(&T) -> f64, fn(&mut T) -> &mut f64);
+
+/// `lens!(Type: path)` is the [`Lens`] of the field `path` of `Type`, e.g.
+/// `lens!(Params: gait.period)` or `lens!(Params: kp[0])`.
+#[macro_export]
+macro_rules! lens {
+    ($ty:ty : $($f:tt)+) => {
+        (|p: &$ty| p.$($f)+, |p: &mut $ty| &mut p.$($f)+)
+    };
+}
+
 pub type Getter<M, T> = Box<dyn Fn(&M) -> T + Send + Sync>;
 pub type Setter<M, T> = Box<dyn Fn(&mut M, T) -> ModelResult + Send + Sync>;
 

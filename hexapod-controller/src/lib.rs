@@ -13,7 +13,7 @@
 pub mod pd;
 pub mod rate;
 
-use fmi2_export::{DefaultExperiment, Environment, Log, Model, ModelError, ModelInfo, ModelResult, VariableTable};
+use fmi2_export::{DefaultExperiment, Lens, lens, Environment, Log, Model, ModelError, ModelInfo, ModelResult, VariableTable};
 use hexapod_model::gait::{Gait, GaitParams, neutral_angles, tripod_of};
 use hexapod_model::params::{Geometry, JOINT_NAMES, JOINTS, KP, KV, LEGS};
 
@@ -247,7 +247,9 @@ fn positive(name: &str, v: f64) -> ModelResult<f64> {
     if v > 0.0 && v.is_finite() { Ok(v) } else { Err(ModelError::error(format!("{name} must be > 0, got {v}"))) }
 }
 
-type Field<T> = fn(&mut ControllerParams) -> &mut T;
+type Field = Lens<ControllerParams>;
+
+
 
 /// Declares a Real parameter stored in a field of [`ControllerParams`].
 fn real_param(
@@ -255,11 +257,11 @@ fn real_param(
     name: &str,
     unit: &'static str,
     description: &str,
-    field: Field<f64>,
+    (get, field): Field,
     check: fn(&str, f64) -> ModelResult<f64>,
 ) {
     let owned = name.to_string();
-    t.real(name, move |m: &Controller| *field(&mut m.params.clone()))
+    t.real(name, move |m: &Controller| get(&m.params))
         .parameter()
         .unit(unit)
         .description(description)
@@ -308,16 +310,16 @@ impl Model for Controller {
                     });
             }
         }
-        let sensors: [(&str, &str, &str, fn(&mut Inputs) -> &mut f64); 6] = [
-            ("body.pitch", "rad", "posture sensor: pitch (front up positive)", |i| &mut i.pitch),
-            ("body.roll", "rad", "posture sensor: roll (right side up positive)", |i| &mut i.roll),
-            ("body.height", "m", "body-height sensor: CoG height above the starting ground level", |i| &mut i.height),
-            ("body.x", "m", "laser range finder: CoG x", |i| &mut i.x),
-            ("body.y", "m", "laser range finder: CoG y (travel direction)", |i| &mut i.y),
-            ("body.yaw", "rad", "laser range finder: yaw", |i| &mut i.yaw),
+        let sensors: [(&str, &str, &str, Lens<Inputs>); 6] = [
+            ("body.pitch", "rad", "posture sensor: pitch (front up positive)", lens!(Inputs: pitch)),
+            ("body.roll", "rad", "posture sensor: roll (right side up positive)", lens!(Inputs: roll)),
+            ("body.height", "m", "body-height sensor: CoG height above the starting ground level", lens!(Inputs: height)),
+            ("body.x", "m", "laser range finder: CoG x", lens!(Inputs: x)),
+            ("body.y", "m", "laser range finder: CoG y (travel direction)", lens!(Inputs: y)),
+            ("body.yaw", "rad", "laser range finder: yaw", lens!(Inputs: yaw)),
         ];
-        for (name, unit, desc, field) in sensors {
-            t.real(name, move |m: &Controller| *field(&mut m.inputs.clone()))
+        for (name, unit, desc, (get, field)) in sensors {
+            t.real(name, move |m: &Controller| get(&m.inputs))
                 .input()
                 .unit(unit)
                 .description(desc)
@@ -390,7 +392,7 @@ impl Model for Controller {
         }
 
         // Parameters.
-        real_param(&mut t, "control.period", "s", "sample period (10 ms fits the CAN layout into 26 % of 1 Mbit/s; docs/decisions.md)", |p| &mut p.period, positive);
+        real_param(&mut t, "control.period", "s", "sample period (10 ms fits the CAN layout into 26 % of 1 Mbit/s; docs/decisions.md)", lens!(ControllerParams: period), positive);
         t.integer("control.mode", |m: &Controller| m.params.mode)
             .parameter()
             .min(1.0)
@@ -400,15 +402,15 @@ impl Model for Controller {
                 m.params.mode = v;
                 Ok(())
             });
-        real_param(&mut t, "control.rate_filter", "s", "time constant of the low-pass filter on the joint-rate estimate", |p| &mut p.rate_filter, non_negative);
-        real_param(&mut t, "control.current_limit", "A", "motor-driver current limit", |p| &mut p.current_limit, positive);
-        real_param(&mut t, "gait.period", "s", "walking cycle period T", |p| &mut p.gait.period, positive);
-        real_param(&mut t, "gait.stride", "m", "body travel per walking cycle (the paper's '10 cm per step'; docs/decisions.md)", |p| &mut p.gait.stride, non_negative);
-        real_param(&mut t, "gait.swing_height", "m", "height the sole rises in swing", |p| &mut p.gait.swing_height, non_negative);
-        real_param(&mut t, "gait.switch_time", "s", "support-switching interval with all six feet down", |p| &mut p.gait.switch_time, non_negative);
-        real_param(&mut t, "gait.start_time", "s", "time walking starts", |p| &mut p.gait.start_time, non_negative);
-        real_param(&mut t, "gait.neutral_front_angle", "rad", "neutral rotating angle of the front legs (rear: its negative)", |p| &mut p.gait.neutral_front_angle, any);
-        real_param(&mut t, "gait.height_offset", "m", "body-height reference minus the nominal height l_is + l_3 + l_4", |p| &mut p.height_offset, any);
+        real_param(&mut t, "control.rate_filter", "s", "time constant of the low-pass filter on the joint-rate estimate", lens!(ControllerParams: rate_filter), non_negative);
+        real_param(&mut t, "control.current_limit", "A", "motor-driver current limit", lens!(ControllerParams: current_limit), positive);
+        real_param(&mut t, "gait.period", "s", "walking cycle period T", lens!(ControllerParams: gait.period), positive);
+        real_param(&mut t, "gait.stride", "m", "body travel per walking cycle (the paper's '10 cm per step'; docs/decisions.md)", lens!(ControllerParams: gait.stride), non_negative);
+        real_param(&mut t, "gait.swing_height", "m", "height the sole rises in swing", lens!(ControllerParams: gait.swing_height), non_negative);
+        real_param(&mut t, "gait.switch_time", "s", "support-switching interval with all six feet down", lens!(ControllerParams: gait.switch_time), non_negative);
+        real_param(&mut t, "gait.start_time", "s", "time walking starts", lens!(ControllerParams: gait.start_time), non_negative);
+        real_param(&mut t, "gait.neutral_front_angle", "rad", "neutral rotating angle of the front legs (rear: its negative)", lens!(ControllerParams: gait.neutral_front_angle), any);
+        real_param(&mut t, "gait.height_offset", "m", "body-height reference minus the nominal height l_is + l_3 + l_4", lens!(ControllerParams: height_offset), any);
         t.integer("gait.cycles", |m: &Controller| m.params.gait.cycles as i32)
             .parameter()
             .min(0.0)
@@ -417,32 +419,32 @@ impl Model for Controller {
                 m.params.gait.cycles = u32::try_from(v).map_err(|_| ModelError::error(format!("gait.cycles must be ≥ 0, got {v}")))?;
                 Ok(())
             });
-        real_param(&mut t, "geometry.l1", "m", "rotating-link length l_1 (blank in Table 1)", |p| &mut p.geometry.l1, non_negative);
-        real_param(&mut t, "geometry.lis", "m", "knee offset l_is (blank in Table 1)", |p| &mut p.geometry.lis, non_negative);
-        let gains: [(&str, &str, &str, Field<f64>); 6] = [
-            ("pd.kp[1]", "A/rad", "proportional gain K_p1, rotating link (Table 2)", |p| &mut p.pd.kp[0]),
-            ("pd.kp[2]", "A/rad", "proportional gain K_p2, thigh (Table 2)", |p| &mut p.pd.kp[1]),
-            ("pd.kp[3]", "A/rad", "proportional gain K_p3, shank (Table 2)", |p| &mut p.pd.kp[2]),
-            ("pd.kv[1]", "A.s/rad", "velocity gain K_v1, rotating link (Table 2)", |p| &mut p.pd.kv[0]),
-            ("pd.kv[2]", "A.s/rad", "velocity gain K_v2, thigh (Table 2)", |p| &mut p.pd.kv[1]),
-            ("pd.kv[3]", "A.s/rad", "velocity gain K_v3, shank (Table 2)", |p| &mut p.pd.kv[2]),
+        real_param(&mut t, "geometry.l1", "m", "rotating-link length l_1 (blank in Table 1)", lens!(ControllerParams: geometry.l1), non_negative);
+        real_param(&mut t, "geometry.lis", "m", "knee offset l_is (blank in Table 1)", lens!(ControllerParams: geometry.lis), non_negative);
+        let gains: [(&str, &str, &str, Field); 6] = [
+            ("pd.kp[1]", "A/rad", "proportional gain K_p1, rotating link (Table 2)", lens!(ControllerParams: pd.kp[0])),
+            ("pd.kp[2]", "A/rad", "proportional gain K_p2, thigh (Table 2)", lens!(ControllerParams: pd.kp[1])),
+            ("pd.kp[3]", "A/rad", "proportional gain K_p3, shank (Table 2)", lens!(ControllerParams: pd.kp[2])),
+            ("pd.kv[1]", "A.s/rad", "velocity gain K_v1, rotating link (Table 2)", lens!(ControllerParams: pd.kv[0])),
+            ("pd.kv[2]", "A.s/rad", "velocity gain K_v2, thigh (Table 2)", lens!(ControllerParams: pd.kv[1])),
+            ("pd.kv[3]", "A.s/rad", "velocity gain K_v3, shank (Table 2)", lens!(ControllerParams: pd.kv[2])),
         ];
         for (name, unit, desc, field) in gains {
             real_param(&mut t, name, unit, desc, field, non_negative);
         }
-        real_param(&mut t, "pd.case_a_scale", "1", "factor on K_p1, K_v1 of legs II, IV, VI (Case A: 0.5)", |p| &mut p.pd.case_a_scale, non_negative);
-        let design: [(&str, &str, &str, Field<f64>); 11] = [
-            ("posture.Ke", "N/m", "imaginary spring K_e of Eq. (3) (Table 2)", |p| &mut p.design.ke),
-            ("posture.Ce", "N.s/m", "imaginary damper C_e of Eq. (3) (Table 2)", |p| &mut p.design.ce),
-            ("posture.J", "kg.m2", "thigh drive inertia J of Eq. (5) (Table 2)", |p| &mut p.design.j),
-            ("posture.c", "N.m.s/rad", "thigh drive damping c of Eq. (5) (Table 2)", |p| &mut p.design.c),
-            ("posture.Kt", "N.m/A", "torque constant K_t of Eq. (5) (Table 2: 6.92; Sec. 5 also uses 1)", |p| &mut p.design.kt),
-            ("posture.q", "1", "posture LQI weight on the integrated errors, Eq. (14) (Table 2: 1e3)", |p| &mut p.design.posture_q),
-            ("posture.r", "1", "posture LQI weight on the inputs, Eq. (14) (Table 2: 1)", |p| &mut p.design.posture_r),
-            ("walking.q", "1", "walking LQI weight on the integrated errors, Eq. (14) (Table 2: 1e2)", |p| &mut p.design.walking_q),
-            ("walking.r", "1", "walking LQI weight on the inputs, Eq. (14) (Table 2: 1)", |p| &mut p.design.walking_r),
-            ("correction.Kc1", "1", "reference-correction gain K_c1 of Fig. 13 (Table 2)", |p| &mut p.design.kc1),
-            ("correction.Kc3", "1", "reference-correction gain K_c3 of Fig. 13 (Table 2)", |p| &mut p.design.kc3),
+        real_param(&mut t, "pd.case_a_scale", "1", "factor on K_p1, K_v1 of legs II, IV, VI (Case A: 0.5)", lens!(ControllerParams: pd.case_a_scale), non_negative);
+        let design: [(&str, &str, &str, Field); 11] = [
+            ("posture.Ke", "N/m", "imaginary spring K_e of Eq. (3) (Table 2)", lens!(ControllerParams: design.ke)),
+            ("posture.Ce", "N.s/m", "imaginary damper C_e of Eq. (3) (Table 2)", lens!(ControllerParams: design.ce)),
+            ("posture.J", "kg.m2", "thigh drive inertia J of Eq. (5) (Table 2)", lens!(ControllerParams: design.j)),
+            ("posture.c", "N.m.s/rad", "thigh drive damping c of Eq. (5) (Table 2)", lens!(ControllerParams: design.c)),
+            ("posture.Kt", "N.m/A", "torque constant K_t of Eq. (5) (Table 2: 6.92; Sec. 5 also uses 1)", lens!(ControllerParams: design.kt)),
+            ("posture.q", "1", "posture LQI weight on the integrated errors, Eq. (14) (Table 2: 1e3)", lens!(ControllerParams: design.posture_q)),
+            ("posture.r", "1", "posture LQI weight on the inputs, Eq. (14) (Table 2: 1)", lens!(ControllerParams: design.posture_r)),
+            ("walking.q", "1", "walking LQI weight on the integrated errors, Eq. (14) (Table 2: 1e2)", lens!(ControllerParams: design.walking_q)),
+            ("walking.r", "1", "walking LQI weight on the inputs, Eq. (14) (Table 2: 1)", lens!(ControllerParams: design.walking_r)),
+            ("correction.Kc1", "1", "reference-correction gain K_c1 of Fig. 13 (Table 2)", lens!(ControllerParams: design.kc1)),
+            ("correction.Kc3", "1", "reference-correction gain K_c3 of Fig. 13 (Table 2)", lens!(ControllerParams: design.kc3)),
         ];
         for (name, unit, desc, field) in design {
             real_param(&mut t, name, unit, desc, field, positive);

@@ -8,7 +8,7 @@ pub mod actuator;
 pub mod physics;
 pub mod terrain;
 
-use fmi2_export::{DefaultExperiment, Environment, Log, Model, ModelError, ModelInfo, ModelResult, VariableTable};
+use fmi2_export::{DefaultExperiment, Lens, lens, Environment, Log, Model, ModelError, ModelInfo, ModelResult, VariableTable};
 use hexapod_model::gait::{BodyPose, GaitParams, neutral_angles};
 use hexapod_model::params::{ACTUATORS, Geometry, JOINT_LIMITS, JOINT_NAMES, JOINTS, LEGS};
 use nalgebra::Vector3;
@@ -160,6 +160,9 @@ impl Plant {
     }
 }
 
+
+
+
 /// A setter of a fixed parameter with a positivity check.
 fn positive(name: &'static str, v: f64) -> ModelResult<f64> {
     if v > 0.0 { Ok(v) } else { Err(ModelError::error(format!("{name} must be > 0, got {v}"))) }
@@ -302,14 +305,14 @@ impl Model for Plant {
                 m.params.bump_enabled = v;
                 Ok(())
             });
-        let bump: [(&str, &str, fn(&mut Bump) -> &mut f64); 4] = [
-            ("terrain.bump.height", "bump height (paper: 0.05)", |b| &mut b.height),
-            ("terrain.bump.start_y", "y of the bump's leading edge", |b| &mut b.start_y),
-            ("terrain.bump.length", "bump extent along y", |b| &mut b.length),
-            ("terrain.bump.width", "bump extent along x, centred on x = 0", |b| &mut b.width),
+        let bump: [(&str, &str, Lens<Bump>); 4] = [
+            ("terrain.bump.height", "bump height (paper: 0.05)", lens!(Bump: height)),
+            ("terrain.bump.start_y", "y of the bump's leading edge", lens!(Bump: start_y)),
+            ("terrain.bump.length", "bump extent along y", lens!(Bump: length)),
+            ("terrain.bump.width", "bump extent along x, centred on x = 0", lens!(Bump: width)),
         ];
-        for (name, desc, field) in bump {
-            t.real(name, move |m: &Plant| *field(&mut m.params.bump.clone()))
+        for (name, desc, (get, field)) in bump {
+            t.real(name, move |m: &Plant| get(&m.params.bump))
                 .parameter()
                 .unit("m")
                 .description(desc)
@@ -318,12 +321,12 @@ impl Model for Plant {
                     Ok(())
                 });
         }
-        let geometry: [(&str, &str, fn(&mut Geometry) -> &mut f64); 2] = [
-            ("geometry.l1", "rotating-link length l_1 (blank in Table 1)", |g| &mut g.l1),
-            ("geometry.lis", "knee offset l_is (blank in Table 1)", |g| &mut g.lis),
+        let geometry: [(&str, &str, Lens<Geometry>); 2] = [
+            ("geometry.l1", "rotating-link length l_1 (blank in Table 1)", lens!(Geometry: l1)),
+            ("geometry.lis", "knee offset l_is (blank in Table 1)", lens!(Geometry: lis)),
         ];
-        for (name, desc, field) in geometry {
-            t.real(name, move |m: &Plant| *field(&mut m.params.geometry.clone()))
+        for (name, desc, (get, field)) in geometry {
+            t.real(name, move |m: &Plant| get(&m.params.geometry))
                 .parameter()
                 .unit("m")
                 .min(0.0)
@@ -333,13 +336,13 @@ impl Model for Plant {
                     Ok(())
                 });
         }
-        let initial: [(&str, &str, &str, fn(&mut InitialPose) -> &mut f64); 3] = [
-            ("initial.x", "m", "initial CoG x", |p| &mut p.x),
-            ("initial.y", "m", "initial CoG y", |p| &mut p.y),
-            ("initial.yaw", "rad", "initial yaw", |p| &mut p.yaw),
+        let initial: [(&str, &str, &str, Lens<InitialPose>); 3] = [
+            ("initial.x", "m", "initial CoG x", lens!(InitialPose: x)),
+            ("initial.y", "m", "initial CoG y", lens!(InitialPose: y)),
+            ("initial.yaw", "rad", "initial yaw", lens!(InitialPose: yaw)),
         ];
-        for (name, unit, desc, field) in initial {
-            t.real(name, move |m: &Plant| *field(&mut m.params.initial.clone()))
+        for (name, unit, desc, (get, field)) in initial {
+            t.real(name, move |m: &Plant| get(&m.params.initial))
                 .parameter()
                 .unit(unit)
                 .description(desc)
