@@ -85,8 +85,9 @@ def plot_result(
     fig, axes = plt.subplots(3, 2, figsize=(12, 10), sharex=True, constrained_layout=True)
     for ax, (panel_title, measured, reference, ylabel) in zip(axes.flat, BODY_DOF):
         _panel(ax, data, time, panel_title, measured, reference, ylabel, "plant", "reference")
-    for ax in axes.flat:
-        ax.label_outer()
+    # Each panel keeps its own y scale and labels; only the bottom row names the time axis.
+    for ax in axes[:-1].flat:
+        ax.set_xlabel("")
     fig.suptitle(f"{title}: body 6-DoF")
     path = out_dir / "body_6dof.png"
     fig.savefig(path, dpi=100)
