@@ -22,8 +22,10 @@ from pathlib import Path
 
 from .errors import ConfigError, CosimError, HexapodCosimError
 
-DEFAULT_PLANT = Path("build/fmu/HexapodPlant.fmu")
-DEFAULT_CONTROLLER = Path("build/fmu/HexapodController.fmu")
+from .scenario import DEFAULT_FMUS
+
+DEFAULT_PLANT = DEFAULT_FMUS["plant"]
+DEFAULT_CONTROLLER = DEFAULT_FMUS["controller"]
 
 EXIT_FAILED = 1
 EXIT_BAD_INPUT = 2
@@ -85,38 +87,17 @@ def build_parser() -> argparse.ArgumentParser:
 
 def _cmd_run(args) -> int:
     from .master import run_cosimulation
-    from .scenario import load_scenario
+    from .scenario import load_scenario, resolve_fmus, scenario_parameters
 
     scenario = load_scenario(args.scenario) if args.scenario else None
-    fmus = {
-        "plant": args.plant or (scenario and scenario.fmus.get("plant")) or DEFAULT_PLANT,
-        "controller": args.controller or (scenario and scenario.fmus.get("controller")) or DEFAULT_CONTROLLER,
-    }
-    if scenario is not None:
-        unknown = set(scenario.fmus) - set(fmus)
-        if unknown:
-            raise ConfigError(f"scenario {scenario.path}: unknown FMU role(s) {', '.join(sorted(unknown))}")
-    for role, path in fmus.items():
-        if not Path(path).is_file():
-            raise ConfigError(
-                f"{role} FMU not found: {path} (build the FMUs first: cargo xtask fmus)"
-            )
+    fmus = resolve_fmus(scenario, {"plant": args.plant, "controller": args.controller})
     stop = args.stop if args.stop is not None else (scenario.stop if scenario else None)
     if stop is None:
         raise ConfigError("no stop time: give --stop SECONDS or --scenario NAME")
     start = args.start if args.start is not None else (scenario.start if scenario else 0.0)
     step = args.step if args.step is not None else (scenario.step if scenario else None)
     connections = args.connections or (scenario.connections if scenario else None)
-
-    parameters: dict = {}
-    if scenario is not None:
-        for role, values in scenario.parameters.items():
-            if role not in fmus:
-                raise ConfigError(f"scenario {scenario.path}: [parameters.{role}] names no FMU role")
-            for name, value in values.items():
-                parameters[f"{role}.{name}"] = value
-    for name, value in args.sets:
-        parameters[name] = value
+    parameters = scenario_parameters(scenario, args.sets)
     quantize = dict(scenario.quantize) if scenario else {}
     quantize.update(dict(args.quantize))
 

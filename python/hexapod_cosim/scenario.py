@@ -25,6 +25,11 @@ Format (every key is optional except ``stop``)::
     [quantize]             # quantisation of exchanged values, see hexapod_cosim.quantize
     "plant.body.pitch" = 0.001
 
+The bump (Sec. 5.2) exists on both FMUs: the plant has the box, the controller raises its height
+reference while the CoG is over it. A scenario that enables ``terrain.bump.enabled`` on either FMU
+must give ``terrain.bump.enabled``, ``.height``, ``.start_y`` and ``.length`` the same values on
+both (:func:`check_bump_consistency`); ``terrain.bump.width`` is the plant's alone.
+
 Variable names contain dots, so quote them (``"gait.cycles" = 4``); unquoted dotted keys
 (``gait.cycles = 4``) are TOML sub-tables and are joined back with dots, which gives the same
 name. Names with brackets (``"leg[1].thigh.current"``) must be quoted.
@@ -34,7 +39,7 @@ from __future__ import annotations
 
 import math
 import tomllib
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -126,6 +131,9 @@ def parse_scenario(data: Mapping[str, Any], name: str, path: Path | None = None)
         else:
             quantize_flat[key] = value
 
+    nested = {role: _flatten(values) for role, values in parameters.items()}
+    check_bump_consistency(nested, where)
+
     return Scenario(
         name=name,
         stop=stop,
@@ -135,9 +143,58 @@ def parse_scenario(data: Mapping[str, Any], name: str, path: Path | None = None)
         path=path,
         connections=connections,
         fmus={role: Path(p) for role, p in fmus.items()},
-        parameters={role: _flatten(values) for role, values in parameters.items()},
+        parameters=nested,
         quantize=quantize_flat,
     )
+
+
+#: Bump parameters that the plant and the controller must agree on (both FMUs have them).
+BUMP_SHARED = ("terrain.bump.enabled", "terrain.bump.height", "terrain.bump.start_y", "terrain.bump.length")
+_BUMP_ROLES = ("plant", "controller")
+
+
+def _normal(value: Any) -> Any:
+    """A parameter value (Python or command-line text) in a comparable form."""
+    if isinstance(value, bool):
+        return value
+    if isinstance(value, str):
+        text = value.strip().lower()
+        if text in ("true", "false"):
+            return text == "true"
+        try:
+            return float(text)
+        except ValueError:
+            return text
+    if isinstance(value, (int, float)):
+        return float(value)
+    return value
+
+
+def check_bump_consistency(parameters: Mapping[str, Mapping[str, Any]], where: str = "parameters") -> None:
+    """Refuse a bump that the plant and the controller would see differently.
+
+    ``parameters``: role -> name -> value. When ``terrain.bump.enabled`` is true on the plant or
+    the controller, every name of :data:`BUMP_SHARED` set on one of them must be set to the same
+    value on the other (``enabled`` itself must be set on both). When the bump is off, names set on
+    both must still agree. Raises :class:`ConfigError`.
+    """
+    plant = parameters.get("plant", {}) or {}
+    controller = parameters.get("controller", {}) or {}
+    enabled = any(_normal(p.get("terrain.bump.enabled", False)) is True for p in (plant, controller))
+    for name in BUMP_SHARED:
+        in_plant, in_controller = name in plant, name in controller
+        if in_plant and in_controller:
+            if _normal(plant[name]) != _normal(controller[name]):
+                raise ConfigError(
+                    f"{where}: '{name}' differs between the plant ({plant[name]!r}) and the "
+                    f"controller ({controller[name]!r}); the bump must be the same on both FMUs"
+                )
+        elif enabled and (in_plant or in_controller):
+            have, lack = ("plant", "controller") if in_plant else ("controller", "plant")
+            raise ConfigError(
+                f"{where}: the bump is enabled and '{name}' is set on the {have} but not on the "
+                f"{lack}; set it to the same value on both FMUs"
+            )
 
 
 def _flatten_specs(table: Mapping[str, Any], prefix: str) -> dict[str, Any]:
@@ -176,3 +233,90 @@ def load_scenario(name: str, search_dirs: list[Path] | None = None) -> Scenario:
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
         raise ConfigError(f"scenario {path} is not valid TOML: {exc}") from None
     return parse_scenario(data, path.stem, path)
+
+
+#: The FMU files of each role when neither the caller nor the scenario names them (relative to
+#: the current directory, i.e. the repository root for ``make`` and the command line).
+DEFAULT_FMUS = {
+    "plant": Path("build/fmu/HexapodPlant.fmu"),
+    "controller": Path("build/fmu/HexapodController.fmu"),
+}
+
+
+def scenario_parameters(
+    scenario: Scenario | None, overrides: Iterable[tuple[str, Any]] | Mapping[str, Any] = ()
+) -> dict[str, Any]:
+    """The flat ``{"role.name": value}`` parameters of a scenario, then ``overrides`` (pairs or a
+    mapping of ``"role.name"`` -> value, e.g. from ``--set``) on top. When a scenario is given, the
+    merged set is checked again with :func:`check_bump_consistency`."""
+    flat: dict[str, Any] = {}
+    if scenario is not None:
+        for role, values in scenario.parameters.items():
+            for name, value in values.items():
+                flat[f"{role}.{name}"] = value
+    items = overrides.items() if isinstance(overrides, Mapping) else overrides
+    for name, value in items:
+        flat[name] = value
+    if scenario is not None:
+        nested: dict[str, dict[str, Any]] = {}
+        for key, value in flat.items():
+            role, _, name = key.partition(".")
+            nested.setdefault(role, {})[name] = value
+        check_bump_consistency(nested, f"scenario {scenario.path or scenario.name} with overrides")
+    return flat
+
+
+def resolve_fmus(
+    scenario: Scenario | None, fmus: Mapping[str, str | Path | None] | None = None
+) -> dict[str, Path]:
+    """role -> FMU path: ``fmus`` (entries that are not None), else the scenario's ``[fmus]``,
+    else :data:`DEFAULT_FMUS`. Raises :class:`ConfigError` for an unknown role or a missing file."""
+    given = {role: Path(p) for role, p in (fmus or {}).items() if p is not None}
+    resolved: dict[str, Path] = {}
+    for role, default in DEFAULT_FMUS.items():
+        resolved[role] = given.get(role) or (scenario.fmus.get(role) if scenario else None) or default
+    if scenario is not None:
+        unknown = set(scenario.fmus) - set(resolved)
+        if unknown:
+            raise ConfigError(f"scenario {scenario.path}: unknown FMU role(s) {', '.join(sorted(unknown))}")
+        for role in scenario.parameters:
+            if role not in resolved:
+                raise ConfigError(f"scenario {scenario.path}: [parameters.{role}] names no FMU role")
+    for role, path in resolved.items():
+        if not path.is_file():
+            raise ConfigError(f"{role} FMU not found: {path} (build the FMUs first: cargo xtask fmus)")
+    return resolved
+
+
+def run_scenario(
+    scenario: Scenario | str,
+    fmus: Mapping[str, str | Path | None] | None = None,
+    overrides: Iterable[tuple[str, Any]] | Mapping[str, Any] = (),
+    output: str | Path | None = None,
+    progress: bool | None = False,
+    stop: float | None = None,
+    step: float | None = None,
+):
+    """Run a scenario (a :class:`Scenario` or a name for :func:`load_scenario`) through
+    :func:`~hexapod_cosim.master.run_cosimulation` and return its
+    :class:`~hexapod_cosim.master.CosimResult`.
+
+    ``fmus``: role -> FMU file, overriding the scenario's; ``overrides``: ``"role.name"`` ->
+    value on top of the scenario's parameters; ``stop``/``step`` override the scenario's times;
+    ``output``: also write the CSV there.
+    """
+    from .master import run_cosimulation
+
+    if isinstance(scenario, str):
+        scenario = load_scenario(scenario)
+    return run_cosimulation(
+        resolve_fmus(scenario, fmus),
+        stop_time=scenario.stop if stop is None else stop,
+        step=scenario.step if step is None else step,
+        start_time=scenario.start,
+        parameters=scenario_parameters(scenario, overrides),
+        connections=scenario.connections,
+        quantize=dict(scenario.quantize),
+        progress=progress,
+        output=output,
+    )
