@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="HexapodController"
-  guid="{b68416ca-8dad-875a-9638-79cbf106bfaf}"
+  guid="{06093f22-df36-8c66-a16b-0fbc5ff22957}"
   description="Controller of the six-legged robot: tripod gait (Sec. 3), PD joint control (Eq. 22); posture and walking-directional LQI (Sec. 4) in later modes"
   author="hexapod-fmu developers"
   version="0.1.0"
@@ -1138,7 +1138,7 @@
     <ScalarVariable
       name="control.mode"
       valueReference="117"
-      description="1 = gait + PD only; 2 = posture control; 3 = 6-DoF control (2 and 3: not implemented yet)"
+      description="1 = gait + PD only; 2 = gait + PD + posture control; 3 = 6-DoF control (posture + walking-directional)"
       causality="parameter"
       variability="fixed">
       <Integer min="1" max="3" start="1"/>
@@ -1235,179 +1235,224 @@
     </ScalarVariable>
     <!-- index 129 -->
     <ScalarVariable
-      name="geometry.l1"
+      name="terrain.bump.enabled"
       valueReference="128"
+      description="the robot&apos;s map has a bump (set as on the plant)"
+      causality="parameter"
+      variability="fixed">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <!-- index 130 -->
+    <ScalarVariable
+      name="terrain.bump.start_y"
+      valueReference="129"
+      description="y of the bump&apos;s leading edge (as on the plant)"
+      causality="parameter"
+      variability="fixed">
+      <Real unit="m" start="0.425"/>
+    </ScalarVariable>
+    <!-- index 131 -->
+    <ScalarVariable
+      name="terrain.bump.length"
+      valueReference="130"
+      description="bump extent along y (as on the plant)"
+      causality="parameter"
+      variability="fixed">
+      <Real unit="m" start="0.7"/>
+    </ScalarVariable>
+    <!-- index 132 -->
+    <ScalarVariable
+      name="gait.bump_height_offset"
+      valueReference="131"
+      description="added to the height reference while the CoG is over the bump (Sec. 5.2: 0.04)"
+      causality="parameter"
+      variability="fixed">
+      <Real unit="m" start="0.04"/>
+    </ScalarVariable>
+    <!-- index 133 -->
+    <ScalarVariable
+      name="gait.touchdown_force"
+      valueReference="132"
+      description="foot force above which a swing leg stops moving down"
+      causality="parameter"
+      variability="fixed">
+      <Real unit="N" start="20.0"/>
+    </ScalarVariable>
+    <!-- index 134 -->
+    <ScalarVariable
+      name="geometry.l1"
+      valueReference="133"
       description="rotating-link length l_1 (blank in Table 1)"
       causality="parameter"
       variability="fixed">
       <Real unit="m" start="0.082"/>
     </ScalarVariable>
-    <!-- index 130 -->
+    <!-- index 135 -->
     <ScalarVariable
       name="geometry.lis"
-      valueReference="129"
+      valueReference="134"
       description="knee offset l_is (blank in Table 1)"
       causality="parameter"
       variability="fixed">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
-    <!-- index 131 -->
+    <!-- index 136 -->
     <ScalarVariable
       name="pd.kp[1]"
-      valueReference="130"
+      valueReference="135"
       description="proportional gain K_p1, rotating link (Table 2)"
       causality="parameter"
       variability="fixed">
       <Real unit="A/rad" start="26.7"/>
     </ScalarVariable>
-    <!-- index 132 -->
+    <!-- index 137 -->
     <ScalarVariable
       name="pd.kp[2]"
-      valueReference="131"
+      valueReference="136"
       description="proportional gain K_p2, thigh (Table 2)"
       causality="parameter"
       variability="fixed">
       <Real unit="A/rad" start="33.3"/>
     </ScalarVariable>
-    <!-- index 133 -->
+    <!-- index 138 -->
     <ScalarVariable
       name="pd.kp[3]"
-      valueReference="132"
+      valueReference="137"
       description="proportional gain K_p3, shank (Table 2)"
       causality="parameter"
       variability="fixed">
       <Real unit="A/rad" start="42.5"/>
     </ScalarVariable>
-    <!-- index 134 -->
+    <!-- index 139 -->
     <ScalarVariable
       name="pd.kv[1]"
-      valueReference="133"
+      valueReference="138"
       description="velocity gain K_v1, rotating link (Table 2)"
       causality="parameter"
       variability="fixed">
       <Real unit="A.s/rad" start="0.267"/>
     </ScalarVariable>
-    <!-- index 135 -->
+    <!-- index 140 -->
     <ScalarVariable
       name="pd.kv[2]"
-      valueReference="134"
+      valueReference="139"
       description="velocity gain K_v2, thigh (Table 2)"
       causality="parameter"
       variability="fixed">
       <Real unit="A.s/rad" start="0.333"/>
     </ScalarVariable>
-    <!-- index 136 -->
+    <!-- index 141 -->
     <ScalarVariable
       name="pd.kv[3]"
-      valueReference="135"
+      valueReference="140"
       description="velocity gain K_v3, shank (Table 2)"
       causality="parameter"
       variability="fixed">
       <Real unit="A.s/rad" start="0.425"/>
     </ScalarVariable>
-    <!-- index 137 -->
+    <!-- index 142 -->
     <ScalarVariable
       name="pd.case_a_scale"
-      valueReference="136"
+      valueReference="141"
       description="factor on K_p1, K_v1 of legs II, IV, VI (Case A: 0.5)"
       causality="parameter"
       variability="fixed">
       <Real unit="1" start="1.0"/>
     </ScalarVariable>
-    <!-- index 138 -->
+    <!-- index 143 -->
     <ScalarVariable
       name="posture.Ke"
-      valueReference="137"
+      valueReference="142"
       description="imaginary spring K_e of Eq. (3) (Table 2)"
       causality="parameter"
       variability="fixed">
       <Real unit="N/m" start="1000.0"/>
     </ScalarVariable>
-    <!-- index 139 -->
+    <!-- index 144 -->
     <ScalarVariable
       name="posture.Ce"
-      valueReference="138"
+      valueReference="143"
       description="imaginary damper C_e of Eq. (3) (Table 2)"
       causality="parameter"
       variability="fixed">
       <Real unit="N.s/m" start="100.0"/>
     </ScalarVariable>
-    <!-- index 140 -->
+    <!-- index 145 -->
     <ScalarVariable
       name="posture.J"
-      valueReference="139"
+      valueReference="144"
       description="thigh drive inertia J of Eq. (5) (Table 2)"
       causality="parameter"
       variability="fixed">
       <Real unit="kg.m2" start="8.34"/>
     </ScalarVariable>
-    <!-- index 141 -->
+    <!-- index 146 -->
     <ScalarVariable
       name="posture.c"
-      valueReference="140"
+      valueReference="145"
       description="thigh drive damping c of Eq. (5) (Table 2)"
       causality="parameter"
       variability="fixed">
       <Real unit="N.m.s/rad" start="66.2"/>
     </ScalarVariable>
-    <!-- index 142 -->
+    <!-- index 147 -->
     <ScalarVariable
       name="posture.Kt"
-      valueReference="141"
+      valueReference="146"
       description="torque constant K_t of Eq. (5) (Table 2: 6.92; Sec. 5 also uses 1)"
       causality="parameter"
       variability="fixed">
       <Real unit="N.m/A" start="6.92"/>
     </ScalarVariable>
-    <!-- index 143 -->
+    <!-- index 148 -->
     <ScalarVariable
       name="posture.q"
-      valueReference="142"
+      valueReference="147"
       description="posture LQI weight on the integrated errors, Eq. (14) (Table 2: 1e3)"
       causality="parameter"
       variability="fixed">
       <Real unit="1" start="1000.0"/>
     </ScalarVariable>
-    <!-- index 144 -->
+    <!-- index 149 -->
     <ScalarVariable
       name="posture.r"
-      valueReference="143"
+      valueReference="148"
       description="posture LQI weight on the inputs, Eq. (14) (Table 2: 1)"
       causality="parameter"
       variability="fixed">
       <Real unit="1" start="1.0"/>
     </ScalarVariable>
-    <!-- index 145 -->
+    <!-- index 150 -->
     <ScalarVariable
       name="walking.q"
-      valueReference="144"
+      valueReference="149"
       description="walking LQI weight on the integrated errors, Eq. (14) (Table 2: 1e2)"
       causality="parameter"
       variability="fixed">
       <Real unit="1" start="100.0"/>
     </ScalarVariable>
-    <!-- index 146 -->
+    <!-- index 151 -->
     <ScalarVariable
       name="walking.r"
-      valueReference="145"
+      valueReference="150"
       description="walking LQI weight on the inputs, Eq. (14) (Table 2: 1)"
       causality="parameter"
       variability="fixed">
       <Real unit="1" start="1.0"/>
     </ScalarVariable>
-    <!-- index 147 -->
+    <!-- index 152 -->
     <ScalarVariable
       name="correction.Kc1"
-      valueReference="146"
+      valueReference="151"
       description="reference-correction gain K_c1 of Fig. 13 (Table 2)"
       causality="parameter"
       variability="fixed">
       <Real unit="1" start="0.035"/>
     </ScalarVariable>
-    <!-- index 148 -->
+    <!-- index 153 -->
     <ScalarVariable
       name="correction.Kc3"
-      valueReference="147"
+      valueReference="152"
       description="reference-correction gain K_c3 of Fig. 13 (Table 2)"
       causality="parameter"
       variability="fixed">

@@ -1,8 +1,10 @@
 //! HexapodController: the paper's controller as an FMI model.
 //!
-//! This version runs the tripod gait of Sec. 3 and the PD joint control of Eq. (22)
-//! (mode 1). Posture control (mode 2) and 6-DoF control (mode 3) come with the posture and
-//! walking-directional LQI; until then selecting them is refused at initialisation.
+//! Mode 1 runs the tripod gait of Sec. 3 and the PD joint control of Eq. (22); mode 2 adds the
+//! posture LQI (Sec. 4.1, 4.3: thigh currents i_ai2 of the support legs); mode 3 adds the
+//! walking-directional LQI and its reference corrections (Sec. 4.2, 4.3, Fig. 13).
+//! On a bump (Sec. 5.2) the height reference rises while the CoG is over it, and a swing leg
+//! whose foot force exceeds a threshold stops its downward motion.
 //!
 //! Timing: the controller samples its inputs every `control.period` seconds, at the sample
 //! times that fall in a communication step [t, t + h), using the inputs set for that step.
@@ -10,13 +12,18 @@
 //! that exchanges values between steps applies them during [t + h, t + 2h): a one-period
 //! computation delay, as on the robot's digital controller.
 
+pub mod design;
+pub mod feedback;
+pub mod lqr;
 pub mod pd;
 pub mod rate;
 
 use fmi2_export::{DefaultExperiment, Lens, lens, Environment, Log, Model, ModelError, ModelInfo, ModelResult, VariableTable};
-use hexapod_model::gait::{Gait, GaitParams, neutral_angles, tripod_of};
+use hexapod_model::gait::{Gait, GaitParams, neutral_angles};
 use hexapod_model::params::{Geometry, JOINT_NAMES, JOINTS, KP, KV, LEGS};
 
+use feedback::{Feedback, References};
+use hexapod_model::gait::{lift_profile, travel_profile};
 use pd::PdGains;
 use rate::RateEstimator;
 
@@ -98,6 +105,26 @@ pub struct ControllerParams {
     pub rate_filter: f64,
     /// Current limit of the motor drivers, A.
     pub current_limit: f64,
+    /// The bump the scenario puts on the ground (Sec. 5.2), as the robot's map knows it.
+    pub bump: BumpMap,
+    /// Added to the height reference while the CoG is over the bump, m (Sec. 5.2: 0.04).
+    pub bump_height_offset: f64,
+    /// Foot force above which a swing leg stops moving down, N (Sec. 5.2).
+    pub touchdown_force: f64,
+}
+
+/// Where the bump is: its leading edge and length along y (m).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BumpMap {
+    pub enabled: bool,
+    pub start_y: f64,
+    pub length: f64,
+}
+
+impl BumpMap {
+    fn under(&self, y: f64) -> bool {
+        self.enabled && y >= self.start_y && y <= self.start_y + self.length
+    }
 }
 
 impl Default for ControllerParams {
@@ -112,6 +139,9 @@ impl Default for ControllerParams {
             design: DesignParams::default(),
             rate_filter: 0.02,
             current_limit: 10.0,
+            bump: BumpMap { enabled: false, start_y: 0.425, length: 0.7 },
+            bump_height_offset: 0.04,
+            touchdown_force: 20.0,
         }
     }
 }
@@ -191,7 +221,19 @@ pub struct Controller {
     pub inputs: Inputs,
     pub out: Outputs,
     gait: Option<Gait>,
-    rates: RateEstimator,
+    feedback: Option<Feedback>,
+    rates: RateEstimator<{ LEGS * JOINTS }>,
+    /// Per leg: the sole height the current or last support stands on (world z, m), and
+    /// the height at which a swing was stopped by ground contact.
+    foothold_z: [f64; LEGS],
+    stopped_z: [Option<f64>; LEGS],
+    was_swinging: [bool; LEGS],
+    /// Reference corrections of Fig. 13 (rotating, shank), rad, held per leg; a swinging
+    /// leg's corrections fade out over its swing.
+    correction: [[f64; 2]; LEGS],
+    correction_at_liftoff: [[f64; 2]; LEGS],
+    /// Whether inverse kinematics had to clamp a target (reported once).
+    ik_clamp_reported: bool,
     /// Time of the next sample, s.
     next_sample: f64,
 }
@@ -203,33 +245,112 @@ impl Controller {
             inputs: Inputs::default(),
             out: Outputs::default(),
             gait: None,
+            feedback: None,
             rates: RateEstimator::default(),
+            foothold_z: [0.0; LEGS],
+            stopped_z: [None; LEGS],
+            was_swinging: [false; LEGS],
+            correction: [[0.0; 2]; LEGS],
+            correction_at_liftoff: [[0.0; 2]; LEGS],
+            ik_clamp_reported: false,
             next_sample: 0.0,
         }
     }
 
+    /// The designs the controller runs with (after initialisation).
+    pub fn designs(&self) -> Option<&design::Designs> {
+        self.feedback.as_ref().map(|f| f.designs())
+    }
+
     /// One control sample at time t (s), from the current inputs.
-    fn sample(&mut self, t: f64) {
+    fn sample(&mut self, t: f64, log: &mut Log) {
         let Some(gait) = self.gait.as_ref() else { return };
         let p = &self.params;
-        let state = gait.state(t);
-        let q_ref = gait.joint_references(&state);
-        // Reference rates: central difference of the reference over one period.
+        let mut state = gait.state(t);
+        // Sec. 5.2: the height reference rises while the CoG is over the bump.
+        let over_bump = p.bump.under(self.inputs.y);
+        let offset = if over_bump { p.bump_height_offset } else { 0.0 };
+        state.body.z += offset;
+        // Swing legs stop moving down on contact; support legs stand where they landed.
+        for leg in 0..LEGS {
+            if state.swinging[leg] {
+                let s = state.swing_progress[leg];
+                let from = self.foothold_z[leg];
+                let planned = from * (1.0 - travel_profile(s)) + p.gait.swing_height * lift_profile(s);
+                if self.stopped_z[leg].is_none() && s > 0.5 && self.inputs.foot_force[leg] > p.touchdown_force {
+                    self.stopped_z[leg] = Some(planned);
+                }
+                state.feet_world[leg].z = self.stopped_z[leg].unwrap_or(planned);
+            } else {
+                if self.was_swinging[leg] {
+                    self.foothold_z[leg] = self.stopped_z[leg].take().unwrap_or(0.0);
+                }
+                state.feet_world[leg].z = self.foothold_z[leg];
+            }
+        }
+        let (mut q_ref, clamped) = gait.joint_references_for(&state.body, &state.feet_world);
+        if clamped && !self.ik_clamp_reported {
+            log.warning(format!("t = {t} s: a sole target was out of reach; the leg stretches towards it"));
+            self.ik_clamp_reported = true;
+        }
+        // Reference rates: central difference of the planned reference over one period.
         let half = 0.5 * p.period;
-        let q_ahead = gait.joint_references(&gait.state(t + half));
-        let q_behind = gait.joint_references(&gait.state((t - half).max(0.0)));
+        let lifted = |t: f64| {
+            let mut st = gait.state(t);
+            st.body.z += offset;
+            gait.joint_references_for(&st.body, &st.feet_world).0
+        };
+        let (q_ahead, q_behind) = (lifted(t + half), lifted((t - half).max(0.0)));
         let span = if t - half < 0.0 { t + half } else { p.period };
-        let rate_est = self.rates.update(&self.inputs.angle, p.period, p.rate_filter);
+        let angles: [f64; LEGS * JOINTS] = std::array::from_fn(|k| self.inputs.angle[k / JOINTS][k % JOINTS]);
+        let flat = self.rates.update(&angles, p.period, p.rate_filter);
+        let rate_est: [[f64; JOINTS]; LEGS] = std::array::from_fn(|l| std::array::from_fn(|j| flat[l * JOINTS + j]));
+
+        // Feedback of modes 2 and 3 for the support set.
+        let set = state.support_set;
+        let mode = Mode::from_int(p.mode).unwrap_or(Mode::Pd);
+        let (ahead, behind) = (gait.body_reference(t + half), gait.body_reference((t - half).max(0.0)));
+        let refs = References {
+            posture: [state.body.z - p.geometry.nominal_height(), state.body.pitch, state.body.roll],
+            walking: [state.body.x, state.body.y, state.body.yaw],
+            walking_rates: [(ahead.x - behind.x) / span, (ahead.y - behind.y) / span, (ahead.yaw - behind.yaw) / span],
+        };
+        let cmd = match (mode, self.feedback.as_mut()) {
+            (Mode::Pd, _) | (_, None) => feedback::Command::default(),
+            (m, Some(fb)) => fb.update(set, m == Mode::SixDof, &self.inputs, &rate_est, &refs, p.period, p.rate_filter),
+        };
+        for leg in 0..LEGS {
+            let support = hexapod_model::gait::tripod_of(leg) == set && !state.swinging[leg];
+            if support {
+                self.correction[leg] = [cmd.rotating_correction[leg], cmd.shank_correction[leg]];
+            } else if state.swinging[leg] {
+                if !self.was_swinging[leg] {
+                    self.correction_at_liftoff[leg] = self.correction[leg];
+                }
+                let fade = 1.0 - travel_profile(state.swing_progress[leg]);
+                self.correction[leg] = self.correction_at_liftoff[leg].map(|c| c * fade);
+            }
+            q_ref[leg][0] += self.correction[leg][0];
+            q_ref[leg][2] += self.correction[leg][1];
+            self.was_swinging[leg] = state.swinging[leg];
+        }
+
         let o = &mut self.out;
         for leg in 0..LEGS {
             for j in 0..JOINTS {
                 let rate_ref = if span > 0.0 { (q_ahead[leg][j] - q_behind[leg][j]) / span } else { 0.0 };
-                let u = p.pd.current(leg, j, q_ref[leg][j] - self.inputs.angle[leg][j], rate_ref - rate_est[leg][j]);
+                let mut u = p.pd.current(leg, j, q_ref[leg][j] - self.inputs.angle[leg][j], rate_ref - rate_est[leg][j]);
+                if j == 1 {
+                    u += cmd.posture_current[leg] + cmd.interference_current[leg];
+                }
                 o.current[leg][j] = u.clamp(-p.current_limit, p.current_limit);
                 o.angle_ref[leg][j] = q_ref[leg][j];
                 o.rate_estimate[leg][j] = rate_est[leg][j];
             }
             o.swinging[leg] = state.swinging[leg];
+            o.fb_torque[leg] = cmd.torque[leg];
+            o.fb_current[leg] = cmd.posture_current[leg];
+            o.fb_force[leg] = cmd.force[leg];
         }
         o.ref_x = state.body.x;
         o.ref_y = state.body.y;
@@ -238,8 +359,7 @@ impl Controller {
         o.ref_pitch = state.body.pitch;
         o.ref_roll = state.body.roll;
         o.phase = state.phase;
-        o.support_set = state.support_set as i32 + 1;
-        debug_assert!(o.swinging.iter().enumerate().all(|(l, s)| !s || tripod_of(l) != state.support_set));
+        o.support_set = set as i32 + 1;
     }
 }
 
@@ -397,7 +517,7 @@ impl Model for Controller {
             .parameter()
             .min(1.0)
             .max(3.0)
-            .description("1 = gait + PD only; 2 = posture control; 3 = 6-DoF control (2 and 3: not implemented yet)")
+            .description("1 = gait + PD only; 2 = gait + PD + posture control; 3 = 6-DoF control (posture + walking-directional)")
             .set_integer(|m, v| {
                 m.params.mode = v;
                 Ok(())
@@ -419,6 +539,17 @@ impl Model for Controller {
                 m.params.gait.cycles = u32::try_from(v).map_err(|_| ModelError::error(format!("gait.cycles must be ≥ 0, got {v}")))?;
                 Ok(())
             });
+        t.boolean("terrain.bump.enabled", |m: &Controller| m.params.bump.enabled)
+            .parameter()
+            .description("the robot's map has a bump (set as on the plant)")
+            .set_boolean(|m, v| {
+                m.params.bump.enabled = v;
+                Ok(())
+            });
+        real_param(&mut t, "terrain.bump.start_y", "m", "y of the bump's leading edge (as on the plant)", lens!(ControllerParams: bump.start_y), any);
+        real_param(&mut t, "terrain.bump.length", "m", "bump extent along y (as on the plant)", lens!(ControllerParams: bump.length), non_negative);
+        real_param(&mut t, "gait.bump_height_offset", "m", "added to the height reference while the CoG is over the bump (Sec. 5.2: 0.04)", lens!(ControllerParams: bump_height_offset), any);
+        real_param(&mut t, "gait.touchdown_force", "N", "foot force above which a swing leg stops moving down", lens!(ControllerParams: touchdown_force), positive);
         real_param(&mut t, "geometry.l1", "m", "rotating-link length l_1 (blank in Table 1)", lens!(ControllerParams: geometry.l1), non_negative);
         real_param(&mut t, "geometry.lis", "m", "knee offset l_is (blank in Table 1)", lens!(ControllerParams: geometry.lis), non_negative);
         let gains: [(&str, &str, &str, Field); 6] = [
@@ -459,32 +590,30 @@ impl Model for Controller {
     fn initialize(&mut self, start_time: f64, log: &mut Log) -> ModelResult {
         let mode = Mode::from_int(self.params.mode)
             .ok_or_else(|| ModelError::error(format!("control.mode must be 1, 2 or 3, got {}", self.params.mode)))?;
-        if mode != Mode::Pd {
-            return Err(ModelError::error(format!(
-                "control.mode = {} ({mode:?}) is not implemented yet: only mode 1 (gait + PD) is available",
-                self.params.mode
-            )));
-        }
         if self.params.gait.switch_time >= 0.5 * self.params.gait.period {
             return Err(ModelError::error("gait.switch_time must be shorter than half of gait.period"));
         }
         let height = self.params.geometry.nominal_height() + self.params.height_offset;
         self.gait = Some(Gait::new(self.params.gait, self.params.geometry, height));
         self.rates = RateEstimator::default();
+        self.feedback = match mode {
+            Mode::Pd => None,
+            _ => Some(Feedback::new(self.params.design, self.params.geometry).map_err(ModelError::error)?),
+        };
         // The first sample is taken by the first step, from the inputs set for it.
         self.next_sample = start_time;
         log.info(format!("controller mode {mode:?}, sample period {} s", self.params.period));
         Ok(())
     }
 
-    fn do_step(&mut self, time: f64, step: f64, _log: &mut Log) -> ModelResult {
+    fn do_step(&mut self, time: f64, step: f64, log: &mut Log) -> ModelResult {
         let end = time + step;
         let period = self.params.period;
         // Samples due in [time, end): each uses the inputs set for this step.
         let eps = 1e-9 * period;
         while self.next_sample < end - eps {
             let t = self.next_sample;
-            self.sample(t);
+            self.sample(t, log);
             self.next_sample = t + period;
         }
         Ok(())

@@ -1,30 +1,32 @@
-//! Joint rates estimated from the encoder angles (the robot has no rate sensors).
+//! Rates estimated from sampled measurements (the robot has no rate sensors).
 
-use hexapod_model::params::{JOINTS, LEGS};
-
-/// Backward difference of the sampled angles, smoothed by a first-order low-pass filter.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct RateEstimator {
-    last: Option<[[f64; JOINTS]; LEGS]>,
-    rate: [[f64; JOINTS]; LEGS],
+/// Backward difference of N sampled signals, smoothed by a first-order low-pass filter.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RateEstimator<const N: usize> {
+    last: Option<[f64; N]>,
+    rate: [f64; N],
 }
 
-impl RateEstimator {
-    /// Takes the angles (rad) of a new sample, `period` (s) after the previous one, and
-    /// returns the rate estimate (rad/s). `tau` (s) is the filter's time constant (0: none).
-    /// The first sample has no predecessor and yields zero rates.
-    pub fn update(&mut self, angles: &[[f64; JOINTS]; LEGS], period: f64, tau: f64) -> [[f64; JOINTS]; LEGS] {
+impl<const N: usize> Default for RateEstimator<N> {
+    fn default() -> Self {
+        Self { last: None, rate: [0.0; N] }
+    }
+}
+
+impl<const N: usize> RateEstimator<N> {
+    /// Takes the values of a new sample, `period` (s) after the previous one, and returns the
+    /// rate estimate (per second). `tau` (s) is the filter's time constant (0: none). The first
+    /// sample has no predecessor and yields zero rates.
+    pub fn update(&mut self, values: &[f64; N], period: f64, tau: f64) -> [f64; N] {
         if let Some(last) = self.last {
             // Exact discretisation of the filter for a difference held over the period.
             let alpha = if tau > 0.0 { 1.0 - (-period / tau).exp() } else { 1.0 };
-            for leg in 0..LEGS {
-                for j in 0..JOINTS {
-                    let raw = (angles[leg][j] - last[leg][j]) / period;
-                    self.rate[leg][j] += alpha * (raw - self.rate[leg][j]);
-                }
+            for k in 0..N {
+                let raw = (values[k] - last[k]) / period;
+                self.rate[k] += alpha * (raw - self.rate[k]);
             }
         }
-        self.last = Some(*angles);
+        self.last = Some(*values);
         self.rate
     }
 }
@@ -35,12 +37,11 @@ mod tests {
 
     #[test]
     fn converges_to_a_ramp_rate() {
-        let mut e = RateEstimator::default();
-        let mut r = [[0.0; JOINTS]; LEGS];
+        let mut e = RateEstimator::<3>::default();
+        let mut r = [0.0; 3];
         for k in 0..200 {
-            let a = [[0.3 * k as f64 * 0.01; JOINTS]; LEGS];
-            r = e.update(&a, 0.01, 0.02);
+            r = e.update(&[0.3 * k as f64 * 0.01, 0.0, -1.0], 0.01, 0.02);
         }
-        assert!((r[3][1] - 0.3).abs() < 1e-9);
+        assert!((r[0] - 0.3).abs() < 1e-9 && r[1] == 0.0 && r[2] == 0.0);
     }
 }

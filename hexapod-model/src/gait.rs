@@ -10,7 +10,7 @@
 
 use nalgebra::{Rotation3, Vector3};
 
-use crate::kinematics::{LegAngles, feet_positions, inverse};
+use crate::kinematics::{LegAngles, feet_positions, inverse_clamped};
 use crate::params::{Geometry, LEGS};
 
 /// Support sets as leg indices (0-based): A = (I, IV, V), B = (II, III, VI).
@@ -98,6 +98,8 @@ pub struct GaitState {
     pub support_set: usize,
     /// Whether each leg is in its swing phase.
     pub swinging: [bool; LEGS],
+    /// Progress through the swing, 0 ≤ s < 1 (0 for a leg on the ground).
+    pub swing_progress: [f64; LEGS],
     /// Body reference.
     pub body: BodyPose,
     /// Sole targets in the world frame, m.
@@ -178,6 +180,7 @@ impl Gait {
         let phase = if walking { (since_start / p.period).fract() } else { 0.0 };
         let support_set = if walking { ((since_start / self.half()) as u64 % 2) as usize } else { 0 };
         let mut swinging = [false; LEGS];
+        let mut swing_progress = [0.0; LEGS];
         let feet_world = std::array::from_fn(|leg| {
             let set = tripod_of(leg);
             // Swings of this tripod that have started by t.
@@ -194,32 +197,52 @@ impl Gait {
                 return self.foothold(leg, m);
             }
             swinging[leg] = true;
+            swing_progress[leg] = s;
             let from = self.foothold(leg, m - 1);
             let to = self.foothold(leg, m);
             swing_point(&from, &to, s, p.swing_height)
         });
-        GaitState { phase, support_set, swinging, body, feet_world }
+        GaitState { phase, support_set, swinging, swing_progress, body, feet_world }
     }
 
     /// Joint-angle references at time t: the gait's sole targets seen from the reference
     /// body, through inverse kinematics.
     pub fn joint_references(&self, state: &GaitState) -> [LegAngles; LEGS] {
-        let rot_t = state.body.rotation().transpose();
-        let pos = state.body.position();
-        std::array::from_fn(|leg| {
-            let target = rot_t * (state.feet_world[leg] - pos);
-            inverse(leg, &self.geometry, &target).unwrap_or_else(|_| neutral_angles(&self.params)[leg])
-        })
+        self.joint_references_for(&state.body, &state.feet_world).0
     }
+
+    /// Joint-angle references for sole targets `feet` (world) seen from the body pose `body`,
+    /// and whether any target was out of reach (that leg then stretches towards it, see
+    /// [`inverse_clamped`]).
+    pub fn joint_references_for(&self, body: &BodyPose, feet: &[Vector3<f64>; LEGS]) -> ([LegAngles; LEGS], bool) {
+        let rot_t = body.rotation().transpose();
+        let pos = body.position();
+        let mut clamped = false;
+        let q = std::array::from_fn(|leg| {
+            let (q, c) = inverse_clamped(leg, &self.geometry, &(rot_t * (feet[leg] - pos)));
+            clamped |= c;
+            q
+        });
+        (q, clamped)
+    }
+}
+
+/// Height profile of a swing: the raised cosine 0 → 1 → 0 over 0 ≤ s < 1.
+pub fn lift_profile(s: f64) -> f64 {
+    0.5 * (1.0 - (2.0 * std::f64::consts::PI * s).cos())
+}
+
+/// Horizontal progress of a swing: a cycloid 0 → 1 with zero slope at both ends.
+pub fn travel_profile(s: f64) -> f64 {
+    s - (2.0 * std::f64::consts::PI * s).sin() / (2.0 * std::f64::consts::PI)
 }
 
 /// A swing from `from` to `to`: a cycloid in the horizontal plane (zero speed at lift-off
 /// and touch-down) and a raised-cosine lift of height `height`, for 0 ≤ s < 1.
 pub fn swing_point(from: &Vector3<f64>, to: &Vector3<f64>, s: f64, height: f64) -> Vector3<f64> {
-    use std::f64::consts::PI;
-    let blend = s - (2.0 * PI * s).sin() / (2.0 * PI);
+    let blend = travel_profile(s);
     let mut p = from + (to - from) * blend;
-    p.z = from.z + (to.z - from.z) * blend + height * 0.5 * (1.0 - (2.0 * PI * s).cos());
+    p.z = from.z + (to.z - from.z) * blend + height * lift_profile(s);
     p
 }
 

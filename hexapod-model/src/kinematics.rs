@@ -113,6 +113,30 @@ pub fn inverse(leg: usize, g: &Geometry, target: &Vector3<f64>) -> Result<LegAng
     Ok([theta1, theta2, phi - theta2])
 }
 
+/// Like [`inverse`], but a target out of reach is moved radially (in the leg plane, seen from
+/// the thigh axis) onto the nearest reachable distance: the leg stretches or folds as far as
+/// it can. Returns the angles and whether the target had to be moved.
+pub fn inverse_clamped(leg: usize, g: &Geometry, target: &Vector3<f64>) -> (LegAngles, bool) {
+    if let Ok(q) = inverse(leg, g, target) {
+        return (q, false);
+    }
+    let s = side(leg);
+    let d = target - shoulder(leg);
+    let rho = (d.x * d.x + d.y * d.y).sqrt();
+    let (r, z) = (rho - g.l1, d.z);
+    let dist = (r * r + z * z).sqrt().max(1e-12);
+    let lt = (g.l2 * g.l2 + g.lis * g.lis).sqrt();
+    let ls = g.shank_to_sole();
+    let reach = dist.clamp((lt - ls).abs() + 1e-9, lt + ls - 1e-9);
+    let (r2, z2) = (r * reach / dist, z * reach / dist);
+    let theta1 = d.y.atan2(s * d.x);
+    let rho2 = r2 + g.l1;
+    let u = Vector3::new(s * theta1.cos(), theta1.sin(), 0.0);
+    let moved = shoulder(leg) + rho2 * u + Vector3::new(0.0, 0.0, z2);
+    let q = inverse(leg, g, &moved).expect("a target moved into reach is reachable");
+    (q, true)
+}
+
 /// All six legs' sole centres in the body frame at the given angles.
 pub fn feet_positions(g: &Geometry, q: &[LegAngles; LEGS]) -> [Vector3<f64>; LEGS] {
     std::array::from_fn(|i| foot_position(i, g, &q[i]))
@@ -158,6 +182,18 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn a_clamped_target_stretches_the_leg() {
+        let g = Geometry::default();
+        let far = Vector3::new(-0.105 - 0.7, 0.285, -0.3);
+        let (q, clamped) = inverse_clamped(0, &g, &far);
+        assert!(clamped);
+        let p = foot_position(0, &g, &q);
+        let reach = g.l2 + g.shank_to_sole();
+        let from_thigh = p - (shoulder(0) + g.l1 * Vector3::new(-1.0, 0.0, 0.0));
+        assert!((from_thigh.norm() - reach).abs() < 1e-6);
     }
 
     #[test]
