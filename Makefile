@@ -1,12 +1,11 @@
 # The two entry points of the project (see README.md):
-#   make demo   build both FMUs, run the walking demo, write plots to report/
+#   make demo   build both FMUs, run the Sec. 5.2 bump report, write report/ (make report-all: Sec. 5 in full)
 #   make test   build both FMUs and run the whole test suite (Rust + Python)
 # Both install what they need (the Python venv in .venv) themselves.
 
 PY := .venv/bin/python
-SCENARIO ?= walk_pd
 
-.PHONY: demo test fmus venv bench clean
+.PHONY: demo report report-all test fmus venv bench clean
 
 venv:
 	scripts/bootstrap.sh
@@ -14,11 +13,21 @@ venv:
 fmus:
 	cargo xtask fmus
 
-demo: venv fmus
-	mkdir -p report
-	$(PY) -m hexapod_cosim run --scenario $(SCENARIO) --out report/$(SCENARIO).csv
-	$(PY) -m hexapod_cosim plot report/$(SCENARIO).csv --out report/
-	@echo "report/: $$(ls report | tr '\n' ' ')"
+# The design JSON of the LQI gains (cargo xtask design), written only when the command succeeds.
+DESIGN_JSON = mkdir -p report && cargo xtask design > report/design.json.tmp && mv report/design.json.tmp report/design.json
+
+# demo = report: both FMUs, the design JSON and the Sec. 5.2 report (bump pair, 6-DoF vs posture
+# only, run in parallel): report/*.csv, report/fig*.png, report/metrics.md
+demo: report
+
+report: venv fmus
+	$(DESIGN_JSON)
+	$(PY) -m hexapod_cosim report --out report/ --design report/design.json
+
+# report-all: also the even-terrain Cases A, B, C of Sec. 5.1 (Figs. 14-19)
+report-all: venv fmus
+	$(DESIGN_JSON)
+	$(PY) -m hexapod_cosim report --all --out report/ --design report/design.json
 
 test: venv fmus
 	cargo test --workspace --no-fail-fast

@@ -1,4 +1,4 @@
-"""Command line: ``python -m hexapod_cosim {run,plot,info} ...``.
+"""Command line: ``python -m hexapod_cosim {run,plot,report,info} ...``.
 
 Examples::
 
@@ -7,6 +7,7 @@ Examples::
         --set plant.contact.friction=0.35 --set controller.control.mode=1 --out build/run.csv
     python -m hexapod_cosim run --scenario walk_pd --out build/walk_pd.csv
     python -m hexapod_cosim plot build/run.csv --out report/
+    python -m hexapod_cosim report --all --out report/ --design report/design.json
     python -m hexapod_cosim info build/fmu/HexapodPlant.fmu
 
 Errors in the input (a missing file, an unknown variable, a bad scenario, a step an FMU refuses)
@@ -79,6 +80,28 @@ def build_parser() -> argparse.ArgumentParser:
     plot.add_argument("--title", help="title prefix (default: the CSV's name)")
     plot.add_argument("--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS)
 
+    report = sub.add_parser(
+        "report", help="run the Sec. 5 scenarios, write CSVs, the figures and metrics.md",
+        description="Run the bump pair of Sec. 5.2 (and with --all Cases A, B, C of Sec. 5.1) in "
+        "parallel, then write each run's CSV, the figures fig14..fig22 and metrics.md.",
+    )
+    report.add_argument("--all", dest="include_even", action="store_true",
+                        help="also run the even-terrain Cases A, B, C (Figs. 14-19)")
+    report.add_argument("--out", type=Path, default=Path("report"), help="output folder (default report/)")
+    report.add_argument("--design", type=Path,
+                        help="design JSON of `cargo xtask design` (default report/design.json, if present)")
+    report.add_argument("--workers", type=int, help="worker processes (default 2; 1 runs serially)")
+    report.add_argument("--plant", type=Path, help=f"plant FMU (default {DEFAULT_PLANT})")
+    report.add_argument("--controller", type=Path, help=f"controller FMU (default {DEFAULT_CONTROLLER})")
+    report.add_argument(
+        "--set", dest="sets", action="append", default=[], type=_assignment, metavar="ROLE.NAME=VALUE",
+        help="set a parameter in every run (repeatable; overrides the scenarios)",
+    )
+    report.add_argument("--stop", type=float, help="stop every run at this time [s] (for a quick look)")
+    report.add_argument("--reuse", action="store_true",
+                        help="reuse the CSVs of earlier successful runs in the output folder (runs.json)")
+    report.add_argument("--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS)
+
     info = sub.add_parser("info", help="list the variables of an FMU")
     info.add_argument("fmu", type=Path)
     info.add_argument("--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS)
@@ -130,6 +153,31 @@ def _cmd_plot(args) -> int:
     return 0
 
 
+def _cmd_report(args) -> int:
+    from .report import make_report
+
+    if args.workers is not None and args.workers < 1:
+        raise ConfigError(f"--workers must be at least 1, got {args.workers}")
+    outcomes, files = make_report(
+        args.out,
+        include_even=args.include_even,
+        design=args.design,
+        workers=args.workers,
+        fmus={"plant": args.plant, "controller": args.controller},
+        overrides=args.sets,
+        reuse=args.reuse,
+        stop=args.stop,
+    )
+    for path in files:
+        print(path)
+    failed = [name for name, o in outcomes.items() if not o.ok]
+    if failed:
+        print(f"error: {len(failed)} run(s) failed: {', '.join(failed)} (see {args.out / 'metrics.md'})",
+              file=sys.stderr)
+        return EXIT_FAILED
+    return 0
+
+
 def _cmd_info(args) -> int:
     from .fmu import Fmu
 
@@ -152,6 +200,8 @@ def main(argv: list[str] | None = None) -> int:
             return _cmd_run(args)
         if args.command == "plot":
             return _cmd_plot(args)
+        if args.command == "report":
+            return _cmd_report(args)
         return _cmd_info(args)
     except HexapodCosimError as exc:
         if debug:

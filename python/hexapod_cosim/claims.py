@@ -1,0 +1,294 @@
+"""The paper's claims on its Sec. 5 simulations, as checks on our co-simulation results.
+
+Each :class:`Claim` quotes the sentence of the paper it comes from, states the criterion we read
+into it (the paper gives numbers only for the posture of Case B; every other threshold is ours and
+says so), names the runs it needs, and measures them. ``tests/test_paper_claims.py`` asserts the
+same criteria; the report (``python -m hexapod_cosim report``) tabulates them in ``metrics.md``.
+
+Runs are named like the scenarios: ``even_a``, ``even_b``, ``even_c`` (Sec. 5.1, Cases A, B, C)
+and ``bump_6dof``, ``bump_posture`` (Sec. 5.2). Errors are measured - reference after the first
+support switch (t >= 5 s, :data:`hexapod_cosim.metrics.SETTLE_TIME`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import metrics as m
+
+#: Sec. 5.1: "the body height amplitude remains within ±0.01 m" (m)
+HEIGHT_BOUND = 0.01
+#: Sec. 5.1: "the pitch and roll angles are within ±0.02 rad" (rad)
+ANGLE_BOUND = 0.02
+#: ours, for "the body control values follow the reference signals": |x|, |y| error (m)
+POSITION_BOUND = 0.02
+#: ours, for the same sentence: |yaw| error (rad)
+YAW_BOUND = 0.02
+#: ours, for "the tracking performance of the y-position is especially improved":
+#: RMS y error of Case B < this x Case C's
+Y_IMPROVEMENT = 0.5
+#: ours, for "the same trajectory tracking performance": RMS error of Case A <= this x Case B's
+SAME_FACTOR = 2.0
+#: ours: RMS errors below these (m for positions, rad for angles) count as equally good
+SAME_FLOOR = {"m": 0.0005, "rad": 0.0005}
+#: ours, for "almost the same" on the bump: the two RMS errors within this factor of each other,
+ALIKE_FACTOR = 2.0
+#: or closer than this (m for height, rad for angles)
+ALIKE_FLOOR = {"m": 0.001, "rad": 0.001}
+
+RUN_LABELS = {
+    "even_a": "Case A",
+    "even_b": "Case B",
+    "even_c": "Case C",
+    "bump_6dof": "bump, 6-DoF",
+    "bump_posture": "bump, posture only",
+}
+
+QUOTE_B_POSTURE = (
+    "However, even though the body posture in terms of height, and pitch and roll angles "
+    "oscillates, the body height amplitude remains within ±0.01 m, and the pitch and roll angles "
+    "are within ±0.02 rad."
+)
+QUOTE_B_FOLLOWS = (
+    "Next, we will consider Case B, in which it can be seen that the body control values follow "
+    "the reference signals due to the influence of the posture and walking directional controls."
+)
+QUOTE_C_POSTURE = (
+    "In Fig. 14, where the body height and the pitch and roll angles are controlled by the posture "
+    "control, posture variation is reduced."
+)
+QUOTE_C_TURNS = (
+    "However, the body turns rightward because the tracking performance of the rotating links in "
+    "the three right legs of the robot declines in comparison with that of the three left legs."
+)
+QUOTE_C_Y_GROWS = (
+    "Furthermore, the y-position error increases significantly because of the error of the "
+    "position to land the swing leg and due to support leg slippage."
+)
+QUOTE_B_Y_IMPROVED = "Note that the tracking performance of the y-position is especially improved."
+QUOTE_A_SAME = (
+    "Finally, we will consider Case A, where it can be seen that the 6-DoF control shows the same "
+    "trajectory tracking performance as Case B."
+)
+QUOTE_BUMP_ALIKE = (
+    "From these figures, it can be seen that results of the body height, and pitch and roll angles "
+    "in the 6-DoF control are almost the same as the results for posture control alone."
+)
+QUOTE_BUMP_DEVIATION = (
+    "Regarding the robot's CoG position and yaw angle, it can be seen that the deviation from the "
+    "reference signal caused by the bump and slippage only increase in cases when posture control "
+    "alone is used."
+)
+QUOTE_BUMP_6DOF_TRACKS = (
+    "When 6-DoF control is utilized, the robot shows good trajectory tracking performance under "
+    "walking directional control."
+)
+
+
+def fmt(value: float, unit: str) -> str:
+    """A value with 3 significant digits and its unit."""
+    return f"{value:.3g} {unit}"
+
+
+@dataclass(frozen=True)
+class Claim:
+    """One checkable statement of the paper.
+
+    Attributes:
+        key: short identifier, e.g. ``"B.height"``.
+        section: where in the paper (``"5.1"``, ``"5.2"``).
+        quote: the sentence of the paper.
+        criterion: what we check, with the threshold.
+        runs: the runs it needs.
+        measure: data by run name -> (measured value as text, met?).
+    """
+
+    key: str
+    section: str
+    quote: str
+    criterion: str
+    runs: tuple[str, ...]
+    measure: Callable[[Mapping[str, np.ndarray]], tuple[str, bool]]
+
+
+@dataclass(frozen=True)
+class Verdict:
+    claim: Claim
+    measured: str
+    status: str  # "met", "not met", or "not evaluated: ..."
+
+
+def _bound(run: str, dof: str, bound: float) -> Callable:
+    def measure(data):
+        s = m.dof_stats(data[run], dof)
+        return f"max |e| = {fmt(s.max_abs, s.unit)}", s.max_abs <= bound
+
+    return measure
+
+
+def _yaw_right(run: str) -> Callable:
+    def measure(data):
+        yaw = m.final_mean(data[run], "plant.body.yaw")
+        return f"yaw over the last 1 s = {fmt(yaw, 'rad')}", yaw < 0
+
+    return measure
+
+
+def _y_grows(run: str) -> Callable:
+    def measure(data):
+        d = data[run]
+        end = float(d["time"][-1])
+        first = m.mean_abs_error(d, "y", m.SETTLE_TIME, m.SETTLE_TIME + 10.0)
+        last = m.mean_abs_error(d, "y", end - 10.0)
+        return (
+            f"mean |e_y| {fmt(first, 'm')} (5-15 s) -> {fmt(last, 'm')} (last cycle)",
+            last > first,
+        )
+
+    return measure
+
+
+def _ratio_below(run: str, base: str, dof: str, factor: float) -> Callable:
+    def measure(data):
+        a, b = m.dof_stats(data[run], dof).rms, m.dof_stats(data[base], dof).rms
+        ratio = a / b if b > 0 else float("inf")
+        return (
+            f"RMS {RUN_LABELS[run]} {fmt(a, m.DOF_UNITS[dof])}, {RUN_LABELS[base]} "
+            f"{fmt(b, m.DOF_UNITS[dof])}: ratio {ratio:.2f}",
+            a < factor * b,
+        )
+
+    return measure
+
+
+def _same(run: str, base: str, dof: str) -> Callable:
+    unit = m.DOF_UNITS[dof]
+
+    def measure(data):
+        a, b = m.dof_stats(data[run], dof).rms, m.dof_stats(data[base], dof).rms
+        ratio = a / b if b > 0 else float("inf")
+        return (
+            f"RMS {RUN_LABELS[run]} {fmt(a, unit)}, {RUN_LABELS[base]} {fmt(b, unit)}: ratio {ratio:.2f}",
+            a <= max(SAME_FACTOR * b, SAME_FLOOR[unit]),
+        )
+
+    return measure
+
+
+def _alike(run: str, other: str, dof: str) -> Callable:
+    unit = m.DOF_UNITS[dof]
+
+    def measure(data):
+        a, b = m.dof_stats(data[run], dof).rms, m.dof_stats(data[other], dof).rms
+        lo, hi = min(a, b), max(a, b)
+        ok = hi <= ALIKE_FACTOR * lo or hi - lo <= ALIKE_FLOOR[unit]
+        return f"RMS 6-DoF {fmt(a, unit)}, posture only {fmt(b, unit)}", ok
+
+    return measure
+
+
+def _larger(run: str, other: str, dof: str) -> Callable:
+    unit = m.DOF_UNITS[dof]
+
+    def measure(data):
+        a, b = m.dof_stats(data[run], dof).max_abs, m.dof_stats(data[other], dof).max_abs
+        return f"max |e| posture only {fmt(a, unit)}, 6-DoF {fmt(b, unit)}", a > b
+
+    return measure
+
+
+def _claims() -> list[Claim]:
+    claims: list[Claim] = []
+    for dof, bound in (("height", HEIGHT_BOUND), ("pitch", ANGLE_BOUND), ("roll", ANGLE_BOUND)):
+        unit = m.DOF_UNITS[dof]
+        claims.append(Claim(
+            f"B.{dof}", "5.1", QUOTE_B_POSTURE,
+            f"Case B, t >= 5 s: max |{dof} - reference| <= {bound:g} {unit}",
+            ("even_b",), _bound("even_b", dof, bound),
+        ))
+    for dof, bound in (("x", POSITION_BOUND), ("y", POSITION_BOUND), ("yaw", YAW_BOUND)):
+        unit = m.DOF_UNITS[dof]
+        claims.append(Claim(
+            f"B.follows.{dof}", "5.1", QUOTE_B_FOLLOWS,
+            f"Case B, t >= 5 s: max |{dof} - reference| <= {bound:g} {unit} (our threshold)",
+            ("even_b",), _bound("even_b", dof, bound),
+        ))
+    for dof, bound in (("height", HEIGHT_BOUND), ("pitch", ANGLE_BOUND), ("roll", ANGLE_BOUND)):
+        unit = m.DOF_UNITS[dof]
+        claims.append(Claim(
+            f"C.{dof}", "5.1", QUOTE_C_POSTURE,
+            f"Case C, t >= 5 s: max |{dof} - reference| <= {bound:g} {unit} (Case B's bound)",
+            ("even_c",), _bound("even_c", dof, bound),
+        ))
+    claims.append(Claim(
+        "C.turns_right", "5.1", QUOTE_C_TURNS,
+        "Case C: yaw < 0 at the end (mean of the last 1 s; yaw is positive counter-clockwise)",
+        ("even_c",), _yaw_right("even_c"),
+    ))
+    claims.append(Claim(
+        "C.y_grows", "5.1", QUOTE_C_Y_GROWS,
+        "Case C: mean |y error| over the last cycle > over the first cycle after the switch (5-15 s)",
+        ("even_c",), _y_grows("even_c"),
+    ))
+    claims.append(Claim(
+        "B.y_improved", "5.1", QUOTE_B_Y_IMPROVED,
+        f"RMS y error, t >= 5 s: Case B < {Y_IMPROVEMENT:g} x Case C (our factor)",
+        ("even_b", "even_c"), _ratio_below("even_b", "even_c", "y", Y_IMPROVEMENT),
+    ))
+    for dof in m.DOF_NAMES:
+        unit = m.DOF_UNITS[dof]
+        claims.append(Claim(
+            f"A.same.{dof}", "5.1", QUOTE_A_SAME,
+            f"RMS {dof} error, t >= 5 s: Case A <= {SAME_FACTOR:g} x Case B, or <= "
+            f"{SAME_FLOOR[unit]:g} {unit} (our factor and floor)",
+            ("even_a", "even_b"), _same("even_a", "even_b", dof),
+        ))
+    for dof in ("height", "pitch", "roll"):
+        unit = m.DOF_UNITS[dof]
+        claims.append(Claim(
+            f"bump.alike.{dof}", "5.2", QUOTE_BUMP_ALIKE,
+            f"RMS {dof} error, t >= 5 s: 6-DoF and posture only within a factor {ALIKE_FACTOR:g} "
+            f"of each other, or within {ALIKE_FLOOR[unit]:g} {unit} (our factor and floor)",
+            ("bump_6dof", "bump_posture"), _alike("bump_6dof", "bump_posture", dof),
+        ))
+    for dof in ("x", "y", "yaw"):
+        claims.append(Claim(
+            f"bump.deviation.{dof}", "5.2", QUOTE_BUMP_DEVIATION,
+            f"max |{dof} error|, t >= 5 s: posture only > 6-DoF",
+            ("bump_6dof", "bump_posture"), _larger("bump_posture", "bump_6dof", dof),
+        ))
+    for dof, bound in (("x", POSITION_BOUND), ("y", POSITION_BOUND), ("yaw", YAW_BOUND)):
+        unit = m.DOF_UNITS[dof]
+        claims.append(Claim(
+            f"bump.6dof_tracks.{dof}", "5.2", QUOTE_BUMP_6DOF_TRACKS,
+            f"bump, 6-DoF, t >= 5 s: max |{dof} - reference| <= {bound:g} {unit} (Case B's threshold)",
+            ("bump_6dof",), _bound("bump_6dof", dof, bound),
+        ))
+    return claims
+
+
+#: Every claim, in the order of the paper.
+CLAIMS: tuple[Claim, ...] = tuple(_claims())
+
+
+def evaluate(data: Mapping[str, np.ndarray], missing: Mapping[str, str] | None = None) -> list[Verdict]:
+    """Measure every claim on ``data`` (run name -> result table). A claim whose runs are not all
+    in ``data`` is "not evaluated", with the reason from ``missing`` (run name -> why)."""
+    missing = missing or {}
+    verdicts = []
+    for claim in CLAIMS:
+        absent = [r for r in claim.runs if r not in data]
+        if absent:
+            why = "; ".join(f"{RUN_LABELS[r]} {missing.get(r, 'not run')}" for r in absent)
+            verdicts.append(Verdict(claim, "-", f"not evaluated: {why}"))
+            continue
+        try:
+            measured, ok = claim.measure(data)
+        except (KeyError, ValueError) as exc:  # a missing column, an empty window
+            verdicts.append(Verdict(claim, "-", f"not evaluated: {exc}"))
+            continue
+        verdicts.append(Verdict(claim, measured, "met" if ok else "not met"))
+    return verdicts

@@ -1,0 +1,266 @@
+"""The report's figures: our counterparts of the paper's Figs. 14-19 and 22 (matplotlib, Agg).
+
+Each function takes the runs to overlay (:class:`Run`: a result table, a legend label and a line
+style) and writes one PNG. Line styles follow the paper: Case A red solid, Case B blue dashed,
+Case C green dash-dotted, the reference black dotted; on the bump (Fig. 22) 6-DoF red solid,
+posture only blue dashed.
+
+* :func:`body_dofs` -- six body DoFs against time with their references (Figs. 14, 22);
+* :func:`body_errors` -- the same six as errors (measured - reference), with the paper's bounds;
+* :func:`support_legs` -- x-y positions of the soles of legs III and IV while they support the
+  body, and of the CoG (Fig. 15);
+* :func:`leg_panels` -- one signal of each leg against time, panels (a)-(c) legs I, IV, V and
+  (d)-(f) legs II, III, VI (Figs. 16-19);
+* :func:`placeholder` -- a figure that says why it has no data.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from . import metrics as m
+from .claims import ANGLE_BOUND, HEIGHT_BOUND
+
+LEG_NAMES = ("I", "II", "III", "IV", "V", "VI")
+#: panels (a)-(c) and (d)-(f) of Figs. 16-19: support set A (I, IV, V), then B (II, III, VI)
+LEG_PANELS = (1, 4, 5, 2, 3, 6)
+STYLES = {
+    "even_a": {"color": "tab:red", "linestyle": "-"},
+    "even_b": {"color": "tab:blue", "linestyle": "--"},
+    "even_c": {"color": "tab:green", "linestyle": "-."},
+    "bump_6dof": {"color": "tab:red", "linestyle": "-"},
+    "bump_posture": {"color": "tab:blue", "linestyle": "--"},
+}
+REFERENCE_STYLE = {"color": "black", "linestyle": ":", "linewidth": 1.4}
+DPI = 110
+
+
+@dataclass
+class Run:
+    """One result to draw.
+
+    Attributes:
+        name: run name (selects the style in :data:`STYLES`).
+        data: the result table.
+        label: legend label.
+        style: matplotlib line keywords (default from :data:`STYLES`).
+    """
+
+    name: str
+    data: np.ndarray
+    label: str
+    style: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        if not self.style:
+            self.style = dict(STYLES.get(self.name, {"color": "tab:gray", "linestyle": "-"}))
+
+    @property
+    def time(self) -> np.ndarray:
+        return self.data["time"]
+
+    def has(self, column: str) -> bool:
+        return column in self.data.dtype.names
+
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    plt.rcParams.update({"font.size": 10, "axes.titlesize": 11, "legend.fontsize": 9})
+    return plt
+
+
+def _save(fig, path: Path) -> Path:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=DPI)
+    import matplotlib.pyplot as plt
+
+    plt.close(fig)
+    return path
+
+
+def _title(title: str, note: str | None) -> str:
+    return f"{title}\n{note}" if note else title
+
+
+def _shade(ax, span: tuple[float, float] | None) -> None:
+    if span is not None:
+        ax.axvspan(span[0], span[1], color="0.85", alpha=0.5, zorder=0, label="CoG over the bump")
+
+
+def _figure_legend(fig, axes) -> None:
+    """One legend for the figure, below the panels, from the labels of all axes (no repeats)."""
+    handles, labels = [], []
+    for ax in np.ravel(axes):
+        for h, lab in zip(*ax.get_legend_handles_labels()):
+            if lab not in labels and not lab.startswith("_"):
+                handles.append(h)
+                labels.append(lab)
+    if handles:
+        ncol = min(len(labels), 2 if max(len(lab) for lab in labels) > 40 else 4)
+        fig.legend(handles, labels, loc="outside lower center", ncol=ncol, frameon=False)
+
+
+def placeholder(path: Path, title: str, message: str) -> Path:
+    """A PNG with a title and a message instead of data (e.g. "needs --all")."""
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(8, 3), layout="constrained")
+    ax.axis("off")
+    ax.set_title(title)
+    ax.text(0.5, 0.5, message, ha="center", va="center", wrap=True, transform=ax.transAxes, fontsize=12)
+    return _save(fig, path)
+
+
+def _same(a: np.ndarray, b: np.ndarray) -> bool:
+    return a.shape == b.shape and bool(np.allclose(a, b, rtol=0, atol=1e-9))
+
+
+def body_dofs(
+    runs: Sequence[Run],
+    path: Path,
+    title: str,
+    each_reference: bool = False,
+    shade: tuple[float, float] | None = None,
+    note: str | None = None,
+) -> Path:
+    """Six panels (a)-(f): CoG x, y, yaw, height, pitch, roll against time, every run overlaid,
+    with the reference (black dotted). ``each_reference``: draw every run's own reference, in its
+    colour (Fig. 22(d)); otherwise one reference, and another only where a run's differs."""
+    plt = _pyplot()
+    fig, axes = plt.subplots(3, 2, figsize=(14, 11), sharex=True, layout="constrained")
+    for k, (ax, (dof, unit, label)) in enumerate(zip(axes.flat, m.DOFS)):
+        _shade(ax, shade)
+        first_ref = None
+        for run in runs:
+            ax.plot(run.time, m.measured(run.data, dof), label=run.label, linewidth=1.2, **run.style)
+        for run in runs:
+            ref = m.reference(run.data, dof)
+            if each_reference:
+                ax.plot(run.time, ref, color=run.style.get("color", "black"), linestyle=":",
+                        linewidth=1.4, label=f"reference ({run.label})")
+            elif first_ref is None:
+                ax.plot(run.time, ref, label="reference", **REFERENCE_STYLE)
+                first_ref = ref
+            elif not _same(ref, first_ref):
+                ax.plot(run.time, ref, color=run.style.get("color", "black"), linestyle=":",
+                        linewidth=1.4, label=f"reference ({run.label})")
+        ax.set_title(f"({'abcdef'[k]}) {label}")
+        ax.set_ylabel(f"{dof} [{unit}]")
+        ax.grid(True, alpha=0.3)
+    for ax in axes[-1]:
+        ax.set_xlabel("time [s]")
+    _figure_legend(fig, axes)
+    fig.suptitle(_title(title, note), fontsize=13)
+    return _save(fig, path)
+
+
+def body_errors(
+    runs: Sequence[Run],
+    path: Path,
+    title: str,
+    shade: tuple[float, float] | None = None,
+    note: str | None = None,
+) -> Path:
+    """Six panels: the error (measured - reference) of each DoF against time, every run overlaid,
+    with the paper's bounds of Sec. 5.1 (±0.01 m height, ±0.02 rad pitch and roll) and t = 5 s."""
+    plt = _pyplot()
+    fig, axes = plt.subplots(3, 2, figsize=(14, 11), sharex=True, layout="constrained")
+    bounds = {"height": HEIGHT_BOUND, "pitch": ANGLE_BOUND, "roll": ANGLE_BOUND}
+    for k, (ax, (dof, unit, label)) in enumerate(zip(axes.flat, m.DOFS)):
+        _shade(ax, shade)
+        for run in runs:
+            ax.plot(run.time, m.error(run.data, dof), label=run.label, linewidth=1.1, **run.style)
+        if dof in bounds:
+            for sign in (1, -1):
+                ax.axhline(sign * bounds[dof], color="0.3", linestyle="--", linewidth=0.9,
+                           label="paper's bound (Sec. 5.1, Case B)")
+        ax.axhline(0.0, color="black", linestyle=":", linewidth=1.0)
+        ax.axvline(m.SETTLE_TIME, color="0.5", linestyle="-.", linewidth=0.8, label="t = 5 s: statistics start")
+        ax.set_title(f"({'abcdef'[k]}) {label} error")
+        ax.set_ylabel(f"{dof} - reference [{unit}]")
+        ax.grid(True, alpha=0.3)
+    for ax in axes[-1]:
+        ax.set_xlabel("time [s]")
+    _figure_legend(fig, axes)
+    fig.suptitle(_title(title, note), fontsize=13)
+    return _save(fig, path)
+
+
+def _support_only(run: Run, leg: int, column: str) -> np.ndarray:
+    """The column with NaN where the leg swings (so that the line breaks between footholds)."""
+    values = np.array(run.data[column], dtype=float)
+    swinging = f"controller.leg[{leg}].swinging"
+    if run.has(swinging):
+        values[np.asarray(run.data[swinging]) > 0.5] = np.nan
+    return values
+
+
+def support_legs(runs: Sequence[Run], path: Path, title: str, note: str | None = None) -> Path:
+    """Three panels, like Fig. 15: (a) the sole of leg III while in support, (b) the CoG with its
+    reference, (c) the sole of leg IV while in support; x (mm, lateral) against y (m, travel)."""
+    plt = _pyplot()
+    fig, axes = plt.subplots(1, 3, figsize=(15, 7.5), layout="constrained")
+    panels = (
+        (axes[0], 3, "(a) sole of leg III (left), support phases"),
+        (axes[1], None, "(b) CoG"),
+        (axes[2], 4, "(c) sole of leg IV (right), support phases"),
+    )
+    for ax, leg, panel_title in panels:
+        for run in runs:
+            if leg is None:
+                x, y = run.data["plant.body.x"], run.data["plant.body.y"]
+            else:
+                x = _support_only(run, leg, f"plant.leg[{leg}].foot.x")
+                y = _support_only(run, leg, f"plant.leg[{leg}].foot.y")
+            ax.plot(np.asarray(x) * 1e3, y, label=run.label, linewidth=1.3, **run.style)
+        if leg is None and runs:
+            ax.plot(np.asarray(runs[0].data["controller.ref.x"]) * 1e3, runs[0].data["controller.ref.y"],
+                    label="reference", **REFERENCE_STYLE)
+        ax.set_title(panel_title)
+        ax.set_xlabel("x [mm] (lateral, + to the right)")
+        ax.set_ylabel("y [m] (travel direction)")
+        ax.grid(True, alpha=0.3)
+        ax.ticklabel_format(axis="x", useOffset=False)
+    _figure_legend(fig, axes)
+    fig.suptitle(_title(title, note), fontsize=13)
+    return _save(fig, path)
+
+
+def leg_panels(
+    runs: Sequence[Run],
+    path: Path,
+    title: str,
+    column: str,
+    ylabel: str,
+    reference: str | None = None,
+    reference_run: Run | None = None,
+    note: str | None = None,
+) -> Path:
+    """Six panels of one per-leg signal against time, every run overlaid: (a)-(c) legs I, IV, V,
+    (d)-(f) legs II, III, VI. ``column`` and ``reference`` are templates with ``{i}`` (the leg);
+    the reference is drawn from ``reference_run`` (default: the first run)."""
+    plt = _pyplot()
+    fig, axes = plt.subplots(2, 3, figsize=(16, 8.5), sharex=True, layout="constrained")
+    ref_run = reference_run or (runs[0] if runs else None)
+    for k, (ax, leg) in enumerate(zip(axes.flat, LEG_PANELS)):
+        for run in runs:
+            ax.plot(run.time, run.data[column.format(i=leg)], label=run.label, linewidth=1.1, **run.style)
+        if reference is not None and ref_run is not None and ref_run.has(reference.format(i=leg)):
+            ax.plot(ref_run.time, ref_run.data[reference.format(i=leg)],
+                    label=f"reference ({ref_run.label})", **REFERENCE_STYLE)
+        ax.set_title(f"({'abcdef'[k]}) leg {LEG_NAMES[leg - 1]}")
+        ax.set_ylabel(ylabel)
+        ax.grid(True, alpha=0.3)
+    for ax in axes[-1]:
+        ax.set_xlabel("time [s]")
+    _figure_legend(fig, axes)
+    fig.suptitle(_title(title, note), fontsize=13)
+    return _save(fig, path)

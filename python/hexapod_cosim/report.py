@@ -1,0 +1,449 @@
+"""The Sec. 5 report: ``python -m hexapod_cosim report [--all] [--out report/] [--design FILE]``.
+
+It runs the scenarios of the paper's Sec. 5 through the co-simulation master, in parallel worker
+processes (:mod:`hexapod_cosim.runner`; ``--workers 1`` runs them one after the other):
+
+* always the bump pair of Sec. 5.2: ``bump_6dof`` and ``bump_posture`` (150 s each);
+* with ``--all`` also Cases A, B and C of Sec. 5.1: ``even_a``, ``even_b``, ``even_c`` (40 s).
+
+It writes into the output folder (default ``report/``):
+
+* ``<run>.csv`` -- each run's result table, and ``runs.json`` -- each run's scenario, parameters,
+  wall time and, for a failed run, the reason;
+* ``fig14_even_6dof.png`` (+ ``fig14_even_errors.png``), ``fig15_support_legs.png``,
+  ``fig16_rotating_angles.png``, ``fig17_fb_torques.png``, ``fig18_thigh_fb_currents.png``,
+  ``fig19_fb_forces.png`` -- Cases A, B, C overlaid (without ``--all`` these say they need it);
+* ``fig22_bump_6dof.png`` (+ ``fig22_bump_errors.png``) -- the bump pair, each with its reference;
+* ``metrics.md`` -- per run and DoF the max |error| and RMS error (t >= 5 s), the paper's claims
+  (:mod:`hexapod_cosim.claims`) with the measured values and "met"/"not met", and, when the design
+  JSON of ``cargo xtask design`` exists, each LQI design's largest closed-loop real part.
+
+A run that fails (e.g. a controller without the mode it asks for) does not stop the report: its
+figures and claims say so, and the command exits with status 1 after writing everything else.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import json
+import sys
+import time
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from . import claims as _claims
+from . import figures as _fig
+from . import metrics as m
+from .errors import ConfigError
+from .runner import Job, Outcome, default_workers, run_jobs
+
+EVEN = ("even_a", "even_b", "even_c")
+BUMP = ("bump_6dof", "bump_posture")
+#: the control.mode each run is meant to have
+EXPECTED_MODE = {"even_a": 3, "even_b": 3, "even_c": 2, "bump_6dof": 3, "bump_posture": 2}
+MODE_NAMES = {1: "PD only", 2: "posture only", 3: "6-DoF"}
+NICE = {
+    "even_a": "Case A (6-DoF, K_p1, K_v1 × {scale:g} on legs II, IV, VI)",
+    "even_b": "Case B (6-DoF)",
+    "even_c": "Case C (posture only, K_p1, K_v1 × {scale:g} on legs II, IV, VI)",
+    "bump_6dof": "6-DoF control",
+    "bump_posture": "posture control only",
+}
+EVEN_FIGURES = (
+    "fig14_even_6dof.png", "fig14_even_errors.png", "fig15_support_legs.png",
+    "fig16_rotating_angles.png", "fig17_fb_torques.png", "fig18_thigh_fb_currents.png",
+    "fig19_fb_forces.png",
+)
+BUMP_FIGURES = ("fig22_bump_6dof.png", "fig22_bump_errors.png")
+DEFAULT_DESIGN = Path("report/design.json")
+
+
+def run_label(name: str, outcome: Outcome) -> str:
+    """Legend label of a run; says so when its control.mode is not the one the case is about."""
+    scale = outcome.parameter("controller.pd.case_a_scale", 1.0)
+    label = NICE.get(name, name).format(scale=scale if scale is not None else 1.0)
+    mode = outcome.parameter("controller.control.mode")
+    if mode is not None and mode != EXPECTED_MODE.get(name, mode):
+        label += f" -- run with control.mode = {mode} ({MODE_NAMES.get(mode, '?')})"
+    return label
+
+
+# ------------------------------------------------------------------------------------------------
+# Runs
+# ------------------------------------------------------------------------------------------------
+
+
+def _json_value(value: Any) -> Any:
+    if isinstance(value, (bool, int, float, str)) or value is None:
+        return value
+    if isinstance(value, np.generic):
+        return value.item()
+    return str(value)
+
+
+def _outcome_record(o: Outcome) -> dict:
+    return {
+        "scenario": o.scenario,
+        "description": o.description,
+        "ok": o.ok,
+        "error": o.error,
+        "csv": str(o.csv) if o.csv else None,
+        "wall_time": o.wall_time,
+        "stop_time": o.stop_time,
+        "parameters": {r: {k: _json_value(v) for k, v in p.items()} for r, p in o.parameters.items()},
+        "start_values": {r: {k: _json_value(v) for k, v in p.items()} for r, p in o.start_values.items()},
+    }
+
+
+def _outcome_from_record(name: str, rec: Mapping, data: np.ndarray | None) -> Outcome:
+    return Outcome(
+        name=name, scenario=rec.get("scenario", name), description=rec.get("description", ""),
+        ok=bool(rec.get("ok")) and data is not None, error=rec.get("error"), data=data,
+        csv=Path(rec["csv"]) if rec.get("csv") else None, parameters=rec.get("parameters", {}),
+        start_values=rec.get("start_values", {}), wall_time=float(rec.get("wall_time", 0.0)),
+        stop_time=rec.get("stop_time"),
+    )
+
+
+def run_cases(
+    names: Sequence[str],
+    out_dir: Path,
+    workers: int | None = None,
+    fmus: Mapping[str, str | Path | None] | None = None,
+    overrides: Iterable[tuple[str, Any]] = (),
+    reuse: bool = False,
+    stop: float | None = None,
+    log: Callable[[str], None] = lambda s: None,
+) -> dict[str, Outcome]:
+    """Run the named scenarios (their CSVs go to ``out_dir``), or, with ``reuse``, read the CSVs
+    of earlier successful runs recorded in ``out_dir/runs.json``. Writes ``runs.json``."""
+    from .table import read_csv
+
+    out_dir.mkdir(parents=True, exist_ok=True)
+    index_path = out_dir / "runs.json"
+    index: dict = {}
+    if index_path.is_file():
+        try:
+            index = json.loads(index_path.read_text(encoding="utf-8"))
+        except (OSError, ValueError):
+            index = {}
+    outcomes: dict[str, Outcome] = {}
+    jobs = []
+    fmus = {k: v for k, v in (fmus or {}).items() if v is not None}
+    overrides = list(overrides)
+    for name in names:
+        csv = out_dir / f"{name}.csv"
+        rec = index.get(name)
+        if reuse and rec and rec.get("ok") and csv.is_file():
+            log(f"report: {name}: reusing {csv}")
+            outcomes[name] = _outcome_from_record(name, rec, read_csv(csv))
+            continue
+        jobs.append(Job(name, name, overrides, fmus or None, csv, stop))
+    if jobs:
+        n_workers = default_workers(len(jobs)) if workers is None else workers
+        log(f"report: running {', '.join(j.name for j in jobs)} on {min(n_workers, len(jobs))} worker(s)")
+
+        def done(o: Outcome) -> None:
+            if o.ok:
+                log(f"report: {o.name}: {o.stop_time:g} s simulated in {o.wall_time:.1f} s wall time")
+            else:
+                log(f"report: {o.name} FAILED: {o.error}")
+
+        outcomes.update(run_jobs(jobs, workers=n_workers, on_done=done))
+    for name in names:
+        o = outcomes[name]
+        if not o.ok and o.csv is None:
+            stale = out_dir / f"{name}.csv"
+            if stale.is_file():
+                stale.unlink()  # a CSV of an earlier run must not pass for this one's
+        index[name] = _outcome_record(o)
+    index_path.write_text(json.dumps(index, indent=1, default=str) + "\n", encoding="utf-8")
+    return {name: outcomes[name] for name in names}
+
+
+# ------------------------------------------------------------------------------------------------
+# Figures
+# ------------------------------------------------------------------------------------------------
+
+
+def _runs(names: Sequence[str], outcomes: Mapping[str, Outcome]) -> tuple[list[_fig.Run], str | None]:
+    runs = [_fig.Run(n, outcomes[n].data, run_label(n, outcomes[n])) for n in names if n in outcomes and outcomes[n].ok]
+    missing = [f"{_claims.RUN_LABELS[n]} failed" for n in names if n in outcomes and not outcomes[n].ok]
+    return runs, ("missing: " + ", ".join(missing)) if missing else None
+
+
+def _bump_span(outcomes: Mapping[str, Outcome]) -> tuple[float, float] | None:
+    for name in BUMP:
+        o = outcomes.get(name)
+        if o is None or not o.ok or not o.parameter("plant.terrain.bump.enabled", False):
+            continue
+        start = o.parameter("plant.terrain.bump.start_y")
+        length = o.parameter("plant.terrain.bump.length")
+        if start is not None and length is not None:
+            return m.over_interval(o.data, float(start), float(length))
+    return None
+
+
+def even_figures(out_dir: Path, outcomes: Mapping[str, Outcome] | None) -> list[Path]:
+    """Figs. 14-19 of Cases A, B, C; placeholders when they were not run (``outcomes`` None) or
+    all failed."""
+    if outcomes is None:
+        return [
+            _fig.placeholder(out_dir / f, f, "Even-terrain Cases A, B, C (Sec. 5.1) were not run:\n"
+                             "python -m hexapod_cosim report --all (make report-all)")
+            for f in EVEN_FIGURES
+        ]
+    runs, note = _runs(EVEN, outcomes)
+    if not runs:
+        why = "; ".join(f"{n}: {outcomes[n].error}" for n in EVEN)
+        return [_fig.placeholder(out_dir / f, f, "No even-terrain run succeeded.\n" + _wrap(why)) for f in EVEN_FIGURES]
+    reference_run = next((r for r in runs if r.name == "even_c"), runs[0])
+    written = [
+        _fig.body_dofs(runs, out_dir / "fig14_even_6dof.png",
+                       "Fig. 14: body 6-DoF walking on even terrain (4 cycles)", note=note),
+        _fig.body_errors(runs, out_dir / "fig14_even_errors.png",
+                         "Fig. 14, as errors: body 6-DoF minus reference on even terrain", note=note),
+        _fig.support_legs(runs, out_dir / "fig15_support_legs.png",
+                          "Fig. 15: soles of legs III and IV in support phase, and the CoG", note=note),
+        _fig.leg_panels(runs, out_dir / "fig16_rotating_angles.png",
+                        "Fig. 16: rotating angles θ_i1 on even terrain",
+                        "plant.leg[{i}].rotating.angle", "θ_i1 [rad]",
+                        reference="controller.leg[{i}].rotating.angle_ref", reference_run=reference_run, note=note),
+        _fig.leg_panels(runs, out_dir / "fig17_fb_torques.png",
+                        "Fig. 17: FB torques τ_i1 of the rotating links (walking-directional control)",
+                        "controller.leg[{i}].rotating.fb_torque", "τ_i1 [N m]", note=note),
+        _fig.leg_panels(runs, out_dir / "fig18_thigh_fb_currents.png",
+                        "Fig. 18: FB inputs i_ai2 of the thigh links (posture control)",
+                        "controller.leg[{i}].thigh.fb_current", "i_ai2 [A]", note=note),
+        _fig.leg_panels(runs, out_dir / "fig19_fb_forces.png",
+                        "Fig. 19: FB forces F_ixy (walking-directional control)",
+                        "controller.leg[{i}].fb_force_xy", "F_ixy [N]", note=note),
+    ]
+    return written
+
+
+def bump_figures(out_dir: Path, outcomes: Mapping[str, Outcome]) -> list[Path]:
+    """Fig. 22 (and its error view) of the bump pair."""
+    runs, note = _runs(BUMP, outcomes)
+    if not runs:
+        why = "; ".join(f"{n}: {outcomes[n].error}" for n in BUMP)
+        return [_fig.placeholder(out_dir / f, f, "No bump run succeeded.\n" + _wrap(why)) for f in BUMP_FIGURES]
+    span = _bump_span(outcomes)
+    return [
+        _fig.body_dofs(runs, out_dir / "fig22_bump_6dof.png",
+                       "Fig. 22: body 6-DoF walking over a 50 mm bump (15 cycles)",
+                       each_reference=True, shade=span, note=note),
+        _fig.body_errors(runs, out_dir / "fig22_bump_errors.png",
+                         "Fig. 22, as errors: body 6-DoF minus reference over the bump", shade=span, note=note),
+    ]
+
+
+def _wrap(text: str, width: int = 90) -> str:
+    import textwrap
+
+    return "\n".join(textwrap.wrap(text, width)) or text
+
+
+# ------------------------------------------------------------------------------------------------
+# metrics.md
+# ------------------------------------------------------------------------------------------------
+
+
+def _md(text: Any) -> str:
+    return str(text).replace("|", "\\|").replace("\n", " ")
+
+
+def _table(header: Sequence[str], rows: Iterable[Sequence[Any]]) -> list[str]:
+    lines = ["| " + " | ".join(header) + " |", "|" + "|".join("---" for _ in header) + "|"]
+    lines += ["| " + " | ".join(_md(c) for c in row) + " |" for row in rows]
+    return lines
+
+
+def design_section(path: Path | None) -> list[str]:
+    """The closed-loop eigenvalues of every LQI design of the design JSON (`cargo xtask design`)."""
+    lines = ["## LQI designs (`cargo xtask design`)", ""]
+    if path is None or not path.is_file():
+        lines.append(f"No design JSON at `{path}`: `make demo` writes it with `cargo xtask design > report/design.json`.")
+        return lines
+    try:
+        design = json.loads(path.read_text(encoding="utf-8"))
+        entries = [("posture", e) for e in design.get("posture", [])] + [("walking", e) for e in design.get("walking", [])]
+    except (OSError, ValueError, AttributeError) as exc:
+        lines.append(f"The design JSON `{path}` is unreadable: {exc}")
+        return lines
+    rows = []
+    for kind, e in entries:
+        try:
+            eig = np.array(e["eigenvalues"], dtype=float)
+            max_json = float(eig[:, 0].max())
+            A, B, F = (np.array(e[k], dtype=float) for k in ("A", "B", "F"))
+            max_ours = float(np.linalg.eigvals(A - B @ F).real.max())
+            detail = f"Kt {e['Kt']:g} N m/A" if "Kt" in e else (
+                f"middle legs {np.degrees(e['middle_angle']):+.1f} deg" if "middle_angle" in e else "")
+            rows.append([kind, e.get("name", "?"), e.get("support_set", "?"), detail, f"{max_json:.4g}",
+                         f"{max_ours:.4g}", f"{e.get('riccati_residual', float('nan')):.2g}",
+                         "yes" if max_json < 0 and max_ours < 0 else "NO"])
+        except (KeyError, ValueError, IndexError, TypeError) as exc:
+            rows.append([kind, e.get("name", "?") if isinstance(e, dict) else "?", "", "", "-", "-", "-", f"bad entry: {exc}"])
+    lines.append(f"From `{path}`. max Re(λ): the largest real part of the closed-loop eigenvalues of "
+                 "A − B F, as the JSON lists them and as recomputed here from its A, B, F.")
+    lines.append("")
+    lines += _table(["loop", "design", "support set", "", "max Re(λ), JSON [1/s]", "max Re(λ), recomputed [1/s]",
+                     "Riccati residual", "stable"], rows)
+    return lines
+
+
+def _extras(data: np.ndarray) -> list[tuple[str, str]]:
+    names = data.dtype.names
+    out = [("yaw at the end (mean of the last 1 s)", _claims.fmt(m.final_mean(data, "plant.body.yaw"), "rad")),
+           ("y advanced", _claims.fmt(float(data["plant.body.y"][-1] - data["plant.body.y"][0]), "m"))]
+
+    def peak(template: str, unit: str, label: str) -> None:
+        cols = [template.format(i=i) for i in range(1, 7) if template.format(i=i) in names]
+        if cols:
+            out.append((label, _claims.fmt(max(float(np.abs(data[c]).max()) for c in cols), unit)))
+
+    peak("plant.leg[{i}].foot.slip_speed", "m/s", "max foot slip speed")
+    peak("plant.leg[{i}].foot.penetration", "m", "max foot penetration")
+    peak("controller.leg[{i}].rotating.fb_torque", "N m", "max |τ_i1| (Fig. 17)")
+    peak("controller.leg[{i}].thigh.fb_current", "A", "max |i_ai2| (Fig. 18)")
+    peak("controller.leg[{i}].fb_force_xy", "N", "max |F_ixy| (Fig. 19)")
+    return out
+
+
+def _status(name: str, o: Outcome) -> str:
+    if not o.ok:
+        return f"FAILED: {o.error}"
+    mode = o.parameter("controller.control.mode")
+    if mode is not None and mode != EXPECTED_MODE.get(name, mode):
+        return f"ok, but run with control.mode = {mode}: the case needs {EXPECTED_MODE[name]}"
+    return "ok"
+
+
+def metrics_markdown(
+    outcomes: Mapping[str, Outcome],
+    include_even: bool,
+    design: Path | None,
+    figures: Sequence[Path],
+    total_wall: float,
+    workers: int,
+) -> str:
+    L: list[str] = ["# Sec. 5 report: 6-DoF control of the hexapod, co-simulated", ""]
+    L.append(f"Generated {_dt.datetime.now().isoformat(timespec='seconds')} by `python -m hexapod_cosim report"
+             f"{' --all' if include_even else ''}` in {total_wall:.0f} s wall time ({workers} worker process(es)).")
+    L.append("")
+    if not include_even:
+        L.append("**Even terrain (Sec. 5.1, Cases A, B, C) skipped**: run `python -m hexapod_cosim report --all` "
+                 "(`make report-all`); figures 14-19 say so.")
+        L.append("")
+    L += ["## Runs", ""]
+    rows = []
+    for name, o in outcomes.items():
+        rows.append([
+            name, _claims.RUN_LABELS[name], o.parameter("controller.control.mode", "?"),
+            o.parameter("controller.pd.case_a_scale", "?"), o.parameter("controller.posture.Kt", "?"),
+            f"{o.stop_time:g} s" if o.stop_time else "-", f"{o.wall_time:.1f} s",
+            f"{o.stop_time / o.wall_time:.1f}x" if o.ok and o.wall_time > 0 else "-",
+            _status(name, o),
+        ])
+    L += _table(["run", "case", "control.mode", "pd.case_a_scale", "posture.Kt [N m/A]", "simulated",
+                 "wall time", "real-time factor", "status"], rows)
+    L.append("")
+
+    L += ["## Tracking errors", "",
+          f"Error = measured − reference (plant `body.*` − controller `ref.*`), over t ≥ {m.SETTLE_TIME:g} s "
+          "(after the first support switch). Height is the ideal height sensor, referenced to z = 0.", ""]
+    for name, o in outcomes.items():
+        L.append(f"### {name}: {run_label(name, o)}")
+        L.append("")
+        if not o.ok:
+            L.append(f"Not available: the run failed: {o.error}")
+            L.append("")
+            continue
+        stats = m.all_stats(o.data)
+        L += _table(["DoF", "unit", "max \\|e\\|", "RMS e", "mean e", "final e"],
+                    [[d, s.unit, f"{s.max_abs:.4g}", f"{s.rms:.4g}", f"{s.mean:+.4g}", f"{s.final:+.4g}"]
+                     for d, s in stats.items()])
+        L.append("")
+        L += _table(["quantity", "value"], _extras(o.data))
+        L.append("")
+
+    L += ["## The paper's claims", "",
+          "Each row quotes the paper, states the criterion (the paper gives numbers only for Case B's posture; "
+          "the other thresholds are ours and say so) and gives the measured value.", ""]
+    data = {n: o.data for n, o in outcomes.items() if o.ok}
+    missing = {n: (f"failed ({o.error})" if not o.ok else "") for n, o in outcomes.items()}
+    verdicts = [v for v in _claims.evaluate(data, missing) if all(r in outcomes for r in v.claim.runs)]
+    skipped = [c for c in _claims.CLAIMS if not all(r in outcomes for r in c.runs)]
+    if skipped:
+        L.append(f"The {len(skipped)} checks on the even-terrain Cases A, B, C (Sec. 5.1) are skipped: they need `--all`.")
+        L.append("")
+    counts = {s: sum(v.status == s for v in verdicts) for s in ("met", "not met")}
+    L.append(f"**{counts['met']} met, {counts['not met']} not met, "
+             f"{len(verdicts) - counts['met'] - counts['not met']} not evaluated.**")
+    L.append("")
+    groups: dict[str, list] = {}
+    for v in verdicts:
+        groups.setdefault(v.claim.quote, []).append(v)
+    for quote, group in groups.items():
+        L.append(f"### Sec. {group[0].claim.section}: {' vs '.join(_claims.RUN_LABELS[r] for r in group[0].claim.runs)}")
+        L.append("")
+        L.append(f"> “{quote}”")
+        L.append("")
+        L += _table(["criterion", "measured", "verdict"],
+                    [[v.claim.criterion, v.measured, f"**{v.status}**" if v.status in ("met", "not met") else v.status]
+                     for v in group])
+        L.append("")
+
+    L += design_section(design)
+    L.append("")
+    L += ["## Files", ""]
+    L += [f"- `{p.name}`" + ("" if include_even or p.name not in EVEN_FIGURES else " (placeholder: needs --all)")
+          for p in figures]
+    L += [f"- `{name}.csv`" for name, o in outcomes.items() if o.ok]
+    L.append("- `runs.json`: every run's scenario, parameters, start values and wall time")
+    return "\n".join(L) + "\n"
+
+
+# ------------------------------------------------------------------------------------------------
+# Entry point
+# ------------------------------------------------------------------------------------------------
+
+
+def make_report(
+    out_dir: str | Path = "report",
+    include_even: bool = False,
+    design: str | Path | None = None,
+    workers: int | None = None,
+    fmus: Mapping[str, str | Path | None] | None = None,
+    overrides: Iterable[tuple[str, Any]] = (),
+    reuse: bool = False,
+    stop: float | None = None,
+    log: Callable[[str], None] | None = None,
+) -> tuple[dict[str, Outcome], list[Path]]:
+    """Run the cases and write CSVs, figures and ``metrics.md`` into ``out_dir``.
+
+    ``design``: the design JSON (default ``report/design.json``; an explicitly given file must
+    exist). Returns the outcomes and the files written (figures, ``metrics.md``).
+    """
+    t0 = time.perf_counter()
+    log = log or (lambda s: print(s, file=sys.stderr))
+    out_dir = Path(out_dir)
+    if design is not None and not Path(design).is_file():
+        raise ConfigError(f"design JSON not found: {design} (write it with: cargo xtask design > {design})")
+    design_path = Path(design) if design is not None else DEFAULT_DESIGN
+    names = list(BUMP) + (list(EVEN) if include_even else [])  # longest runs first
+    n_workers = default_workers(len(names)) if workers is None else workers
+    outcomes = run_cases(names, out_dir, n_workers, fmus, overrides, reuse, stop, log)
+    ordered = {n: outcomes[n] for n in (list(EVEN) if include_even else []) + list(BUMP)}
+    figures = even_figures(out_dir, ordered if include_even else None) + bump_figures(out_dir, ordered)
+    metrics = out_dir / "metrics.md"
+    metrics.write_text(
+        metrics_markdown(ordered, include_even, design_path, figures, time.perf_counter() - t0, n_workers),
+        encoding="utf-8",
+    )
+    log(f"report: wrote {metrics} and {len(figures)} figures in {time.perf_counter() - t0:.0f} s")
+    return ordered, figures + [metrics]
