@@ -47,6 +47,22 @@ pub struct Feedback {
     e_walking: [f64; 3],
     /// Rates of (height, pitch, roll, x, y, yaw).
     body_rates: RateEstimator<6>,
+    /// Bounds of the integral actions (anti-windup): the posture integral may ask at most
+    /// this current of a thigh (A), the walking integral at most this reference correction
+    /// of a rotating link (rad).
+    max_integral_current: f64,
+    max_integral_correction: f64,
+}
+
+/// Scales the integrated error `e` back so that no component of `gain · e` exceeds `bound`:
+/// a clamping anti-windup that keeps the direction of the integral action.
+fn clamp_integral(e: &mut [f64; 3], gain: &nalgebra::DMatrix<f64>, rows: std::ops::Range<usize>, scale: f64, bound: f64) {
+    let action = gain * nalgebra::DVector::from_row_slice(e);
+    let worst = rows.map(|r| (action[r] * scale).abs()).fold(0.0, f64::max);
+    if worst > bound {
+        let k = bound / worst;
+        e.iter_mut().for_each(|v| *v *= k);
+    }
 }
 
 /// Eq. (17): J_11 and J_12 of a leg at thigh angle θ2 and shank angle θ3. The foot is rigid
@@ -61,7 +77,7 @@ pub fn jacobian(g: &Geometry, theta2: f64, theta3: f64) -> (f64, f64) {
 }
 
 impl Feedback {
-    pub fn new(design: DesignParams, geometry: Geometry) -> Result<Self, String> {
+    pub fn new(design: DesignParams, geometry: Geometry, max_integral_current: f64) -> Result<Self, String> {
         Ok(Self {
             designs: Designs::new(&design, &geometry)?,
             design,
@@ -69,6 +85,8 @@ impl Feedback {
             e_posture: [0.0; 3],
             e_walking: [0.0; 3],
             body_rates: RateEstimator::default(),
+            max_integral_current,
+            max_integral_correction: 0.25,
         })
     }
 
@@ -105,6 +123,8 @@ impl Feedback {
         for k in 0..3 {
             self.e_posture[k] += (refs.posture[k] - body[k]) * period;
         }
+        let f_e = &self.designs.posture[set].f_e;
+        clamp_integral(&mut self.e_posture, f_e, 0..3, 1.0, self.max_integral_current);
         let mut xp = DVector::zeros(15);
         for k in 0..3 {
             xp[k] = self.e_posture[k];
@@ -126,6 +146,8 @@ impl Feedback {
             for k in 0..3 {
                 self.e_walking[k] += (refs.walking[k] - body[3 + k]) * period;
             }
+            let f_e = self.walking_design(set, &inputs.angle).f_e.clone();
+            clamp_integral(&mut self.e_walking, &f_e, 0..3, self.design.kc1, self.max_integral_correction);
             let mut xd = DVector::zeros(9);
             for k in 0..3 {
                 xd[k] = self.e_walking[k];
@@ -175,7 +197,7 @@ mod tests {
 
     #[test]
     fn posture_feedback_lifts_a_low_body() {
-        let mut fb = Feedback::new(DesignParams::default(), Geometry::default()).unwrap();
+        let mut fb = Feedback::new(DesignParams::default(), Geometry::default(), 10.0).unwrap();
         let mut inputs = Inputs::default();
         inputs.height = Geometry::default().nominal_height() - 0.01;
         let mut cmd = Command::default();
@@ -194,7 +216,7 @@ mod tests {
 
     #[test]
     fn walking_feedback_pushes_a_lagging_body_forward() {
-        let mut fb = Feedback::new(DesignParams::default(), Geometry::default()).unwrap();
+        let mut fb = Feedback::new(DesignParams::default(), Geometry::default(), 10.0).unwrap();
         let inputs = Inputs::default();
         let refs = References { walking: [0.0, 0.05, 0.0], ..References::default() };
         let cmd = fb.update(1, true, &inputs, &[[0.0; 3]; 6], &refs, 0.01, 0.02);

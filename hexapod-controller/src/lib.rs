@@ -598,7 +598,7 @@ impl Model for Controller {
         self.rates = RateEstimator::default();
         self.feedback = match mode {
             Mode::Pd => None,
-            _ => Some(Feedback::new(self.params.design, self.params.geometry).map_err(ModelError::error)?),
+            _ => Some(Feedback::new(self.params.design, self.params.geometry, self.params.current_limit).map_err(ModelError::error)?),
         };
         // The first sample is taken by the first step, from the inputs set for it.
         self.next_sample = start_time;

@@ -227,18 +227,36 @@ impl Gait {
     }
 }
 
-/// Height profile of a swing: the raised cosine 0 → 1 → 0 over 0 ≤ s < 1.
+/// Fractions of a swing: the sole rises during [0, RISE), moves forward during
+/// [TRAVEL_START, TRAVEL_END) and comes down during [1 − RISE, 1). Rising before moving and
+/// moving at full height lets a 55 mm swing clear a 50 mm bump (Sec. 5.2).
+const RISE: f64 = 0.25;
+const TRAVEL_START: f64 = 0.15;
+const TRAVEL_END: f64 = 0.85;
+
+/// Height profile of a swing, 0 → 1 → 0 over 0 ≤ s < 1: a half cosine up, a plateau, a half
+/// cosine down (zero vertical speed at lift-off and touch-down).
 pub fn lift_profile(s: f64) -> f64 {
-    0.5 * (1.0 - (2.0 * std::f64::consts::PI * s).cos())
+    use std::f64::consts::PI;
+    if s < RISE {
+        0.5 * (1.0 - (PI * s / RISE).cos())
+    } else if s > 1.0 - RISE {
+        0.5 * (1.0 - (PI * (1.0 - s) / RISE).cos())
+    } else {
+        1.0
+    }
 }
 
-/// Horizontal progress of a swing: a cycloid 0 → 1 with zero slope at both ends.
+/// Horizontal progress of a swing, 0 → 1: a cycloid over [TRAVEL_START, TRAVEL_END) with zero
+/// speed at both ends.
 pub fn travel_profile(s: f64) -> f64 {
-    s - (2.0 * std::f64::consts::PI * s).sin() / (2.0 * std::f64::consts::PI)
+    use std::f64::consts::PI;
+    let u = ((s - TRAVEL_START) / (TRAVEL_END - TRAVEL_START)).clamp(0.0, 1.0);
+    u - (2.0 * PI * u).sin() / (2.0 * PI)
 }
 
-/// A swing from `from` to `to`: a cycloid in the horizontal plane (zero speed at lift-off
-/// and touch-down) and a raised-cosine lift of height `height`, for 0 ≤ s < 1.
+/// A swing from `from` to `to` over 0 ≤ s < 1: [`travel_profile`] in the horizontal plane and
+/// [`lift_profile`] times `height` above the line between the two footholds.
 pub fn swing_point(from: &Vector3<f64>, to: &Vector3<f64>, s: f64, height: f64) -> Vector3<f64> {
     let blend = travel_profile(s);
     let mut p = from + (to - from) * blend;

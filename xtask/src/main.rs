@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
 mod bench;
+mod design;
 
 use clap::{Parser, Subcommand};
 use fmi2_export::model_description;
@@ -29,6 +30,13 @@ enum Task {
     },
     /// Fail when modelDescription/*.xml differs from what the code generates.
     CheckModelDescriptions,
+    /// Print the controller's LQI designs as JSON (A, B, C, Q, R of Eq. 13, P, F, F_e, F_x,
+    /// closed-loop eigenvalues and every parameter used).
+    Design {
+        /// TOML file of controller parameters (FMU names), e.g. `"posture.Kt" = 1.0`.
+        #[arg(long)]
+        params: Option<PathBuf>,
+    },
     /// Print speed figures: plant real-time factor standing and walking, controller step time
     /// (run with --release for meaningful numbers).
     Bench,
@@ -56,6 +64,7 @@ fn main() -> ExitCode {
         Task::Fmus { out } => build_fmus(&root().join(out)),
         Task::CheckModelDescriptions => check_model_descriptions(),
         Task::Bench => bench::run(),
+        Task::Design { params } => design::run(params.as_deref()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
