@@ -110,7 +110,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def _cmd_run(args) -> int:
     from .master import run_cosimulation
-    from .scenario import load_scenario, resolve_fmus, scenario_parameters
+    from .scenario import check_bump_in_run, load_scenario, resolve_fmus, scenario_parameters
 
     scenario = load_scenario(args.scenario) if args.scenario else None
     fmus = resolve_fmus(scenario, {"plant": args.plant, "controller": args.controller})
@@ -134,6 +134,7 @@ def _cmd_run(args) -> int:
         quantize=quantize,
         progress=args.progress,
         output=args.out,
+        check=check_bump_in_run,
     )
     where = f", written to {args.out}" if args.out else ""
     print(

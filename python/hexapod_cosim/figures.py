@@ -91,9 +91,10 @@ def _title(title: str, note: str | None) -> str:
     return f"{title}\n{note}" if note else title
 
 
-def _shade(ax, span: tuple[float, float] | None) -> None:
+def _shade(ax, span: tuple[float, float, str] | None) -> None:
+    """Grey band ``(t0, t1, label)``, e.g. while the CoG is over the bump."""
     if span is not None:
-        ax.axvspan(span[0], span[1], color="0.85", alpha=0.5, zorder=0, label="CoG over the bump")
+        ax.axvspan(span[0], span[1], color="0.85", alpha=0.5, zorder=0, label=span[2])
 
 
 def _figure_legend(fig, axes) -> None:
@@ -128,7 +129,7 @@ def body_dofs(
     path: Path,
     title: str,
     each_reference: bool = False,
-    shade: tuple[float, float] | None = None,
+    shade: tuple[float, float, str] | None = None,
     note: str | None = None,
 ) -> Path:
     """Six panels (a)-(f): CoG x, y, yaw, height, pitch, roll against time, every run overlaid,
@@ -166,7 +167,7 @@ def body_errors(
     runs: Sequence[Run],
     path: Path,
     title: str,
-    shade: tuple[float, float] | None = None,
+    shade: tuple[float, float, str] | None = None,
     note: str | None = None,
 ) -> Path:
     """Six panels: the error (measured - reference) of each DoF against time, every run overlaid,

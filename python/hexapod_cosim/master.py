@@ -412,6 +412,7 @@ def run_cosimulation(
     quantize: Mapping[str, Any] | None = None,
     progress: bool | None = None,
     output: str | Path | None = None,
+    check=None,
 ) -> CosimResult:
     """Run one co-simulation and return its :class:`CosimResult`.
 
@@ -427,9 +428,14 @@ def run_cosimulation(
         result["plant.body.y"]     # numpy array, m
 
     ``output``: also write the result as CSV to this path.
+    ``check``: called with the :class:`Master` once its FMUs are loaded and its parameters
+    checked, before anything runs; it may raise :class:`ConfigError` (e.g.
+    :func:`hexapod_cosim.scenario.check_bump_in_run`).
     Raises :class:`ConfigError` for bad input and :class:`CosimError` when an FMI call fails.
     """
     with Master(fmus, connections, parameters, quantize) as master:
+        if check is not None:
+            check(master)
         result = master.run(stop_time, step, start_time, progress)
     if output is not None:
         result.write_csv(output)

@@ -175,7 +175,7 @@ def _runs(names: Sequence[str], outcomes: Mapping[str, Outcome]) -> tuple[list[_
     return runs, ("missing: " + ", ".join(missing)) if missing else None
 
 
-def _bump_span(outcomes: Mapping[str, Outcome]) -> tuple[float, float] | None:
+def _bump_span(outcomes: Mapping[str, Outcome]) -> tuple[float, float, str] | None:
     for name in BUMP:
         o = outcomes.get(name)
         if o is None or not o.ok or not o.parameter("plant.terrain.bump.enabled", False):
@@ -183,7 +183,9 @@ def _bump_span(outcomes: Mapping[str, Outcome]) -> tuple[float, float] | None:
         start = o.parameter("plant.terrain.bump.start_y")
         length = o.parameter("plant.terrain.bump.length")
         if start is not None and length is not None:
-            return m.over_interval(o.data, float(start), float(length))
+            span = m.over_interval(o.data, float(start), float(length))
+            if span is not None:
+                return span[0], span[1], f"CoG over the bump ({NICE[name]} run)"
     return None
 
 
@@ -291,7 +293,7 @@ def design_section(path: Path | None) -> list[str]:
     lines.append(f"From `{path}`. max Re(λ): the largest real part of the closed-loop eigenvalues of "
                  "A − B F, as the JSON lists them and as recomputed here from its A, B, F.")
     lines.append("")
-    lines += _table(["loop", "design", "support set", "", "max Re(λ), JSON [1/s]", "max Re(λ), recomputed [1/s]",
+    lines += _table(["loop", "design", "support set", "variant", "max Re(λ), JSON [1/s]", "max Re(λ), recomputed [1/s]",
                      "Riccati residual", "stable"], rows)
     return lines
 
@@ -363,7 +365,12 @@ def metrics_markdown(
             L.append(f"Not available: the run failed: {o.error}")
             L.append("")
             continue
-        stats = m.all_stats(o.data)
+        try:
+            stats = m.all_stats(o.data)
+        except ValueError as exc:  # a run shorter than the settling time
+            L.append(f"No statistics: {exc}.")
+            L.append("")
+            continue
         L += _table(["DoF", "unit", "max \\|e\\|", "RMS e", "mean e", "final e"],
                     [[d, s.unit, f"{s.max_abs:.4g}", f"{s.rms:.4g}", f"{s.mean:+.4g}", f"{s.final:+.4g}"]
                      for d, s in stats.items()])

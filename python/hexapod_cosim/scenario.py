@@ -26,9 +26,12 @@ Format (every key is optional except ``stop``)::
     "plant.body.pitch" = 0.001
 
 The bump (Sec. 5.2) exists on both FMUs: the plant has the box, the controller raises its height
-reference while the CoG is over it. A scenario that enables ``terrain.bump.enabled`` on either FMU
-must give ``terrain.bump.enabled``, ``.height``, ``.start_y`` and ``.length`` the same values on
-both (:func:`check_bump_consistency`); ``terrain.bump.width`` is the plant's alone.
+reference while the CoG is over it. When the bump is enabled on either FMU, every
+``terrain.bump.*`` parameter that both FMUs have (``enabled``, ``start_y``, ``length``, and
+``height`` if the controller has it) must have the same value on both, counting start values: a
+scenario sets them on both, and the run refuses a mismatch (:func:`check_bump_consistency` when
+the file is read, :func:`check_bump_in_run` before the run). ``terrain.bump.width`` is the plant's
+alone.
 
 Variable names contain dots, so quote them (``"gait.cycles" = 4``); unquoted dotted keys
 (``gait.cycles = 4``) are TOML sub-tables and are joined back with dots, which gives the same
@@ -148,7 +151,7 @@ def parse_scenario(data: Mapping[str, Any], name: str, path: Path | None = None)
     )
 
 
-#: Bump parameters that the plant and the controller must agree on (both FMUs have them).
+#: Bump parameters that the plant and the controller must agree on, where both FMUs have them.
 BUMP_SHARED = ("terrain.bump.enabled", "terrain.bump.height", "terrain.bump.start_y", "terrain.bump.length")
 _BUMP_ROLES = ("plant", "controller")
 
@@ -171,29 +174,61 @@ def _normal(value: Any) -> Any:
 
 
 def check_bump_consistency(parameters: Mapping[str, Mapping[str, Any]], where: str = "parameters") -> None:
-    """Refuse a bump that the plant and the controller would see differently.
+    """Refuse bump parameters that a scenario sets differently on the plant and the controller.
 
-    ``parameters``: role -> name -> value. When ``terrain.bump.enabled`` is true on the plant or
-    the controller, every name of :data:`BUMP_SHARED` set on one of them must be set to the same
-    value on the other (``enabled`` itself must be set on both). When the bump is off, names set on
-    both must still agree. Raises :class:`ConfigError`.
+    ``parameters``: role -> name -> value. Only names of :data:`BUMP_SHARED` set on *both* roles are
+    compared here; :func:`check_bump_in_run` compares the values the FMUs will actually use
+    (set or start value). Raises :class:`ConfigError`.
     """
     plant = parameters.get("plant", {}) or {}
     controller = parameters.get("controller", {}) or {}
-    enabled = any(_normal(p.get("terrain.bump.enabled", False)) is True for p in (plant, controller))
     for name in BUMP_SHARED:
-        in_plant, in_controller = name in plant, name in controller
-        if in_plant and in_controller:
-            if _normal(plant[name]) != _normal(controller[name]):
-                raise ConfigError(
-                    f"{where}: '{name}' differs between the plant ({plant[name]!r}) and the "
-                    f"controller ({controller[name]!r}); the bump must be the same on both FMUs"
-                )
-        elif enabled and (in_plant or in_controller):
-            have, lack = ("plant", "controller") if in_plant else ("controller", "plant")
+        if name in plant and name in controller and _normal(plant[name]) != _normal(controller[name]):
             raise ConfigError(
-                f"{where}: the bump is enabled and '{name}' is set on the {have} but not on the "
-                f"{lack}; set it to the same value on both FMUs"
+                f"{where}: '{name}' differs between the plant ({plant[name]!r}) and the "
+                f"controller ({controller[name]!r}); the bump must be the same on both FMUs"
+            )
+
+
+def check_bump_in_run(master) -> None:
+    """Refuse a run in which the plant's bump and the controller's differ.
+
+    ``master``: a :class:`~hexapod_cosim.master.Master` (its FMUs loaded, its parameters typed).
+    When the bump is enabled on the plant or the controller (as set, else by start value), the
+    other must have ``terrain.bump.enabled`` too, and every name of :data:`BUMP_SHARED` that both
+    FMUs have must have the same value on both (``terrain.bump.height`` is the plant's alone when
+    the controller has no such parameter). Does nothing unless both roles exist.
+    """
+    if not all(role in master.fmus for role in _BUMP_ROLES):
+        return
+
+    def value(role: str, name: str):
+        fmu = master.fmus[role]
+        if name not in fmu.variables:
+            return None
+        set_values = master.parameters.get(role, {})
+        return _normal(set_values[name] if name in set_values else fmu.start_value(name))
+
+    enabled = {role: value(role, "terrain.bump.enabled") for role in _BUMP_ROLES}
+    if not any(v is True for v in enabled.values()):
+        return
+    for role in _BUMP_ROLES:
+        if enabled[role] is None:
+            other = "controller" if role == "plant" else "plant"
+            raise ConfigError(
+                f"the bump is enabled on the {other}, but the {role} FMU "
+                f"({master.fmus[role].path}) has no parameter terrain.bump.enabled: it cannot know "
+                f"about the bump (rebuild the FMUs: cargo xtask fmus)"
+            )
+    for name in BUMP_SHARED:
+        a, b = value("plant", name), value("controller", name)
+        if a is None or b is None:
+            continue
+        same = a == b if isinstance(a, (bool, str)) or isinstance(b, (bool, str)) else abs(a - b) <= 1e-12 * max(1.0, abs(a))
+        if not same:
+            raise ConfigError(
+                f"'{name}' is {a!r} on the plant but {b!r} on the controller: the bump must be the "
+                f"same on both FMUs (set it on both)"
             )
 
 
@@ -319,4 +354,5 @@ def run_scenario(
         quantize=dict(scenario.quantize),
         progress=progress,
         output=output,
+        check=check_bump_in_run,
     )
