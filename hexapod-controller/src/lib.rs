@@ -227,6 +227,8 @@ pub struct Controller {
     /// the height at which a swing was stopped by ground contact.
     foothold_z: [f64; LEGS],
     stopped_z: [Option<f64>; LEGS],
+    /// Whether the leg has touched down since its last lift-off.
+    landed: [bool; LEGS],
     was_swinging: [bool; LEGS],
     /// Reference corrections of Fig. 13 (rotating, shank), rad, held per leg; a swinging
     /// leg's corrections fade out over its swing.
@@ -249,6 +251,7 @@ impl Controller {
             rates: RateEstimator::default(),
             foothold_z: [0.0; LEGS],
             stopped_z: [None; LEGS],
+            landed: [true; LEGS],
             was_swinging: [false; LEGS],
             correction: [[0.0; 2]; LEGS],
             correction_at_liftoff: [[0.0; 2]; LEGS],
@@ -271,22 +274,43 @@ impl Controller {
         let over_bump = p.bump.under(self.inputs.y);
         let offset = if over_bump { p.bump_height_offset } else { 0.0 };
         state.body.z += offset;
-        // Swing legs stop moving down on contact; support legs stand where they landed.
+        // Swing legs stop moving down on contact; support legs stand where they landed. The
+        // joints lag their references, so a foot may touch down only after its swing has
+        // ended: contact is watched from the second half of the swing until it happens.
         for leg in 0..LEGS {
-            if state.swinging[leg] {
+            if state.swinging[leg] && !self.was_swinging[leg] {
+                self.landed[leg] = false;
+            }
+            let planned = if state.swinging[leg] {
                 let s = state.swing_progress[leg];
-                let from = self.foothold_z[leg];
-                let planned = from * (1.0 - travel_profile(s)) + p.gait.swing_height * lift_profile(s);
-                if self.stopped_z[leg].is_none() && s > 0.5 && self.inputs.foot_force[leg] > p.touchdown_force {
-                    self.stopped_z[leg] = Some(planned);
-                }
-                state.feet_world[leg].z = self.stopped_z[leg].unwrap_or(planned);
+                self.foothold_z[leg] * (1.0 - travel_profile(s)) + p.gait.swing_height * lift_profile(s)
             } else {
                 if self.was_swinging[leg] {
                     self.foothold_z[leg] = self.stopped_z[leg].take().unwrap_or(0.0);
                 }
-                state.feet_world[leg].z = self.foothold_z[leg];
+                self.foothold_z[leg]
+            };
+            let watching = !self.landed[leg] && (!state.swinging[leg] || state.swing_progress[leg] > 0.5);
+            if watching && self.inputs.foot_force[leg] > p.touchdown_force {
+                self.landed[leg] = true;
+                // Where the sole is now in the world: the encoders' forward kinematics from the
+                // measured body pose. A contact within the dead band of the planned ground
+                // counts as the ground.
+                let i = &self.inputs;
+                let measured = hexapod_model::BodyPose { x: i.x, y: i.y, z: i.height, yaw: i.yaw, pitch: i.pitch, roll: i.roll };
+                let sole = hexapod_model::kinematics::foot_position(leg, &p.geometry, &i.angle[leg]);
+                let z = (measured.position() + measured.rotation() * sole).z;
+                let z = if z > TOUCHDOWN_DEAD_BAND { z } else { 0.0 };
+                if state.swinging[leg] {
+                    self.stopped_z[leg] = Some(z);
+                } else {
+                    self.foothold_z[leg] = z;
+                }
             }
+            state.feet_world[leg].z = match (state.swinging[leg], self.stopped_z[leg]) {
+                (true, Some(z)) => z,
+                _ => planned,
+            };
         }
         let (mut q_ref, clamped) = gait.joint_references_for(&state.body, &state.feet_world);
         if clamped && !self.ik_clamp_reported {
@@ -362,6 +386,9 @@ impl Controller {
         o.support_set = set as i32 + 1;
     }
 }
+
+/// A touchdown less than this above the planned ground (m) is taken to be on the ground.
+const TOUCHDOWN_DEAD_BAND: f64 = 0.01;
 
 fn positive(name: &str, v: f64) -> ModelResult<f64> {
     if v > 0.0 && v.is_finite() { Ok(v) } else { Err(ModelError::error(format!("{name} must be > 0, got {v}"))) }

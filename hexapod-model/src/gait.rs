@@ -230,9 +230,9 @@ impl Gait {
 /// Fractions of a swing: the sole rises during [0, RISE), moves forward during
 /// [TRAVEL_START, TRAVEL_END) and comes down during [1 − RISE, 1). Rising before moving and
 /// moving at full height lets a 55 mm swing clear a 50 mm bump (Sec. 5.2).
-const RISE: f64 = 0.25;
-const TRAVEL_START: f64 = 0.15;
-const TRAVEL_END: f64 = 0.85;
+const RISE: f64 = 0.35;
+const TRAVEL_START: f64 = 0.2;
+const TRAVEL_END: f64 = 0.8;
 
 /// Height profile of a swing, 0 → 1 → 0 over 0 ≤ s < 1: a half cosine up, a plateau, a half
 /// cosine down (zero vertical speed at lift-off and touch-down).
