@@ -8,10 +8,14 @@ Main entry points:
   (:mod:`hexapod_cosim.fmu`);
 * :func:`load_table` -- connection tables (:mod:`hexapod_cosim.connections`; the hexapod pair's
   table is :data:`HEXAPOD_TABLE`);
-* :func:`load_scenario` -- scenario files (:mod:`hexapod_cosim.scenario`);
+* :func:`load_scenario` / :func:`run_scenario` -- scenario files (:mod:`hexapod_cosim.scenario`);
+* :func:`run_jobs` -- several scenarios in parallel worker processes (:mod:`hexapod_cosim.runner`);
+* the Sec. 5 report: :mod:`hexapod_cosim.report` (runs, figures of :mod:`hexapod_cosim.figures`,
+  tracking errors of :mod:`hexapod_cosim.metrics`, the paper's claims of
+  :mod:`hexapod_cosim.claims`);
 * :func:`read_csv` / :func:`write_csv` -- the result table (:mod:`hexapod_cosim.table`);
 * :func:`plot_result` -- PNG plots (:mod:`hexapod_cosim.plot`);
-* ``python -m hexapod_cosim {run,plot,info}`` -- the command line (:mod:`hexapod_cosim.cli`).
+* ``python -m hexapod_cosim {run,plot,report,info}`` -- the command line (:mod:`hexapod_cosim.cli`).
 
 All quantities are SI: s, m, rad, m/s, rad/s, N, A.
 """
@@ -21,7 +25,8 @@ from .errors import ConfigError, CosimError, HexapodCosimError, LogMessage
 from .fmu import Fmu
 from .master import CosimResult, Master, run_cosimulation
 from .quantize import Quantization
-from .scenario import Scenario, load_scenario
+from .runner import Job, Outcome, run_jobs
+from .scenario import Scenario, load_scenario, run_scenario
 from .table import read_csv, write_csv
 
 
@@ -35,7 +40,8 @@ def plot_result(*args, **kwargs):
 __all__ = [
     "HEXAPOD_TABLE", "Connection", "ConnectionTable", "load_table", "parse_table", "validate",
     "ConfigError", "CosimError", "HexapodCosimError", "LogMessage", "Fmu", "CosimResult",
-    "Master", "run_cosimulation", "Quantization", "Scenario", "load_scenario", "read_csv",
+    "Master", "run_cosimulation", "Quantization", "Scenario", "load_scenario", "run_scenario",
+    "Job", "Outcome", "run_jobs", "read_csv",
     "write_csv", "plot_result",
 ]
 __version__ = "0.1.0"
