@@ -270,8 +270,9 @@ impl Controller {
         let Some(gait) = self.gait.as_ref() else { return };
         let p = &self.params;
         let mut state = gait.state(t);
-        // Sec. 5.2: the height reference rises while the CoG is over the bump.
-        let over_bump = p.bump.under(self.inputs.y);
+        // Sec. 5.2: the height reference rises while the CoG is over the bump. The planned
+        // CoG decides: the measured one sways across the edge and would switch it on and off.
+        let over_bump = p.bump.under(state.body.y);
         let offset = if over_bump { p.bump_height_offset } else { 0.0 };
         state.body.z += offset;
         // Swing legs stop moving down on contact; support legs stand where they landed. The
