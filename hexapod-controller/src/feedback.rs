@@ -31,6 +31,10 @@ pub struct Command {
 /// x, y, yaw and their rates (walking).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct References {
+    /// Planned thigh angles θ_ri2 (rad) and rates (rad/s) of every leg: the equilibrium of
+    /// Eq. (3-b), Δθ_i2eq (0 on even ground at the nominal height).
+    pub thigh: [f64; LEGS],
+    pub thigh_rate: [f64; LEGS],
     pub posture: [f64; 3],
     pub walking: [f64; 3],
     pub walking_rates: [f64; 3],
@@ -128,8 +132,10 @@ impl Feedback {
         let mut xp = DVector::zeros(15);
         for k in 0..3 {
             xp[k] = self.e_posture[k];
-            xp[3 + 2 * k] = joint_rates[legs[k]][1];
-            xp[4 + 2 * k] = inputs.angle[legs[k]][1];
+            // Eq. (3-b): the impedance acts on the thigh's deviation from its equilibrium
+            // Δθ_i2eq, here the planned angle (non-zero on a bump or off the nominal height).
+            xp[3 + 2 * k] = joint_rates[legs[k]][1] - refs.thigh_rate[legs[k]];
+            xp[4 + 2 * k] = inputs.angle[legs[k]][1] - refs.thigh[legs[k]];
             xp[9 + k] = body[k];
             xp[12 + k] = rates[k];
         }

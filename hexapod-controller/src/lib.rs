@@ -335,7 +335,10 @@ impl Controller {
         let set = state.support_set;
         let mode = Mode::from_int(p.mode).unwrap_or(Mode::Pd);
         let (ahead, behind) = (gait.body_reference(t + half), gait.body_reference((t - half).max(0.0)));
+        let thigh_rate = |leg: usize| if span > 0.0 { (q_ahead[leg][1] - q_behind[leg][1]) / span } else { 0.0 };
         let refs = References {
+            thigh: std::array::from_fn(|leg| q_ref[leg][1]),
+            thigh_rate: std::array::from_fn(thigh_rate),
             posture: [state.body.z - p.geometry.nominal_height(), state.body.pitch, state.body.roll],
             walking: [state.body.x, state.body.y, state.body.yaw],
             walking_rates: [(ahead.x - behind.x) / span, (ahead.y - behind.y) / span, (ahead.yaw - behind.yaw) / span],
