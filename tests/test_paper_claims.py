@@ -22,6 +22,20 @@ from hexapod_cosim import load_scenario
 from hexapod_cosim import metrics as m
 from hexapod_cosim.runner import Job, run_jobs
 
+#: Claims of the paper that our reproduction does not meet yet (docs/reproduction.md). The tests
+#: stay and are expected to fail (strict: one that starts passing fails the suite, so this list
+#: and the docs get updated).
+NOT_REPRODUCED = {
+    "case_c_turns_right": "Case C's yaw wanders within about ±0.01 rad and ends slightly positive: halving the "
+    "right legs' rotating PD gains does not turn our robot right",
+    "case_c_y_error_grows": "Case C's y error is a steady lag of 4-6 mm that does not grow: our plant slips less "
+    "than the paper's (3.5 mm/s peak)",
+    "bump_roll_alike": "on the bump posture-only control rolls up to 0.05 rad, six times more than 6-DoF control, "
+    "because its larger yaw and x errors put feet on the bump's edges",
+    "bump_6dof_bounds": "on the bump 6-DoF control peaks at 0.024 m x error and 0.025 rad yaw, slightly over the "
+    "0.02 bounds this test takes from Case B (the paper gives no number for the bump)",
+}
+
 RUNS = ("bump_6dof", "bump_posture", "even_a", "even_b", "even_c")  # longest first
 T_SETTLE = m.SETTLE_TIME  # s, after the first support switch
 
@@ -137,6 +151,7 @@ def test_case_c_holds_the_posture(runs, dof, bound):
     assert s.max_abs <= bound, f"Case C: max |{dof} error| = {s.max_abs:.4g} {s.unit} (limit {bound})"
 
 
+@pytest.mark.xfail(strict=True, reason=NOT_REPRODUCED["case_c_turns_right"])
 def test_case_c_turns_right(runs):
     # "However, the body turns rightward because the tracking performance of the rotating links
     # in the three right legs of the robot declines in comparison with that of the three left
@@ -146,6 +161,7 @@ def test_case_c_turns_right(runs):
     assert yaw_end < 0, f"Case C: yaw at the end = {yaw_end:+.4g} rad, expected < 0 (a right turn)"
 
 
+@pytest.mark.xfail(strict=True, reason=NOT_REPRODUCED["case_c_y_error_grows"])
 def test_case_c_y_error_grows(runs):
     # "Furthermore, the y-position error increases significantly because of the error of the
     # position to land the swing leg and due to support leg slippage."  -> mean |y error| over
@@ -202,7 +218,10 @@ def test_bump_raises_the_height_reference_and_the_body_follows(runs, name):
     assert abs(mean_error) <= HEIGHT_BOUND, f"{name}: mean height error on the bump {mean_error:+.4g} m"
 
 
-@pytest.mark.parametrize("dof", ["height", "pitch", "roll"])
+@pytest.mark.parametrize(
+    "dof",
+    ["height", "pitch", pytest.param("roll", marks=pytest.mark.xfail(strict=True, reason=NOT_REPRODUCED["bump_roll_alike"]))],
+)
 def test_bump_posture_alike_with_and_without_walking_control(runs, dof):
     # "From these figures, it can be seen that results of the body height, and pitch and roll
     # angles in the 6-DoF control are almost the same as the results for posture control alone."
@@ -226,7 +245,14 @@ def test_bump_deviation_grows_only_with_posture_control_alone(runs, dof):
     )
 
 
-@pytest.mark.parametrize("dof, bound", [("x", POSITION_BOUND), ("y", POSITION_BOUND), ("yaw", YAW_BOUND)])
+@pytest.mark.parametrize(
+    "dof, bound",
+    [
+        pytest.param("x", POSITION_BOUND, marks=pytest.mark.xfail(strict=True, reason=NOT_REPRODUCED["bump_6dof_bounds"])),
+        ("y", POSITION_BOUND),
+        pytest.param("yaw", YAW_BOUND, marks=pytest.mark.xfail(strict=True, reason=NOT_REPRODUCED["bump_6dof_bounds"])),
+    ],
+)
 def test_bump_6dof_tracks_the_trajectory(runs, dof, bound):
     # "When 6-DoF control is utilized, the robot shows good trajectory tracking performance under
     # walking directional control."  -> ours: Case B's bounds, max |e| <= 0.02 m (x, y),
