@@ -30,12 +30,12 @@ report-all: venv fmus
 	$(PY) -m hexapod_cosim report --all --out report/ --design report/design.json
 
 test: venv fmus
-	cargo test --workspace --no-fail-fast
+	cargo test --workspace --release --no-fail-fast
 	cargo xtask check-model-descriptions
 	$(PY) -m pytest tests -q
 
 bench: venv fmus
-	cargo run -q --release -p xtask -- bench
+	cargo xtask bench
 	$(PY) scripts/bench_cosim.py
 
 clean:

@@ -6,7 +6,7 @@ LQI (support sets 1 and 2, middle legs at +5 and -5 deg). Each entry holds the a
 Eq. (13), x_g = [e; x], with its weights Q, R (Eq. 14), the Riccati solution P (Eq. 16), the gain
 F = R^-1 B^T P = [F_e F_x] (Eq. 15) and the closed-loop eigenvalues of A - B F.
 
-The oracle is scipy's ``solve_continuous_are``. The JSON comes from ``cargo run -q -p xtask --
+The oracle is scipy's ``solve_continuous_are``. The JSON comes from ``cargo xtask
 design`` in the repository root (CI builds xtask first), or from the file HEXAPOD_DESIGN_JSON names
 (e.g. ``report/design.json`` of ``make demo``).
 """
@@ -26,7 +26,7 @@ from scipy.optimize import linear_sum_assignment
 from conftest import REPO
 
 TOL = 1e-6  # relative Frobenius error of P and F, relative error of each eigenvalue
-DESIGN_CMD = ["cargo", "run", "-q", "-p", "xtask", "--", "design"]
+DESIGN_CMD = ["cargo", "xtask", "design"]  # the alias of .cargo/config.toml (release build)
 MATRIX_KEYS = ("A", "B", "C", "Q", "R", "P", "F", "F_e", "F_x")
 
 

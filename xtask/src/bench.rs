@@ -63,7 +63,7 @@ fn cosimulate(cycles: i32, seconds: f64) -> Result<Figures, String> {
 
 pub fn run() -> Result<(), String> {
     if cfg!(debug_assertions) {
-        println!("note: a debug build; run `cargo run --release -p xtask -- bench` for real figures");
+        println!("note: a debug build; run `cargo xtask bench` (a release build) for real figures");
     }
     println!("physics step 1 ms, communication step {STEP} s, one core");
     for (label, cycles, seconds) in [("standing", 0, 10.0), ("walking (PD, 4 cycles)", 4, 40.0)] {
