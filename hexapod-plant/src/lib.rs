@@ -125,12 +125,8 @@ impl Plant {
     fn refresh_outputs(&mut self) {
         let Some(w) = self.world.as_ref() else { return };
         let o = &mut self.out;
+        (o.angle, o.rate) = w.joint_states();
         for leg in 0..LEGS {
-            for j in 0..JOINTS {
-                let (a, r) = w.joint_state(leg, j);
-                o.angle[leg][j] = a;
-                o.rate[leg][j] = r;
-            }
             o.foot_force[leg] = w.foot_force(leg);
             o.slip_speed[leg] = w.slip_speed(leg);
             o.sole[leg] = w.sole(leg).0;

@@ -461,15 +461,19 @@ impl World {
         q
     }
 
-    /// Measured joint angle (rad) and rate (rad/s), as an encoder sees them.
-    pub fn joint_state(&self, leg: usize, j: usize) -> (f64, f64) {
-        let q = self.joint_coordinates()[leg][j];
-        let rate = self
-            .multibody
-            .get(self.multibody_handle)
-            .map(|(mb, _)| mb.generalized_velocity()[self.dofs[leg][j]])
-            .unwrap_or(0.0);
-        (q, rate)
+    /// Measured joint angles (rad) and rates (rad/s) of all legs, as the encoders see them.
+    pub fn joint_states(&self) -> ([[f64; JOINTS]; LEGS], [[f64; JOINTS]; LEGS]) {
+        let q = self.joint_coordinates();
+        let mut rates = [[0.0; JOINTS]; LEGS];
+        if let Some((mb, _)) = self.multibody.get(self.multibody_handle) {
+            let v = mb.generalized_velocity();
+            for leg in 0..LEGS {
+                for j in 0..JOINTS {
+                    rates[leg][j] = v[self.dofs[leg][j]];
+                }
+            }
+        }
+        (q, rates)
     }
 
     /// Normal force on a foot (N), the sum over its points.
