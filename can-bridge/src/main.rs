@@ -1,5 +1,408 @@
-//! can-bridge: not implemented yet (issue 4). This binary only tells the user so.
+//! `can-bridge`: run an FMU against a CAN bus, compute the bus load, decode live frames.
+//! Every failure is one line on stderr and a non-zero exit status.
+
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+use clap::{Args, Parser, Subcommand};
+
+use can_bridge::bus;
+use can_bridge::busload::{Bitrates, BusLoad};
+use can_bridge::codec;
+use can_bridge::dbc::{Database, Layout};
+use can_bridge::e2e;
+use can_bridge::fmu::Fmu;
+use can_bridge::mapping::{self, Mapping, Resolved};
+use can_bridge::node::{Mode, Node, RunConfig};
+
+#[derive(Parser)]
+#[command(name = "can-bridge", version, about = "FMI 2.0 Co-Simulation FMU <-> SocketCAN gateway (hexapod controller and robot stand-in)")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run HexapodController.fmu as the DBC node "Controller": sensor frames -> FMU inputs,
+    /// FMU currents -> motor-driver command frames, plus the heartbeat.
+    Controller(RunArgs),
+    /// Stand in for the robot with HexapodPlant.fmu: command frames -> motor drivers (current
+    /// limit, enable, watchdog) -> plant; plant outputs -> encoder and sensor frames.
+    Robot(RunArgs),
+    /// Run any FMU with a mapping file (--mapping is required).
+    Gateway(RunArgs),
+    /// Worst-case bus load of the layout (bit stuffing included).
+    Busload(BusloadArgs),
+    /// Print live frames of a bus as physical values through the DBC.
+    Decode(DecodeArgs),
+    /// Print the frame table of the DBC (markdown).
+    Frames(FramesArgs),
+}
+
+#[derive(Args)]
+struct RunArgs {
+    /// The FMU to run (FMI 2.0 Co-Simulation).
+    #[arg(long)]
+    fmu: PathBuf,
+    /// CAN interface (SocketCAN), e.g. vcan0 or can0.
+    #[arg(long)]
+    bus: String,
+    /// Mapping file (TOML); default: the shipped mapping of the role (FD with --fd).
+    #[arg(long)]
+    mapping: Option<PathBuf>,
+    /// DBC file; default: the shipped hexapod.dbc.
+    #[arg(long)]
+    dbc: Option<PathBuf>,
+    /// lockstep: step when the whole set of the cycle has arrived (deterministic, as fast as
+    /// possible); realtime: paced by the wall clock.
+    #[arg(long, value_enum, default_value = "realtime")]
+    mode: Mode,
+    /// Control period, s (default: the DBC cycle time of the node's messages).
+    #[arg(long)]
+    period: Option<f64>,
+    /// Simulated time, s (default: the FMU's DefaultExperiment stop time).
+    #[arg(long)]
+    duration: Option<f64>,
+    /// Write a CSV log of every cycle (time, inputs, outputs, recorded variables).
+    #[arg(long)]
+    log: Option<PathBuf>,
+    /// Write the run summary (frame counts, drops, timing) as JSON.
+    #[arg(long)]
+    summary: Option<PathBuf>,
+    /// Set an FMU parameter: NAME=VALUE (repeatable).
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    set: Vec<String>,
+    /// Also log this FMU variable ("*" = every output; repeatable).
+    #[arg(long)]
+    record: Vec<String>,
+    /// Use the CAN FD layout (default mapping and bus-load check).
+    #[arg(long)]
+    fd: bool,
+    /// Nominal bit rate of the bus, bit/s (for the bus-load check).
+    #[arg(long, default_value_t = 1_000_000.0)]
+    bitrate: f64,
+    /// CAN FD data bit rate, bit/s.
+    #[arg(long, default_value_t = 5_000_000.0)]
+    data_bitrate: f64,
+    /// Lockstep: longest wait for a cycle's frames, s.
+    #[arg(long, default_value_t = 10.0)]
+    timeout: f64,
+    /// Realtime: largest rolling-counter step accepted (lost frames in between are counted).
+    #[arg(long, default_value_t = 3)]
+    max_counter_step: u8,
+    /// Pass the FMU's log messages (loggingOn).
+    #[arg(long)]
+    fmu_logging: bool,
+}
+
+#[derive(Args)]
+struct BusloadArgs {
+    #[arg(long, default_value_t = 1_000_000.0)]
+    bitrate: f64,
+    /// CAN FD data bit rate, bit/s.
+    #[arg(long, default_value_t = 5_000_000.0)]
+    data_bitrate: f64,
+    /// Control period, s (default: the DBC cycle time).
+    #[arg(long)]
+    period: Option<f64>,
+    /// The CAN FD layout.
+    #[arg(long)]
+    fd: bool,
+    #[arg(long)]
+    dbc: Option<PathBuf>,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Args)]
+struct DecodeArgs {
+    /// CAN interface, e.g. vcan0.
+    #[arg(long)]
+    bus: String,
+    #[arg(long)]
+    dbc: Option<PathBuf>,
+    /// Stop after this many frames.
+    #[arg(long)]
+    count: Option<u64>,
+    /// Stop after this many seconds.
+    #[arg(long)]
+    duration: Option<f64>,
+    /// One JSON object per line.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Args)]
+struct FramesArgs {
+    #[arg(long)]
+    dbc: Option<PathBuf>,
+}
+
+fn load_db(path: &Option<PathBuf>) -> Result<Database, String> {
+    match path {
+        Some(p) => Database::load(p).map_err(|e| e.to_string()),
+        None => Ok(Database::hexapod()),
+    }
+}
+
+fn positive(name: &str, v: f64) -> Result<f64, String> {
+    if v.is_finite() && v > 0.0 { Ok(v) } else { Err(format!("--{name} must be a positive number, got {v}")) }
+}
+
+fn layout_period(db: &Database, layout: Layout, node: Option<&str>) -> Result<f64, String> {
+    db.layout(layout)
+        .into_iter()
+        .map(|m| &db.messages[m])
+        .filter(|m| node.is_none_or(|n| m.transmitter == n))
+        .filter_map(|m| m.cycle_time)
+        .reduce(f64::min)
+        .ok_or_else(|| "the DBC gives no GenMsgCycleTime: pass --period".to_string())
+}
+
+fn check_busload(db: &Database, layout: Layout, period: f64, rates: Bitrates) -> Result<(), String> {
+    let msgs: Vec<_> = db.layout(layout).into_iter().map(|m| &db.messages[m]).collect();
+    let load = BusLoad::of(&msgs, period, rates);
+    match load.verdict() {
+        Err(e) => Err(format!("refusing to start: {e}")),
+        Ok(Some(w)) => {
+            eprintln!("can-bridge: warning: {w}");
+            Ok(())
+        }
+        Ok(None) => Ok(()),
+    }
+}
+
+fn run(kind: &str, a: RunArgs) -> Result<(), String> {
+    let db = load_db(&a.dbc)?;
+    let mapping = match (&a.mapping, kind, a.fd) {
+        (Some(p), _, _) => Mapping::load(p)?,
+        (None, "controller", false) => Mapping::parse(mapping::CONTROLLER_MAPPING, "mappings/controller.toml")?,
+        (None, "controller", true) => Mapping::parse(mapping::CONTROLLER_FD_MAPPING, "mappings/controller-fd.toml")?,
+        (None, "robot", false) => Mapping::parse(mapping::ROBOT_MAPPING, "mappings/robot.toml")?,
+        (None, "robot", true) => Mapping::parse(mapping::ROBOT_FD_MAPPING, "mappings/robot-fd.toml")?,
+        (None, _, _) => return Err("gateway needs --mapping FILE".into()),
+    };
+    let expected_role = match kind {
+        "controller" => Some(mapping::RoleKind::Controller),
+        "robot" => Some(mapping::RoleKind::Robot),
+        _ => None,
+    };
+    if let Some(r) = expected_role
+        && mapping.role != r
+    {
+        return Err(format!("{}: role is {:?}, but `can-bridge {kind}` needs role \"{kind}\"", mapping.source, mapping.role));
+    }
+    if a.fd && mapping.layout != Layout::Fd {
+        return Err(format!("--fd given but {} uses the {} layout", mapping.source, mapping.layout));
+    }
+    let rates = Bitrates { nominal: positive("bitrate", a.bitrate)?, data: positive("data-bitrate", a.data_bitrate)? };
+    let period = match a.period {
+        Some(p) => positive("period", p)?,
+        None => layout_period(&db, mapping.layout, Some(&mapping.node))?,
+    };
+    check_busload(&db, mapping.layout, period, rates)?;
+    let fmu = Fmu::load(&a.fmu, kind, a.fmu_logging)?;
+    let res = Resolved::new(&mapping, &db, &|name, dir| fmu.variable(name, dir))?;
+    for (name, value) in &mapping.parameters {
+        fmu.set_start(name, value).map_err(|e| format!("{}: [parameters]: {e}", mapping.source))?;
+    }
+    let mut set_names = Vec::new();
+    for item in &a.set {
+        let (name, value) = item.split_once('=').ok_or_else(|| format!("--set '{item}': expected NAME=VALUE"))?;
+        fmu.set_start(name.trim(), value)?;
+        set_names.push((name.trim().to_owned(), value.trim().to_owned()));
+    }
+    if let Some(p) = &mapping.period_parameter {
+        if let Some((_, v)) = set_names.iter().find(|(n, _)| n == p)
+            && v.parse::<f64>().ok() != Some(period)
+        {
+            return Err(format!("--set {p}={v} contradicts the bridge period {period} s (the mapping ties {p} to --period)"));
+        }
+        fmu.set_start(p, &format!("{period:?}"))?;
+    }
+    let duration = match a.duration {
+        Some(d) => positive("duration", d)?,
+        None => fmu.default_stop_time().ok_or("the FMU gives no default stop time: pass --duration")?,
+    };
+    let bus = bus::open(&a.bus).map_err(|e| e.to_string())?;
+    let cfg = RunConfig {
+        mode: a.mode,
+        period,
+        duration,
+        timeout: Duration::from_secs_f64(positive("timeout", a.timeout)?),
+        max_counter_step: a.max_counter_step.clamp(1, 15),
+        log: a.log.clone(),
+        record: a.record.clone(),
+    };
+    let node = Node::new(&db, res, fmu, bus, cfg, mapping.driver)?;
+    let summary = node.run()?;
+    let json = serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?;
+    if let Some(p) = &a.summary {
+        std::fs::write(p, &json).map_err(|e| format!("cannot write {}: {e}", p.display()))?;
+    }
+    eprintln!(
+        "can-bridge {kind}: {} cycles of {} s in {:.2} s wall; {} frames rejected, {} of unknown ID{}",
+        summary.cycles,
+        summary.period_s,
+        summary.wall_time_s,
+        summary.rejected_total,
+        summary.unknown_id,
+        summary
+            .timing
+            .as_ref()
+            .map(|t| format!(
+                "; {} deadline misses, jitter max {:.3} ms, latency mean {:.3} ms max {:.3} ms",
+                t.deadline_misses,
+                t.jitter_max_s * 1e3,
+                t.latency_mean_s * 1e3,
+                t.latency_max_s * 1e3
+            ))
+            .unwrap_or_default()
+    );
+    if summary.watchdog_fault_periods > 0 {
+        eprintln!(
+            "can-bridge {kind}: warning: the drivers' watchdog tripped at cycle {} ({} periods at zero current)",
+            summary.first_watchdog_fault_cycle.unwrap_or(0),
+            summary.watchdog_fault_periods
+        );
+    }
+    Ok(())
+}
+
+fn busload(a: BusloadArgs) -> Result<(), String> {
+    let db = load_db(&a.dbc)?;
+    let layout = if a.fd { Layout::Fd } else { Layout::Classic };
+    let period = match a.period {
+        Some(p) => positive("period", p)?,
+        None => layout_period(&db, layout, None)?,
+    };
+    let msgs: Vec<_> = db.layout(layout).into_iter().map(|m| &db.messages[m]).collect();
+    let load = BusLoad::of(&msgs, period, Bitrates { nominal: positive("bitrate", a.bitrate)?, data: positive("data-bitrate", a.data_bitrate)? });
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&load).map_err(|e| e.to_string())?);
+    } else {
+        print!("{}", load.to_markdown());
+    }
+    match load.verdict() {
+        Err(e) => Err(e),
+        Ok(Some(w)) => {
+            eprintln!("can-bridge: warning: {w}");
+            Ok(())
+        }
+        Ok(None) => Ok(()),
+    }
+}
+
+fn decode(a: DecodeArgs) -> Result<(), String> {
+    let db = load_db(&a.dbc)?;
+    let mut bus = bus::open(&a.bus).map_err(|e| e.to_string())?;
+    let start = Instant::now();
+    let end = a.duration.map(|d| start + Duration::from_secs_f64(d.max(0.0)));
+    let mut n = 0u64;
+    let out = std::io::stdout();
+    use std::io::Write;
+    let mut out = out.lock();
+    while a.count.is_none_or(|c| n < c) {
+        let wait = end.map(|e| e.saturating_duration_since(Instant::now()));
+        if wait.is_some_and(|w| w.is_zero()) {
+            break;
+        }
+        let Some(r) = bus.recv(wait.or(Some(Duration::from_millis(500)))).map_err(|e| e.to_string())? else {
+            continue;
+        };
+        n += 1;
+        let t = r.at.saturating_duration_since(start).as_secs_f64();
+        let f = &r.frame;
+        let line = match db.message_index(f.id, f.extended) {
+            None => {
+                if a.json {
+                    serde_json::json!({"t": t, "id": f.id, "unknown": true, "data": hex(&f.data)}).to_string()
+                } else {
+                    format!("{t:10.6} {:03X} unknown [{}] {}", f.id, f.data.len(), hex(&f.data))
+                }
+            }
+            Some(m) => {
+                let msg = &db.messages[m];
+                match codec::decode_message(msg, &f.data) {
+                    Ok(d) => {
+                        if a.json {
+                            let sigs: serde_json::Map<String, serde_json::Value> =
+                                msg.signals.iter().zip(&d.values).map(|(s, v)| (s.name.clone(), serde_json::json!(v))).collect();
+                            serde_json::json!({"t": t, "id": f.id, "message": msg.name, "signals": sigs}).to_string()
+                        } else {
+                            let sigs: Vec<String> = msg
+                                .data_signals()
+                                .map(|i| format!("{}={}{}", msg.signals[i].name, d.values[i], unit(&msg.signals[i].unit)))
+                                .collect();
+                            format!("{t:10.6} {:03X} {} #{} {}", f.id, msg.name, d.counter, sigs.join(" "))
+                        }
+                    }
+                    Err(reason) => {
+                        let crc = f.data.len() == msg.len && e2e::crc_ok(msg, &f.data);
+                        if a.json {
+                            serde_json::json!({"t": t, "id": f.id, "message": msg.name, "rejected": reason.name(), "crc_ok": crc, "data": hex(&f.data)}).to_string()
+                        } else {
+                            format!("{t:10.6} {:03X} {} REJECTED {} [{}] {}", f.id, msg.name, reason.name(), f.data.len(), hex(&f.data))
+                        }
+                    }
+                }
+            }
+        };
+        if writeln!(out, "{line}").is_err() {
+            break; // stdout closed (e.g. piped into head)
+        }
+    }
+    Ok(())
+}
+
+fn unit(u: &str) -> String {
+    if u.is_empty() { String::new() } else { format!(" {u}") }
+}
+
+fn hex(d: &[u8]) -> String {
+    d.iter().map(|b| format!("{b:02X}")).collect::<Vec<_>>().join("")
+}
+
+fn frames(a: FramesArgs) -> Result<(), String> {
+    let db = load_db(&a.dbc)?;
+    println!("| ID | message | sender | bytes | period | signals (resolution, range) |\n|---|---|---|---:|---:|---|");
+    for m in &db.messages {
+        let sigs: Vec<String> = m
+            .data_signals()
+            .map(|i| {
+                let s = &m.signals[i];
+                format!("{} ({} {}, [{}, {}])", s.name, s.factor, if s.unit.is_empty() { "1" } else { &s.unit }, s.min, s.max)
+            })
+            .collect();
+        println!(
+            "| 0x{:03X}{} | {} | {} | {} | {} | {} + Counter, CRC |",
+            m.id,
+            if m.fd { " (FD)" } else { "" },
+            m.name,
+            m.transmitter,
+            m.len,
+            m.cycle_time.map_or("-".into(), |c| format!("{} ms", c * 1e3)),
+            sigs.join("; ")
+        );
+    }
+    Ok(())
+}
+
 fn main() {
-    eprintln!("can-bridge: the CAN bridge is not implemented yet (see issue 4)");
-    std::process::exit(2);
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Controller(a) => run("controller", a),
+        Command::Robot(a) => run("robot", a),
+        Command::Gateway(a) => run("gateway", a),
+        Command::Busload(a) => busload(a),
+        Command::Decode(a) => decode(a),
+        Command::Frames(a) => frames(a),
+    };
+    if let Err(e) = result {
+        // multi-line errors (mapping problems) stay readable; the first line says what failed
+        eprintln!("can-bridge: {e}");
+        std::process::exit(1);
+    }
 }

@@ -1,0 +1,260 @@
+//! Bus backends: SocketCAN (vcan0, can0; classic and FD frames) and an in-process bus for tests.
+//!
+//! Both deliver every frame sent by another endpoint, with its arrival time; an endpoint does not
+//! receive its own frames. The SocketCAN backend reads in a thread of its own into an unbounded
+//! queue, so a node busy stepping its FMU cannot lose frames to a full socket buffer however fast
+//! other nodes (or a flood) send.
+
+use std::io;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::{self, Receiver, RecvTimeoutError, Sender};
+use std::sync::{Arc, Mutex};
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
+
+/// A CAN or CAN FD data frame.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Frame {
+    /// 11- or 29-bit identifier (no flags).
+    pub id: u32,
+    pub extended: bool,
+    /// Sent as a CAN FD frame.
+    pub fd: bool,
+    pub data: Vec<u8>,
+}
+
+/// A received frame with its arrival time on this host.
+#[derive(Debug, Clone)]
+pub struct Received {
+    pub frame: Frame,
+    pub at: Instant,
+}
+
+/// A CAN bus endpoint.
+pub trait Bus: Send {
+    /// Send one frame.
+    fn send(&mut self, frame: &Frame) -> io::Result<()>;
+    /// The next frame from another endpoint, waiting at most `timeout` (`None`: forever).
+    /// `Ok(None)` when the time ran out.
+    fn recv(&mut self, timeout: Option<Duration>) -> io::Result<Option<Received>>;
+    /// A short description (interface name) for messages.
+    fn name(&self) -> &str;
+}
+
+// ---------------------------------------------------------------------------------------------
+// In-process bus
+
+/// A bus inside one process: every [`InProcessBus`] endpoint made from the same hub receives what
+/// the others send.
+#[derive(Clone, Default)]
+pub struct InProcessHub {
+    endpoints: Arc<Mutex<Vec<(usize, Sender<Received>)>>>,
+    next: Arc<Mutex<usize>>,
+}
+
+impl InProcessHub {
+    pub fn new() -> InProcessHub {
+        InProcessHub::default()
+    }
+
+    /// A new endpoint on this bus.
+    pub fn endpoint(&self, name: &str) -> InProcessBus {
+        let (tx, rx) = mpsc::channel();
+        let mut next = self.next.lock().unwrap_or_else(|e| e.into_inner());
+        let me = *next;
+        *next += 1;
+        self.endpoints.lock().unwrap_or_else(|e| e.into_inner()).push((me, tx));
+        InProcessBus { hub: self.clone(), me, rx, name: name.to_owned() }
+    }
+}
+
+/// One endpoint of an [`InProcessHub`].
+pub struct InProcessBus {
+    hub: InProcessHub,
+    me: usize,
+    rx: Receiver<Received>,
+    name: String,
+}
+
+impl Bus for InProcessBus {
+    fn send(&mut self, frame: &Frame) -> io::Result<()> {
+        let at = Instant::now();
+        let mut eps = self.hub.endpoints.lock().unwrap_or_else(|e| e.into_inner());
+        // endpoints that were dropped are removed
+        eps.retain(|(id, tx)| *id == self.me || tx.send(Received { frame: frame.clone(), at }).is_ok());
+        Ok(())
+    }
+
+    fn recv(&mut self, timeout: Option<Duration>) -> io::Result<Option<Received>> {
+        match timeout {
+            None => Ok(self.rx.recv().ok()),
+            Some(t) => match self.rx.recv_timeout(t) {
+                Ok(r) => Ok(Some(r)),
+                Err(RecvTimeoutError::Timeout) => Ok(None),
+                Err(RecvTimeoutError::Disconnected) => Ok(None),
+            },
+        }
+    }
+
+    fn name(&self) -> &str {
+        &self.name
+    }
+}
+
+impl Drop for InProcessBus {
+    fn drop(&mut self) {
+        let mut eps = self.hub.endpoints.lock().unwrap_or_else(|e| e.into_inner());
+        eps.retain(|(id, _)| *id != self.me);
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// SocketCAN
+
+/// A SocketCAN interface (raw socket with CAN FD frames enabled, so it carries both kinds).
+pub struct SocketCanBus {
+    socket: Arc<socketcan::CanFdSocket>,
+    rx: Receiver<io::Result<Received>>,
+    stop: Arc<AtomicBool>,
+    reader: Option<JoinHandle<()>>,
+    name: String,
+}
+
+impl SocketCanBus {
+    /// Open an interface (`vcan0`, `can0`, ...). The error names the interface.
+    pub fn open(iface: &str) -> io::Result<SocketCanBus> {
+        use socketcan::Socket;
+        let socket = socketcan::CanFdSocket::open(iface)
+            .map_err(|e| io::Error::new(e.kind(), format!("cannot open CAN interface '{iface}': {e}")))?;
+        // the reader thread wakes up this often to see whether it should stop
+        socket.set_read_timeout(Duration::from_millis(100))?;
+        let socket = Arc::new(socket);
+        let (tx, rx) = mpsc::channel();
+        let stop = Arc::new(AtomicBool::new(false));
+        let reader = {
+            let socket = Arc::clone(&socket);
+            let stop = Arc::clone(&stop);
+            std::thread::Builder::new()
+                .name(format!("can-rx-{iface}"))
+                .spawn(move || read_loop(&socket, &tx, &stop))?
+        };
+        Ok(SocketCanBus { socket, rx, stop, reader: Some(reader), name: iface.to_owned() })
+    }
+}
+
+fn read_loop(socket: &socketcan::CanFdSocket, tx: &Sender<io::Result<Received>>, stop: &AtomicBool) {
+    use socketcan::{CanAnyFrame, EmbeddedFrame, Socket};
+    while !stop.load(Ordering::Relaxed) {
+        let item = match socket.read_frame() {
+            Ok(frame) => {
+                let at = Instant::now();
+                let (id, extended, fd, data) = match &frame {
+                    CanAnyFrame::Normal(f) => (f.id(), f.is_extended(), false, f.data().to_vec()),
+                    CanAnyFrame::Fd(f) => (f.id(), f.is_extended(), true, f.data().to_vec()),
+                    // remote and error frames carry no signals
+                    CanAnyFrame::Remote(_) | CanAnyFrame::Error(_) => continue,
+                };
+                let id = match id {
+                    socketcan::Id::Standard(s) => u32::from(s.as_raw()),
+                    socketcan::Id::Extended(e) => e.as_raw(),
+                };
+                Ok(Received { frame: Frame { id, extended, fd, data }, at })
+            }
+            Err(e) if matches!(e.kind(), io::ErrorKind::WouldBlock | io::ErrorKind::TimedOut | io::ErrorKind::Interrupted) => continue,
+            Err(e) => Err(e),
+        };
+        let failed = item.is_err();
+        if tx.send(item).is_err() || failed {
+            return;
+        }
+    }
+}
+
+impl Bus for SocketCanBus {
+    fn send(&mut self, frame: &Frame) -> io::Result<()> {
+        use socketcan::{CanDataFrame, CanFdFrame, EmbeddedFrame, ExtendedId, Id, Socket, StandardId};
+        let id: Id = if frame.extended {
+            ExtendedId::new(frame.id).map(Id::Extended)
+        } else {
+            StandardId::new(frame.id as u16).map(Id::Standard)
+        }
+        .ok_or_else(|| io::Error::new(io::ErrorKind::InvalidInput, format!("invalid CAN identifier {:#x}", frame.id)))?;
+        let bad = || io::Error::new(io::ErrorKind::InvalidInput, format!("cannot make a frame of {} bytes", frame.data.len()));
+        // a full transmit queue (ENOBUFS on real controllers) is retried for up to 1 s
+        let deadline = Instant::now() + Duration::from_secs(1);
+        loop {
+            let result = if frame.fd {
+                let f = CanFdFrame::new(id, &frame.data).ok_or_else(bad)?;
+                self.socket.write_frame(&f)
+            } else {
+                let f = CanDataFrame::new(id, &frame.data).ok_or_else(bad)?;
+                self.socket.write_frame(&f)
+            };
+            match result {
+                Ok(()) => return Ok(()),
+                Err(e) if e.raw_os_error() == Some(105 /* ENOBUFS */) && Instant::now() < deadline => {
+                    std::thread::sleep(Duration::from_micros(200));
+                }
+                Err(e) => return Err(io::Error::new(e.kind(), format!("cannot send on {}: {e}", self.name))),
+            }
+        }
+    }
+
+    fn recv(&mut self, timeout: Option<Duration>) -> io::Result<Option<Received>> {
+        let item = match timeout {
+            None => self.rx.recv().map_err(|_| RecvTimeoutError::Disconnected),
+            Some(t) => self.rx.recv_timeout(t),
+        };
+        match item {
+            Ok(Ok(r)) => Ok(Some(r)),
+            Ok(Err(e)) => Err(io::Error::new(e.kind(), format!("reading {} failed: {e}", self.name))),
+            Err(RecvTimeoutError::Timeout) => Ok(None),
+            Err(RecvTimeoutError::Disconnected) => Err(io::Error::other(format!("the reader of {} stopped", self.name))),
+        }
+    }
+
+    fn name(&self) -> &str {
+        &self.name
+    }
+}
+
+impl Drop for SocketCanBus {
+    fn drop(&mut self) {
+        self.stop.store(true, Ordering::Relaxed);
+        if let Some(h) = self.reader.take() {
+            let _ = h.join();
+        }
+    }
+}
+
+/// Open a bus by name: a SocketCAN interface.
+pub fn open(name: &str) -> io::Result<Box<dyn Bus>> {
+    Ok(Box::new(SocketCanBus::open(name)?))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn in_process_bus_delivers_to_others_only() {
+        let hub = InProcessHub::new();
+        let mut a = hub.endpoint("a");
+        let mut b = hub.endpoint("b");
+        let mut c = hub.endpoint("c");
+        let f = Frame { id: 0x123, extended: false, fd: false, data: vec![1, 2, 3] };
+        a.send(&f).unwrap();
+        assert_eq!(b.recv(Some(Duration::from_millis(10))).unwrap().unwrap().frame, f);
+        assert_eq!(c.recv(Some(Duration::from_millis(10))).unwrap().unwrap().frame, f);
+        assert!(a.recv(Some(Duration::from_millis(10))).unwrap().is_none());
+        drop(c);
+        b.send(&f).unwrap();
+        assert!(a.recv(Some(Duration::from_millis(10))).unwrap().is_some());
+    }
+
+    #[test]
+    fn opening_a_missing_interface_names_it() {
+        let err = SocketCanBus::open("nosuchcan7").err().expect("no such interface");
+        assert!(err.to_string().contains("nosuchcan7"), "{err}");
+    }
+}

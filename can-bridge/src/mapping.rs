@@ -1,0 +1,424 @@
+//! The mapping file: which DBC signal feeds which FMU input, which FMU output fills which signal.
+//!
+//! ```toml
+//! node = "Controller"            # the DBC node this bridge plays (it sends that node's messages)
+//! layout = "classic"             # classic | fd: which messages of the DBC are used
+//! role = "controller"            # plain | controller | robot: the protocol behaviour (see node.rs)
+//! period_parameter = "control.period"   # optional: FMU parameter set to the bridge's period (s)
+//!
+//! [parameters]                   # optional FMU start values
+//! "control.mode" = 3
+//!
+//! [[rx]]                         # DBC signal -> FMU input
+//! signal = "leg{i}_{joint}_angle"            # bare signal name, or Message.signal
+//! variable = "leg[{i}].{joint}.angle"
+//! foreach = { i = [1, 2, 3, 4, 5, 6], joint = ["rotating", "thigh", "shank"] }
+//!
+//! [[tx]]                         # FMU output -> DBC signal
+//! signal = "leg{i}_{joint}_current"
+//! variable = "leg[{i}].{joint}.current"
+//! foreach = { i = [1, 2, 3, 4, 5, 6], joint = ["rotating", "thigh", "shank"] }
+//!
+//! [driver]                       # role = "robot" only: the motor-driver behaviour
+//! current_limit = 10.0           # A, |command| above it is limited (and reported)
+//! watchdog_periods = 2           # periods without a valid command set -> zero current + fault
+//! ```
+//!
+//! `foreach` expands an entry over the cartesian product of its lists, replacing `{key}`.
+//! Everything is checked at start-up against the DBC and the FMU's model description: unknown
+//! signals or variables, a signal of the wrong direction, a variable of the wrong causality, a
+//! signal or input mapped twice, and a transmitted signal nobody fills are errors naming them.
+
+use std::collections::{BTreeMap, HashMap, HashSet};
+use std::path::Path;
+
+use serde::Deserialize;
+
+use crate::dbc::{Database, Layout};
+
+/// The mappings shipped for the two hexapod roles.
+pub const CONTROLLER_MAPPING: &str = include_str!("../mappings/controller.toml");
+pub const ROBOT_MAPPING: &str = include_str!("../mappings/robot.toml");
+pub const CONTROLLER_FD_MAPPING: &str = include_str!("../mappings/controller-fd.toml");
+pub const ROBOT_FD_MAPPING: &str = include_str!("../mappings/robot-fd.toml");
+
+/// Protocol behaviour of a bridge node.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum RoleKind {
+    /// Signals only.
+    Plain,
+    /// Sends `cycle`, `enable` and `sensor_cycle` (heartbeat / sync).
+    Controller,
+    /// Motor drivers: limits, enable and watchdog on the received commands; sends the status.
+    Robot,
+}
+
+impl RoleKind {
+    /// The transmitted signals the role fills itself.
+    pub fn provided_signals(self) -> &'static [&'static str] {
+        match self {
+            RoleKind::Plain => &[],
+            RoleKind::Controller => &["cycle", "enable", "sensor_cycle"],
+            RoleKind::Robot => &["robot_cycle", "watchdog_fault", "disabled", "current_limited", "missed_periods"],
+        }
+    }
+
+    /// The received signals the role reads.
+    pub fn consumed_signals(self) -> &'static [&'static str] {
+        match self {
+            RoleKind::Plain => &[],
+            RoleKind::Controller => &["robot_cycle", "watchdog_fault"],
+            RoleKind::Robot => &["cycle", "enable", "sensor_cycle"],
+        }
+    }
+}
+
+/// Motor-driver settings (role robot).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct DriverConfig {
+    /// A, commands are limited to ±current_limit.
+    pub current_limit: f64,
+    /// Consecutive periods without a valid command set after which the drivers force zero
+    /// current and latch the watchdog fault.
+    pub watchdog_periods: u32,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct EntryFile {
+    signal: String,
+    variable: String,
+    #[serde(default)]
+    foreach: BTreeMap<String, Vec<toml::Value>>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MappingFile {
+    node: String,
+    #[serde(default = "default_layout")]
+    layout: Layout,
+    #[serde(default = "default_role")]
+    role: RoleKind,
+    period_parameter: Option<String>,
+    #[serde(default)]
+    parameters: BTreeMap<String, toml::Value>,
+    #[serde(default)]
+    rx: Vec<EntryFile>,
+    #[serde(default)]
+    tx: Vec<EntryFile>,
+    driver: Option<DriverConfig>,
+}
+
+fn default_layout() -> Layout {
+    Layout::Classic
+}
+
+fn default_role() -> RoleKind {
+    RoleKind::Plain
+}
+
+/// A parsed mapping (templates expanded), not yet checked against a DBC or FMU.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mapping {
+    pub source: String,
+    pub node: String,
+    pub layout: Layout,
+    pub role: RoleKind,
+    pub period_parameter: Option<String>,
+    /// FMU start values as text (as a user would write them on the command line).
+    pub parameters: Vec<(String, String)>,
+    /// (signal, variable)
+    pub rx: Vec<(String, String)>,
+    pub tx: Vec<(String, String)>,
+    pub driver: Option<DriverConfig>,
+}
+
+fn value_text(v: &toml::Value) -> Result<String, String> {
+    Ok(match v {
+        toml::Value::String(s) => s.clone(),
+        toml::Value::Integer(i) => i.to_string(),
+        toml::Value::Float(f) => format!("{f:?}"),
+        toml::Value::Boolean(b) => b.to_string(),
+        other => return Err(format!("{other} is not a string, number or boolean")),
+    })
+}
+
+fn expand(entries: &[EntryFile], what: &str, source: &str) -> Result<Vec<(String, String)>, String> {
+    let mut out = Vec::new();
+    for e in entries {
+        let keys: Vec<&String> = e.foreach.keys().collect();
+        let lists: Vec<Vec<String>> = e
+            .foreach
+            .values()
+            .map(|l| l.iter().map(value_text).collect::<Result<Vec<_>, _>>())
+            .collect::<Result<_, _>>()
+            .map_err(|m| format!("{source}: [[{what}]] foreach: {m}"))?;
+        if lists.iter().any(Vec::is_empty) {
+            return Err(format!("{source}: [[{what}]] {}: a foreach list is empty", e.signal));
+        }
+        let total: usize = lists.iter().map(Vec::len).product();
+        for n in 0..total {
+            let mut rest = n;
+            let (mut sig, mut var) = (e.signal.clone(), e.variable.clone());
+            for (k, list) in keys.iter().zip(&lists).rev() {
+                let v = &list[rest % list.len()];
+                rest /= list.len();
+                sig = sig.replace(&format!("{{{k}}}"), v);
+                var = var.replace(&format!("{{{k}}}"), v);
+            }
+            for text in [&sig, &var] {
+                if text.contains('{') || text.contains('}') {
+                    return Err(format!("{source}: [[{what}]] '{text}': a {{placeholder}} has no foreach list"));
+                }
+            }
+            out.push((sig, var));
+        }
+    }
+    // product order: the first key varies slowest, as written
+    Ok(out)
+}
+
+impl Mapping {
+    pub fn parse(text: &str, source: &str) -> Result<Mapping, String> {
+        let f: MappingFile = toml::from_str(text).map_err(|e| format!("{source}: {e}"))?;
+        let parameters = f
+            .parameters
+            .iter()
+            .map(|(k, v)| value_text(v).map(|t| (k.clone(), t)).map_err(|m| format!("{source}: parameter {k}: {m}")))
+            .collect::<Result<_, _>>()?;
+        if f.role == RoleKind::Robot && f.driver.is_none() {
+            return Err(format!("{source}: role \"robot\" needs a [driver] table (current_limit, watchdog_periods)"));
+        }
+        if f.role != RoleKind::Robot && f.driver.is_some() {
+            return Err(format!("{source}: [driver] is only for role \"robot\""));
+        }
+        if let Some(d) = f.driver
+            && !(d.current_limit.is_finite() && d.current_limit > 0.0 && d.watchdog_periods >= 1)
+        {
+            return Err(format!("{source}: [driver] needs current_limit > 0 A and watchdog_periods >= 1"));
+        }
+        Ok(Mapping {
+            source: source.to_owned(),
+            node: f.node,
+            layout: f.layout,
+            role: f.role,
+            period_parameter: f.period_parameter,
+            parameters,
+            rx: expand(&f.rx, "rx", source)?,
+            tx: expand(&f.tx, "tx", source)?,
+            driver: f.driver,
+        })
+    }
+
+    pub fn load(path: &Path) -> Result<Mapping, String> {
+        let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read mapping file {}: {e}", path.display()))?;
+        Mapping::parse(&text, &path.display().to_string())
+    }
+}
+
+/// A variable of the FMU, as the mapping needs it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Variable {
+    pub name: String,
+    pub vr: u32,
+    pub kind: VarKind,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum VarKind {
+    Real,
+    Integer,
+    Boolean,
+}
+
+/// Direction a variable must have.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Direction {
+    Input,
+    Output,
+}
+
+/// One signal <-> variable link.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Link {
+    pub message: usize,
+    pub signal: usize,
+    pub variable: Variable,
+}
+
+/// A mapping checked against a DBC and an FMU.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Resolved {
+    pub node: String,
+    pub role: RoleKind,
+    /// Messages of the layout sent by other nodes (this node's receive set), in DBC order.
+    pub rx_messages: Vec<usize>,
+    /// Messages of the layout this node sends, in DBC order.
+    pub tx_messages: Vec<usize>,
+    pub rx: Vec<Link>,
+    pub tx: Vec<Link>,
+    /// Role signals: name -> (message, signal), for the ones present in the layout.
+    pub role_tx: HashMap<&'static str, (usize, usize)>,
+    pub role_rx: HashMap<&'static str, (usize, usize)>,
+}
+
+impl Resolved {
+    /// Check `mapping` against the DBC and the FMU's variables (`lookup(name, direction)` returns
+    /// the variable or why it does not fit).
+    pub fn new(
+        mapping: &Mapping,
+        db: &Database,
+        lookup: &dyn Fn(&str, Direction) -> Result<Variable, String>,
+    ) -> Result<Resolved, String> {
+        let src = &mapping.source;
+        if !db.nodes.contains(&mapping.node) {
+            return Err(format!("{src}: node '{}' is not in {} (nodes: {})", mapping.node, db.source, db.nodes.join(", ")));
+        }
+        let layout = db.layout(mapping.layout);
+        let tx_messages: Vec<usize> = layout.iter().copied().filter(|&m| db.messages[m].transmitter == mapping.node).collect();
+        let rx_messages: Vec<usize> = layout.iter().copied().filter(|&m| db.messages[m].transmitter != mapping.node).collect();
+        if tx_messages.is_empty() {
+            return Err(format!("{src}: node {} sends no message of the {} layout", mapping.node, mapping.layout));
+        }
+        let mut errors = Vec::new();
+        let mut link = |list: &[(String, String)], msgs: &[usize], dir: Direction, what: &str| -> Vec<Link> {
+            let mut links = Vec::new();
+            let mut seen_sig = HashSet::new();
+            let mut seen_var = HashSet::new();
+            for (sig, var) in list {
+                let found = db.find_signal(msgs, sig).map_err(|e| {
+                    let other = if dir == Direction::Input { "sent by this node" } else { "sent by another node" };
+                    let elsewhere: Vec<usize> = layout.iter().copied().filter(|m| !msgs.contains(m)).collect();
+                    if db.find_signal(&elsewhere, sig).is_ok() {
+                        format!("[[{what}]] signal '{sig}' is {other}")
+                    } else {
+                        format!("[[{what}]] {e}")
+                    }
+                });
+                let variable = lookup(var, dir).map_err(|e| format!("[[{what}]] {e}"));
+                match (found, variable) {
+                    (Ok((m, s)), Ok(v)) => {
+                        if !seen_sig.insert((m, s)) {
+                            errors.push(format!("[[{what}]] signal '{sig}' is mapped twice"));
+                        }
+                        if dir == Direction::Input && !seen_var.insert(v.vr) {
+                            errors.push(format!("[[{what}]] input '{var}' is fed twice"));
+                        }
+                        if db.messages[m].is_e2e(s) {
+                            errors.push(format!("[[{what}]] '{sig}' is an E2E signal, the bridge fills it"));
+                        }
+                        links.push(Link { message: m, signal: s, variable: v });
+                    }
+                    (a, b) => {
+                        errors.extend(a.err());
+                        errors.extend(b.err());
+                    }
+                }
+            }
+            links
+        };
+        let rx = link(&mapping.rx, &rx_messages, Direction::Input, "rx");
+        let tx = link(&mapping.tx, &tx_messages, Direction::Output, "tx");
+        let mut role_tx = HashMap::new();
+        for &name in mapping.role.provided_signals() {
+            match db.find_signal(&tx_messages, name) {
+                Ok(ms) => {
+                    role_tx.insert(name, ms);
+                }
+                Err(_) if mapping.role == RoleKind::Robot && name != "robot_cycle" && name != "watchdog_fault" => {}
+                Err(e) => errors.push(format!("role {:?} needs signal '{name}' in its messages: {e}", mapping.role)),
+            }
+        }
+        let mut role_rx = HashMap::new();
+        for &name in mapping.role.consumed_signals() {
+            match db.find_signal(&rx_messages, name) {
+                Ok(ms) => {
+                    role_rx.insert(name, ms);
+                }
+                Err(e) if mapping.role == RoleKind::Robot && name != "sensor_cycle" => {
+                    errors.push(format!("role robot needs signal '{name}' from the controller: {e}"))
+                }
+                Err(_) => {}
+            }
+        }
+        // every data signal this node sends must have a source
+        for &m in &tx_messages {
+            let msg = &db.messages[m];
+            for s in msg.data_signals() {
+                let fed = tx.iter().any(|l| l.message == m && l.signal == s) || role_tx.values().any(|&v| v == (m, s));
+                if !fed {
+                    errors.push(format!("signal {}.{} is sent but nothing fills it (map an FMU output to it)", msg.name, msg.signals[s].name));
+                }
+                if role_tx.values().any(|&v| v == (m, s)) && tx.iter().any(|l| l.message == m && l.signal == s) {
+                    errors.push(format!("signal {}.{} is filled by the role and mapped too", msg.name, msg.signals[s].name));
+                }
+            }
+        }
+        if !errors.is_empty() {
+            return Err(format!("{src} does not fit {} and the FMU:\n  {}", db.source, errors.join("\n  ")));
+        }
+        Ok(Resolved { node: mapping.node.clone(), role: mapping.role, rx_messages, tx_messages, rx, tx, role_tx, role_rx })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn lookup(names: &'static [&'static str]) -> impl Fn(&str, Direction) -> Result<Variable, String> {
+        move |n: &str, _d| {
+            names
+                .iter()
+                .position(|&x| x == n)
+                .map(|i| Variable { name: n.to_owned(), vr: i as u32, kind: VarKind::Real })
+                .ok_or_else(|| format!("the FMU has no variable '{n}'"))
+        }
+    }
+
+    #[test]
+    fn foreach_expands_in_order() {
+        let m = Mapping::parse(
+            "node = \"Controller\"\n[[tx]]\nsignal = \"s{a}{b}\"\nvariable = \"v[{a}].{b}\"\nforeach = { a = [1, 2], b = [\"x\", \"y\"] }\n",
+            "t.toml",
+        )
+        .unwrap();
+        let sigs: Vec<&str> = m.tx.iter().map(|(s, _)| s.as_str()).collect();
+        assert_eq!(sigs, ["s1x", "s1y", "s2x", "s2y"]);
+        assert_eq!(m.tx[3].1, "v[2].y");
+        let err = Mapping::parse("node = \"A\"\n[[rx]]\nsignal = \"s{c}\"\nvariable = \"v\"\n", "t.toml").unwrap_err();
+        assert!(err.contains("placeholder"), "{err}");
+        let err = Mapping::parse("node = \"A\"\nbogus = 1\n", "t.toml").unwrap_err();
+        assert!(err.contains("bogus"), "{err}");
+    }
+
+    #[test]
+    fn unknown_names_are_reported_all_at_once() {
+        let db = Database::hexapod();
+        let m = Mapping::parse(
+            "node = \"Controller\"\nrole = \"controller\"\n[[rx]]\nsignal = \"pitchh\"\nvariable = \"body.pitch\"\n[[rx]]\nsignal = \"roll\"\nvariable = \"body.rol\"\n[[tx]]\nsignal = \"pitch\"\nvariable = \"body.pitch\"\n",
+            "t.toml",
+        )
+        .unwrap();
+        let err = Resolved::new(&m, &db, &lookup(&["body.pitch"])).unwrap_err();
+        assert!(err.contains("unknown signal 'pitchh'"), "{err}");
+        assert!(err.contains("no variable 'body.rol'"), "{err}");
+        assert!(err.contains("signal 'pitch' is sent by another node"), "{err}");
+        assert!(err.contains("MotorCmd_L1.leg1_rotating_current is sent but nothing fills it"), "{err}");
+    }
+
+    #[test]
+    fn shipped_mappings_parse() {
+        for (text, name) in [
+            (CONTROLLER_MAPPING, "controller"),
+            (ROBOT_MAPPING, "robot"),
+            (CONTROLLER_FD_MAPPING, "controller-fd"),
+            (ROBOT_FD_MAPPING, "robot-fd"),
+        ] {
+            let m = Mapping::parse(text, name).unwrap();
+            assert!(!m.rx.is_empty() && !m.tx.is_empty(), "{name}");
+        }
+    }
+}
