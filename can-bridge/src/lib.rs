@@ -13,5 +13,6 @@ pub mod dbc;
 pub mod driver;
 pub mod e2e;
 pub mod fmu;
+pub mod launch;
 pub mod mapping;
 pub mod node;

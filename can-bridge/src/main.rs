@@ -11,8 +11,8 @@ use can_bridge::busload::{Bitrates, BusLoad};
 use can_bridge::codec;
 use can_bridge::dbc::{Database, Layout};
 use can_bridge::e2e;
-use can_bridge::fmu::Fmu;
-use can_bridge::mapping::{self, Mapping, Resolved};
+use can_bridge::launch;
+use can_bridge::mapping::{self, Mapping};
 use can_bridge::node::{Mode, Node, RunConfig};
 
 #[derive(Parser)]
@@ -151,29 +151,6 @@ fn positive(name: &str, v: f64) -> Result<f64, String> {
     if v.is_finite() && v > 0.0 { Ok(v) } else { Err(format!("--{name} must be a positive number, got {v}")) }
 }
 
-fn layout_period(db: &Database, layout: Layout, node: Option<&str>) -> Result<f64, String> {
-    db.layout(layout)
-        .into_iter()
-        .map(|m| &db.messages[m])
-        .filter(|m| node.is_none_or(|n| m.transmitter == n))
-        .filter_map(|m| m.cycle_time)
-        .reduce(f64::min)
-        .ok_or_else(|| "the DBC gives no GenMsgCycleTime: pass --period".to_string())
-}
-
-fn check_busload(db: &Database, layout: Layout, period: f64, rates: Bitrates) -> Result<(), String> {
-    let msgs: Vec<_> = db.layout(layout).into_iter().map(|m| &db.messages[m]).collect();
-    let load = BusLoad::of(&msgs, period, rates);
-    match load.verdict() {
-        Err(e) => Err(format!("refusing to start: {e}")),
-        Ok(Some(w)) => {
-            eprintln!("can-bridge: warning: {w}");
-            Ok(())
-        }
-        Ok(None) => Ok(()),
-    }
-}
-
 fn run(kind: &str, a: RunArgs) -> Result<(), String> {
     let db = load_db(&a.dbc)?;
     let mapping = match (&a.mapping, kind, a.fd) {
@@ -198,45 +175,21 @@ fn run(kind: &str, a: RunArgs) -> Result<(), String> {
         return Err(format!("--fd given but {} uses the {} layout", mapping.source, mapping.layout));
     }
     let rates = Bitrates { nominal: positive("bitrate", a.bitrate)?, data: positive("data-bitrate", a.data_bitrate)? };
-    let period = match a.period {
-        Some(p) => positive("period", p)?,
-        None => layout_period(&db, mapping.layout, Some(&mapping.node))?,
-    };
-    check_busload(&db, mapping.layout, period, rates)?;
-    let fmu = Fmu::load(&a.fmu, kind, a.fmu_logging)?;
-    let res = Resolved::new(&mapping, &db, &|name, dir| fmu.variable(name, dir))?;
-    for (name, value) in &mapping.parameters {
-        fmu.set_start(name, value).map_err(|e| format!("{}: [parameters]: {e}", mapping.source))?;
+    let p = launch::prepare(&db, &mapping, &a.fmu, kind, &a.set, a.period, a.duration, rates, a.fmu_logging)?;
+    if let Some(w) = &p.warning {
+        eprintln!("can-bridge: warning: {w}");
     }
-    let mut set_names = Vec::new();
-    for item in &a.set {
-        let (name, value) = item.split_once('=').ok_or_else(|| format!("--set '{item}': expected NAME=VALUE"))?;
-        fmu.set_start(name.trim(), value)?;
-        set_names.push((name.trim().to_owned(), value.trim().to_owned()));
-    }
-    if let Some(p) = &mapping.period_parameter {
-        if let Some((_, v)) = set_names.iter().find(|(n, _)| n == p)
-            && v.parse::<f64>().ok() != Some(period)
-        {
-            return Err(format!("--set {p}={v} contradicts the bridge period {period} s (the mapping ties {p} to --period)"));
-        }
-        fmu.set_start(p, &format!("{period:?}"))?;
-    }
-    let duration = match a.duration {
-        Some(d) => positive("duration", d)?,
-        None => fmu.default_stop_time().ok_or("the FMU gives no default stop time: pass --duration")?,
-    };
     let bus = bus::open(&a.bus).map_err(|e| e.to_string())?;
     let cfg = RunConfig {
         mode: a.mode,
-        period,
-        duration,
+        period: p.period,
+        duration: p.duration,
         timeout: Duration::from_secs_f64(positive("timeout", a.timeout)?),
         max_counter_step: a.max_counter_step.clamp(1, 15),
         log: a.log.clone(),
         record: a.record.clone(),
     };
-    let node = Node::new(&db, res, fmu, bus, cfg, mapping.driver)?;
+    let node = Node::new(&db, p.resolved, p.fmu, bus, cfg, mapping.driver)?;
     let summary = node.run()?;
     let json = serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?;
     if let Some(p) = &a.summary {
@@ -276,7 +229,7 @@ fn busload(a: BusloadArgs) -> Result<(), String> {
     let layout = if a.fd { Layout::Fd } else { Layout::Classic };
     let period = match a.period {
         Some(p) => positive("period", p)?,
-        None => layout_period(&db, layout, None)?,
+        None => launch::layout_period(&db, layout, None)?,
     };
     let msgs: Vec<_> = db.layout(layout).into_iter().map(|m| &db.messages[m]).collect();
     let load = BusLoad::of(&msgs, period, Bitrates { nominal: positive("bitrate", a.bitrate)?, data: positive("data-bitrate", a.data_bitrate)? });

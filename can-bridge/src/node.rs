@@ -8,7 +8,8 @@
 //!   whose exchanged values pass through the DBC's quantisation. Counters must advance by exactly
 //!   1, so nothing replayed or out of order is taken.
 //! - **realtime**: wake at each tick of the wall clock, take the newest valid frame of each
-//!   message (holding older values), step, send the outputs. Deadline misses, the wake-up jitter
+//!   message (holding older values; the robot side waits up to half a period for a command set
+//!   that is late because the two clocks are out of phase), step, send the outputs. Deadline misses, the wake-up jitter
 //!   and, on the robot side, the end-to-end latency (sensor frames sent -> the commands computed
 //!   from them received) are measured.
 //!
@@ -414,6 +415,17 @@ impl<'a> Node<'a> {
                     self.wait_for_set(k)?
                 } else {
                     self.drain()?;
+                    if self.res.role == RoleKind::Robot {
+                        // the two nodes' clocks are not in phase: give commands sent just after
+                        // this tick half a period to arrive before the period counts as missed
+                        let grace = wall0 + Duration::from_secs_f64(t + 0.5 * h);
+                        while self.slots.iter().any(|s| s.queue.is_empty()) && Instant::now() < grace {
+                            match self.bus.recv(Some(now_to(grace))).map_err(|e| e.to_string())? {
+                                Some(r) => self.intake(r),
+                                None => break,
+                            }
+                        }
+                    }
                     true
                 };
                 let mut current: Vec<Option<Vec<f64>>> = Vec::with_capacity(self.slots.len());

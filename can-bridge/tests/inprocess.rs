@@ -1,0 +1,239 @@
+//! Both hexapod roles over the in-process bus, with the real FMUs (build/fmu/, made by
+//! `cargo xtask fmus`; `make test` builds them first). The same runs over a real vcan0 bus are in
+//! tests/vcan/ (Python, inside the QEMU guest).
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Duration;
+
+use can_bridge::bus::{Bus, Frame, InProcessBus, InProcessHub};
+use can_bridge::busload::Bitrates;
+use can_bridge::codec;
+use can_bridge::dbc::{Database, Layout};
+use can_bridge::launch::prepare;
+use can_bridge::mapping::{self, Mapping};
+use can_bridge::node::{Mode, Node, RunConfig, Summary};
+
+fn fmu(name: &str) -> PathBuf {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../build/fmu").join(name);
+    assert!(p.is_file(), "{} is missing: build the FMUs first with `cargo xtask fmus` (make test does)", p.display());
+    p
+}
+
+const RATES: Bitrates = Bitrates { nominal: 1e6, data: 5e6 };
+
+/// 6-DoF walking on even terrain (Case B of Sec. 5.1).
+fn sets(role: &str) -> Vec<String> {
+    match role {
+        "controller" => vec!["control.mode=3".into(), "posture.Kt=1.0".into(), "gait.cycles=4".into()],
+        _ => vec!["terrain.bump.enabled=false".into()],
+    }
+}
+
+struct Run {
+    summary: Summary,
+    log: Table,
+}
+
+fn run_node(db: &Database, role: &str, bus: InProcessBus, mode: Mode, duration: f64, dir: &Path) -> Result<Run, String> {
+    let (text, file) = match role {
+        "controller" => (mapping::CONTROLLER_MAPPING, "HexapodController.fmu"),
+        _ => (mapping::ROBOT_MAPPING, "HexapodPlant.fmu"),
+    };
+    let m = Mapping::parse(text, role)?;
+    let p = prepare(db, &m, &fmu(file), role, &sets(role), None, Some(duration), RATES, false)?;
+    let log = dir.join(format!("{role}.csv"));
+    let cfg = RunConfig {
+        mode,
+        period: p.period,
+        duration: p.duration,
+        timeout: Duration::from_secs(20),
+        max_counter_step: 3,
+        log: Some(log.clone()),
+        record: vec![],
+    };
+    let summary = Node::new(db, p.resolved, p.fmu, Box::new(bus), cfg, m.driver)?.run()?;
+    Ok(Run { summary, log: Table::read(&log) })
+}
+
+/// A CSV log: column name -> values (an empty cell is NaN).
+struct Table {
+    cols: HashMap<String, Vec<f64>>,
+    rows: usize,
+}
+
+impl Table {
+    fn read(p: &Path) -> Table {
+        let text = std::fs::read_to_string(p).unwrap();
+        let mut lines = text.lines();
+        let names: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+        let mut cols: HashMap<String, Vec<f64>> = names.iter().map(|n| (n.clone(), Vec::new())).collect();
+        let mut rows = 0;
+        for l in lines {
+            for (n, v) in names.iter().zip(l.split(',')) {
+                cols.get_mut(n).unwrap().push(if v.is_empty() { f64::NAN } else { v.parse().unwrap() });
+            }
+            rows += 1;
+        }
+        Table { cols, rows }
+    }
+
+    fn col(&self, n: &str) -> &[f64] {
+        self.cols.get(n).unwrap_or_else(|| panic!("no column {n}"))
+    }
+}
+
+fn pair(db: &Database, mode: Mode, duration: f64, dir: &Path, flood: bool) -> (Run, Run, u64) {
+    let hub = InProcessHub::new();
+    let c_bus = hub.endpoint("controller");
+    let r_bus = hub.endpoint("robot");
+    let mut f_bus = hub.endpoint("flood");
+    let done = AtomicBool::new(false);
+    std::thread::scope(|s| {
+        let flooder = s.spawn(|| if flood { flood_frames(db, &mut f_bus, &done) } else { 0 });
+        let c = s.spawn(|| run_node(db, "controller", c_bus, mode, duration, dir));
+        let r = s.spawn(|| run_node(db, "robot", r_bus, mode, duration, dir));
+        let (c, r) = (c.join().unwrap(), r.join().unwrap());
+        done.store(true, Ordering::Relaxed);
+        (c.unwrap(), r.unwrap(), flooder.join().unwrap())
+    })
+}
+
+/// Unrelated and corrupted frames as fast as they go: unknown IDs, bad checksums, wrong lengths,
+/// and valid frames replayed with stale or repeated counters. Returns the number sent.
+fn flood_frames(db: &Database, bus: &mut InProcessBus, done: &AtomicBool) -> u64 {
+    let classic = db.layout(Layout::Classic);
+    let mut seen: HashMap<u32, Vec<Vec<u8>>> = HashMap::new();
+    let mut n = 0u64;
+    let mut rng = 0x9E37_79B9_7F4A_7C15u64;
+    let mut next = || {
+        rng ^= rng << 13;
+        rng ^= rng >> 7;
+        rng ^= rng << 17;
+        rng
+    };
+    while !done.load(Ordering::Relaxed) {
+        // watch the bus for frames to replay
+        while let Ok(Some(r)) = bus.recv(Some(Duration::ZERO)) {
+            let list = seen.entry(r.frame.id).or_default();
+            list.push(r.frame.data);
+            if list.len() > 8 {
+                list.remove(0);
+            }
+        }
+        let m = &db.messages[classic[(next() % classic.len() as u64) as usize]];
+        let frame = match next() % 4 {
+            0 => Frame { id: 0x700 + (next() % 0xFF) as u32, extended: false, fd: false, data: vec![0xAB; 8] },
+            1 => {
+                let mut d: Vec<u8> = (0..8).map(|_| next() as u8).collect();
+                // make sure the checksum is wrong
+                if can_bridge::e2e::crc_ok(m, &d) {
+                    d[7] ^= 1;
+                }
+                Frame { id: m.id, extended: false, fd: false, data: d }
+            }
+            2 => Frame { id: m.id, extended: false, fd: false, data: vec![0; (next() % 8) as usize] },
+            _ => match seen.get(&m.id).filter(|l| l.len() > 1) {
+                // a replay of one of the last 8 frames of that ID: repeated or stale counter
+                Some(l) => Frame { id: m.id, extended: false, fd: false, data: l[(next() % (l.len() as u64 - 1)) as usize + 1 - 1].clone() },
+                None => continue,
+            },
+        };
+        bus.send(&frame).unwrap();
+        n += 1;
+        if n % 64 == 0 {
+            std::thread::yield_now();
+        }
+    }
+    n
+}
+
+#[test]
+fn lockstep_exchanges_exactly_the_dbc_quantised_values() {
+    let db = Database::hexapod();
+    let dir = tempfile::tempdir().unwrap();
+    let (c, r, _) = pair(&db, Mode::Lockstep, 2.0, dir.path(), false);
+    assert_eq!(c.summary.cycles, 200);
+    assert_eq!(r.summary.cycles, 200);
+    assert_eq!(c.summary.rejected_total + r.summary.rejected_total, 0);
+    assert_eq!(r.summary.watchdog_fault_periods, 0);
+    assert_eq!(c.log.rows, 201);
+    let classic = db.layout(Layout::Classic);
+    let q = |sig: &str, x: f64| {
+        let (m, s) = db.find_signal(&classic, sig).unwrap();
+        codec::quantize(&db.messages[m].signals[s], x).unwrap()
+    };
+    for k in 0..200 {
+        for i in 1..=6 {
+            for j in ["rotating", "thigh", "shank"] {
+                let name = format!("leg[{i}].{j}.current");
+                assert_eq!(r.log.col(&name)[k], q(&format!("leg{i}_{j}_current"), c.log.col(&name)[k]), "{name} row {k}");
+                let name = format!("leg[{i}].{j}.angle");
+                assert_eq!(c.log.col(&name)[k], q(&format!("leg{i}_{j}_angle"), r.log.col(&name)[k]), "{name} row {k}");
+            }
+        }
+        for s in ["pitch", "roll", "height", "x", "y", "yaw"] {
+            let name = format!("body.{s}");
+            assert_eq!(c.log.col(&name)[k], q(s, r.log.col(&name)[k]), "{name} row {k}");
+        }
+    }
+    // the robot did something: the feet carry the body and the currents are not all zero
+    let force: f64 = (1..=6).map(|i| r.log.col(&format!("leg[{i}].foot.force"))[150]).sum();
+    assert!((force - 24.9 * 9.81).abs() < 30.0, "total foot force {force} N");
+    assert!(r.log.col("leg[1].thigh.current").iter().take(200).any(|&x| x != 0.0));
+}
+
+#[test]
+fn a_flood_of_corrupted_and_unrelated_frames_changes_nothing_and_is_counted() {
+    let db = Database::hexapod();
+    let dir = tempfile::tempdir().unwrap();
+    let (c0, r0, _) = pair(&db, Mode::Lockstep, 1.0, dir.path(), false);
+    let dir2 = tempfile::tempdir().unwrap();
+    let (c1, r1, sent) = pair(&db, Mode::Lockstep, 1.0, dir2.path(), true);
+    assert!(sent > 1000, "flood sent only {sent} frames");
+    for (a, b) in [(&c0.log, &c1.log), (&r0.log, &r1.log)] {
+        for (name, col) in &a.cols {
+            let other = b.col(name);
+            assert!(col.iter().zip(other).all(|(x, y)| x.to_bits() == y.to_bits()), "{name} differs under the flood");
+        }
+    }
+    for s in [&c1.summary, &r1.summary] {
+        let bad: u64 = s.messages.values().map(|m| m.bad_checksum).sum();
+        let len: u64 = s.messages.values().map(|m| m.wrong_length).sum();
+        let ctr: u64 = s.messages.values().map(|m| m.repeated_counter + m.stale_counter).sum();
+        assert!(bad > 0 && len > 0 && ctr > 0 && s.unknown_id > 0, "{s:?}");
+    }
+}
+
+#[test]
+fn the_drivers_trip_within_two_periods_when_the_controller_stops() {
+    let db = Database::hexapod();
+    let dir = tempfile::tempdir().unwrap();
+    let hub = InProcessHub::new();
+    let (c_bus, r_bus) = (hub.endpoint("controller"), hub.endpoint("robot"));
+    let (c, r) = std::thread::scope(|s| {
+        let c = s.spawn(|| run_node(&db, "controller", c_bus, Mode::Realtime, 1.0, dir.path()));
+        let r = s.spawn(|| run_node(&db, "robot", r_bus, Mode::Realtime, 2.0, dir.path()));
+        (c.join().unwrap().unwrap(), r.join().unwrap().unwrap())
+    });
+    assert_eq!(c.summary.cycles, 100);
+    let fault = r.log.col("driver.watchdog_fault");
+    let first = fault.iter().position(|&f| f == 1.0).expect("the watchdog tripped");
+    let missed = r.log.col("driver.missed_periods");
+    // the last period with a valid command set, then at most 2 periods to the fault
+    let last_ok = missed[..first].iter().rposition(|&m| m == 0.0).unwrap();
+    assert!(first - last_ok <= 2, "fault at row {first}, last command at row {last_ok}");
+    assert!(last_ok >= 90, "the controller ran 100 cycles, commands stopped at robot row {last_ok}");
+    for k in first..200 {
+        assert_eq!(fault[k], 1.0);
+        for i in 1..=6 {
+            for j in ["rotating", "thigh", "shank"] {
+                assert_eq!(r.log.col(&format!("leg[{i}].{j}.current"))[k], 0.0, "row {k}");
+            }
+        }
+    }
+    assert_eq!(r.summary.first_watchdog_fault_cycle, Some(first as u64));
+    let t = r.summary.timing.as_ref().unwrap();
+    assert!(t.latency_samples > 50, "{t:?}");
+}
