@@ -22,6 +22,9 @@ case "$1" in
     */*)
         if [ ! -e "$1" ]; then
             echo "vcan-vm: command not found in the guest: $1" >&2
+            case "$1" in
+                /tmp/*) echo "vcan-vm: (the guest's /tmp is its own empty tmpfs: host files under /tmp are not visible)" >&2 ;;
+            esac
             exit 127
         elif [ -d "$1" ] || [ ! -x "$1" ]; then
             echo "vcan-vm: not an executable file: $1" >&2

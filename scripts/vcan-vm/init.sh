@@ -49,7 +49,10 @@ VCANVM_SHARE=
 # Root: the host's / read-only (9p) as the lower layer of an overlay whose upper layer is a tmpfs,
 # so that programs may write anywhere (e.g. caches under $HOME); those writes die with the guest.
 mkdir -p /mnt/lower /mnt/rw /mnt/root
-mount -t 9p -o "$p9,ro" hostroot /mnt/lower || fail "mount the host root (9p)"
+# cache=loose on this read-only layer: the guest caches what it read (Python imports ~15% faster);
+# host files changed while the guest runs may then be seen late. The writable share below keeps
+# the default cache=none, so that what either side writes is seen by the other at once.
+mount -t 9p -o "$p9,ro,cache=loose" hostroot /mnt/lower || fail "mount the host root (9p)"
 mount -t tmpfs -o mode=755 rw /mnt/rw || fail "mount tmpfs /mnt/rw"
 mkdir -p /mnt/rw/upper /mnt/rw/work
 mount -t overlay overlay -o lowerdir=/mnt/lower,upperdir=/mnt/rw/upper,workdir=/mnt/rw/work /mnt/root \

@@ -61,6 +61,11 @@ t_start="$EPOCHREALTIME"
 # Kernel and initramfs (quick and silent when already done).
 "$here/setup.sh" || die "setup.sh failed"
 kernel="$(cat "$build/boot-kernel")"
+if [[ "$(basename "$kernel")" != vmlinux-* ]]; then
+    # setup.sh could not extract the uncompressed vmlinux (it said so loudly then); say it again
+    # at every run, since every boot pays for it.
+    echo "vcan-vm: notice: booting the compressed $(basename "$kernel") (no extracted vmlinux; setup.sh --force retries): boots take ~5 s longer" >&2
+fi
 initrd="$build/initramfs.cpio"
 
 # --- per-run folder: everything of this run, so that several runs can go on at once ----------

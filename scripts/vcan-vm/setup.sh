@@ -49,15 +49,13 @@ inputs_hash() {
 }
 
 # --- quick path -------------------------------------------------------------------------------
-# The stamp's first line is the hash; the second the kernel package used.
+# The stamp's lines: the hash, the kernel package used, the kernel package asked for.
 quick_ok() {
     [[ -f "$stamp" && -f "$build/initramfs.cpio" && -f "$build/boot-kernel" ]] || return 1
     [[ "$(head -n1 "$stamp")" == "$(inputs_hash)" ]] || return 1
     [[ -f "$(cat "$build/boot-kernel")" ]] || return 1
-    # An explicitly chosen kernel must be the one the stamp was made with.
-    if [[ -n "${VCANVM_KERNEL_PKG:-}" ]]; then
-        [[ "$(sed -n 2p "$stamp")" == "$VCANVM_KERNEL_PKG" ]] || return 1
-    fi
+    # The kernel asked for must be the one the stamp was made for.
+    [[ "$(sed -n 3p "$stamp")" == "$wanted_kernel" ]] || return 1
     local p
     for p in "${need_programs[@]}"; do command -v "$p" >/dev/null 2>&1 || return 1; done
 }
@@ -137,7 +135,8 @@ if [[ -z "$deb" ]]; then
         kernel_pkg="$fallback"
     fi
     log "apt-get download $kernel_pkg"
-    (cd "$debs" && apt-get download -qq "$kernel_pkg" >&2) || die "apt-get download $kernel_pkg failed"
+    # The sandbox user _apt may not write into the build folder: download as root, without a warning.
+    (cd "$debs" && apt-get download -qq -o APT::Sandbox::User=root "$kernel_pkg" >&2) || die "apt-get download $kernel_pkg failed"
     deb="$(find_deb "$kernel_pkg")"
     [[ -n "$deb" ]] || die "apt-get download $kernel_pkg left no .deb in $debs"
 fi
@@ -234,5 +233,5 @@ done
 mv "$build/initramfs.cpio.tmp" "$build/initramfs.cpio"
 rm -rf "$stage"
 
-printf '%s\n%s\n' "$(inputs_hash)" "$kernel_pkg" > "$stamp"
+printf '%s\n%s\n%s\n' "$(inputs_hash)" "$kernel_pkg" "$wanted_kernel" > "$stamp"
 log "ready: kernel $kver ($(basename "$(cat "$build/boot-kernel")")), $(du -h "$build/initramfs.cpio" | cut -f1) initramfs, modules: ${modules[*]}"
