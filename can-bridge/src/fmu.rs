@@ -60,7 +60,13 @@ impl Fmu {
             .map_err(|e| format!("cannot read FMU {shown}: {e}"))?;
         let md_path = builder.unzipdir.path().join("modelDescription.xml");
         let model_description = ModelDescription::from_path(&md_path).map_err(|e| format!("FMU {shown}: {e}"))?;
-        let problems = model_description.validate();
+        // fmi-rs checks variable names with a flex/bison parser that keeps global state: two
+        // threads validating at once crash (seen as SIGSEGV in yylex). One at a time.
+        static VALIDATION: Mutex<()> = Mutex::new(());
+        let problems = {
+            let _one = VALIDATION.lock().unwrap_or_else(|e| e.into_inner());
+            model_description.validate()
+        };
         if !problems.is_empty() {
             let list: Vec<String> = problems.iter().map(|p| format!("{p:?}")).collect();
             return Err(format!("FMU {shown}: invalid modelDescription.xml: {}", list.join("; ")));

@@ -118,12 +118,67 @@ pub struct Summary {
     pub drivers_reported_fault: u64,
 }
 
-struct RxSlot {
-    msg: usize,
+/// One message of the receive set: its counter check, the accepted frames not used yet, the
+/// newest values used, and its counts.
+pub struct RxSlot {
+    pub msg: usize,
     guard: e2e::Receiver,
-    queue: VecDeque<(Vec<f64>, Instant)>,
-    latest: Option<Vec<f64>>,
-    stats: MessageStats,
+    pub queue: VecDeque<(Vec<f64>, Instant)>,
+    pub latest: Option<Vec<f64>>,
+    pub stats: MessageStats,
+}
+
+/// The receive side of a node: every frame goes through [`Inbox::intake`], which files the
+/// valid ones of the receive set and counts everything else. Never panics, whatever arrives.
+pub struct Inbox<'a> {
+    db: &'a Database,
+    pub slots: Vec<RxSlot>,
+    slot_of: HashMap<(u32, bool), usize>,
+    /// Frames whose identifier is not in the receive set.
+    pub unknown_id: u64,
+}
+
+impl<'a> Inbox<'a> {
+    /// `lockstep`: counters must step by exactly 1 from the sender's first frame; otherwise any
+    /// first counter, then steps up to `max_counter_step`.
+    pub fn new(db: &'a Database, messages: &[usize], lockstep: bool, max_counter_step: u8) -> Inbox<'a> {
+        let slots: Vec<RxSlot> = messages
+            .iter()
+            .map(|&m| RxSlot {
+                msg: m,
+                guard: if lockstep { e2e::Receiver::expecting_first(1) } else { e2e::Receiver::new(max_counter_step) },
+                queue: VecDeque::new(),
+                latest: None,
+                stats: MessageStats::default(),
+            })
+            .collect();
+        let slot_of = slots
+            .iter()
+            .enumerate()
+            .map(|(i, s)| ((db.messages[s.msg].id, db.messages[s.msg].extended), i))
+            .collect();
+        Inbox { db, slots, slot_of, unknown_id: 0 }
+    }
+
+    /// Check and file one received frame.
+    pub fn intake(&mut self, r: Received) {
+        let f = &r.frame;
+        let Some(&i) = self.slot_of.get(&(f.id, f.extended)) else {
+            self.unknown_id += 1;
+            return;
+        };
+        let slot = &mut self.slots[i];
+        let msg = &self.db.messages[slot.msg];
+        let decoded = if f.fd != msg.fd { Err(Reject::WrongLength) } else { codec::decode_message(msg, &f.data) };
+        match decoded.and_then(|d| slot.guard.check(d.counter).map(|lost| (d, lost))) {
+            Ok((d, lost)) => {
+                slot.stats.accepted += 1;
+                slot.stats.lost += u64::from(lost);
+                slot.queue.push_back((d.values, r.at));
+            }
+            Err(reason) => slot.stats.count(reason),
+        }
+    }
 }
 
 /// One bridge node.
@@ -133,8 +188,7 @@ pub struct Node<'a> {
     fmu: Fmu,
     bus: Box<dyn Bus>,
     cfg: RunConfig,
-    slots: Vec<RxSlot>,
-    slot_of: HashMap<(u32, bool), usize>,
+    inbox: Inbox<'a>,
     tx_counters: Vec<u8>,
     tx_values: Vec<Vec<f64>>,
     out_vars: Vec<Variable>,
@@ -163,23 +217,7 @@ impl<'a> Node<'a> {
         cfg: RunConfig,
         driver: Option<DriverConfig>,
     ) -> Result<Node<'a>, String> {
-        let lockstep = cfg.mode == Mode::Lockstep;
-        let slots: Vec<RxSlot> = res
-            .rx_messages
-            .iter()
-            .map(|&m| RxSlot {
-                msg: m,
-                guard: if lockstep { e2e::Receiver::expecting_first(1) } else { e2e::Receiver::new(cfg.max_counter_step) },
-                queue: VecDeque::new(),
-                latest: None,
-                stats: MessageStats::default(),
-            })
-            .collect();
-        let slot_of = slots
-            .iter()
-            .enumerate()
-            .map(|(i, s)| ((db.messages[s.msg].id, db.messages[s.msg].extended), i))
-            .collect();
+        let inbox = Inbox::new(db, &res.rx_messages, cfg.mode == Mode::Lockstep, cfg.max_counter_step);
         let tx_values = res.tx_messages.iter().map(|&m| vec![0.0; db.messages[m].signals.len()]).collect();
         let out_vars = res.tx.iter().map(|l| l.variable.clone()).collect();
         let in_vars: Vec<Variable> = res.rx.iter().map(|l| l.variable.clone()).collect();
@@ -209,8 +247,7 @@ impl<'a> Node<'a> {
             fmu,
             bus,
             cfg,
-            slots,
-            slot_of,
+            inbox,
             tx_values,
             out_vars,
             in_vars,
@@ -224,37 +261,10 @@ impl<'a> Node<'a> {
         })
     }
 
-    /// Check and file one received frame.
-    fn intake(&mut self, r: Received) {
-        let f = &r.frame;
-        let Some(&i) = self.slot_of.get(&(f.id, f.extended)) else {
-            self.summary.unknown_id += 1;
-            return;
-        };
-        let slot = &mut self.slots[i];
-        let msg = &self.db.messages[slot.msg];
-        let decoded = if f.fd != msg.fd {
-            Err(Reject::WrongLength)
-        } else {
-            codec::decode_message(msg, &f.data)
-        };
-        let result = decoded.and_then(|d| slot.guard.check(d.counter).map(|lost| (d, lost)));
-        match result {
-            Ok((d, lost)) => {
-                slot.stats.accepted += 1;
-                slot.stats.lost += u64::from(lost);
-                slot.queue.push_back((d.values, r.at));
-            }
-            Err(reason) => {
-                slot.stats.count(reason);
-            }
-        }
-    }
-
     /// Value of a role signal received this cycle (from the slot's current values).
     fn role_rx(&self, name: &str, current: &[Option<Vec<f64>>]) -> Option<f64> {
         let &(m, s) = self.res.role_rx.get(name)?;
-        let i = self.slots.iter().position(|sl| sl.msg == m)?;
+        let i = self.inbox.slots.iter().position(|sl| sl.msg == m)?;
         current[i].as_ref().map(|v| v[s])
     }
 
@@ -277,7 +287,7 @@ impl<'a> Node<'a> {
                 self.set_role_tx("cycle", (k & 0xFFFF_FFFF) as f64);
                 // lockstep: the set of cycle k is complete by construction; realtime: enable the
                 // drivers only once every sensor message has been received
-                let ready = self.cfg.mode == Mode::Lockstep || self.slots.iter().all(|s| s.latest.is_some());
+                let ready = self.cfg.mode == Mode::Lockstep || self.inbox.slots.iter().all(|s| s.latest.is_some());
                 self.set_role_tx("enable", f64::from(u8::from(ready)));
                 self.set_role_tx("sensor_cycle", self.last_sensor_cycle.map_or(65535.0, |c| (c & 0xFFFF) as f64));
             }
@@ -312,11 +322,12 @@ impl<'a> Node<'a> {
     fn wait_for_set(&mut self, k: u64) -> Result<bool, String> {
         let limit = if self.peer_lost { Duration::from_secs_f64(self.cfg.period) } else { self.cfg.timeout };
         let deadline = Instant::now() + limit;
-        while self.slots.iter().any(|s| s.queue.is_empty()) {
+        while self.inbox.slots.iter().any(|s| s.queue.is_empty()) {
             match self.bus.recv(Some(now_to(deadline))).map_err(|e| e.to_string())? {
-                Some(r) => self.intake(r),
+                Some(r) => self.inbox.intake(r),
                 None => {
                     let missing: Vec<&str> = self
+                        .inbox
                         .slots
                         .iter()
                         .filter(|s| s.queue.is_empty())
@@ -350,7 +361,7 @@ impl<'a> Node<'a> {
     /// Realtime: take in everything that has arrived, without waiting.
     fn drain(&mut self) -> Result<(), String> {
         while let Some(r) = self.bus.recv(Some(Duration::ZERO)).map_err(|e| e.to_string())? {
-            self.intake(r);
+            self.inbox.intake(r);
         }
         Ok(())
     }
@@ -419,19 +430,19 @@ impl<'a> Node<'a> {
                         // the two nodes' clocks are not in phase: give commands sent just after
                         // this tick half a period to arrive before the period counts as missed
                         let grace = wall0 + Duration::from_secs_f64(t + 0.5 * h);
-                        while self.slots.iter().any(|s| s.queue.is_empty()) && Instant::now() < grace {
+                        while self.inbox.slots.iter().any(|s| s.queue.is_empty()) && Instant::now() < grace {
                             match self.bus.recv(Some(now_to(grace))).map_err(|e| e.to_string())? {
-                                Some(r) => self.intake(r),
+                                Some(r) => self.inbox.intake(r),
                                 None => break,
                             }
                         }
                     }
                     true
                 };
-                let mut current: Vec<Option<Vec<f64>>> = Vec::with_capacity(self.slots.len());
+                let mut current: Vec<Option<Vec<f64>>> = Vec::with_capacity(self.inbox.slots.len());
                 let mut fresh_all = complete;
                 let mut newest_arrival: Option<Instant> = None;
-                for s in &mut self.slots {
+                for s in &mut self.inbox.slots {
                     if lockstep {
                         current.push(if complete { s.queue.pop_front().map(|(v, _)| v) } else { None });
                     } else {
@@ -470,7 +481,7 @@ impl<'a> Node<'a> {
                             .rx
                             .iter()
                             .map(|l| {
-                                let i = self.slots.iter().position(|s| s.msg == l.message).expect("rx link slot");
+                                let i = self.inbox.slots.iter().position(|s| s.msg == l.message).expect("rx link slot");
                                 current[i].as_ref().map_or(0.0, |v| v[l.signal])
                             })
                             .collect();
@@ -500,7 +511,7 @@ impl<'a> Node<'a> {
                         let mut vars = Vec::new();
                         let mut vals = Vec::new();
                         for (j, l) in self.res.rx.iter().enumerate() {
-                            let i = self.slots.iter().position(|s| s.msg == l.message).expect("rx link slot");
+                            let i = self.inbox.slots.iter().position(|s| s.msg == l.message).expect("rx link slot");
                             if let Some(v) = &current[i] {
                                 inputs[j] = v[l.signal];
                                 vars.push(l.variable.clone());
@@ -532,7 +543,8 @@ impl<'a> Node<'a> {
         result?;
         self.fmu.terminate()?;
         self.summary.wall_time_s = wall0.elapsed().as_secs_f64();
-        for s in &self.slots {
+        self.summary.unknown_id = self.inbox.unknown_id;
+        for s in &self.inbox.slots {
             self.summary.rejected_total += s.stats.rejected();
             self.summary.messages.insert(self.db.messages[s.msg].name.clone(), s.stats.clone());
         }

@@ -1,88 +1,18 @@
-//! Both hexapod roles over the in-process bus, with the real FMUs (build/fmu/, made by
-//! `cargo xtask fmus`; `make test` builds them first). The same runs over a real vcan0 bus are in
-//! tests/vcan/ (Python, inside the QEMU guest).
+//! Both hexapod roles over the in-process bus, with the real FMUs. The same runs over a real
+//! vcan0 bus are in tests/vcan/ (Python, inside the QEMU guest).
+
+mod common;
 
 use std::collections::HashMap;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 
 use can_bridge::bus::{Bus, Frame, InProcessBus, InProcessHub};
-use can_bridge::busload::Bitrates;
 use can_bridge::codec;
 use can_bridge::dbc::{Database, Layout};
-use can_bridge::launch::prepare;
-use can_bridge::mapping::{self, Mapping};
-use can_bridge::node::{Mode, Node, RunConfig, Summary};
-
-fn fmu(name: &str) -> PathBuf {
-    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../build/fmu").join(name);
-    assert!(p.is_file(), "{} is missing: build the FMUs first with `cargo xtask fmus` (make test does)", p.display());
-    p
-}
-
-const RATES: Bitrates = Bitrates { nominal: 1e6, data: 5e6 };
-
-/// 6-DoF walking on even terrain (Case B of Sec. 5.1).
-fn sets(role: &str) -> Vec<String> {
-    match role {
-        "controller" => vec!["control.mode=3".into(), "posture.Kt=1.0".into(), "gait.cycles=4".into()],
-        _ => vec!["terrain.bump.enabled=false".into()],
-    }
-}
-
-struct Run {
-    summary: Summary,
-    log: Table,
-}
-
-fn run_node(db: &Database, role: &str, bus: InProcessBus, mode: Mode, duration: f64, dir: &Path) -> Result<Run, String> {
-    let (text, file) = match role {
-        "controller" => (mapping::CONTROLLER_MAPPING, "HexapodController.fmu"),
-        _ => (mapping::ROBOT_MAPPING, "HexapodPlant.fmu"),
-    };
-    let m = Mapping::parse(text, role)?;
-    let p = prepare(db, &m, &fmu(file), role, &sets(role), None, Some(duration), RATES, false)?;
-    let log = dir.join(format!("{role}.csv"));
-    let cfg = RunConfig {
-        mode,
-        period: p.period,
-        duration: p.duration,
-        timeout: Duration::from_secs(20),
-        max_counter_step: 3,
-        log: Some(log.clone()),
-        record: vec![],
-    };
-    let summary = Node::new(db, p.resolved, p.fmu, Box::new(bus), cfg, m.driver)?.run()?;
-    Ok(Run { summary, log: Table::read(&log) })
-}
-
-/// A CSV log: column name -> values (an empty cell is NaN).
-struct Table {
-    cols: HashMap<String, Vec<f64>>,
-    rows: usize,
-}
-
-impl Table {
-    fn read(p: &Path) -> Table {
-        let text = std::fs::read_to_string(p).unwrap();
-        let mut lines = text.lines();
-        let names: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
-        let mut cols: HashMap<String, Vec<f64>> = names.iter().map(|n| (n.clone(), Vec::new())).collect();
-        let mut rows = 0;
-        for l in lines {
-            for (n, v) in names.iter().zip(l.split(',')) {
-                cols.get_mut(n).unwrap().push(if v.is_empty() { f64::NAN } else { v.parse().unwrap() });
-            }
-            rows += 1;
-        }
-        Table { cols, rows }
-    }
-
-    fn col(&self, n: &str) -> &[f64] {
-        self.cols.get(n).unwrap_or_else(|| panic!("no column {n}"))
-    }
-}
+use can_bridge::node::Mode;
+use common::{Run, run_node};
 
 fn pair(db: &Database, mode: Mode, duration: f64, dir: &Path, flood: bool) -> (Run, Run, u64) {
     let hub = InProcessHub::new();
@@ -206,34 +136,3 @@ fn a_flood_of_corrupted_and_unrelated_frames_changes_nothing_and_is_counted() {
     }
 }
 
-#[test]
-fn the_drivers_trip_within_two_periods_when_the_controller_stops() {
-    let db = Database::hexapod();
-    let dir = tempfile::tempdir().unwrap();
-    let hub = InProcessHub::new();
-    let (c_bus, r_bus) = (hub.endpoint("controller"), hub.endpoint("robot"));
-    let (c, r) = std::thread::scope(|s| {
-        let c = s.spawn(|| run_node(&db, "controller", c_bus, Mode::Realtime, 1.0, dir.path()));
-        let r = s.spawn(|| run_node(&db, "robot", r_bus, Mode::Realtime, 2.0, dir.path()));
-        (c.join().unwrap().unwrap(), r.join().unwrap().unwrap())
-    });
-    assert_eq!(c.summary.cycles, 100);
-    let fault = r.log.col("driver.watchdog_fault");
-    let first = fault.iter().position(|&f| f == 1.0).expect("the watchdog tripped");
-    let missed = r.log.col("driver.missed_periods");
-    // the last period with a valid command set, then at most 2 periods to the fault
-    let last_ok = missed[..first].iter().rposition(|&m| m == 0.0).unwrap();
-    assert!(first - last_ok <= 2, "fault at row {first}, last command at row {last_ok}");
-    assert!(last_ok >= 90, "the controller ran 100 cycles, commands stopped at robot row {last_ok}");
-    for k in first..200 {
-        assert_eq!(fault[k], 1.0);
-        for i in 1..=6 {
-            for j in ["rotating", "thigh", "shank"] {
-                assert_eq!(r.log.col(&format!("leg[{i}].{j}.current"))[k], 0.0, "row {k}");
-            }
-        }
-    }
-    assert_eq!(r.summary.first_watchdog_fault_cycle, Some(first as u64));
-    let t = r.summary.timing.as_ref().unwrap();
-    assert!(t.latency_samples > 50, "{t:?}");
-}

@@ -67,6 +67,11 @@ def build_parser() -> argparse.ArgumentParser:
         "--quantize", action="append", default=[], type=_assignment, metavar="SELECTOR=RESOLUTION",
         help="quantise an exchanged value, e.g. plant.body.pitch=0.001 (repeatable)",
     )
+    run.add_argument(
+        "--bus-quantization", action="store_true",
+        help="quantise every exchanged value as can-bridge's DBC and motor drivers do "
+        "(the direct counterpart of a lockstep run over the CAN bus)",
+    )
     run.add_argument("--out", type=Path, help="write the result as CSV to this file")
     bar = run.add_mutually_exclusive_group()
     bar.add_argument("--progress", dest="progress", action="store_true", default=None, help="always show a progress bar")
@@ -122,6 +127,10 @@ def _cmd_run(args) -> int:
     connections = args.connections or (scenario.connections if scenario else None)
     parameters = scenario_parameters(scenario, args.sets)
     quantize = dict(scenario.quantize) if scenario else {}
+    if args.bus_quantization:
+        from .canbus import bus_quantization
+
+        quantize.update(bus_quantization())
     quantize.update(dict(args.quantize))
 
     result = run_cosimulation(

@@ -1,0 +1,84 @@
+//! Shared by the integration tests: the real FMUs (build/fmu/, made by `cargo xtask fmus`; `make
+//! test` builds them first) run as the two hexapod roles, and the CSV logs read back.
+#![allow(dead_code)]
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+use can_bridge::bus::InProcessBus;
+use can_bridge::busload::Bitrates;
+use can_bridge::dbc::Database;
+use can_bridge::launch::prepare;
+use can_bridge::mapping::{self, Mapping};
+use can_bridge::node::{Mode, Node, RunConfig, Summary};
+
+pub fn fmu(name: &str) -> PathBuf {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../build/fmu").join(name);
+    assert!(p.is_file(), "{} is missing: build the FMUs first with `cargo xtask fmus` (make test does)", p.display());
+    p
+}
+
+pub const RATES: Bitrates = Bitrates { nominal: 1e6, data: 5e6 };
+
+/// 6-DoF walking on even terrain (Case B of Sec. 5.1).
+pub fn sets(role: &str) -> Vec<String> {
+    match role {
+        "controller" => vec!["control.mode=3".into(), "posture.Kt=1.0".into(), "gait.cycles=4".into()],
+        _ => vec!["terrain.bump.enabled=false".into()],
+    }
+}
+
+pub struct Run {
+    pub summary: Summary,
+    pub log: Table,
+}
+
+pub fn run_node(db: &Database, role: &str, bus: InProcessBus, mode: Mode, duration: f64, dir: &Path) -> Result<Run, String> {
+    let (text, file) = match role {
+        "controller" => (mapping::CONTROLLER_MAPPING, "HexapodController.fmu"),
+        _ => (mapping::ROBOT_MAPPING, "HexapodPlant.fmu"),
+    };
+    let m = Mapping::parse(text, role)?;
+    let p = prepare(db, &m, &fmu(file), role, &sets(role), None, Some(duration), RATES, false)?;
+    let log = dir.join(format!("{role}.csv"));
+    let cfg = RunConfig {
+        mode,
+        period: p.period,
+        duration: p.duration,
+        timeout: Duration::from_secs(20),
+        max_counter_step: 3,
+        log: Some(log.clone()),
+        record: vec![],
+    };
+    let summary = Node::new(db, p.resolved, p.fmu, Box::new(bus), cfg, m.driver)?.run()?;
+    Ok(Run { summary, log: Table::read(&log) })
+}
+
+/// A CSV log: column name -> values (an empty cell is NaN).
+pub struct Table {
+    pub cols: HashMap<String, Vec<f64>>,
+    pub rows: usize,
+}
+
+impl Table {
+    pub fn read(p: &Path) -> Table {
+        let text = std::fs::read_to_string(p).unwrap();
+        let mut lines = text.lines();
+        let names: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+        let mut cols: HashMap<String, Vec<f64>> = names.iter().map(|n| (n.clone(), Vec::new())).collect();
+        let mut rows = 0;
+        for l in lines {
+            for (n, v) in names.iter().zip(l.split(',')) {
+                cols.get_mut(n).unwrap().push(if v.is_empty() { f64::NAN } else { v.parse().unwrap() });
+            }
+            rows += 1;
+        }
+        Table { cols, rows }
+    }
+
+    pub fn col(&self, n: &str) -> &[f64] {
+        self.cols.get(n).unwrap_or_else(|| panic!("no column {n}"))
+    }
+}
+

@@ -1,0 +1,41 @@
+//! Real-time mode, in a test binary of its own so that no other test shares the 2 cores with it
+//! (the pacing is by the wall clock): both hexapod roles over the in-process bus.
+
+mod common;
+
+use can_bridge::bus::InProcessHub;
+use can_bridge::dbc::Database;
+use can_bridge::node::Mode;
+use common::run_node;
+
+#[test]
+fn the_drivers_trip_within_two_periods_when_the_controller_stops() {
+    let db = Database::hexapod();
+    let dir = tempfile::tempdir().unwrap();
+    let hub = InProcessHub::new();
+    let (c_bus, r_bus) = (hub.endpoint("controller"), hub.endpoint("robot"));
+    let (c, r) = std::thread::scope(|s| {
+        let c = s.spawn(|| run_node(&db, "controller", c_bus, Mode::Realtime, 1.0, dir.path()));
+        let r = s.spawn(|| run_node(&db, "robot", r_bus, Mode::Realtime, 2.0, dir.path()));
+        (c.join().unwrap().unwrap(), r.join().unwrap().unwrap())
+    });
+    assert_eq!(c.summary.cycles, 100);
+    let fault = r.log.col("driver.watchdog_fault");
+    let first = fault.iter().position(|&f| f == 1.0).expect("the watchdog tripped");
+    let missed = r.log.col("driver.missed_periods");
+    // the last period with a valid command set, then at most 2 periods to the fault
+    let last_ok = missed[..first].iter().rposition(|&m| m == 0.0).unwrap();
+    assert!(first - last_ok <= 2, "fault at row {first}, last command at row {last_ok}");
+    assert!(last_ok >= 90, "the controller ran 100 cycles, commands stopped at robot row {last_ok}");
+    for k in first..200 {
+        assert_eq!(fault[k], 1.0);
+        for i in 1..=6 {
+            for j in ["rotating", "thigh", "shank"] {
+                assert_eq!(r.log.col(&format!("leg[{i}].{j}.current"))[k], 0.0, "row {k}");
+            }
+        }
+    }
+    assert_eq!(r.summary.first_watchdog_fault_cycle, Some(first as u64));
+    let t = r.summary.timing.as_ref().unwrap();
+    assert!(t.latency_samples > 50, "{t:?}");
+}
