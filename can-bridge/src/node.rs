@@ -13,6 +13,9 @@
 //!   and, on the robot side, the end-to-end latency (sensor frames sent -> the commands computed
 //!   from them received) are measured.
 //!
+//! Lockstep start-up: until the other node's cycle-0 frames arrive, this node repeats its own
+//! every 50 ms, so the two may be started in any order.
+//!
 //! Every received frame goes through the length, checksum and counter checks first; rejected
 //! frames and frames of unknown identifiers are counted, never used.
 
@@ -107,6 +110,8 @@ pub struct Summary {
     pub unknown_id: u64,
     /// Lockstep: cycles whose set did not arrive within the timeout (robot side).
     pub peer_timeouts: u64,
+    /// Lockstep: times cycle 0's frames were repeated while waiting for the other node.
+    pub startup_repeats: u64,
     /// Robot: heartbeat cycle numbers that were not the robot's own cycle.
     pub cycle_mismatches: u64,
     pub timing: Option<Timing>,
@@ -202,7 +207,12 @@ pub struct Node<'a> {
     sensor_sent: HashMap<u16, Instant>,
     latencies: Vec<f64>,
     peer_lost: bool,
+    /// The frames of the current cycle (lockstep start-up repeats them).
+    sent: Vec<Frame>,
 }
+
+/// Lockstep start-up: how often cycle 0's frames are repeated until the other node answers.
+const STARTUP_REPEAT: Duration = Duration::from_millis(50);
 
 fn now_to(deadline: Instant) -> Duration {
     deadline.saturating_duration_since(Instant::now())
@@ -258,6 +268,7 @@ impl<'a> Node<'a> {
             sensor_sent: HashMap::new(),
             latencies: Vec::new(),
             peer_lost: false,
+            sent: Vec::new(),
         })
     }
 
@@ -300,6 +311,7 @@ impl<'a> Node<'a> {
             }
             RoleKind::Plain => {}
         }
+        self.sent.clear();
         for j in 0..self.res.tx_messages.len() {
             let msg = &self.db.messages[self.res.tx_messages[j]];
             let data = codec::encode_message(msg, &self.tx_values[j], self.tx_counters[j])
@@ -307,6 +319,7 @@ impl<'a> Node<'a> {
             self.tx_counters[j] = (self.tx_counters[j] + 1) & 0x0F;
             let frame = Frame { id: msg.id, extended: msg.extended, fd: msg.fd, data };
             self.bus.send(&frame).map_err(|e| e.to_string())?;
+            self.sent.push(frame);
         }
         if self.res.role == RoleKind::Robot {
             self.sensor_sent.insert((k & 0xFFFF) as u16, Instant::now());
@@ -323,8 +336,17 @@ impl<'a> Node<'a> {
         let limit = if self.peer_lost { Duration::from_secs_f64(self.cfg.period) } else { self.cfg.timeout };
         let deadline = Instant::now() + limit;
         while self.inbox.slots.iter().any(|s| s.queue.is_empty()) {
-            match self.bus.recv(Some(now_to(deadline))).map_err(|e| e.to_string())? {
+            // start-up: the other node may not listen yet; repeat cycle 0's frames (same bytes,
+            // same counters: a receiver that has them already drops the copies as repeated)
+            let wait = if k == 0 { now_to(deadline).min(STARTUP_REPEAT) } else { now_to(deadline) };
+            match self.bus.recv(Some(wait)).map_err(|e| e.to_string())? {
                 Some(r) => self.inbox.intake(r),
+                None if k == 0 && Instant::now() < deadline => {
+                    for f in &self.sent {
+                        self.bus.send(f).map_err(|e| e.to_string())?;
+                    }
+                    self.summary.startup_repeats += 1;
+                }
                 None => {
                     let missing: Vec<&str> = self
                         .inbox
