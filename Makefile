@@ -1,11 +1,13 @@
 # The two entry points of the project (see README.md):
 #   make demo   build both FMUs, run the Sec. 5.2 bump report, write report/ (make report-all: Sec. 5 in full)
-#   make test   build both FMUs and run the whole test suite (Rust + Python)
-# Both install what they need (the Python venv in .venv) themselves.
+#   make test   build both FMUs and run the whole test suite (Rust, the CAN bridge on a real vcan
+#               bus in a QEMU guest, Python)
+# Both install what they need (the Python venv in .venv; for the vcan guest: qemu, busybox,
+# can-utils and a Debian kernel, by scripts/vcan-vm/setup.sh) themselves.
 
 PY := .venv/bin/python
 
-.PHONY: demo report report-all test fmus venv bench clean
+.PHONY: demo report report-all test test-vcan bridge fmus venv bench clean
 
 venv:
 	scripts/bootstrap.sh
@@ -29,14 +31,25 @@ report-all: venv fmus
 	$(DESIGN_JSON)
 	$(PY) -m hexapod_cosim report --all --out report/ --design report/design.json
 
+bridge:
+	cargo build --release -p can-bridge
+
+# The CAN bridge on a real SocketCAN bus: the tests/vcan suite inside the QEMU guest (this
+# machine's kernel has no CAN); its 20 s walk is compared on the host by tests/test_vcan_walk.py.
+test-vcan: venv fmus bridge
+	scripts/vcan-vm/run.sh --timeout 1500 -- $(PY) -m pytest tests/vcan -q -p no:cacheprovider
+
 test: venv fmus
 	cargo test --workspace --release --no-fail-fast
 	cargo xtask check-model-descriptions
+	$(MAKE) test-vcan
 	$(PY) -m pytest tests -q
 
-bench: venv fmus
+bench: venv fmus bridge
 	cargo xtask bench
 	$(PY) scripts/bench_cosim.py
+	cargo bench -p can-bridge --bench codec
+	scripts/vcan-vm/run.sh -- scripts/bench_can.sh
 
 clean:
 	rm -rf build report

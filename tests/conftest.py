@@ -68,3 +68,7 @@ def pytest_terminal_summary(terminalreporter):
             + " -- run `cargo xtask fmus` (or `make fmus`), then rerun the tests.",
             red=True,
         )
+
+# The vcan suite needs a kernel with SocketCAN: it runs on its own, inside the QEMU guest
+# (`make test-vcan`, part of `make test`) or as `pytest tests/vcan` where vcan0 exists.
+collect_ignore = ["vcan"]

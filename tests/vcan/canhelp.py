@@ -1,0 +1,108 @@
+"""Test helpers: the E2E checksum written independently of the Rust code (from the DBC comment),
+a python-can listener, and starting/stopping bridge processes."""
+
+from __future__ import annotations
+
+import csv
+import json
+import socket
+import subprocess
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+
+REPO = Path(__file__).resolve().parents[2]
+DBC = REPO / "can-bridge" / "hexapod.dbc"
+
+
+def crc8_j1850(data: bytes) -> int:
+    crc = 0xFF
+    for b in data:
+        crc ^= b
+        for _ in range(8):
+            crc = ((crc << 1) ^ 0x1D) & 0xFF if crc & 0x80 else (crc << 1) & 0xFF
+    return crc ^ 0xFF
+
+
+def message_crc(msg, data: bytes) -> int:
+    """CRC of a frame of cantools message ``msg``: the ID as 4 bytes little-endian, then the
+    payload with the CRC signal's bits taken as 0 (little-endian signals)."""
+    sig = msg.get_signal_by_name("CRC")
+    buf = bytearray(data)
+    for i in range(sig.length):
+        pos = sig.start + i
+        buf[pos // 8] &= ~(1 << (pos % 8)) & 0xFF
+    return crc8_j1850(msg.frame_id.to_bytes(4, "little") + bytes(buf))
+
+
+def crc_ok(msg, data: bytes) -> bool:
+    return len(data) == msg.length and msg.decode(data, decode_choices=False, scaling=False)["CRC"] == message_crc(msg, data)
+
+
+class Listener:
+    """python-can (interface socketcan) receiving every frame of a bus in a thread."""
+
+    def __init__(self, channel: str, fd: bool = False):
+        import can
+
+        self.bus = can.Bus(interface="socketcan", channel=channel, fd=fd, receive_own_messages=False)
+        # a large receive buffer: the guest is slow and the bridges fast (SO_RCVBUFFORCE as root)
+        try:
+            self.bus.socket.setsockopt(socket.SOL_SOCKET, 33, 16 << 20)
+        except OSError:
+            self.bus.socket.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 16 << 20)
+        self.frames: list = []
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._run, daemon=True)
+        self._thread.start()
+
+    def _run(self):
+        while not self._stop.is_set():
+            m = self.bus.recv(0.2)
+            if m is not None:
+                self.frames.append(m)
+
+    def stop(self, idle: float = 1.0):
+        """Stop once nothing has arrived for ``idle`` seconds."""
+        n = -1
+        while n != len(self.frames):
+            n = len(self.frames)
+            time.sleep(idle)
+        self._stop.set()
+        self._thread.join()
+        self.bus.shutdown()
+        return self.frames
+
+
+def start(bridge: Path, role: str, fmu: Path, out: Path, *args: str, bus: str = "vcan0") -> subprocess.Popen:
+    cmd = [str(bridge), role, "--fmu", str(fmu), "--bus", bus, "--log", str(out / f"{role}.csv"),
+           "--summary", str(out / f"{role}.json"), *args]
+    err = open(out / f"{role}.stderr", "w")
+    return subprocess.Popen(cmd, stdout=err, stderr=subprocess.STDOUT)
+
+
+def finish(proc: subprocess.Popen, out: Path, role: str, timeout: float = 900) -> dict:
+    rc = proc.wait(timeout)
+    text = (out / f"{role}.stderr").read_text()
+    assert rc == 0, f"can-bridge {role} exited with {rc}:\n{text[-3000:]}"
+    return json.loads((out / f"{role}.json").read_text())
+
+
+def read_log(path: Path) -> dict[str, np.ndarray]:
+    with open(path) as f:
+        r = csv.reader(f)
+        head = next(r)
+        rows = [[float(x) if x else np.nan for x in row] for row in r]
+    data = np.array(rows)
+    return {n: data[:, i] for i, n in enumerate(head)}
+
+
+def unique_frames(frames, frame_id: int) -> list:
+    """The frames of one identifier in arrival order, start-up repeats (same bytes) removed."""
+    out = []
+    for m in frames:
+        if m.arbitration_id == frame_id and (not out or bytes(out[-1].data) != bytes(m.data)):
+            out.append(m)
+    return out

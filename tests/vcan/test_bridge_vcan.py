@@ -1,0 +1,328 @@
+"""The CAN bridge on a real SocketCAN bus (vcan0 of a Linux kernel), both hexapod roles.
+
+Runs inside the QEMU guest of scripts/vcan-vm (``make test-vcan``). The guest emulates the CPU
+(TCG), about 90x slower than this host for the plant's floating-point work, so the plant runs
+with ``physics.step`` = 5 ms here (its default is 1 ms; 20 s of walking then takes about a
+minute) and the real-time tests use the C mock FMUs, which keep up with the wall clock even
+when emulated. The driver logic, codec and timing under test are the bridge's, not the FMUs'.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import random
+import shutil
+import signal
+import subprocess
+import threading
+import time
+from pathlib import Path
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from canhelp import DBC, Listener, crc_ok, finish, message_crc, read_log, start, unique_frames
+from conftest import BUS, REPO
+
+ARTEFACTS = Path(os.environ.get("HEXAPOD_VCAN_ARTEFACTS", REPO / "build" / "vcan"))
+
+DURATION = 20.0  # s of simulated walking (Case B, 6-DoF control); tests/test_vcan_walk.py too
+PERIOD = 0.01  # s, the controller's default sample period
+CYCLES = round(DURATION / PERIOD)
+CTRL_SETS = {"control.mode": 3, "posture.Kt": 1.0, "gait.cycles": 4}
+PLANT_SETS = {"terrain.bump.enabled": False, "physics.step": 0.005}
+
+def sets(values: dict) -> list[str]:
+    out = []
+    for k, v in values.items():
+        out += ["--set", f"{k}={str(v).lower() if isinstance(v, bool) else v}"]
+    return out
+
+
+def run_pair(bridge, fmus, out, duration, *extra, flood=None, ctrl_extra=(), robot_extra=(), listen=True):
+    """Both roles in lockstep; returns their logs, summaries and the frames python-can saw."""
+    lis = Listener(BUS) if listen else None
+    dump = subprocess.Popen(["candump", "-L", BUS], stdout=open(out / "candump.log", "w"), stderr=subprocess.DEVNULL)
+    time.sleep(0.3)
+    common = ["--mode", "lockstep", "--duration", str(duration), *extra]
+    robot = start(bridge, "robot", fmus["plant"], out, *common, *sets(PLANT_SETS), *robot_extra)
+    ctrl = start(bridge, "controller", fmus["controller"], out, *common, *sets(CTRL_SETS), *ctrl_extra)
+    flooder = flood(lambda: robot.poll() is not None and ctrl.poll() is not None) if flood else None
+    rs = finish(robot, out, "robot")
+    cs = finish(ctrl, out, "controller")
+    sent = flooder() if flooder else 0
+    frames = lis.stop() if lis else []
+    time.sleep(0.5)
+    dump.send_signal(signal.SIGINT)
+    dump.wait(30)
+    return SimpleNamespace(out=out, robot=read_log(out / "robot.csv"), ctrl=read_log(out / "controller.csv"),
+                           rs=rs, cs=cs, frames=frames, flood_sent=sent)
+
+
+@pytest.fixture(scope="module")
+def walk(bridge, real_fmus):
+    """The 20 s walk over vcan0. Its logs stay in build/vcan/walk/ (the repository is shared
+    writable with the guest), where tests/test_vcan_walk.py compares them on the host with the
+    direct co-simulation."""
+    out = ARTEFACTS / "walk"
+    shutil.rmtree(out, ignore_errors=True)
+    out.mkdir(parents=True)
+    run = run_pair(bridge, real_fmus, out, DURATION)
+    manifest = {
+        "duration_s": DURATION, "controller": CTRL_SETS, "plant": PLANT_SETS,
+        "sha256": {role: hashlib.sha256(p.read_bytes()).hexdigest() for role, p in real_fmus.items()},
+    }
+    (out / "manifest.json").write_text(json.dumps(manifest, indent=1))
+    return run
+
+
+@pytest.fixture(scope="module")
+def db():
+    import cantools
+
+    return cantools.database.load_file(str(DBC))
+
+
+def master(real_fmus, quantize):
+    from hexapod_cosim.master import run_cosimulation
+
+    return run_cosimulation(
+        real_fmus, stop_time=DURATION, parameters={"controller": CTRL_SETS, "plant": PLANT_SETS},
+        quantize=quantize, progress=False,
+    ).data
+
+
+def test_the_walk_ran_every_cycle_with_nothing_rejected(walk):
+    for s in (walk.rs, walk.cs):
+        assert s["cycles"] == CYCLES
+        repeated = sum(m["repeated_counter"] for m in s["messages"].values())
+        assert s["rejected_total"] == repeated, s  # only start-up repeats of cycle 0
+    assert walk.rs["watchdog_fault_periods"] == 0 and walk.rs["current_limited_periods"] == 0
+    # it walked: about 0.2 m forward in 20 s (2 gait cycles of 0.1 m)
+    assert 0.15 < walk.robot["body.y"][-1] < 0.25
+
+
+def test_lockstep_over_vcan_equals_the_quantised_direct_cosimulation(walk, real_fmus):
+    from hexapod_cosim.canbus import bus_quantization
+
+    ref = master(real_fmus, bus_quantization())
+    assert ref.shape[0] == CYCLES + 1 == walk.robot["time"].shape[0]
+    worst, compared = 0.0, 0
+    for role, log in (("plant", walk.robot), ("controller", walk.ctrl)):
+        for name, values in log.items():
+            col = f"{role}.{name}"
+            if col in ref.dtype.names:  # the FMU's outputs (the log also holds its inputs)
+                worst = max(worst, float(np.max(np.abs(values - ref[col]))))
+                compared += 1
+    assert compared == 48  # 30 sensor outputs of the plant, 18 currents of the controller
+    assert worst <= 1e-9, worst
+
+
+# the log column each signal's value must equal (as received by the other side)
+def expected_value(walk, msg_name: str, sig: str, k: int) -> float:
+    if sig.endswith("_current"):
+        i, j = sig[3], sig.split("_")[1]
+        return walk.robot[f"leg[{i}].{j}.current"][k]
+    if sig.endswith("_angle"):
+        i, j = sig[3], sig.split("_")[1]
+        return walk.ctrl[f"leg[{i}].{j}.angle"][k]
+    if sig.endswith("_force"):
+        return walk.ctrl[f"leg[{sig[3]}].foot.force"][k]
+    return walk.ctrl[f"body.{sig}"][k]
+
+
+def test_python_can_and_cantools_decode_the_live_frames_to_the_exchanged_values(walk, db):
+    checked = 0
+    for msg in [m for m in db.messages if not m.is_fd]:
+        frames = unique_frames(walk.frames, msg.frame_id)
+        assert len(frames) == CYCLES, f"{msg.name}: {len(frames)} frames"
+        for k in range(0, CYCLES, 7):
+            f = frames[k]
+            data = bytes(f.data)
+            assert crc_ok(msg, data), f"{msg.name} cycle {k}: checksum"
+            d = msg.decode(data)
+            assert d["Counter"] == k % 16
+            if msg.name == "Heartbeat":
+                assert d["cycle"] == k and d["enable"] == 1
+            elif msg.name == "DriverStatus":
+                assert d["robot_cycle"] == k and d["watchdog_fault"] == 0
+            else:
+                for sig in msg.signal_tree:
+                    if sig in ("Counter", "CRC"):
+                        continue
+                    assert d[sig] == pytest.approx(expected_value(walk, msg.name, sig, k), abs=1e-12), (msg.name, sig, k)
+                    checked += 1
+    assert checked > 5000
+
+
+def parse_candump(path):
+    """``(t) iface ID#DATA`` / ``ID##F DATA`` lines -> list of (id, bytes)."""
+    out = []
+    for line in path.read_text().splitlines():
+        _, _, frame = line.split()
+        ident, _, data = frame.partition("#")
+        if data.startswith("#"):
+            data = data[2:]  # FD: flags nibble
+        out.append((int(ident, 16), bytes.fromhex(data)))
+    return out
+
+
+def test_a_candump_log_of_the_run_decodes_with_cantools(walk, db):
+    frames = parse_candump(walk.out / "candump.log")
+    by_id: dict[int, list[bytes]] = {}
+    for ident, data in frames:
+        lst = by_id.setdefault(ident, [])
+        if not lst or lst[-1] != data:
+            lst.append(data)
+    live = {m.frame_id: [bytes(f.data) for f in unique_frames(walk.frames, m.frame_id)] for m in db.messages if not m.is_fd}
+    for msg in [m for m in db.messages if not m.is_fd]:
+        assert by_id.get(msg.frame_id) == live[msg.frame_id], msg.name
+        last = msg.decode(by_id[msg.frame_id][-1])
+        assert last["Counter"] == (CYCLES - 1) % 16
+
+
+def flood_with(kinds_sent: dict):
+    """A flooder: unrelated IDs, bad checksums, wrong lengths and replayed (stale or repeated
+    counter) frames, as fast as python-can goes, until ``done()``."""
+    import can
+    import cantools
+
+    db = cantools.database.load_file(str(DBC))
+    msgs = [m for m in db.messages if not m.is_fd]
+
+    def begin(done):
+        bus = can.Bus(interface="socketcan", channel=BUS, receive_own_messages=False)
+        stop = threading.Event()
+        recent: dict[int, list[bytes]] = {}
+
+        def run():
+            rng = random.Random(7)
+            while not stop.is_set() and not done():
+                while (m := bus.recv(0)) is not None:
+                    lst = recent.setdefault(m.arbitration_id, [])
+                    lst.append(bytes(m.data))
+                    del lst[:-8]
+                msg = rng.choice(msgs)
+                kind = rng.choice(["unknown", "checksum", "length", "replay"])
+                if kind == "unknown":
+                    frame = can.Message(arbitration_id=rng.randrange(0x700, 0x7FF), data=bytes(8), is_extended_id=False)
+                elif kind == "checksum":
+                    data = bytearray(rng.randbytes(8))
+                    if data[7] == message_crc(msg, bytes(data)):
+                        data[7] ^= 1
+                    frame = can.Message(arbitration_id=msg.frame_id, data=bytes(data), is_extended_id=False)
+                elif kind == "length":
+                    frame = can.Message(arbitration_id=msg.frame_id, data=rng.randbytes(rng.randrange(0, 8)), is_extended_id=False)
+                else:
+                    old = recent.get(msg.frame_id)
+                    if not old:
+                        continue
+                    frame = can.Message(arbitration_id=msg.frame_id, data=rng.choice(old), is_extended_id=False)
+                try:
+                    bus.send(frame)
+                except can.CanError:
+                    time.sleep(0.001)
+                    continue
+                kinds_sent[kind] = kinds_sent.get(kind, 0) + 1
+
+        t = threading.Thread(target=run, daemon=True)
+        t.start()
+
+        def end():
+            stop.set()
+            t.join()
+            bus.shutdown()
+            return sum(kinds_sent.values())
+
+        return end
+
+    return begin
+
+
+def test_a_flood_of_corrupted_and_unrelated_frames_changes_nothing_and_is_counted(walk, bridge, real_fmus, tmp_path):
+    kinds: dict[str, int] = {}
+    dur = 3.0
+    decoder = subprocess.Popen([str(bridge), "decode", "--bus", BUS, "--json", "--duration", "60"],
+                               stdout=open(tmp_path / "decode.jsonl", "w"), stderr=subprocess.PIPE, text=True)
+    run = run_pair(bridge, real_fmus, tmp_path, dur, flood=flood_with(kinds), listen=False)
+    decoder.send_signal(signal.SIGTERM)
+    decoder.wait(30)
+    assert run.flood_sent > 2000 and all(kinds.get(k, 0) > 200 for k in ("unknown", "checksum", "length", "replay")), kinds
+    n = round(dur / PERIOD) + 1
+    for a, b in ((run.robot, walk.robot), (run.ctrl, walk.ctrl)):
+        for name in a:
+            assert np.array_equal(a[name][:n - 1], b[name][:n - 1], equal_nan=True), f"{name} changed under the flood"
+    for s in (run.rs, run.cs):
+        m = s["messages"].values()
+        assert sum(x["bad_checksum"] for x in m) > 0 and sum(x["wrong_length"] for x in m) > 0
+        assert sum(x["stale_counter"] + x["repeated_counter"] for x in m) > 0 and s["unknown_id"] > 0
+    # the live decoder took all of it without failing
+    lines = [json.loads(line) for line in (tmp_path / "decode.jsonl").read_text().splitlines()]
+    assert any("rejected" in x for x in lines) and any(x.get("unknown") for x in lines)
+    assert sum("signals" in x for x in lines) >= 19 * round(dur / PERIOD)
+
+
+def test_the_drivers_fault_and_zero_the_currents_within_two_periods_of_a_stopped_controller(bridge, mock_fmus, tmp_path):
+    period = 0.02
+    lis = Listener(BUS)
+    rt = ["--mode", "realtime", "--period", str(period)]
+    robot = start(bridge, "robot", mock_fmus["plant"], tmp_path, *rt, "--duration", "4")
+    ctrl = start(bridge, "controller", mock_fmus["controller"], tmp_path, *rt, "--duration", "20")
+    time.sleep(2.0)
+    ctrl.kill()  # the controller dies mid-run
+    ctrl.wait(30)
+    rs = finish(robot, tmp_path, "robot")
+    frames = lis.stop()
+    log = read_log(tmp_path / "robot.csv")
+    fault = log["driver.watchdog_fault"]
+    first = int(np.argmax(fault == 1.0))
+    assert fault[first] == 1.0, "the watchdog never tripped"
+    missed = log["driver.missed_periods"][:first]
+    last_ok = int(np.flatnonzero(missed == 0)[-1])
+    assert first - last_ok <= 2, f"fault at cycle {first}, last valid command set at cycle {last_ok}"
+    assert last_ok > 40, f"commands stopped at cycle {last_ok}, before the controller was killed"
+    currents = [c for c in log if c.endswith(".current")]
+    assert len(currents) == 18
+    assert all(np.all(log[c][first:-1] == 0.0) for c in currents)
+    # the status frames on the bus say so, from the same cycle on
+    import cantools
+
+    st = cantools.database.load_file(str(DBC)).get_message_by_name("DriverStatus")
+    status = [st.decode(bytes(f.data)) for f in frames if f.arbitration_id == st.frame_id]
+    first_frame = next(d for d in status if d["watchdog_fault"] == 1)
+    assert first_frame["robot_cycle"] == first
+    assert rs["first_watchdog_fault_cycle"] == first
+    # real-time figures are reported
+    t = rs["timing"]
+    assert t["latency_samples"] > 20 and 0 < t["latency_mean_s"] < 0.2 and t["jitter_max_s"] >= 0
+    assert isinstance(t["deadline_misses"], int)
+
+
+def test_the_fd_layout_runs_at_1_khz(bridge, real_fmus, tmp_path, db):
+    lis = Listener(BUS, fd=True)
+    common = ["--mode", "lockstep", "--fd", "--period", "0.001", "--duration", "0.3"]
+    robot = start(bridge, "robot", real_fmus["plant"], tmp_path, *common, "--set", "terrain.bump.enabled=false")
+    ctrl = start(bridge, "controller", real_fmus["controller"], tmp_path, *common, "--set", "control.mode=3")
+    rs, cs = finish(robot, tmp_path, "robot"), finish(ctrl, tmp_path, "controller")
+    frames = lis.stop()
+    assert rs["cycles"] == cs["cycles"] == 300
+    for s in (rs, cs):
+        assert s["rejected_total"] == sum(m["repeated_counter"] for m in s["messages"].values())
+    sensors = db.get_message_by_name("FD_Sensors")
+    fd = unique_frames(frames, sensors.frame_id)
+    assert len(fd) == 300 and all(f.is_fd and len(f.data) == 64 for f in fd)
+    log = read_log(tmp_path / "controller.csv")
+    d = sensors.decode(bytes(fd[123].data))
+    assert d["pitch"] == pytest.approx(log["body.pitch"][123], abs=1e-12)
+    assert crc_ok(sensors, bytes(fd[123].data))
+
+
+def test_cli_errors_are_one_line_and_non_zero(bridge, real_fmus, tmp_path):
+    r = subprocess.run([str(bridge), "robot", "--fmu", str(real_fmus["plant"]), "--bus", "nosuchcan9"], capture_output=True, text=True)
+    assert r.returncode != 0 and "nosuchcan9" in r.stderr and r.stderr.count("\n") == 1, r.stderr
+    (tmp_path / "m.toml").write_text('node = "Robot"\nrole = "plain"\n[[rx]]\nsignal = "leg9_thigh_current"\nvariable = "leg[1].thigh.current"\n')
+    r = subprocess.run([str(bridge), "gateway", "--fmu", str(real_fmus["plant"]), "--bus", BUS, "--mapping", str(tmp_path / "m.toml")], capture_output=True, text=True)
+    assert r.returncode != 0 and "unknown signal 'leg9_thigh_current'" in r.stderr, r.stderr
