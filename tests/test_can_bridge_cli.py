@@ -1,0 +1,71 @@
+"""can-bridge's command line on the host (no CAN needed): bus load, the frame table the README
+shows, and the one-line errors for bad input. The bus itself is tested in tests/vcan."""
+
+from __future__ import annotations
+
+import re
+import subprocess
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[1]
+BRIDGE = REPO / "target" / "release" / "can-bridge"
+
+
+@pytest.fixture(scope="module")
+def bridge() -> Path:
+    if not BRIDGE.is_file():
+        pytest.fail(f"{BRIDGE} is missing: `cargo build --release -p can-bridge` (make test does)", pytrace=False)
+    return BRIDGE
+
+
+def run(bridge, *args):
+    return subprocess.run([str(bridge), *args], capture_output=True, text=True, timeout=120)
+
+
+def readme_block(name: str) -> str:
+    text = (REPO / "README.md").read_text()
+    m = re.search(f"<!-- {name}:begin -->\n(.*?)\n<!-- {name}:end -->", text, re.S)
+    assert m, f"README has no {name} block"
+    return m.group(1)
+
+
+def test_the_readme_frame_table_is_the_dbc(bridge):
+    r = run(bridge, "frames")
+    assert r.returncode == 0, r.stderr
+    assert readme_block("frames") == r.stdout.strip(), "README frame table is stale: paste `can-bridge frames`"
+
+
+def test_the_readme_bus_load_tables_are_current(bridge):
+    classic, fd = run(bridge, "busload"), run(bridge, "busload", "--fd")
+    assert classic.returncode == 0 and fd.returncode == 0
+    assert readme_block("busload") == classic.stdout.strip() + "\n\n" + fd.stdout.strip()
+    assert "bus load 25.7 %" in classic.stdout and "bus load 36.7 %" in fd.stdout
+
+
+def test_busload_refuses_above_100_and_warns_above_50_percent(bridge):
+    r = run(bridge, "busload", "--period", "0.001")
+    assert r.returncode == 1 and "exceeds 100 %" in r.stderr
+    r = run(bridge, "busload", "--fd", "--data-bitrate", "2000000")
+    assert r.returncode == 0 and "above 50 %" in r.stderr
+
+
+def test_bad_input_gives_one_line_and_a_non_zero_exit(bridge, tmp_path, controller_fmu):
+    cases = [
+        (["robot", "--fmu", str(tmp_path / "nope.fmu"), "--bus", "vcan0"], "cannot read FMU"),
+        (["controller", "--fmu", str(controller_fmu), "--bus", "vcan0", "--period", "0.001"], "refusing to start"),
+        (["controller", "--fmu", str(controller_fmu), "--bus", "vcan0", "--set", "control.bogus=1"], "no variable 'control.bogus'"),
+        (["controller", "--fmu", str(controller_fmu), "--bus", "vcan0", "--set", "control.period=0.02"], "contradicts the bridge period"),
+        (["gateway", "--fmu", str(controller_fmu), "--bus", "vcan0"], "needs --mapping"),
+        (["decode", "--bus", "vcan0"], "vcan0"),  # no CAN in this kernel (or no vcan0)
+    ]
+    for args, expected in cases:
+        r = run(bridge, *args)
+        assert r.returncode == 1, (args, r.stderr)
+        assert expected in r.stderr and r.stderr.count("\n") == 1, (args, r.stderr)
+    (tmp_path / "m.toml").write_text(
+        'node = "Controller"\nrole = "controller"\n[[rx]]\nsignal = "pitchh"\nvariable = "body.pitch"\n'
+        '[[rx]]\nsignal = "roll"\nvariable = "body.rolll"\n')
+    r = run(bridge, "gateway", "--fmu", str(controller_fmu), "--bus", "vcan0", "--mapping", str(tmp_path / "m.toml"))
+    assert r.returncode == 1 and "unknown signal 'pitchh'" in r.stderr and "no variable 'body.rolll'" in r.stderr
