@@ -46,9 +46,12 @@ pub trait Bus: Send {
 
 /// A bus inside one process: every [`InProcessBus`] endpoint made from the same hub receives what
 /// the others send.
+/// The endpoints of a hub: (endpoint number, its queue).
+type Endpoints = Arc<Mutex<Vec<(usize, Sender<Received>)>>>;
+
 #[derive(Clone, Default)]
 pub struct InProcessHub {
-    endpoints: Arc<Mutex<Vec<(usize, Sender<Received>)>>>,
+    endpoints: Endpoints,
     next: Arc<Mutex<usize>>,
 }
 

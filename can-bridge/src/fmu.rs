@@ -103,21 +103,16 @@ impl Fmu {
 
     /// A variable by name with the causality a mapping direction needs.
     pub fn variable(&self, name: &str, dir: Direction) -> Result<Variable, String> {
-        let v = self
-            .model_description
-            .modelVariables
-            .iter()
-            .find(|v| v.name == name)
-            .ok_or_else(|| format!("the FMU has no variable '{name}'"))?;
+        let (var, causality) = self.any_variable(name)?;
         let ok = match dir {
-            Direction::Input => matches!(v.causality, Causality::Input),
-            Direction::Output => matches!(v.causality, Causality::Output | Causality::Local),
+            Direction::Input => matches!(causality, Causality::Input),
+            Direction::Output => matches!(causality, Causality::Output | Causality::Local),
         };
         if !ok {
             let want = if dir == Direction::Input { "an input" } else { "an output" };
-            return Err(format!("FMU variable '{name}' is not {want} (causality {:?})", v.causality));
+            return Err(format!("FMU variable '{name}' is not {want} (causality {causality:?})"));
         }
-        Ok(Variable { name: name.to_owned(), vr: v.valueReference, kind: kind_of(&v.variableType, name)? })
+        Ok(var)
     }
 
     /// A variable by name, any causality (for start values and recording).
@@ -128,7 +123,7 @@ impl Fmu {
             .iter()
             .find(|v| v.name == name)
             .ok_or_else(|| format!("the FMU has no variable '{name}'"))?;
-        Ok((Variable { name: name.to_owned(), vr: v.valueReference, kind: kind_of(&v.variableType, name)? }, v.causality.clone()))
+        Ok((Variable { name: name.to_owned(), vr: v.valueReference, kind: kind_of(&v.variableType, name)? }, v.causality))
     }
 
     /// All Real/Integer/Boolean outputs, in model-description order.

@@ -64,15 +64,15 @@ fn flood_frames(db: &Database, bus: &mut InProcessBus, done: &AtomicBool) -> u64
                 Frame { id: m.id, extended: false, fd: false, data: d }
             }
             2 => Frame { id: m.id, extended: false, fd: false, data: vec![0; (next() % 8) as usize] },
-            _ => match seen.get(&m.id).filter(|l| l.len() > 1) {
+            _ => match seen.get(&m.id) {
                 // a replay of one of the last 8 frames of that ID: repeated or stale counter
-                Some(l) => Frame { id: m.id, extended: false, fd: false, data: l[(next() % (l.len() as u64 - 1)) as usize + 1 - 1].clone() },
+                Some(l) => Frame { id: m.id, extended: false, fd: false, data: l[(next() % l.len() as u64) as usize].clone() },
                 None => continue,
             },
         };
         bus.send(&frame).unwrap();
         n += 1;
-        if n % 64 == 0 {
+        if n.is_multiple_of(64) {
             std::thread::yield_now();
         }
     }

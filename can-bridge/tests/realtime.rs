@@ -27,8 +27,8 @@ fn the_drivers_trip_within_two_periods_when_the_controller_stops() {
     let last_ok = missed[..first].iter().rposition(|&m| m == 0.0).unwrap();
     assert!(first - last_ok <= 2, "fault at row {first}, last command at row {last_ok}");
     assert!(last_ok >= 90, "the controller ran 100 cycles, commands stopped at robot row {last_ok}");
-    for k in first..200 {
-        assert_eq!(fault[k], 1.0);
+    for (k, &f) in fault.iter().enumerate().take(fault.len() - 1).skip(first) {
+        assert_eq!(f, 1.0, "row {k}");
         for i in 1..=6 {
             for j in ["rotating", "thigh", "shank"] {
                 assert_eq!(r.log.col(&format!("leg[{i}].{j}.current"))[k], 0.0, "row {k}");
