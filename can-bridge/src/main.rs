@@ -2,6 +2,7 @@
 //! Every failure is one line on stderr and a non-zero exit status.
 
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use clap::{Args, Parser, Subcommand};
@@ -188,6 +189,7 @@ fn run(kind: &str, a: RunArgs) -> Result<(), String> {
         max_counter_step: a.max_counter_step.clamp(1, 15),
         log: a.log.clone(),
         record: a.record.clone(),
+        stop: Some(stop_on_signals()),
     };
     let node = Node::new(&db, p.resolved, p.fmu, bus, cfg, mapping.driver)?;
     let summary = node.run()?;
@@ -214,6 +216,9 @@ fn run(kind: &str, a: RunArgs) -> Result<(), String> {
             ))
             .unwrap_or_default()
     );
+    if summary.stopped_early {
+        eprintln!("can-bridge {kind}: stopped by a signal after {} cycles", summary.cycles);
+    }
     if summary.watchdog_fault_periods > 0 {
         eprintln!(
             "can-bridge {kind}: warning: the drivers' watchdog tripped at cycle {} ({} periods at zero current)",
@@ -222,6 +227,20 @@ fn run(kind: &str, a: RunArgs) -> Result<(), String> {
         );
     }
     Ok(())
+}
+
+/// SIGINT and SIGTERM end a run cleanly (log flushed, summary written) instead of killing it.
+fn stop_on_signals() -> &'static AtomicBool {
+    static STOP: AtomicBool = AtomicBool::new(false);
+    extern "C" fn on_signal(_: libc::c_int) {
+        STOP.store(true, Ordering::Relaxed);
+    }
+    // SAFETY: the handler only stores to an atomic, which is async-signal-safe.
+    unsafe {
+        libc::signal(libc::SIGINT, on_signal as *const () as libc::sighandler_t);
+        libc::signal(libc::SIGTERM, on_signal as *const () as libc::sighandler_t);
+    }
+    &STOP
 }
 
 fn busload(a: BusloadArgs) -> Result<(), String> {

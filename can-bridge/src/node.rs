@@ -20,6 +20,7 @@
 //! frames and frames of unknown identifiers are counted, never used.
 
 use std::collections::{HashMap, VecDeque};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::io::Write;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -54,6 +55,9 @@ pub struct RunConfig {
     pub log: Option<PathBuf>,
     /// FMU outputs to log besides the mapped ones (`*` = all outputs).
     pub record: Vec<String>,
+    /// Set (by a signal handler) to end the run early and cleanly: the log is flushed and the
+    /// summary says at which cycle.
+    pub stop: Option<&'static AtomicBool>,
 }
 
 /// Reception counts of one message.
@@ -121,6 +125,8 @@ pub struct Summary {
     pub current_limited_periods: u64,
     /// Controller: status frames from the drivers that reported a watchdog fault.
     pub drivers_reported_fault: u64,
+    /// The run was ended early by a signal (SIGINT/SIGTERM) after `cycles` cycles.
+    pub stopped_early: bool,
 }
 
 /// One message of the receive set: its counter check, the accepted frames not used yet, the
@@ -213,6 +219,8 @@ pub struct Node<'a> {
 
 /// Lockstep start-up: how often cycle 0's frames are repeated until the other node answers.
 const STARTUP_REPEAT: Duration = Duration::from_millis(50);
+/// How often a waiting node looks at the stop flag.
+const STOP_POLL: Duration = Duration::from_millis(100);
 
 fn now_to(deadline: Instant) -> Duration {
     deadline.saturating_duration_since(Instant::now())
@@ -338,9 +346,13 @@ impl<'a> Node<'a> {
         while self.inbox.slots.iter().any(|s| s.queue.is_empty()) {
             // start-up: the other node may not listen yet; repeat cycle 0's frames (same bytes,
             // same counters: a receiver that has them already drops the copies as repeated)
-            let wait = if k == 0 { now_to(deadline).min(STARTUP_REPEAT) } else { now_to(deadline) };
+            if self.stopping() {
+                return Ok(false);
+            }
+            let wait = if k == 0 { now_to(deadline).min(STARTUP_REPEAT) } else { now_to(deadline).min(STOP_POLL) };
             match self.bus.recv(Some(wait)).map_err(|e| e.to_string())? {
                 Some(r) => self.inbox.intake(r),
+                None if k != 0 && Instant::now() < deadline => {}
                 None if k == 0 && Instant::now() < deadline => {
                     for f in &self.sent {
                         self.bus.send(f).map_err(|e| e.to_string())?;
@@ -378,6 +390,10 @@ impl<'a> Node<'a> {
         }
         self.peer_lost = false;
         Ok(true)
+    }
+
+    fn stopping(&self) -> bool {
+        self.cfg.stop.is_some_and(|s| s.load(Ordering::Relaxed))
     }
 
     /// Realtime: take in everything that has arrived, without waiting.
@@ -422,6 +438,10 @@ impl<'a> Node<'a> {
         let lockstep = self.cfg.mode == Mode::Lockstep;
         let result = (|| -> Result<(), String> {
             for k in 0..=n {
+                if self.stopping() {
+                    self.summary.stopped_early = true;
+                    break;
+                }
                 let t = k as f64 * h;
                 if !lockstep {
                     let tick = wall0 + Duration::from_secs_f64(t);
@@ -445,7 +465,12 @@ impl<'a> Node<'a> {
                 }
                 // gather this cycle's frames
                 let complete = if lockstep {
-                    self.wait_for_set(k)?
+                    let complete = self.wait_for_set(k)?;
+                    if self.stopping() {
+                        self.summary.stopped_early = true;
+                        break;
+                    }
+                    complete
                 } else {
                     self.drain()?;
                     if self.res.role == RoleKind::Robot {

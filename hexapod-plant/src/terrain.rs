@@ -43,20 +43,20 @@ impl Terrain {
     pub fn penetration(&self, p: &Vector3<f64>) -> Option<Penetration> {
         if let Some(b) = self.bump {
             if b.contains_xy(p.x, p.y) && p.z < b.height {
-                // Inside the box: leave through the nearest face (the top, or a side face
-                // when the point is above the plane).
+                // Inside the box: leave through the nearest face, the top or a side face. A
+                // point below the plane too (a foot standing next to the bump that slides under
+                // its footprint) also leaves sideways when a side is nearer: through the top it
+                // would be pushed up by the whole bump height at once.
                 let mut best = (b.height - p.z, Vector3::z());
-                if p.z > 0.0 {
-                    let faces = [
-                        (p.y - b.start_y, -Vector3::y()),
-                        (b.start_y + b.length - p.y, Vector3::y()),
-                        (p.x + 0.5 * b.width, -Vector3::x()),
-                        (0.5 * b.width - p.x, Vector3::x()),
-                    ];
-                    for f in faces {
-                        if f.0 < best.0 {
-                            best = f;
-                        }
+                let faces = [
+                    (p.y - b.start_y, -Vector3::y()),
+                    (b.start_y + b.length - p.y, Vector3::y()),
+                    (p.x + 0.5 * b.width, -Vector3::x()),
+                    (0.5 * b.width - p.x, Vector3::x()),
+                ];
+                for f in faces {
+                    if f.0 < best.0 {
+                        best = f;
                     }
                 }
                 return Some(Penetration { depth: best.0, normal: best.1 });
@@ -86,6 +86,10 @@ mod tests {
         assert!((top.depth - 0.001).abs() < 1e-12 && top.normal == Vector3::z());
         let front = t.penetration(&Vector3::new(0.0, 1.001, 0.02)).unwrap();
         assert!((front.depth - 0.001).abs() < 1e-12 && front.normal == -Vector3::y());
+        // a foot on the ground just in front of the bump, slid under its leading edge: pushed
+        // back out through the side, not 50 mm up through the top
+        let under = t.penetration(&Vector3::new(0.0, 1.0005, -0.0001)).unwrap();
+        assert!((under.depth - 0.0005).abs() < 1e-12 && under.normal == -Vector3::y(), "{under:?}");
         assert_eq!(t.height(0.0, 1.2), 0.05);
         assert_eq!(t.height(0.0, 0.9), 0.0);
     }

@@ -50,6 +50,7 @@ pub fn run_node(db: &Database, role: &str, bus: InProcessBus, mode: Mode, durati
         max_counter_step: 3,
         log: Some(log.clone()),
         record: vec![],
+        stop: None,
     };
     let summary = Node::new(db, p.resolved, p.fmu, Box::new(bus), cfg, m.driver)?.run()?;
     Ok(Run { summary, log: Table::read(&log) })
