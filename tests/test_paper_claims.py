@@ -32,7 +32,7 @@ NOT_REPRODUCED = {
     "than the paper's (3.5 mm/s peak)",
     "bump_roll_alike": "on the bump posture-only control rolls up to 0.05 rad, six times more than 6-DoF control, "
     "because its larger yaw and x errors put feet on the bump's edges",
-    "bump_6dof_bounds": "on the bump 6-DoF control peaks at 0.024 m x error and 0.025 rad yaw, slightly over the "
+    "bump_6dof_bounds": "on the bump 6-DoF control peaks at 0.024 m x error and 0.023 rad yaw, slightly over the "
     "0.02 bounds this test takes from Case B (the paper gives no number for the bump)",
 }
 
