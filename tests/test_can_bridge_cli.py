@@ -69,3 +69,4 @@ def test_bad_input_gives_one_line_and_a_non_zero_exit(bridge, tmp_path, controll
         '[[rx]]\nsignal = "roll"\nvariable = "body.rolll"\n')
     r = run(bridge, "gateway", "--fmu", str(controller_fmu), "--bus", "vcan0", "--mapping", str(tmp_path / "m.toml"))
     assert r.returncode == 1 and "unknown signal 'pitchh'" in r.stderr and "no variable 'body.rolll'" in r.stderr
+    assert r.stderr.count("\n") == 1, r.stderr

@@ -373,7 +373,6 @@ fn main() {
         Command::Frames(a) => frames(a),
     };
     if let Err(e) = result {
-        // multi-line errors (mapping problems) stay readable; the first line says what failed
         eprintln!("can-bridge: {e}");
         std::process::exit(1);
     }

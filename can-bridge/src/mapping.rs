@@ -358,7 +358,7 @@ impl Resolved {
             }
         }
         if !errors.is_empty() {
-            return Err(format!("{src} does not fit {} and the FMU:\n  {}", db.source, errors.join("\n  ")));
+            return Err(format!("{src} does not fit {} and the FMU: {}", db.source, errors.join("; ")));
         }
         Ok(Resolved { node: mapping.node.clone(), role: mapping.role, rx_messages, tx_messages, rx, tx, role_tx, role_rx })
     }
