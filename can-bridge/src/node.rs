@@ -404,6 +404,130 @@ impl<'a> Node<'a> {
         Ok(())
     }
 
+    /// Lockstep: the frames of cycle k (`None` when a stop was asked while waiting).
+    fn gather_lockstep(&mut self, k: u64) -> Result<Option<Gathered>, String> {
+        let complete = self.wait_for_set(k)?;
+        if self.stopping() {
+            return Ok(None);
+        }
+        let current = self
+            .inbox
+            .slots
+            .iter_mut()
+            .map(|s| if complete { s.queue.pop_front().map(|(v, _)| v) } else { None })
+            .collect();
+        Ok(Some(Gathered { current, valid: complete, newest_arrival: None }))
+    }
+
+    /// Real time: the newest frame of each message at the tick. The robot side waits until
+    /// `grace` for a command set that is late because the two nodes' clocks are not in phase.
+    fn gather_realtime(&mut self, grace: Instant) -> Result<Gathered, String> {
+        self.drain()?;
+        if self.res.role == RoleKind::Robot {
+            while self.inbox.slots.iter().any(|s| s.queue.is_empty()) && Instant::now() < grace {
+                match self.bus.recv(Some(now_to(grace))).map_err(|e| e.to_string())? {
+                    Some(r) => self.inbox.intake(r),
+                    None => break,
+                }
+            }
+        }
+        let mut g = Gathered { current: Vec::with_capacity(self.inbox.slots.len()), valid: true, newest_arrival: None };
+        for s in &mut self.inbox.slots {
+            let newest = s.queue.drain(..).next_back();
+            g.valid &= newest.is_some();
+            if let Some((v, at)) = newest {
+                s.latest = Some(v);
+                g.newest_arrival = Some(g.newest_arrival.map_or(at, |a| a.max(at)));
+            }
+            g.current.push(s.latest.clone());
+        }
+        Ok(g)
+    }
+
+    /// Robot: the drivers turn this cycle's commands into the plant's currents (`inputs`).
+    fn drive(&mut self, k: u64, g: &Gathered, inputs: &mut [f64]) -> Result<DriverStatus, String> {
+        let lockstep = self.cfg.mode == Mode::Lockstep;
+        if g.valid
+            && lockstep
+            && let Some(c) = self.role_rx("cycle", &g.current)
+            && c as u64 != (k & 0xFFFF_FFFF)
+        {
+            self.summary.cycle_mismatches += 1;
+        }
+        if g.valid
+            && !lockstep
+            && let Some(sc) = self.role_rx("sensor_cycle", &g.current)
+            && sc < 65535.0
+            && let Some(sent) = self.sensor_sent.get(&(sc as u16))
+        {
+            // arrival of the newest command frames minus the send time of the sensor set they
+            // were computed from
+            let arrival = g.newest_arrival.unwrap_or_else(Instant::now);
+            self.latencies.push(arrival.saturating_duration_since(*sent).as_secs_f64());
+        }
+        let enable = self.role_rx("enable", &g.current).is_some_and(|e| e != 0.0);
+        let cmd: Vec<f64> = self
+            .res
+            .rx
+            .iter()
+            .map(|l| {
+                let i = self.inbox.slots.iter().position(|s| s.msg == l.message).expect("rx link slot");
+                g.current[i].as_ref().map_or(0.0, |v| v[l.signal])
+            })
+            .collect();
+        let drivers = self.drivers.as_mut().expect("robot has drivers");
+        inputs.copy_from_slice(drivers.period(if g.valid { Some((&cmd, enable)) } else { None }));
+        let status = drivers.status();
+        if status.watchdog_fault {
+            self.summary.watchdog_fault_periods += 1;
+            self.summary.first_watchdog_fault_cycle.get_or_insert(k);
+        }
+        if status.current_limited {
+            self.summary.current_limited_periods += 1;
+        }
+        self.fmu.set_values(&self.in_vars, inputs)?;
+        Ok(status)
+    }
+
+    /// Controller and plain roles: the received values become the FMU's inputs; an input whose
+    /// message has never arrived keeps its start value.
+    fn feed(&mut self, g: &Gathered, inputs: &mut [f64]) -> Result<(), String> {
+        if self.res.role == RoleKind::Controller {
+            if let Some(rc) = self.role_rx("robot_cycle", &g.current) {
+                self.last_sensor_cycle = Some(rc as u64);
+            }
+            if self.role_rx("watchdog_fault", &g.current).is_some_and(|f| f != 0.0) {
+                self.summary.drivers_reported_fault += 1;
+            }
+        }
+        let mut vars = Vec::new();
+        let mut vals = Vec::new();
+        for (j, l) in self.res.rx.iter().enumerate() {
+            let i = self.inbox.slots.iter().position(|s| s.msg == l.message).expect("rx link slot");
+            if let Some(v) = &g.current[i] {
+                inputs[j] = v[l.signal];
+                vars.push(l.variable.clone());
+                vals.push(v[l.signal]);
+            }
+        }
+        self.fmu.set_values(&vars, &vals)
+    }
+
+    fn open_log(&self) -> Result<Option<std::io::BufWriter<std::fs::File>>, String> {
+        let Some(p) = &self.cfg.log else { return Ok(None) };
+        let f = std::fs::File::create(p).map_err(|e| format!("cannot write log {}: {e}", p.display()))?;
+        let mut w = std::io::BufWriter::new(f);
+        let mut cols = vec!["time".to_string()];
+        cols.extend(self.in_vars.iter().map(|v| v.name.clone()));
+        cols.extend(self.out_vars.iter().map(|v| v.name.clone()));
+        cols.extend(self.record_vars.iter().map(|v| v.name.clone()));
+        if self.drivers.is_some() {
+            cols.extend(["driver.watchdog_fault", "driver.disabled", "driver.current_limited", "driver.missed_periods"].map(String::from));
+        }
+        writeln!(w, "{}", cols.join(",")).map_err(|e| e.to_string())?;
+        Ok(Some(w))
+    }
+
     /// Run the whole experiment.
     pub fn run(mut self) -> Result<Summary, String> {
         let h = self.cfg.period;
@@ -411,179 +535,11 @@ impl<'a> Node<'a> {
         if !(n >= 1.0 && (n * h - self.cfg.duration).abs() <= 1e-9 * self.cfg.duration.max(1.0)) {
             return Err(format!("the duration {} s is not a whole number of periods of {h} s", self.cfg.duration));
         }
-        let n = n as u64;
         self.fmu.setup_and_initialize(0.0, self.cfg.duration)?;
-        let mut log = match &self.cfg.log {
-            Some(p) => {
-                let f = std::fs::File::create(p).map_err(|e| format!("cannot write log {}: {e}", p.display()))?;
-                let mut w = std::io::BufWriter::new(f);
-                let mut cols = vec!["time".to_string()];
-                cols.extend(self.in_vars.iter().map(|v| v.name.clone()));
-                cols.extend(self.out_vars.iter().map(|v| v.name.clone()));
-                cols.extend(self.record_vars.iter().map(|v| v.name.clone()));
-                if self.drivers.is_some() {
-                    cols.extend(["driver.watchdog_fault", "driver.disabled", "driver.current_limited", "driver.missed_periods"].map(String::from));
-                }
-                writeln!(w, "{}", cols.join(",")).map_err(|e| e.to_string())?;
-                Some(w)
-            }
-            None => None,
-        };
+        let mut log = self.open_log()?;
         let wall0 = Instant::now();
-        let mut outputs = vec![0.0; self.out_vars.len()];
-        let mut recorded = vec![0.0; self.record_vars.len()];
-        let mut inputs = vec![f64::NAN; self.in_vars.len()];
-        let mut status = self.drivers.as_ref().map(Drivers::status).unwrap_or_default();
         let mut jitter = Vec::new();
-        let lockstep = self.cfg.mode == Mode::Lockstep;
-        let result = (|| -> Result<(), String> {
-            for k in 0..=n {
-                if self.stopping() {
-                    self.summary.stopped_early = true;
-                    break;
-                }
-                let t = k as f64 * h;
-                if !lockstep {
-                    let tick = wall0 + Duration::from_secs_f64(t);
-                    let now = Instant::now();
-                    if tick > now {
-                        sleep_until(tick);
-                    }
-                    jitter.push(Instant::now().saturating_duration_since(tick).as_secs_f64());
-                }
-                self.fmu.get_values(&self.out_vars, &mut outputs)?;
-                self.fmu.get_values(&self.record_vars, &mut recorded)?;
-                if lockstep && k < n {
-                    self.send_all(k, &outputs, status)?;
-                }
-                if k == n {
-                    inputs.fill(f64::NAN);
-                    if let Some(w) = log.as_mut() {
-                        write_row(w, t, &inputs, &outputs, &recorded, self.drivers.as_ref().map(|_| status), true)?;
-                    }
-                    break;
-                }
-                // gather this cycle's frames
-                let complete = if lockstep {
-                    let complete = self.wait_for_set(k)?;
-                    if self.stopping() {
-                        self.summary.stopped_early = true;
-                        break;
-                    }
-                    complete
-                } else {
-                    self.drain()?;
-                    if self.res.role == RoleKind::Robot {
-                        // the two nodes' clocks are not in phase: give commands sent just after
-                        // this tick half a period to arrive before the period counts as missed
-                        let grace = wall0 + Duration::from_secs_f64(t + 0.5 * h);
-                        while self.inbox.slots.iter().any(|s| s.queue.is_empty()) && Instant::now() < grace {
-                            match self.bus.recv(Some(now_to(grace))).map_err(|e| e.to_string())? {
-                                Some(r) => self.inbox.intake(r),
-                                None => break,
-                            }
-                        }
-                    }
-                    true
-                };
-                let mut current: Vec<Option<Vec<f64>>> = Vec::with_capacity(self.inbox.slots.len());
-                let mut fresh_all = complete;
-                let mut newest_arrival: Option<Instant> = None;
-                for s in &mut self.inbox.slots {
-                    if lockstep {
-                        current.push(if complete { s.queue.pop_front().map(|(v, _)| v) } else { None });
-                    } else {
-                        let newest = s.queue.drain(..).next_back();
-                        fresh_all &= newest.is_some();
-                        if let Some((v, at)) = newest {
-                            s.latest = Some(v);
-                            newest_arrival = Some(newest_arrival.map_or(at, |a| a.max(at)));
-                        }
-                        current.push(s.latest.clone());
-                    }
-                }
-                // role behaviour and FMU inputs
-                match self.res.role {
-                    RoleKind::Robot => {
-                        let valid = if lockstep { complete } else { fresh_all };
-                        let hb_cycle = self.role_rx("cycle", &current);
-                        if valid && let Some(c) = hb_cycle
-                            && lockstep
-                            && c as u64 != (k & 0xFFFF_FFFF)
-                        {
-                            self.summary.cycle_mismatches += 1;
-                        }
-                        if valid && !lockstep && let Some(sc) = self.role_rx("sensor_cycle", &current)
-                            && sc < 65535.0
-                            && let Some(sent) = self.sensor_sent.get(&(sc as u16))
-                        {
-                            // arrival of the newest command frames minus the send time of the
-                            // sensor set they were computed from
-                            let arrival = newest_arrival.unwrap_or_else(Instant::now);
-                            self.latencies.push(arrival.saturating_duration_since(*sent).as_secs_f64());
-                        }
-                        let enable = self.role_rx("enable", &current).is_some_and(|e| e != 0.0);
-                        let cmd: Vec<f64> = self
-                            .res
-                            .rx
-                            .iter()
-                            .map(|l| {
-                                let i = self.inbox.slots.iter().position(|s| s.msg == l.message).expect("rx link slot");
-                                current[i].as_ref().map_or(0.0, |v| v[l.signal])
-                            })
-                            .collect();
-                        let drivers = self.drivers.as_mut().expect("robot has drivers");
-                        let applied = drivers.period(if valid { Some((&cmd, enable)) } else { None });
-                        inputs.copy_from_slice(applied);
-                        status = drivers.status();
-                        if status.watchdog_fault {
-                            self.summary.watchdog_fault_periods += 1;
-                            self.summary.first_watchdog_fault_cycle.get_or_insert(k);
-                        }
-                        if status.current_limited {
-                            self.summary.current_limited_periods += 1;
-                        }
-                        self.fmu.set_values(&self.in_vars, &inputs)?;
-                    }
-                    RoleKind::Controller | RoleKind::Plain => {
-                        if self.res.role == RoleKind::Controller {
-                            if let Some(rc) = self.role_rx("robot_cycle", &current) {
-                                self.last_sensor_cycle = Some(rc as u64);
-                            }
-                            if self.role_rx("watchdog_fault", &current).is_some_and(|f| f != 0.0) {
-                                self.summary.drivers_reported_fault += 1;
-                            }
-                        }
-                        // inputs whose message never arrived keep their start values
-                        let mut vars = Vec::new();
-                        let mut vals = Vec::new();
-                        for (j, l) in self.res.rx.iter().enumerate() {
-                            let i = self.inbox.slots.iter().position(|s| s.msg == l.message).expect("rx link slot");
-                            if let Some(v) = &current[i] {
-                                inputs[j] = v[l.signal];
-                                vars.push(l.variable.clone());
-                                vals.push(v[l.signal]);
-                            }
-                        }
-                        self.fmu.set_values(&vars, &vals)?;
-                    }
-                }
-                if let Some(w) = log.as_mut() {
-                    write_row(w, t, &inputs, &outputs, &recorded, self.drivers.as_ref().map(|_| status), !lockstep || k % 100 == 0)?;
-                }
-                let t_next = (k + 1) as f64 * h;
-                self.fmu.do_step(t, t_next - t)?;
-                self.summary.cycles = k + 1;
-                if !lockstep {
-                    self.fmu.get_values(&self.out_vars, &mut outputs)?;
-                    self.send_all(k, &outputs, status)?;
-                    if Instant::now() > wall0 + Duration::from_secs_f64(t_next) {
-                        self.summary.deadline_misses_add();
-                    }
-                }
-            }
-            Ok(())
-        })();
+        let result = self.cycles(n as u64, wall0, &mut log, &mut jitter);
         if let Some(mut w) = log {
             w.flush().map_err(|e| e.to_string())?;
         }
@@ -595,16 +551,93 @@ impl<'a> Node<'a> {
             self.summary.rejected_total += s.stats.rejected();
             self.summary.messages.insert(self.db.messages[s.msg].name.clone(), s.stats.clone());
         }
-        if !lockstep {
+        if self.cfg.mode == Mode::Realtime {
             let t = self.summary.timing.get_or_insert_with(Timing::default);
-            let (m, p, x) = stats(&mut jitter);
-            (t.jitter_mean_s, t.jitter_p99_s, t.jitter_max_s) = (m, p, x);
+            (t.jitter_mean_s, t.jitter_p99_s, t.jitter_max_s) = stats(&mut jitter);
             t.latency_samples = self.latencies.len() as u64;
-            let (m, p, x) = stats(&mut self.latencies);
-            (t.latency_mean_s, t.latency_p99_s, t.latency_max_s) = (m, p, x);
+            (t.latency_mean_s, t.latency_p99_s, t.latency_max_s) = stats(&mut self.latencies);
         }
         Ok(self.summary)
     }
+
+    /// Cycles 0..n (and the outputs at t_n), logging each.
+    fn cycles(
+        &mut self,
+        n: u64,
+        wall0: Instant,
+        log: &mut Option<std::io::BufWriter<std::fs::File>>,
+        jitter: &mut Vec<f64>,
+    ) -> Result<(), String> {
+        let h = self.cfg.period;
+        let lockstep = self.cfg.mode == Mode::Lockstep;
+        let mut outputs = vec![0.0; self.out_vars.len()];
+        let mut recorded = vec![0.0; self.record_vars.len()];
+        let mut inputs = vec![f64::NAN; self.in_vars.len()];
+        let mut status = self.drivers.as_ref().map(Drivers::status).unwrap_or_default();
+        let driver_status = |s: DriverStatus, has: bool| has.then_some(s);
+        let has_drivers = self.drivers.is_some();
+        for k in 0..=n {
+            if self.stopping() {
+                self.summary.stopped_early = true;
+                break;
+            }
+            let t = k as f64 * h;
+            if !lockstep {
+                let tick = wall0 + Duration::from_secs_f64(t);
+                sleep_until(tick);
+                jitter.push(Instant::now().saturating_duration_since(tick).as_secs_f64());
+            }
+            self.fmu.get_values(&self.out_vars, &mut outputs)?;
+            self.fmu.get_values(&self.record_vars, &mut recorded)?;
+            if k == n {
+                inputs.fill(f64::NAN);
+                if let Some(w) = log.as_mut() {
+                    write_row(w, t, &inputs, &outputs, &recorded, driver_status(status, has_drivers), true)?;
+                }
+                break;
+            }
+            let gathered = if lockstep {
+                self.send_all(k, &outputs, status)?;
+                match self.gather_lockstep(k)? {
+                    Some(g) => g,
+                    None => {
+                        self.summary.stopped_early = true;
+                        break;
+                    }
+                }
+            } else {
+                self.gather_realtime(wall0 + Duration::from_secs_f64(t + 0.5 * h))?
+            };
+            if self.res.role == RoleKind::Robot {
+                status = self.drive(k, &gathered, &mut inputs)?;
+            } else {
+                self.feed(&gathered, &mut inputs)?;
+            }
+            if let Some(w) = log.as_mut() {
+                write_row(w, t, &inputs, &outputs, &recorded, driver_status(status, has_drivers), !lockstep || k % 100 == 0)?;
+            }
+            let t_next = (k + 1) as f64 * h;
+            self.fmu.do_step(t, t_next - t)?;
+            self.summary.cycles = k + 1;
+            if !lockstep {
+                self.fmu.get_values(&self.out_vars, &mut outputs)?;
+                self.send_all(k, &outputs, status)?;
+                if Instant::now() > wall0 + Duration::from_secs_f64(t_next) {
+                    self.summary.deadline_misses_add();
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The frames gathered for one cycle: each receive slot's values (`None`: nothing received
+/// yet), whether the set is complete (lockstep) or every message fresh (real time), and the
+/// newest arrival time (real time).
+struct Gathered {
+    current: Vec<Option<Vec<f64>>>,
+    valid: bool,
+    newest_arrival: Option<Instant>,
 }
 
 impl Summary {
