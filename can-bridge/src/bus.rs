@@ -230,9 +230,14 @@ impl Drop for SocketCanBus {
     }
 }
 
-/// Open a bus by name: a SocketCAN interface.
+/// Open a bus by name: `udp_multicast[:GROUP[:PORT]]` (python-can's UDP multicast bus), else a
+/// SocketCAN interface.
 pub fn open(name: &str) -> io::Result<Box<dyn Bus>> {
-    Ok(Box::new(SocketCanBus::open(name)?))
+    match crate::udp::parse_spec(name) {
+        Some(Ok((group, port))) => Ok(Box::new(crate::udp::UdpMulticastBus::open(group, port)?)),
+        Some(Err(e)) => Err(io::Error::new(io::ErrorKind::InvalidInput, e)),
+        None => Ok(Box::new(SocketCanBus::open(name)?)),
+    }
 }
 
 #[cfg(test)]

@@ -46,7 +46,8 @@ struct RunArgs {
     /// The FMU to run (FMI 2.0 Co-Simulation).
     #[arg(long)]
     fmu: PathBuf,
-    /// CAN interface (SocketCAN), e.g. vcan0 or can0.
+    /// The bus: a SocketCAN interface (vcan0, can0), or python-can's UDP multicast bus
+    /// `udp_multicast[:GROUP[:PORT]]` (default 239.74.163.2:43113) on hosts without SocketCAN.
     #[arg(long)]
     bus: String,
     /// Mapping file (TOML); default: the shipped mapping of the role (FD with --fd).
@@ -119,7 +120,7 @@ struct BusloadArgs {
 
 #[derive(Args)]
 struct DecodeArgs {
-    /// CAN interface, e.g. vcan0.
+    /// The bus: a SocketCAN interface (vcan0) or `udp_multicast[:GROUP[:PORT]]`.
     #[arg(long)]
     bus: String,
     #[arg(long)]

@@ -13,8 +13,9 @@
 //!   and, on the robot side, the end-to-end latency (sensor frames sent -> the commands computed
 //!   from them received) are measured.
 //!
-//! Lockstep start-up: until the other node's cycle-0 frames arrive, this node repeats its own
-//! every 50 ms, so the two may be started in any order.
+//! Lockstep start-up: while waiting in cycles 0 and 1, a node repeats its frames of cycles 0..=k
+//! every 50 ms, so the two may be started in any order (the first frames of the node that is
+//! ready first may go out before the other listens).
 //!
 //! Every received frame goes through the length, checksum and counter checks first; rejected
 //! frames and frames of unknown identifiers are counted, never used.
@@ -114,7 +115,7 @@ pub struct Summary {
     pub unknown_id: u64,
     /// Lockstep: cycles whose set did not arrive within the timeout (robot side).
     pub peer_timeouts: u64,
-    /// Lockstep: times cycle 0's frames were repeated while waiting for the other node.
+    /// Lockstep: times the start-up frames (cycles 0 and 1) were repeated while waiting.
     pub startup_repeats: u64,
     /// Robot: heartbeat cycle numbers that were not the robot's own cycle.
     pub cycle_mismatches: u64,
@@ -213,11 +214,12 @@ pub struct Node<'a> {
     sensor_sent: HashMap<u16, Instant>,
     latencies: Vec<f64>,
     peer_lost: bool,
-    /// The frames of the current cycle (lockstep start-up repeats them).
+    /// The frames of the current and of the previous cycle (lockstep start-up repeats them).
     sent: Vec<Frame>,
+    prev_sent: Vec<Frame>,
 }
 
-/// Lockstep start-up: how often cycle 0's frames are repeated until the other node answers.
+/// Lockstep start-up: how often the frames of cycles 0 and 1 are repeated while waiting.
 const STARTUP_REPEAT: Duration = Duration::from_millis(50);
 /// How often a waiting node looks at the stop flag.
 const STOP_POLL: Duration = Duration::from_millis(100);
@@ -277,6 +279,7 @@ impl<'a> Node<'a> {
             latencies: Vec::new(),
             peer_lost: false,
             sent: Vec::new(),
+            prev_sent: Vec::new(),
         })
     }
 
@@ -319,7 +322,7 @@ impl<'a> Node<'a> {
             }
             RoleKind::Plain => {}
         }
-        self.sent.clear();
+        self.prev_sent = std::mem::take(&mut self.sent);
         for j in 0..self.res.tx_messages.len() {
             let msg = &self.db.messages[self.res.tx_messages[j]];
             let data = codec::encode_message(msg, &self.tx_values[j], self.tx_counters[j])
@@ -343,22 +346,29 @@ impl<'a> Node<'a> {
     fn wait_for_set(&mut self, k: u64) -> Result<bool, String> {
         let limit = if self.peer_lost { Duration::from_secs_f64(self.cfg.period) } else { self.cfg.timeout };
         let deadline = Instant::now() + limit;
+        let mut next_repeat = Instant::now() + STARTUP_REPEAT;
         while self.inbox.slots.iter().any(|s| s.queue.is_empty()) {
-            // start-up: the other node may not listen yet; repeat cycle 0's frames (same bytes,
-            // same counters: a receiver that has them already drops the copies as repeated)
             if self.stopping() {
                 return Ok(false);
             }
-            let wait = if k == 0 { now_to(deadline).min(STARTUP_REPEAT) } else { now_to(deadline).min(STOP_POLL) };
+            // start-up: the other node may not have listened when our first frames went out.
+            // While waiting in cycles 0 and 1, repeat the frames of cycles 0..=k every 50 ms
+            // (same bytes, same counters: a receiver that has them already drops the copies as
+            // repeated or stale). The other node's cycle-1 set shows it had our cycle 0; from
+            // cycle 2 on nothing is repeated.
+            let startup = k <= 1;
+            if startup && Instant::now() >= next_repeat {
+                let earlier: &[Frame] = if k == 1 { &self.prev_sent } else { &[] };
+                for f in earlier.iter().chain(&self.sent) {
+                    self.bus.send(f).map_err(|e| e.to_string())?;
+                }
+                self.summary.startup_repeats += 1;
+                next_repeat = Instant::now() + STARTUP_REPEAT;
+            }
+            let wait = now_to(deadline).min(if startup { now_to(next_repeat) } else { STOP_POLL });
             match self.bus.recv(Some(wait)).map_err(|e| e.to_string())? {
                 Some(r) => self.inbox.intake(r),
-                None if k != 0 && Instant::now() < deadline => {}
-                None if k == 0 && Instant::now() < deadline => {
-                    for f in &self.sent {
-                        self.bus.send(f).map_err(|e| e.to_string())?;
-                    }
-                    self.summary.startup_repeats += 1;
-                }
+                None if Instant::now() < deadline => {}
                 None => {
                     let missing: Vec<&str> = self
                         .inbox

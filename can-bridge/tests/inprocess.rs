@@ -86,11 +86,11 @@ fn lockstep_exchanges_exactly_the_dbc_quantised_values() {
     let (c, r, _) = pair(&db, Mode::Lockstep, 2.0, dir.path(), false);
     assert_eq!(c.summary.cycles, 200);
     assert_eq!(r.summary.cycles, 200);
-    // nothing rejected but start-up repeats of cycle 0 (if one node was ready first)
+    // nothing rejected but copies of the start-up frames (if one node was ready first)
     for (me, other) in [(&c.summary, &r.summary), (&r.summary, &c.summary)] {
-        let repeated: u64 = me.messages.values().map(|m| m.repeated_counter).sum();
-        assert_eq!(me.rejected_total, repeated, "{me:?}");
-        assert!(repeated <= other.startup_repeats * me.messages.len() as u64, "{me:?}");
+        let copies: u64 = me.messages.values().map(|m| m.repeated_counter + m.stale_counter).sum();
+        assert_eq!(me.rejected_total, copies, "{me:?}");
+        assert!(copies <= 2 * other.startup_repeats * me.messages.len() as u64, "{me:?}");
     }
     assert_eq!(r.summary.watchdog_fault_periods, 0);
     assert_eq!(c.log.rows, 201);

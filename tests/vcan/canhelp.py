@@ -100,9 +100,27 @@ def read_log(path: Path) -> dict[str, np.ndarray]:
 
 
 def unique_frames(frames, frame_id: int) -> list:
-    """The frames of one identifier in arrival order, start-up repeats (same bytes) removed."""
-    out = []
+    """The frames of one identifier in the order of their rolling counters (read through the
+    DBC), start-up copies of earlier frames (the same counter again, or an older one) removed:
+    what an E2E receiver accepts, in order from counter 0."""
+    msg = _db().get_message_by_frame_id(frame_id)
+    out, expected = [], 0
     for m in frames:
-        if m.arbitration_id == frame_id and (not out or bytes(out[-1].data) != bytes(m.data)):
+        if m.arbitration_id != frame_id:
+            continue
+        if msg.decode(bytes(m.data), scaling=False)["Counter"] == expected:
             out.append(m)
+            expected = (expected + 1) % 16
     return out
+
+
+_DB = None
+
+
+def _db():
+    global _DB
+    if _DB is None:
+        import cantools
+
+        _DB = cantools.database.load_file(str(DBC))
+    return _DB

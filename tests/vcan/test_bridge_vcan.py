@@ -96,10 +96,11 @@ def master(real_fmus, quantize):
 
 
 def test_the_walk_ran_every_cycle_with_nothing_rejected(walk):
-    for s in (walk.rs, walk.cs):
+    for s, other in ((walk.rs, walk.cs), (walk.cs, walk.rs)):
         assert s["cycles"] == CYCLES
-        repeated = sum(m["repeated_counter"] for m in s["messages"].values())
-        assert s["rejected_total"] == repeated, s  # only start-up repeats of cycle 0
+        copies = sum(m["repeated_counter"] + m["stale_counter"] for m in s["messages"].values())
+        # nothing rejected but copies of the other node's start-up frames (cycles 0 and 1)
+        assert s["rejected_total"] == copies <= 2 * other["startup_repeats"] * len(s["messages"]), s
     assert walk.rs["watchdog_fault_periods"] == 0 and walk.rs["current_limited_periods"] == 0
     # it walked: about 0.2 m forward in 20 s (2 gait cycles of 0.1 m)
     assert 0.15 < walk.robot["body.y"][-1] < 0.25
@@ -171,12 +172,10 @@ def parse_candump(path):
 
 
 def test_a_candump_log_of_the_run_decodes_with_cantools(walk, db):
-    frames = parse_candump(walk.out / "candump.log")
-    by_id: dict[int, list[bytes]] = {}
-    for ident, data in frames:
-        lst = by_id.setdefault(ident, [])
-        if not lst or lst[-1] != data:
-            lst.append(data)
+    import can
+
+    frames = [can.Message(arbitration_id=i, data=d) for i, d in parse_candump(walk.out / "candump.log")]
+    by_id = {m.frame_id: [bytes(f.data) for f in unique_frames(frames, m.frame_id)] for m in db.messages if not m.is_fd}
     live = {m.frame_id: [bytes(f.data) for f in unique_frames(walk.frames, m.frame_id)] for m in db.messages if not m.is_fd}
     for msg in [m for m in db.messages if not m.is_fd]:
         assert by_id.get(msg.frame_id) == live[msg.frame_id], msg.name
@@ -310,7 +309,7 @@ def test_the_fd_layout_runs_at_1_khz(bridge, real_fmus, tmp_path, db):
     frames = lis.stop()
     assert rs["cycles"] == cs["cycles"] == 300
     for s in (rs, cs):
-        assert s["rejected_total"] == sum(m["repeated_counter"] for m in s["messages"].values())
+        assert s["rejected_total"] == sum(m["repeated_counter"] + m["stale_counter"] for m in s["messages"].values())
     sensors = db.get_message_by_name("FD_Sensors")
     fd = unique_frames(frames, sensors.frame_id)
     assert len(fd) == 300 and all(f.is_fd and len(f.data) == 64 for f in fd)

@@ -1,0 +1,109 @@
+"""The bridge pair over python-can's udp_multicast bus, natively on this host (no SocketCAN).
+
+Multicast between processes needs a route for 224.0.0.0/4; the test makes a private network
+namespace for it (``unshare --net``, as root), so it sends nothing onto a real network. In it,
+both roles run in lockstep for 20 s of walking with the plant's default physics step, and a
+python-can ``udp_multicast`` client decodes frames with cantools. On the same CPU as the direct
+co-simulation with the bus's quantisation, the two agree bit for bit (asserted: <= 1e-9).
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+REPO = Path(__file__).resolve().parents[1]
+BRIDGE = REPO / "target" / "release" / "can-bridge"
+sys.path.insert(0, str(REPO / "tests" / "vcan"))
+
+DURATION = 20.0
+CTRL = {"control.mode": 3, "posture.Kt": 1.0, "gait.cycles": 4}
+PLANT = {"terrain.bump.enabled": False}
+
+LISTENER = r"""
+import can, cantools, sys, time
+db = cantools.database.load_file(sys.argv[1])
+bus = can.Bus(interface="udp_multicast", channel="239.74.163.2", receive_own_messages=False)
+ok = n = 0
+t_end = time.time() + float(sys.argv[2])
+last = time.time()
+while time.time() < t_end and not (n and time.time() - last > 2.0):  # ends 2 s after the run
+    m = bus.recv(0.2)
+    if m is None:
+        continue
+    last = time.time()
+    n += 1
+    d = db.decode_message(m.arbitration_id, m.data)
+    ok += "CRC" in d and "Counter" in d
+bus.shutdown()
+print(n, ok)
+"""
+
+
+def sets(values):
+    return [a for k, v in values.items() for a in ("--set", f"{k}={str(v).lower() if isinstance(v, bool) else v}")]
+
+
+@pytest.fixture(scope="module")
+def pair(tmp_path_factory, fmus):
+    if not BRIDGE.is_file():
+        pytest.fail(f"{BRIDGE} is missing: `cargo build --release -p can-bridge` (make test does)", pytrace=False)
+    if shutil.which("unshare") is None:
+        pytest.fail("unshare (util-linux) is needed for a private network namespace", pytrace=False)
+    out = tmp_path_factory.mktemp("udp")
+    (out / "listen.py").write_text(LISTENER)
+    common = ["--bus", "udp_multicast", "--mode", "lockstep", "--duration", str(DURATION)]
+    robot = [str(BRIDGE), "robot", "--fmu", str(fmus["plant"]), *common, "--log", str(out / "robot.csv"),
+             "--summary", str(out / "robot.json"), *sets(PLANT)]
+    ctrl = [str(BRIDGE), "controller", "--fmu", str(fmus["controller"]), *common, "--log", str(out / "controller.csv"),
+            "--summary", str(out / "controller.json"), *sets(CTRL)]
+    q = lambda args: " ".join(f"'{a}'" for a in args)  # noqa: E731
+    script = (
+        "set -e; ip link set lo up; ip route add 224.0.0.0/4 dev lo; "
+        f"{q([sys.executable, str(out / 'listen.py'), str(REPO / 'can-bridge' / 'hexapod.dbc'), '30'])} > {out}/listen.txt & l=$!; "
+        "sleep 1; "
+        f"{q(robot)} 2> {out}/robot.err & r=$!; "
+        f"{q(ctrl)} 2> {out}/controller.err; wait $r; wait $l"
+    )
+    p = subprocess.run(["unshare", "--net", "sh", "-c", script], capture_output=True, text=True, timeout=600)
+    errs = "".join((out / f).read_text() for f in ("robot.err", "controller.err") if (out / f).exists())
+    assert p.returncode == 0, f"{p.stderr}\n{errs}"
+    from canhelp import read_log
+
+    return {
+        "robot": read_log(out / "robot.csv"),
+        "controller": read_log(out / "controller.csv"),
+        "rs": json.loads((out / "robot.json").read_text()),
+        "cs": json.loads((out / "controller.json").read_text()),
+        "listen": (out / "listen.txt").read_text(),
+    }
+
+
+def test_the_pair_over_udp_multicast_equals_the_quantised_direct_cosimulation(pair, fmus):
+    from hexapod_cosim.canbus import bus_quantization
+    from hexapod_cosim.master import run_cosimulation
+
+    assert pair["rs"]["cycles"] == pair["cs"]["cycles"] == round(DURATION / 0.01)
+    ref = run_cosimulation(fmus, stop_time=DURATION, parameters={"controller": CTRL, "plant": PLANT},
+                           quantize=bus_quantization(), progress=False).data
+    worst, compared = 0.0, 0
+    for role, log in (("plant", pair["robot"]), ("controller", pair["controller"])):
+        for name, values in log.items():
+            if f"{role}.{name}" in ref.dtype.names:
+                worst = max(worst, float(np.max(np.abs(values - ref[f"{role}.{name}"]))))
+                compared += 1
+    assert compared == 48 and worst <= 1e-9, worst
+    assert 0.15 < pair["robot"]["body.y"][-1] < 0.25
+
+
+def test_a_python_can_udp_multicast_client_decodes_the_frames(pair):
+    # UDP has no flow control: a slow Python reader may miss some of the ~38000 frames, but what
+    # it gets is the bridge's wire format, decoded by cantools
+    n, ok = map(int, pair["listen"].split())
+    assert n > 1000 and ok == n, pair["listen"]
