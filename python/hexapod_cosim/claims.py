@@ -202,27 +202,22 @@ def _larger(run: str, other: str, dof: str) -> Callable:
 
 def _claims() -> list[Claim]:
     claims: list[Claim] = []
-    for dof, bound in (("height", HEIGHT_BOUND), ("pitch", ANGLE_BOUND), ("roll", ANGLE_BOUND)):
-        unit = m.DOF_UNITS[dof]
-        claims.append(Claim(
-            f"B.{dof}", "5.1", QUOTE_B_POSTURE,
-            f"Case B, t >= 5 s: max |{dof} - reference| <= {bound:g} {unit}",
-            ("even_b",), _bound("even_b", dof, bound),
-        ))
-    for dof, bound in (("x", POSITION_BOUND), ("y", POSITION_BOUND), ("yaw", YAW_BOUND)):
-        unit = m.DOF_UNITS[dof]
-        claims.append(Claim(
-            f"B.follows.{dof}", "5.1", QUOTE_B_FOLLOWS,
-            f"Case B, t >= 5 s: max |{dof} - reference| <= {bound:g} {unit} (our threshold)",
-            ("even_b",), _bound("even_b", dof, bound),
-        ))
-    for dof, bound in (("height", HEIGHT_BOUND), ("pitch", ANGLE_BOUND), ("roll", ANGLE_BOUND)):
-        unit = m.DOF_UNITS[dof]
-        claims.append(Claim(
-            f"C.{dof}", "5.1", QUOTE_C_POSTURE,
-            f"Case C, t >= 5 s: max |{dof} - reference| <= {bound:g} {unit} (Case B's bound)",
-            ("even_c",), _bound("even_c", dof, bound),
-        ))
+    posture = (("height", HEIGHT_BOUND), ("pitch", ANGLE_BOUND), ("roll", ANGLE_BOUND))
+    position = (("x", POSITION_BOUND), ("y", POSITION_BOUND), ("yaw", YAW_BOUND))
+    # (claim id prefix, quote, run, the bounded DoFs, note after the threshold)
+    bounded = (
+        ("B", QUOTE_B_POSTURE, "even_b", posture, ""),
+        ("B.follows", QUOTE_B_FOLLOWS, "even_b", position, " (our threshold)"),
+        ("C", QUOTE_C_POSTURE, "even_c", posture, " (Case B's bound)"),
+    )
+    for prefix, quote, run, dofs, note in bounded:
+        case = run[-1].upper()
+        for dof, bound in dofs:
+            claims.append(Claim(
+                f"{prefix}.{dof}", "5.1", quote,
+                f"Case {case}, t >= 5 s: max |{dof} - reference| <= {bound:g} {m.DOF_UNITS[dof]}{note}",
+                (run,), _bound(run, dof, bound),
+            ))
     claims.append(Claim(
         "C.turns_right", "5.1", QUOTE_C_TURNS,
         "Case C: yaw < 0 at the end (mean of the last 1 s; yaw is positive counter-clockwise)",

@@ -97,6 +97,13 @@ def _shade(ax, span: tuple[float, float, str] | None) -> None:
         ax.axvspan(span[0], span[1], color="0.85", alpha=0.5, zorder=0, label=span[2])
 
 
+def _finish(fig, axes, title: str, note: str | None, path: Path) -> Path:
+    """The common end of every figure: one legend, the title, saved as PNG."""
+    _figure_legend(fig, axes)
+    fig.suptitle(_title(title, note), fontsize=13)
+    return _save(fig, path)
+
+
 def _figure_legend(fig, axes) -> None:
     """One legend for the figure, below the panels, from the labels of all axes (no repeats)."""
     handles, labels = [], []
@@ -158,9 +165,7 @@ def body_dofs(
         ax.grid(True, alpha=0.3)
     for ax in axes[-1]:
         ax.set_xlabel("time [s]")
-    _figure_legend(fig, axes)
-    fig.suptitle(_title(title, note), fontsize=13)
-    return _save(fig, path)
+    return _finish(fig, axes, title, note, path)
 
 
 def body_errors(
@@ -190,9 +195,7 @@ def body_errors(
         ax.grid(True, alpha=0.3)
     for ax in axes[-1]:
         ax.set_xlabel("time [s]")
-    _figure_legend(fig, axes)
-    fig.suptitle(_title(title, note), fontsize=13)
-    return _save(fig, path)
+    return _finish(fig, axes, title, note, path)
 
 
 def _support_only(run: Run, leg: int, column: str) -> np.ndarray:
@@ -230,9 +233,7 @@ def support_legs(runs: Sequence[Run], path: Path, title: str, note: str | None =
         ax.set_ylabel("y [m] (travel direction)")
         ax.grid(True, alpha=0.3)
         ax.ticklabel_format(axis="x", useOffset=False)
-    _figure_legend(fig, axes)
-    fig.suptitle(_title(title, note), fontsize=13)
-    return _save(fig, path)
+    return _finish(fig, axes, title, note, path)
 
 
 def leg_panels(
@@ -262,6 +263,4 @@ def leg_panels(
         ax.grid(True, alpha=0.3)
     for ax in axes[-1]:
         ax.set_xlabel("time [s]")
-    _figure_legend(fig, axes)
-    fig.suptitle(_title(title, note), fontsize=13)
-    return _save(fig, path)
+    return _finish(fig, axes, title, note, path)
