@@ -204,15 +204,10 @@ impl Bus for SocketCanBus {
     }
 
     fn recv(&mut self, timeout: Option<Duration>) -> io::Result<Option<Received>> {
-        let item = match timeout {
-            None => self.rx.recv().map_err(|_| RecvTimeoutError::Disconnected),
-            Some(t) => self.rx.recv_timeout(t),
-        };
-        match item {
-            Ok(Ok(r)) => Ok(Some(r)),
-            Ok(Err(e)) => Err(io::Error::new(e.kind(), format!("reading {} failed: {e}", self.name))),
-            Err(RecvTimeoutError::Timeout) => Ok(None),
-            Err(RecvTimeoutError::Disconnected) => Err(io::Error::other(format!("the reader of {} stopped", self.name))),
+        match from_reader(&self.rx, timeout, &self.name)? {
+            Some(Err(e)) => Err(io::Error::new(e.kind(), format!("reading {} failed: {e}", self.name))),
+            Some(Ok(r)) => Ok(Some(r)),
+            None => Ok(None),
         }
     }
 
@@ -227,6 +222,20 @@ impl Drop for SocketCanBus {
         if let Some(h) = self.reader.take() {
             let _ = h.join();
         }
+    }
+}
+
+/// The next item a backend's reader thread queued, waiting at most `timeout` (`None`: forever);
+/// `Ok(None)` when the time ran out, an error naming the bus when the reader has stopped.
+pub(crate) fn from_reader<T>(rx: &Receiver<T>, timeout: Option<Duration>, name: &str) -> io::Result<Option<T>> {
+    let item = match timeout {
+        None => rx.recv().map_err(|_| RecvTimeoutError::Disconnected),
+        Some(t) => rx.recv_timeout(t),
+    };
+    match item {
+        Ok(x) => Ok(Some(x)),
+        Err(RecvTimeoutError::Timeout) => Ok(None),
+        Err(RecvTimeoutError::Disconnected) => Err(io::Error::other(format!("the reader of {name} stopped"))),
     }
 }
 

@@ -201,6 +201,9 @@ pub struct Node<'a> {
     bus: Box<dyn Bus>,
     cfg: RunConfig,
     inbox: Inbox<'a>,
+    /// For each rx link, its receive slot; for each tx link, its index in `tx_messages`.
+    rx_slot: Vec<usize>,
+    tx_index: Vec<usize>,
     tx_counters: Vec<u8>,
     tx_values: Vec<Vec<f64>>,
     out_vars: Vec<Variable>,
@@ -238,6 +241,10 @@ impl<'a> Node<'a> {
         driver: Option<DriverConfig>,
     ) -> Result<Node<'a>, String> {
         let inbox = Inbox::new(db, &res.rx_messages, cfg.mode == Mode::Lockstep, cfg.max_counter_step);
+        // the receive slots are in rx_messages order, the tx values in tx_messages order
+        let index_in = |list: &[usize], m: usize| list.iter().position(|&x| x == m).expect("a link's message is in its list");
+        let rx_slot = res.rx.iter().map(|l| index_in(&res.rx_messages, l.message)).collect();
+        let tx_index = res.tx.iter().map(|l| index_in(&res.tx_messages, l.message)).collect();
         let tx_values = res.tx_messages.iter().map(|&m| vec![0.0; db.messages[m].signals.len()]).collect();
         let out_vars = res.tx.iter().map(|l| l.variable.clone()).collect();
         let in_vars: Vec<Variable> = res.rx.iter().map(|l| l.variable.clone()).collect();
@@ -268,6 +275,8 @@ impl<'a> Node<'a> {
             bus,
             cfg,
             inbox,
+            rx_slot,
+            tx_index,
             tx_values,
             out_vars,
             in_vars,
@@ -300,8 +309,7 @@ impl<'a> Node<'a> {
 
     /// Encode and send this node's messages for cycle k.
     fn send_all(&mut self, k: u64, outputs: &[f64], status: DriverStatus) -> Result<(), String> {
-        for (l, &v) in self.res.tx.iter().zip(outputs) {
-            let j = self.res.tx_messages.iter().position(|&m| m == l.message).expect("tx link message is a tx message");
+        for ((l, &j), &v) in self.res.tx.iter().zip(&self.tx_index).zip(outputs) {
             self.tx_values[j][l.signal] = v;
         }
         match self.res.role {
@@ -480,10 +488,8 @@ impl<'a> Node<'a> {
             .res
             .rx
             .iter()
-            .map(|l| {
-                let i = self.inbox.slots.iter().position(|s| s.msg == l.message).expect("rx link slot");
-                g.current[i].as_ref().map_or(0.0, |v| v[l.signal])
-            })
+            .zip(&self.rx_slot)
+            .map(|(l, &i)| g.current[i].as_ref().map_or(0.0, |v| v[l.signal]))
             .collect();
         let drivers = self.drivers.as_mut().expect("robot has drivers");
         inputs.copy_from_slice(drivers.period(if g.valid { Some((&cmd, enable)) } else { None }));
@@ -512,8 +518,7 @@ impl<'a> Node<'a> {
         }
         let mut vars = Vec::new();
         let mut vals = Vec::new();
-        for (j, l) in self.res.rx.iter().enumerate() {
-            let i = self.inbox.slots.iter().position(|s| s.msg == l.message).expect("rx link slot");
+        for (j, (l, &i)) in self.res.rx.iter().zip(&self.rx_slot).enumerate() {
             if let Some(v) = &g.current[i] {
                 inputs[j] = v[l.signal];
                 vars.push(l.variable.clone());

@@ -11,7 +11,7 @@
 use std::io;
 use std::net::{Ipv4Addr, SocketAddr, SocketAddrV4, UdpSocket};
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::mpsc::{self, Receiver, RecvTimeoutError, Sender};
+use std::sync::mpsc::{self, Receiver, Sender};
 use std::sync::Arc;
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
@@ -250,15 +250,7 @@ impl Bus for UdpMulticastBus {
     }
 
     fn recv(&mut self, timeout: Option<Duration>) -> io::Result<Option<Received>> {
-        let r = match timeout {
-            None => self.rx.recv().map_err(|_| RecvTimeoutError::Disconnected),
-            Some(t) => self.rx.recv_timeout(t),
-        };
-        match r {
-            Ok(x) => Ok(Some(x)),
-            Err(RecvTimeoutError::Timeout) => Ok(None),
-            Err(RecvTimeoutError::Disconnected) => Err(io::Error::other(format!("the reader of {} stopped", self.name))),
-        }
+        crate::bus::from_reader(&self.rx, timeout, &self.name)
     }
 
     fn name(&self) -> &str {
