@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="HexapodController"
-  guid="{06093f22-df36-8c66-a16b-0fbc5ff22957}"
+  guid="{3f6f8e29-2068-885c-8997-9e28e44a3bcf}"
   description="Controller of the six-legged robot: tripod gait (Sec. 3), PD joint control (Eq. 22); posture and walking-directional LQI (Sec. 4) in later modes"
   author="hexapod-fmu developers"
   version="0.1.0"
@@ -1457,6 +1457,42 @@
       causality="parameter"
       variability="fixed">
       <Real unit="1" start="0.035"/>
+    </ScalarVariable>
+    <!-- index 154 -->
+    <ScalarVariable
+      name="gait.swing_rise"
+      valueReference="153"
+      description="fraction of the swing in which the sole rises"
+      causality="parameter"
+      variability="fixed">
+      <Real unit="1" start="0.35"/>
+    </ScalarVariable>
+    <!-- index 155 -->
+    <ScalarVariable
+      name="gait.swing_descent"
+      valueReference="154"
+      description="fraction of the swing in which the sole comes down (at its end)"
+      causality="parameter"
+      variability="fixed">
+      <Real unit="1" start="0.15"/>
+    </ScalarVariable>
+    <!-- index 156 -->
+    <ScalarVariable
+      name="gait.swing_travel_start"
+      valueReference="155"
+      description="fraction of the swing at which the sole starts to move forward"
+      causality="parameter"
+      variability="fixed">
+      <Real unit="1" start="0.2"/>
+    </ScalarVariable>
+    <!-- index 157 -->
+    <ScalarVariable
+      name="gait.swing_travel_end"
+      valueReference="156"
+      description="fraction of the swing at which the sole stops moving forward (docs/decisions.md, Swing profile)"
+      causality="parameter"
+      variability="fixed">
+      <Real unit="1" start="0.95"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -162,6 +162,29 @@ def test_plant_step_not_a_multiple_of_physics_step(plant):
     plant.expect_error(plant.slave.doStep, 0.0, 0.0015)
 
 
+@pytest.fixture
+def controller(controller_fmu):
+    logged = LoggedSlave(controller_fmu)
+    logged.instantiate()
+    yield logged
+    logged.close()
+
+
+def test_swing_fraction_outside_0_1_is_refused_when_set(controller):
+    new = controller.expect_error(controller.slave.setReal, [controller.vr("gait.swing_travel_end")], [1.2])
+    assert any("gait.swing_travel_end must be in [0, 1], got 1.2" in msg for _, _, msg in new), new
+    assert controller.slave.getReal([controller.vr("gait.swing_travel_end")]) == [0.95]  # unchanged
+
+
+def test_swing_profile_that_is_no_swing_is_refused_at_initialization(controller):
+    controller.slave.setupExperiment(startTime=0.0)
+    controller.slave.setReal([controller.vr("gait.swing_travel_start")], [0.6])
+    controller.slave.setReal([controller.vr("gait.swing_travel_end")], [0.5])
+    controller.slave.enterInitializationMode()
+    new = controller.expect_error(controller.slave.exitInitializationMode)
+    assert any("travel_start (0.6) < travel_end (0.5)" in msg for _, _, msg in new), new
+
+
 @pytest.mark.parametrize("role", ROLES)
 def test_wrong_guid_at_instantiate(role, request):
     logged = LoggedSlave(request.getfixturevalue(role), guid="{00000000-0000-0000-0000-000000000000}")

@@ -22,21 +22,15 @@ from hexapod_cosim import load_scenario
 from hexapod_cosim import metrics as m
 from hexapod_cosim.runner import Job, run_jobs
 
-#: Claims of the paper that our reproduction does not meet yet (docs/reproduction.md). The tests
-#: stay and are expected to fail (strict: one that starts passing fails the suite, so this list
-#: and the docs get updated).
+#: Claims of the paper that our reproduction does not meet (docs/reproduction.md). The tests stay
+#: and are expected to fail (strict: one that starts passing fails the suite, so this list and the
+#: docs get updated).
 NOT_REPRODUCED = {
-    "case_c_turns_right": "Case C's yaw wanders within about ±0.01 rad and ends slightly positive: halving the "
-    "right legs' rotating PD gains does not turn our robot right",
-    "case_c_y_error_grows": "Case C's y error is a steady lag of 4-6 mm that does not grow: our plant slips less "
-    "than the paper's (3.5 mm/s peak)",
-    "bump_roll_alike": "on the bump posture-only control rolls up to 0.05 rad, six times more than 6-DoF control, "
-    "because its larger yaw and x errors put feet on the bump's edges",
-    "bump_6dof_bounds": "on the bump 6-DoF control peaks at 0.024 m x error and 0.023 rad yaw, slightly over the "
-    "0.02 bounds this test takes from Case B (the paper gives no number for the bump)",
+    "case_c_turn_from_gains": "posture-only walking turns right by about 0.01 rad with the nominal gains too; "
+    "halving the right legs' rotating PD gains turns our robot slightly left of that",
 }
 
-RUNS = ("bump_6dof", "bump_posture", "even_a", "even_b", "even_c")  # longest first
+RUNS = ("bump_6dof", "bump_posture", "even_a", "even_b", "even_c", "even_c_equal")  # longest first
 T_SETTLE = m.SETTLE_TIME  # s, after the first support switch
 
 # Sec. 5.1: "the body height amplitude remains within ±0.01 m, and the pitch and roll angles are
@@ -82,6 +76,8 @@ def stats(runs, name: str, dof: str) -> m.DofStats:
         # "The green dash-dotted lines (Case C) indicate the results of the posture control with
         # PD gain changes as in Case A. For case C, we do not apply the walking directional control."
         ("even_c", 2, 0.5, 4, 40.0),
+        # ours: the control run for Case C's explanation, Case C with the nominal gains
+        ("even_c_equal", 2, 1.0, 4, 40.0),
         # "the total walking cycle is 15 cycles, and the total walking time is 150 s"
         ("bump_6dof", 3, 1.0, 15, 150.0),
         ("bump_posture", 2, 1.0, 15, 150.0),
@@ -151,26 +147,41 @@ def test_case_c_holds_the_posture(runs, dof, bound):
     assert s.max_abs <= bound, f"Case C: max |{dof} error| = {s.max_abs:.4g} {s.unit} (limit {bound})"
 
 
-@pytest.mark.xfail(strict=True, reason=NOT_REPRODUCED["case_c_turns_right"])
 def test_case_c_turns_right(runs):
     # "However, the body turns rightward because the tracking performance of the rotating links
     # in the three right legs of the robot declines in comparison with that of the three left
-    # legs."  -> yaw < 0 at the end (mean of the last 1 s); yaw is positive counter-clockwise
+    # legs."  -> ours: the mean yaw over the last cycle < -0.005 rad, a quarter of the 0.02 rad
+    # scale (Cases A and B stay within ±0.0025 rad on average); yaw is positive counter-clockwise
     # seen from above, so a right turn is negative (docs/conventions.md)
-    yaw_end = m.final_mean(data(runs, "even_c"), "plant.body.yaw", span=1.0)
-    assert yaw_end < 0, f"Case C: yaw at the end = {yaw_end:+.4g} rad, expected < 0 (a right turn)"
+    yaw_end = m.final_mean(data(runs, "even_c"), "plant.body.yaw", span=m.CYCLE)
+    assert yaw_end < -0.005, f"Case C: mean yaw over the last cycle = {yaw_end:+.4g} rad, expected < -0.005 (a right turn)"
 
 
-@pytest.mark.xfail(strict=True, reason=NOT_REPRODUCED["case_c_y_error_grows"])
+@pytest.mark.xfail(strict=True, reason=NOT_REPRODUCED["case_c_turn_from_gains"])
+def test_case_c_turn_comes_from_the_right_legs(runs):
+    # "However, the body turns rightward because the tracking performance of the rotating links
+    # in the three right legs of the robot declines in comparison with that of the three left
+    # legs."  -> ours: against the control run (posture only, nominal gains on every leg), Case
+    # C's mean yaw over the last cycle is further right by more than 0.005 rad
+    yaw_c = m.final_mean(data(runs, "even_c"), "plant.body.yaw", span=m.CYCLE)
+    yaw_equal = m.final_mean(data(runs, "even_c_equal"), "plant.body.yaw", span=m.CYCLE)
+    assert yaw_c - yaw_equal < -0.005, (
+        f"mean yaw over the last cycle: Case C {yaw_c:+.4g} rad, nominal gains {yaw_equal:+.4g} rad: "
+        "the halved gains do not turn the robot further right"
+    )
+
+
 def test_case_c_y_error_grows(runs):
     # "Furthermore, the y-position error increases significantly because of the error of the
-    # position to land the swing leg and due to support leg slippage."  -> mean |y error| over
-    # the last cycle > over the first cycle after the support switch (5-15 s)
+    # position to land the swing leg and due to support leg slippage."  -> ours: mean |y error|
+    # over the last cycle > 1.5 x over the first cycle after the support switch (5-15 s)
     d = data(runs, "even_c")
     end = float(d["time"][-1])
-    first = m.mean_abs_error(d, "y", T_SETTLE, T_SETTLE + 10.0)
-    last = m.mean_abs_error(d, "y", end - 10.0)
-    assert last > first, f"Case C: mean |y error| {first:.4g} m (5-15 s), {last:.4g} m (last cycle): no growth"
+    first = m.mean_abs_error(d, "y", T_SETTLE, T_SETTLE + m.CYCLE)
+    last = m.mean_abs_error(d, "y", end - m.CYCLE)
+    assert last > 1.5 * first, (
+        f"Case C: mean |y error| {first:.4g} m (5-15 s), {last:.4g} m (last cycle): less than 1.5 x"
+    )
 
 
 def test_case_b_tracks_y_much_better_than_case_c(runs):
@@ -220,7 +231,7 @@ def test_bump_raises_the_height_reference_and_the_body_follows(runs, name):
 
 @pytest.mark.parametrize(
     "dof",
-    ["height", "pitch", pytest.param("roll", marks=pytest.mark.xfail(strict=True, reason=NOT_REPRODUCED["bump_roll_alike"]))],
+    ["height", "pitch", "roll"],
 )
 def test_bump_posture_alike_with_and_without_walking_control(runs, dof):
     # "From these figures, it can be seen that results of the body height, and pitch and roll
@@ -248,9 +259,9 @@ def test_bump_deviation_grows_only_with_posture_control_alone(runs, dof):
 @pytest.mark.parametrize(
     "dof, bound",
     [
-        pytest.param("x", POSITION_BOUND, marks=pytest.mark.xfail(strict=True, reason=NOT_REPRODUCED["bump_6dof_bounds"])),
+        ("x", POSITION_BOUND),
         ("y", POSITION_BOUND),
-        pytest.param("yaw", YAW_BOUND, marks=pytest.mark.xfail(strict=True, reason=NOT_REPRODUCED["bump_6dof_bounds"])),
+        ("yaw", YAW_BOUND),
     ],
 )
 def test_bump_6dof_tracks_the_trajectory(runs, dof, bound):

@@ -141,6 +141,7 @@ GOOD = {  # data sets that meet every claim
     "even_b": synthetic({d: noise(0.001) for d in m.DOF_NAMES}),
     "even_c": synthetic({"y": lambda t: -0.0005 * t - 0.001, "yaw": lambda t: -0.0005 * t,
                          "height": noise(0.001)}),
+    "even_c_equal": synthetic({"y": lambda t: -0.0005 * t - 0.001, "height": noise(0.001)}),
     "bump_6dof": synthetic({"height": noise(0.01), "pitch": noise(0.02), "x": noise(0.005)}, 150.0),
     "bump_posture": synthetic({"height": noise(0.012), "pitch": noise(0.018), "x": noise(0.03),
                                "y": lambda t: -0.001 * t, "yaw": lambda t: -0.002 * t}, 150.0),
@@ -188,6 +189,10 @@ def test_claims_fail_on_data_that_breaks_them():
     assert status["B.follows.y"] == "not met"
     assert status["B.y_improved"] == "not met"
     assert status["B.pitch"] == "met"
+    # Case C's turn is the control run's too: not caused by the halved gains
+    same = dict(GOOD, even_c_equal=GOOD["even_c"])
+    status = {v.claim.key: v.status for v in cl.evaluate(same)}
+    assert status["C.turn_from_gains"] == "not met" and status["C.turns_right"] == "met"
 
 
 def test_claims_without_their_runs_are_not_evaluated():
@@ -249,7 +254,7 @@ def _design_json(path: Path) -> Path:
 @pytest.fixture(scope="module")
 def full_report(tmp_path_factory):
     out = tmp_path_factory.mktemp("report_all")
-    outcomes = _outcomes(list(rp.EVEN) + list(rp.BUMP))
+    outcomes = _outcomes(list(rp.EVEN) + list(rp.CONTROL) + list(rp.BUMP))
     figures = rp.even_figures(out, outcomes) + rp.bump_figures(out, outcomes)
     text = rp.metrics_markdown(outcomes, True, _design_json(out / "design.json"), figures, 1.0, 2)
     return out, figures, text
@@ -264,7 +269,7 @@ def test_report_writes_every_figure(full_report):
 
 def test_metrics_tabulate_errors_claims_and_designs(full_report):
     _, _, text = full_report
-    for name in list(rp.EVEN) + list(rp.BUMP):
+    for name in list(rp.EVEN) + list(rp.CONTROL) + list(rp.BUMP):
         assert f"### {name}:" in text
     assert "max \\|e\\|" in text and "RMS e" in text
     assert f"**{len(cl.CLAIMS)} met, 0 not met, 0 not evaluated.**" in text

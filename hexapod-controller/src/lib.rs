@@ -23,7 +23,6 @@ use hexapod_model::gait::{Gait, GaitParams, neutral_angles};
 use hexapod_model::params::{Geometry, JOINT_NAMES, JOINTS, KP, KV, LEGS};
 
 use feedback::{Feedback, References};
-use hexapod_model::gait::{lift_profile, travel_profile};
 use pd::PdGains;
 use rate::RateEstimator;
 
@@ -284,7 +283,7 @@ impl Controller {
             }
             let planned = if state.swinging[leg] {
                 let s = state.swing_progress[leg];
-                self.foothold_z[leg] * (1.0 - travel_profile(s)) + p.gait.swing_height * lift_profile(s)
+                self.foothold_z[leg] * (1.0 - p.gait.swing.travel(s)) + p.gait.swing_height * p.gait.swing.lift(s)
             } else {
                 if self.was_swinging[leg] {
                     self.foothold_z[leg] = self.stopped_z[leg].take().unwrap_or(0.0);
@@ -355,7 +354,7 @@ impl Controller {
                 if !self.was_swinging[leg] {
                     self.correction_at_liftoff[leg] = self.correction[leg];
                 }
-                let fade = 1.0 - travel_profile(state.swing_progress[leg]);
+                let fade = 1.0 - self.params.gait.swing.travel(state.swing_progress[leg]);
                 self.correction[leg] = self.correction_at_liftoff[leg].map(|c| c * fade);
             }
             q_ref[leg][0] += self.correction[leg][0];
@@ -428,6 +427,10 @@ fn any(_: &str, v: f64) -> ModelResult<f64> {
 
 fn non_negative(name: &str, v: f64) -> ModelResult<f64> {
     if v >= 0.0 { Ok(v) } else { Err(ModelError::error(format!("{name} must be ≥ 0, got {v}"))) }
+}
+
+fn fraction(name: &str, v: f64) -> ModelResult<f64> {
+    if (0.0..=1.0).contains(&v) { Ok(v) } else { Err(ModelError::error(format!("{name} must be in [0, 1], got {v}"))) }
 }
 
 impl Model for Controller {
@@ -611,6 +614,16 @@ impl Model for Controller {
         for (name, unit, desc, field) in design {
             real_param(&mut t, name, unit, desc, field, positive);
         }
+        // Appended at the end, so the value references of the earlier variables stay as they were.
+        let swing: [(&str, &str, Field); 4] = [
+            ("gait.swing_rise", "fraction of the swing in which the sole rises", lens!(ControllerParams: gait.swing.rise)),
+            ("gait.swing_descent", "fraction of the swing in which the sole comes down (at its end)", lens!(ControllerParams: gait.swing.descent)),
+            ("gait.swing_travel_start", "fraction of the swing at which the sole starts to move forward", lens!(ControllerParams: gait.swing.travel_start)),
+            ("gait.swing_travel_end", "fraction of the swing at which the sole stops moving forward (docs/decisions.md, Swing profile)", lens!(ControllerParams: gait.swing.travel_end)),
+        ];
+        for (name, desc, field) in swing {
+            real_param(&mut t, name, "1", desc, field, fraction);
+        }
         t
     }
 
@@ -624,6 +637,7 @@ impl Model for Controller {
         if self.params.gait.switch_time >= 0.5 * self.params.gait.period {
             return Err(ModelError::error("gait.switch_time must be shorter than half of gait.period"));
         }
+        self.params.gait.swing.check().map_err(|e| ModelError::error(format!("gait.swing_*: {e}")))?;
         let height = self.params.geometry.nominal_height() + self.params.height_offset;
         self.gait = Some(Gait::new(self.params.gait, self.params.geometry, height));
         self.rates = RateEstimator::default();

@@ -30,6 +30,8 @@ pub struct GaitParams {
     pub stride: f64,
     /// Height the sole rises above the ground in swing, m.
     pub swing_height: f64,
+    /// Shape of the swing in time.
+    pub swing: SwingProfile,
     /// Support-switching interval with all six feet down, s.
     pub switch_time: f64,
     /// Number of walking cycles; 0 stands still.
@@ -47,6 +49,7 @@ impl Default for GaitParams {
             period: 10.0,
             stride: 0.1,
             swing_height: 0.055,
+            swing: SwingProfile::default(),
             switch_time: 1.0,
             cycles: 4,
             start_time: 0.0,
@@ -200,7 +203,7 @@ impl Gait {
             swing_progress[leg] = s;
             let from = self.foothold(leg, m - 1);
             let to = self.foothold(leg, m);
-            swing_point(&from, &to, s, p.swing_height)
+            p.swing.point(&from, &to, s, p.swing_height)
         });
         GaitState { phase, support_set, swinging, swing_progress, body, feet_world }
     }
@@ -227,41 +230,79 @@ impl Gait {
     }
 }
 
-/// Fractions of a swing: the sole rises during [0, RISE), moves forward during
-/// [TRAVEL_START, TRAVEL_END) and comes down during [1 − RISE, 1). Rising before moving and
-/// moving at full height lets a 55 mm swing clear a 50 mm bump (Sec. 5.2).
-const RISE: f64 = 0.35;
-const TRAVEL_START: f64 = 0.2;
-const TRAVEL_END: f64 = 0.8;
+/// Shape of a swing, as fractions of its duration: the sole rises during [0, `rise`), moves
+/// forward during [`travel_start`, `travel_end`) and comes down during [1 − `descent`, 1).
+/// The defaults travel at full height (a 55 mm swing clears the 50 mm bump of Sec. 5.2) and
+/// finish the travel only just before touch-down, so that a lagging rotating link is still
+/// short of its foothold when the foot lands, the landing error Sec. 5.1 names for Case C.
+/// The choice and its effect on the reproduction: `docs/decisions.md`, "Swing profile".
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SwingProfile {
+    /// Fraction of the swing in which the sole rises (half cosine), 0 < rise.
+    pub rise: f64,
+    /// Fraction of the swing in which the sole comes down (half cosine), 0 < descent and
+    /// rise + descent ≤ 1.
+    pub descent: f64,
+    /// Fraction of the swing at which the horizontal travel starts, 0 ≤ travel_start.
+    pub travel_start: f64,
+    /// Fraction of the swing at which the horizontal travel ends, travel_start < travel_end ≤ 1.
+    pub travel_end: f64,
+}
 
-/// Height profile of a swing, 0 → 1 → 0 over 0 ≤ s < 1: a half cosine up, a plateau, a half
-/// cosine down (zero vertical speed at lift-off and touch-down).
-pub fn lift_profile(s: f64) -> f64 {
-    use std::f64::consts::PI;
-    if s < RISE {
-        0.5 * (1.0 - (PI * s / RISE).cos())
-    } else if s > 1.0 - RISE {
-        0.5 * (1.0 - (PI * (1.0 - s) / RISE).cos())
-    } else {
-        1.0
+impl Default for SwingProfile {
+    fn default() -> Self {
+        Self { rise: 0.35, descent: 0.15, travel_start: 0.2, travel_end: 0.95 }
     }
 }
 
-/// Horizontal progress of a swing, 0 → 1: a cycloid over [TRAVEL_START, TRAVEL_END) with zero
-/// speed at both ends.
-pub fn travel_profile(s: f64) -> f64 {
-    use std::f64::consts::PI;
-    let u = ((s - TRAVEL_START) / (TRAVEL_END - TRAVEL_START)).clamp(0.0, 1.0);
-    u - (2.0 * PI * u).sin() / (2.0 * PI)
-}
+impl SwingProfile {
+    /// Why these fractions do not make a swing, if they do not.
+    pub fn check(&self) -> Result<(), String> {
+        let Self { rise, descent, travel_start, travel_end } = *self;
+        let finite = [rise, descent, travel_start, travel_end].iter().all(|v| v.is_finite());
+        if !finite || rise <= 0.0 || descent <= 0.0 || rise + descent > 1.0 {
+            return Err(format!(
+                "the swing's rise ({rise}) and descent ({descent}) must be positive fractions with a sum of at most 1"
+            ));
+        }
+        if !(0.0 <= travel_start && travel_start < travel_end && travel_end <= 1.0) {
+            return Err(format!(
+                "the swing's travel must satisfy 0 <= travel_start ({travel_start}) < travel_end ({travel_end}) <= 1"
+            ));
+        }
+        Ok(())
+    }
 
-/// A swing from `from` to `to` over 0 ≤ s < 1: [`travel_profile`] in the horizontal plane and
-/// [`lift_profile`] times `height` above the line between the two footholds.
-pub fn swing_point(from: &Vector3<f64>, to: &Vector3<f64>, s: f64, height: f64) -> Vector3<f64> {
-    let blend = travel_profile(s);
-    let mut p = from + (to - from) * blend;
-    p.z = from.z + (to.z - from.z) * blend + height * lift_profile(s);
-    p
+    /// Height profile, 0 → 1 → 0 over 0 ≤ s < 1: a half cosine up, a plateau, a half cosine
+    /// down (zero vertical speed at lift-off and touch-down).
+    pub fn lift(&self, s: f64) -> f64 {
+        use std::f64::consts::PI;
+        if s < self.rise {
+            0.5 * (1.0 - (PI * s / self.rise).cos())
+        } else if s > 1.0 - self.descent {
+            0.5 * (1.0 - (PI * (1.0 - s) / self.descent).cos())
+        } else {
+            1.0
+        }
+    }
+
+    /// Horizontal progress, 0 → 1: a cycloid over [travel_start, travel_end) with zero speed
+    /// at both ends.
+    pub fn travel(&self, s: f64) -> f64 {
+        use std::f64::consts::PI;
+        let u = ((s - self.travel_start) / (self.travel_end - self.travel_start)).clamp(0.0, 1.0);
+        u - (2.0 * PI * u).sin() / (2.0 * PI)
+    }
+
+    /// A swing from `from` to `to` over 0 ≤ s < 1: [`SwingProfile::travel`] in the horizontal
+    /// plane and [`SwingProfile::lift`] times `height` (m) above the line between the two
+    /// footholds.
+    pub fn point(&self, from: &Vector3<f64>, to: &Vector3<f64>, s: f64, height: f64) -> Vector3<f64> {
+        let blend = self.travel(s);
+        let mut p = from + (to - from) * blend;
+        p.z = from.z + (to.z - from.z) * blend + height * self.lift(s);
+        p
+    }
 }
 
 /// Neutral joint angles: front legs at +θ_f, middle 0, rear −θ_f; thighs level, shanks
@@ -336,6 +377,42 @@ mod tests {
             let n = gait.neutral[leg];
             assert!((rel.x - n.x).abs() < 1e-9);
             assert!((rel.y - n.y).abs() < 0.04, "leg {leg} is {} m off neutral", rel.y - n.y);
+        }
+    }
+
+    #[test]
+    fn default_swing_moves_forward_only_above_the_bump() {
+        // Sec. 5.2: a 55 mm swing over a 50 mm bump. Wherever the sole is lower than the
+        // bump, it is within 2 mm of its lift-off point or of its foothold along a 0.15 m
+        // swing (the longest in the body frame is 0.14 m).
+        let sw = SwingProfile::default();
+        let height = GaitParams::default().swing_height;
+        for k in 0..=10_000 {
+            let s = k as f64 / 10_000.0;
+            if height * sw.lift(s) < 0.05 {
+                let progress = sw.travel(s);
+                let off = 0.15 * progress.min(1.0 - progress);
+                assert!(off < 0.002, "s = {s}: {:.1} mm high, {:.2} mm from both ends", 1e3 * height * sw.lift(s), 1e3 * off);
+            }
+        }
+        assert_eq!(sw.travel(1.0), 1.0);
+        assert_eq!(sw.lift(1.0), 0.0);
+    }
+
+    #[test]
+    fn swing_profiles_that_are_no_swing_are_refused() {
+        assert!(SwingProfile::default().check().is_ok());
+        let bad = [
+            SwingProfile { rise: 0.0, ..SwingProfile::default() },
+            SwingProfile { rise: 0.6, descent: 0.5, ..SwingProfile::default() },
+            SwingProfile { descent: f64::NAN, ..SwingProfile::default() },
+            SwingProfile { travel_start: 0.5, travel_end: 0.5, ..SwingProfile::default() },
+            SwingProfile { travel_end: 1.2, ..SwingProfile::default() },
+            SwingProfile { travel_start: -0.1, ..SwingProfile::default() },
+        ];
+        for p in bad {
+            let err = p.check().unwrap_err();
+            assert!(err.contains("swing"), "{p:?}: {err}");
         }
     }
 

@@ -27,6 +27,12 @@ ANGLE_BOUND = 0.02
 POSITION_BOUND = 0.02
 #: ours, for the same sentence: |yaw| error (rad)
 YAW_BOUND = 0.02
+#: ours, for "the body turns rightward": the mean yaw over the last cycle below minus this
+#: (rad; a quarter of YAW_BOUND, more than Cases A and B ever hold on average)
+TURN = 0.005
+#: ours, for "the y-position error increases significantly": mean |e_y| over the last cycle
+#: above this x over the first cycle after the support switch
+Y_GROWTH = 1.5
 #: ours, for "the tracking performance of the y-position is especially improved":
 #: RMS y error of Case B < this x Case C's
 Y_IMPROVEMENT = 0.5
@@ -43,6 +49,7 @@ RUN_LABELS = {
     "even_a": "Case A",
     "even_b": "Case B",
     "even_c": "Case C",
+    "even_c_equal": "posture only, nominal gains",
     "bump_6dof": "bump, 6-DoF",
     "bump_posture": "bump, posture only",
 }
@@ -131,8 +138,20 @@ def _bound(run: str, dof: str, bound: float) -> Callable:
 
 def _yaw_right(run: str) -> Callable:
     def measure(data):
-        yaw = m.final_mean(data[run], "plant.body.yaw")
-        return f"yaw over the last 1 s = {fmt(yaw, 'rad')}", yaw < 0
+        yaw = m.final_mean(data[run], "plant.body.yaw", span=m.CYCLE)
+        return f"mean yaw over the last cycle = {fmt(yaw, 'rad')}", yaw < -TURN
+
+    return measure
+
+
+def _turns_further(run: str, control: str) -> Callable:
+    def measure(data):
+        yaw, base = (m.final_mean(data[r], "plant.body.yaw", span=m.CYCLE) for r in (run, control))
+        return (
+            f"mean yaw over the last cycle: {RUN_LABELS[run]} {fmt(yaw, 'rad')}, {RUN_LABELS[control]} "
+            f"{fmt(base, 'rad')}",
+            yaw - base < -TURN,
+        )
 
     return measure
 
@@ -141,11 +160,11 @@ def _y_grows(run: str) -> Callable:
     def measure(data):
         d = data[run]
         end = float(d["time"][-1])
-        first = m.mean_abs_error(d, "y", m.SETTLE_TIME, m.SETTLE_TIME + 10.0)
-        last = m.mean_abs_error(d, "y", end - 10.0)
+        first = m.mean_abs_error(d, "y", m.SETTLE_TIME, m.SETTLE_TIME + m.CYCLE)
+        last = m.mean_abs_error(d, "y", end - m.CYCLE)
         return (
             f"mean |e_y| {fmt(first, 'm')} (5-15 s) -> {fmt(last, 'm')} (last cycle)",
-            last > first,
+            last > Y_GROWTH * first,
         )
 
     return measure
@@ -220,12 +239,18 @@ def _claims() -> list[Claim]:
             ))
     claims.append(Claim(
         "C.turns_right", "5.1", QUOTE_C_TURNS,
-        "Case C: yaw < 0 at the end (mean of the last 1 s; yaw is positive counter-clockwise)",
+        f"Case C: mean yaw over the last cycle < -{TURN:g} rad (our threshold; yaw is positive counter-clockwise)",
         ("even_c",), _yaw_right("even_c"),
     ))
     claims.append(Claim(
+        "C.turn_from_gains", "5.1", QUOTE_C_TURNS,
+        f"Case C's mean yaw over the last cycle < the control run's (posture only, nominal gains) "
+        f"- {TURN:g} rad: the halved gains of the right legs cause the turn (our threshold)",
+        ("even_c", "even_c_equal"), _turns_further("even_c", "even_c_equal"),
+    ))
+    claims.append(Claim(
         "C.y_grows", "5.1", QUOTE_C_Y_GROWS,
-        "Case C: mean |y error| over the last cycle > over the first cycle after the switch (5-15 s)",
+        f"Case C: mean |y error| over the last cycle > {Y_GROWTH:g} x over the first cycle after the switch (5-15 s; our factor)",
         ("even_c",), _y_grows("even_c"),
     ))
     claims.append(Claim(

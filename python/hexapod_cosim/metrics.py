@@ -28,6 +28,8 @@ DOF_NAMES = tuple(d[0] for d in DOFS)
 DOF_UNITS = {d[0]: d[1] for d in DOFS}
 #: s, statistics start here: after the first support switch
 SETTLE_TIME = 5.0
+#: s, the walking cycle T of the scenarios (gait.period)
+CYCLE = 10.0
 
 
 def measured(data: np.ndarray, dof: str) -> np.ndarray:

@@ -41,14 +41,17 @@ from .errors import ConfigError
 from .runner import Job, Outcome, default_workers, run_jobs
 
 EVEN = ("even_a", "even_b", "even_c")
+#: control runs: not cases of the paper, in the claims and the tables but not in the figures
+CONTROL = ("even_c_equal",)
 BUMP = ("bump_6dof", "bump_posture")
 #: the control.mode each run is meant to have
-EXPECTED_MODE = {"even_a": 3, "even_b": 3, "even_c": 2, "bump_6dof": 3, "bump_posture": 2}
+EXPECTED_MODE = {"even_a": 3, "even_b": 3, "even_c": 2, "even_c_equal": 2, "bump_6dof": 3, "bump_posture": 2}
 MODE_NAMES = {1: "PD only", 2: "posture only", 3: "6-DoF"}
 NICE = {
     "even_a": "Case A (6-DoF, K_p1, K_v1 × {scale:g} on legs II, IV, VI)",
     "even_b": "Case B (6-DoF)",
     "even_c": "Case C (posture only, K_p1, K_v1 × {scale:g} on legs II, IV, VI)",
+    "even_c_equal": "control run for Case C (posture only, nominal gains)",
     "bump_6dof": "6-DoF control",
     "bump_posture": "posture control only",
 }
@@ -442,10 +445,11 @@ def make_report(
     if design is not None and not Path(design).is_file():
         raise ConfigError(f"design JSON not found: {design} (write it with: cargo xtask design > {design})")
     design_path = Path(design) if design is not None else DEFAULT_DESIGN
-    names = list(BUMP) + (list(EVEN) if include_even else [])  # longest runs first
+    even = list(EVEN + CONTROL) if include_even else []
+    names = list(BUMP) + even  # longest runs first
     n_workers = default_workers(len(names)) if workers is None else workers
     outcomes = run_cases(names, out_dir, n_workers, fmus, overrides, reuse, stop, log)
-    ordered = {n: outcomes[n] for n in (list(EVEN) if include_even else []) + list(BUMP)}
+    ordered = {n: outcomes[n] for n in even + list(BUMP)}
     figures = even_figures(out_dir, ordered if include_even else None) + bump_figures(out_dir, ordered)
     metrics = out_dir / "metrics.md"
     metrics.write_text(
