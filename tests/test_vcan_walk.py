@@ -4,8 +4,8 @@ against the direct co-simulation WITHOUT quantisation, on the host.
 The guest suite already shows the walk equals the direct co-simulation with the bus's
 quantisation to 1e-9 (same emulated CPU, so bit for bit). Here the question is how far the
 quantisation itself moves the robot. The DBC's resolutions (1e-4 rad, 1e-4 m, 1 mA, 0.01 N) act
-as sensor and command noise of half an LSB. Measured over these 20 s (2026-12-14): x 1.8 mm,
-y 1.9 mm, yaw 6.8 mrad, pitch 0.48 mrad, roll 0.25 mrad, height 0.09 mm. The bounds are about
+as sensor and command noise of half an LSB. Measured over these 20 s (2026-12-15): x 1.8 mm,
+y 1.7 mm, yaw 6.9 mrad, pitch 0.48 mrad, roll 0.27 mrad, height 0.09 mm. The bounds are about
 twice that, and all at least 20x inside the paper's bands (height +-0.01 m, pitch/roll
 +-0.02 rad); docs/decisions.md, "CAN quantisation".
 """

@@ -4,7 +4,9 @@ It runs the scenarios of the paper's Sec. 5 through the co-simulation master, in
 processes (:mod:`hexapod_cosim.runner`; ``--workers 1`` runs them one after the other):
 
 * always the bump pair of Sec. 5.2: ``bump_6dof`` and ``bump_posture`` (150 s each);
-* with ``--all`` also Cases A, B and C of Sec. 5.1: ``even_a``, ``even_b``, ``even_c`` (40 s).
+* with ``--all`` also Cases A, B and C of Sec. 5.1: ``even_a``, ``even_b``, ``even_c`` (40 s), and
+  the control run ``even_c_equal`` (Case C with the nominal gains; in the claims and the tables,
+  not in the figures).
 
 It writes into the output folder (default ``report/``):
 
