@@ -98,20 +98,26 @@ class LoggedSlave:
         shutil.rmtree(self.unzipdir, ignore_errors=True)
 
 
-@pytest.fixture(params=ROLES)
-def fmu(request):
-    logged = LoggedSlave(request.getfixturevalue(request.param))
+def _instantiated(path):
+    logged = LoggedSlave(path)
     logged.instantiate()
     yield logged
     logged.close()
+
+
+@pytest.fixture(params=ROLES)
+def fmu(request):
+    yield from _instantiated(request.getfixturevalue(request.param))
 
 
 @pytest.fixture
 def plant(plant_fmu):
-    logged = LoggedSlave(plant_fmu)
-    logged.instantiate()
-    yield logged
-    logged.close()
+    yield from _instantiated(plant_fmu)
+
+
+@pytest.fixture
+def controller(controller_fmu):
+    yield from _instantiated(controller_fmu)
 
 
 def _step(fmu):
@@ -160,14 +166,6 @@ def test_plant_step_not_a_multiple_of_physics_step(plant):
     assert float(plant.var("physics.step").start) == pytest.approx(0.001)
     plant.initialize()
     plant.expect_error(plant.slave.doStep, 0.0, 0.0015)
-
-
-@pytest.fixture
-def controller(controller_fmu):
-    logged = LoggedSlave(controller_fmu)
-    logged.instantiate()
-    yield logged
-    logged.close()
 
 
 def test_swing_fraction_outside_0_1_is_refused_when_set(controller):
