@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="HexapodPlant"
-  guid="{9bc0990a-7a7c-8330-8ddb-f27c11143805}"
+  guid="{b84aead9-cce4-8256-8457-f6bb56f80511}"
   description="Six-legged robot of the 6-DoF control paper (24.9 kg, 18 worm-gear joints, G(s) = b/(s(s+a))) simulated in rapier3d, with spring-damper foot contacts and Coulomb friction"
   author="hexapod-fmu developers"
   version="0.1.0"
@@ -32,6 +32,9 @@
     </Unit>
     <Unit name="N">
       <BaseUnit kg="1" m="1" s="-2"/>
+    </Unit>
+    <Unit name="N.m/A">
+      <BaseUnit kg="1" m="2" s="-2" A="-1"/>
     </Unit>
     <Unit name="N.s/m">
       <BaseUnit kg="1" s="-1"/>
@@ -1289,6 +1292,24 @@
       causality="parameter"
       variability="fixed">
       <Real unit="rad" min="-1.0471975511965976" max="1.0471975511965976" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 137 -->
+    <ScalarVariable
+      name="actuator.rotating_load"
+      valueReference="136"
+      description="the ground&apos;s torque slows a rotating link that moves against it (never back-drives it); off: Eq. (1) alone"
+      causality="parameter"
+      variability="fixed">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <!-- index 138 -->
+    <ScalarVariable
+      name="actuator.Kt"
+      valueReference="137"
+      description="motor torque constant for actuator.rotating_load (Table 2&apos;s K_t: 6.92)"
+      causality="parameter"
+      variability="fixed">
+      <Real unit="N.m/A" min="0.0" start="6.92"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -30,7 +30,7 @@ NOT_REPRODUCED = {
     "halving the right legs' rotating PD gains turns our robot slightly left of that",
 }
 
-RUNS = ("bump_6dof", "bump_posture", "even_a", "even_b", "even_c", "even_c_equal")  # longest first
+RUNS = ("bump_6dof", "bump_posture", "even_a", "even_b", "even_c", "even_c_equal", "even_c_loaded", "even_c_equal_loaded")  # longest first
 T_SETTLE = m.SETTLE_TIME  # s, after the first support switch
 
 # Sec. 5.1: "the body height amplitude remains within ±0.01 m, and the pitch and roll angles are
@@ -78,6 +78,9 @@ def stats(runs, name: str, dof: str) -> m.DofStats:
         ("even_c", 2, 0.5, 4, 40.0),
         # ours: the control run for Case C's explanation, Case C with the nominal gains
         ("even_c_equal", 2, 1.0, 4, 40.0),
+        # ours: both again on a plant whose load slows the rotating links
+        ("even_c_loaded", 2, 0.5, 4, 40.0),
+        ("even_c_equal_loaded", 2, 1.0, 4, 40.0),
         # "the total walking cycle is 15 cycles, and the total walking time is 150 s"
         ("bump_6dof", 3, 1.0, 15, 150.0),
         ("bump_posture", 2, 1.0, 15, 150.0),
@@ -91,6 +94,8 @@ def test_scenario_is_the_papers(name, mode, scale, cycles, stop):
     # Sec. 5: "the influence of the interference was increased to K_t = 1 Nm/A"
     assert c["posture.Kt"] == 1.0
     assert c["gait.cycles"] == cycles and s.stop == stop
+    # the loaded-rotating-link plant only where the name says so
+    assert p.get("actuator.rotating_load", False) is name.endswith("_loaded")
     bump = name.startswith("bump")
     assert p["terrain.bump.enabled"] is bump
     if bump:
@@ -157,17 +162,31 @@ def test_case_c_turns_right(runs):
     assert yaw_end < -0.005, f"Case C: mean yaw over the last cycle = {yaw_end:+.4g} rad, expected < -0.005 (a right turn)"
 
 
+def _turn_against_control(runs, run: str, control: str) -> tuple[float, float]:
+    return tuple(m.final_mean(data(runs, r), "plant.body.yaw", span=m.CYCLE) for r in (run, control))
+
+
 @pytest.mark.xfail(strict=True, reason=NOT_REPRODUCED["case_c_turn_from_gains"])
 def test_case_c_turn_comes_from_the_right_legs(runs):
     # "However, the body turns rightward because the tracking performance of the rotating links
     # in the three right legs of the robot declines in comparison with that of the three left
     # legs."  -> ours: against the control run (posture only, nominal gains on every leg), Case
     # C's mean yaw over the last cycle is further right by more than 0.005 rad
-    yaw_c = m.final_mean(data(runs, "even_c"), "plant.body.yaw", span=m.CYCLE)
-    yaw_equal = m.final_mean(data(runs, "even_c_equal"), "plant.body.yaw", span=m.CYCLE)
+    yaw_c, yaw_equal = _turn_against_control(runs, "even_c", "even_c_equal")
     assert yaw_c - yaw_equal < -0.005, (
         f"mean yaw over the last cycle: Case C {yaw_c:+.4g} rad, nominal gains {yaw_equal:+.4g} rad: "
         "the halved gains do not turn the robot further right"
+    )
+
+
+def test_case_c_turn_comes_from_the_right_legs_when_the_load_slows_them(runs):
+    # The same sentence, on a plant whose rotating links the ground's torque slows
+    # (actuator.rotating_load, actuator.Kt = 1 N m/A as the motor constant of Sec. 5; not the
+    # default plant): there the halved gains do turn the robot right.
+    yaw_c, yaw_equal = _turn_against_control(runs, "even_c_loaded", "even_c_equal_loaded")
+    assert yaw_c - yaw_equal < -0.005, (
+        f"mean yaw over the last cycle, loaded rotating links: Case C {yaw_c:+.4g} rad, nominal gains "
+        f"{yaw_equal:+.4g} rad"
     )
 
 

@@ -142,6 +142,8 @@ GOOD = {  # data sets that meet every claim
     "even_c": synthetic({"y": lambda t: -0.0005 * t - 0.001, "yaw": lambda t: -0.0005 * t,
                          "height": noise(0.001)}),
     "even_c_equal": synthetic({"y": lambda t: -0.0005 * t - 0.001, "height": noise(0.001)}),
+    "even_c_loaded": synthetic({"yaw": lambda t: -0.0005 * t}),
+    "even_c_equal_loaded": synthetic({"height": noise(0.001)}),
     "bump_6dof": synthetic({"height": noise(0.01), "pitch": noise(0.02), "x": noise(0.005)}, 150.0),
     "bump_posture": synthetic({"height": noise(0.012), "pitch": noise(0.018), "x": noise(0.03),
                                "y": lambda t: -0.001 * t, "yaw": lambda t: -0.002 * t}, 150.0),
@@ -228,7 +230,7 @@ def _outcomes(names, failed=()):
             out[name] = Outcome(name, name, error="controller (HexapodController): mode 3 refused")
             continue
         mode = rp.EXPECTED_MODE[name]
-        scale = 0.5 if name in ("even_a", "even_c") else 1.0
+        scale = 0.5 if name in ("even_a", "even_c", "even_c_loaded") else 1.0
         out[name] = Outcome(name, name, ok=True, data=GOOD[name], wall_time=1.0, stop_time=float(GOOD[name]["time"][-1]),
                             parameters={"controller": {"control.mode": mode, "pd.case_a_scale": scale, "posture.Kt": 1.0},
                                         "plant": {"terrain.bump.enabled": name.startswith("bump")}},

@@ -36,6 +36,14 @@ impl JointActuator {
     }
 }
 
+/// The current equivalent to a load torque `torque` (N m, in the joint's positive direction)
+/// on a joint turning at `rate` (rad/s), with the motor's torque constant `kt` (N m/A). A
+/// self-locking worm gear is never back-driven: a load slows the joint when it opposes the
+/// motion and does nothing otherwise.
+pub fn load_current(torque: f64, rate: f64, kt: f64) -> f64 {
+    if torque * rate < 0.0 { torque / kt } else { 0.0 }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -53,6 +61,16 @@ mod tests {
         let t = 0.5;
         let exact = act.b * i / act.a * (t - (1.0 - (-act.a * t).exp()) / act.a);
         assert!((j.angle - exact).abs() < 1e-12, "{} vs {exact}", j.angle);
+    }
+
+    #[test]
+    fn a_load_only_ever_slows_a_joint() {
+        // opposing the motion: the equivalent of torque / K_t
+        assert_eq!(load_current(-2.0, 0.1, 4.0), -0.5);
+        assert_eq!(load_current(3.0, -0.2, 6.0), 0.5);
+        // along the motion, or on a joint at rest: the worm gear is not back-driven
+        assert_eq!(load_current(2.0, 0.1, 4.0), 0.0);
+        assert_eq!(load_current(2.0, 0.0, 4.0), 0.0);
     }
 
     #[test]

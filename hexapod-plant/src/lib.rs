@@ -27,6 +27,11 @@ pub struct PlantParams {
     pub bump: Bump,
     pub geometry: Geometry,
     pub initial: InitialPose,
+    /// Whether the load slows the rotating links (off: the joints follow Eq. (1) alone).
+    pub rotating_load: bool,
+    /// Motor torque constant that turns a load torque into an equivalent current, N m/A
+    /// (Table 2's K_t of the thigh drive; the paper gives none for the rotating links).
+    pub motor_kt: f64,
 }
 
 impl Default for PlantParams {
@@ -38,6 +43,8 @@ impl Default for PlantParams {
             bump: Bump { height: 0.05, start_y: 0.425, length: 0.7, width: 2.0 },
             geometry: Geometry::default(),
             initial: InitialPose { x: 0.0, y: 0.0, yaw: 0.0, angles: neutral_angles(&GaitParams::default()) },
+            rotating_load: false,
+            motor_kt: 6.92,
         }
     }
 }
@@ -109,11 +116,16 @@ impl Plant {
         let Some(world) = self.world.as_mut() else { return };
         let h = self.params.step;
         for _ in 0..n {
+            let load = if self.params.rotating_load { world.rotating_load_torques() } else { [0.0; LEGS] };
             let mut targets = [[(0.0, 0.0); JOINTS]; LEGS];
             for leg in 0..LEGS {
                 for j in 0..JOINTS {
                     let a = &mut self.actuators[leg][j];
-                    a.advance(&ACTUATORS[j], self.current[leg][j], h, JOINT_LIMITS[j]);
+                    let mut current = self.current[leg][j];
+                    if j == 0 {
+                        current += actuator::load_current(load[leg], a.rate, self.params.motor_kt);
+                    }
+                    a.advance(&ACTUATORS[j], current, h, JOINT_LIMITS[j]);
                     targets[leg][j] = (a.angle, a.rate);
                 }
             }
@@ -363,6 +375,23 @@ impl Model for Plant {
                 });
             }
         }
+        // Appended at the end, so the value references of the earlier variables stay as they were.
+        t.boolean("actuator.rotating_load", |m: &Plant| m.params.rotating_load)
+            .parameter()
+            .description("the ground's torque slows a rotating link that moves against it (never back-drives it); off: Eq. (1) alone")
+            .set_boolean(|m, v| {
+                m.params.rotating_load = v;
+                Ok(())
+            });
+        t.real("actuator.Kt", |m: &Plant| m.params.motor_kt)
+            .parameter()
+            .unit("N.m/A")
+            .min(0.0)
+            .description("motor torque constant for actuator.rotating_load (Table 2's K_t: 6.92)")
+            .set_real(|m, v| {
+                m.params.motor_kt = positive("actuator.Kt", v)?;
+                Ok(())
+            });
         t
     }
 

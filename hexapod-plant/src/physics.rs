@@ -2,8 +2,8 @@
 //! joined by revolute joints, and a penalty contact model of the feet.
 //!
 //! Joints: the angle of each revolute joint is driven to the state of its actuator
-//! (Eq. 1, [`crate::actuator`]) by a stiff position motor, which is what a self-locking worm
-//! gear does: the load never back-drives it.
+//! (Eq. 1, [`crate::actuator`]) kinematically (the multibody never changes their velocities),
+//! which is what a self-locking worm gear does: the load never back-drives it.
 //!
 //! Contacts: four points under each sole, each a spring (k, N/m) and damper (c, N s/m)
 //! along the surface normal and Coulomb friction μ, as in Sec. 2. An explicit penalty force
@@ -73,6 +73,9 @@ struct ContactPoint {
     depth: f64,
     /// Unit direction of the last friction force in the tangent basis.
     friction_dir: [f64; 2],
+    /// Force of the ground on the shank at this point in the last step (normal and friction),
+    /// world frame, N.
+    push: Vector3<f64>,
 }
 
 /// The rapier world of the robot.
@@ -251,7 +254,7 @@ impl World {
                 let mut joint = GenericJointBuilder::new(JointAxesMask::empty()).contacts_enabled(false).build();
                 joint.set_enabled(false);
                 let handle = joints.insert(ground, shank, joint, true);
-                ContactPoint { joint: handle, local, force: 0.0, depth: 0.0, friction_dir: [0.0; 2] }
+                ContactPoint { joint: handle, local, force: 0.0, depth: 0.0, friction_dir: [0.0; 2], push: Vector3::zeros() }
             }));
         }
         let multibody_handle = joint_handles[0][0].expect("the leg joints form one multibody");
@@ -409,11 +412,16 @@ impl World {
                 let fy = joint.data.motors[1].impulse;
                 // The motor pulls body 2 towards the surface point, so a push is negative.
                 let fz = -joint.data.motors[2].impulse / dt;
+                // The same holds on every axis of the contact frame (frame 1, on the ground).
+                let frame = nq(&joint.data.local_frame1.rotation);
+                let push = frame * Vector3::new(-fx / dt, -fy / dt, fz);
                 let cp = &mut self.contacts[leg][k];
+                cp.push = Vector3::zeros();
                 match self.terrain.penetration(&p) {
                     Some(pen) if enabled => {
                         cp.depth = pen.depth;
                         cp.force = fz.max(0.0);
+                        cp.push = push;
                         let f = (fx * fx + fy * fy).sqrt();
                         cp.friction_dir = if f > 1e-9 * dt { [fx / f, fy / f] } else { [0.0; 2] };
                     }
@@ -474,6 +482,24 @@ impl World {
             }
         }
         (q, rates)
+    }
+
+    /// Torque of the ground's contact forces about each leg's rotating axis in the last step,
+    /// N m, positive in the joint's positive direction: the load on the rotating link.
+    pub fn rotating_load_torques(&self) -> [f64; LEGS] {
+        let body_rotation = nq(self.bodies[self.body].rotation());
+        std::array::from_fn(|leg| {
+            let origin = nv(self.bodies[self.links[leg][0]].translation());
+            let axis = body_rotation * joint_axes(leg)[0].into_inner();
+            self.contacts[leg]
+                .iter()
+                .filter(|c| c.push != Vector3::zeros())
+                .map(|c| {
+                    let (p, _) = self.point_state(leg, &c.local);
+                    (p - origin).cross(&c.push).dot(&axis)
+                })
+                .sum()
+        })
     }
 
     /// Normal force on a foot (N), the sum over its points.

@@ -50,6 +50,8 @@ RUN_LABELS = {
     "even_b": "Case B",
     "even_c": "Case C",
     "even_c_equal": "posture only, nominal gains",
+    "even_c_loaded": "Case C, loaded rotating links",
+    "even_c_equal_loaded": "posture only, nominal gains, loaded rotating links",
     "bump_6dof": "bump, 6-DoF",
     "bump_posture": "bump, posture only",
 }
@@ -247,6 +249,13 @@ def _claims() -> list[Claim]:
         f"Case C's mean yaw over the last cycle < the control run's (posture only, nominal gains) "
         f"- {TURN:g} rad: the halved gains of the right legs cause the turn (our threshold)",
         ("even_c", "even_c_equal"), _turns_further("even_c", "even_c_equal"),
+    ))
+    claims.append(Claim(
+        "C.turn_from_gains.loaded", "5.1", QUOTE_C_TURNS,
+        f"The same on a plant whose load slows the rotating links (actuator.rotating_load, "
+        f"actuator.Kt = 1 N m/A; not the default plant): Case C's mean yaw over the last cycle < "
+        f"its control run's - {TURN:g} rad",
+        ("even_c_loaded", "even_c_equal_loaded"), _turns_further("even_c_loaded", "even_c_equal_loaded"),
     ))
     claims.append(Claim(
         "C.y_grows", "5.1", QUOTE_C_Y_GROWS,

@@ -5,8 +5,9 @@ processes (:mod:`hexapod_cosim.runner`; ``--workers 1`` runs them one after the 
 
 * always the bump pair of Sec. 5.2: ``bump_6dof`` and ``bump_posture`` (150 s each);
 * with ``--all`` also Cases A, B and C of Sec. 5.1: ``even_a``, ``even_b``, ``even_c`` (40 s), and
-  the control run ``even_c_equal`` (Case C with the nominal gains; in the claims and the tables,
-  not in the figures).
+  the control run ``even_c_equal`` (Case C with the nominal gains), and both again on a plant
+  whose load slows the rotating links (``even_c_loaded``, ``even_c_equal_loaded``); these
+  control runs are in the claims and the tables, not in the figures.
 
 It writes into the output folder (default ``report/``):
 
@@ -44,16 +45,18 @@ from .runner import Job, Outcome, default_workers, run_jobs
 
 EVEN = ("even_a", "even_b", "even_c")
 #: control runs: not cases of the paper, in the claims and the tables but not in the figures
-CONTROL = ("even_c_equal",)
+CONTROL = ("even_c_equal", "even_c_loaded", "even_c_equal_loaded")
 BUMP = ("bump_6dof", "bump_posture")
 #: the control.mode each run is meant to have
-EXPECTED_MODE = {"even_a": 3, "even_b": 3, "even_c": 2, "even_c_equal": 2, "bump_6dof": 3, "bump_posture": 2}
+EXPECTED_MODE = {"even_a": 3, "even_b": 3, "even_c": 2, "even_c_equal": 2, "even_c_loaded": 2, "even_c_equal_loaded": 2, "bump_6dof": 3, "bump_posture": 2}
 MODE_NAMES = {1: "PD only", 2: "posture only", 3: "6-DoF"}
 NICE = {
     "even_a": "Case A (6-DoF, K_p1, K_v1 × {scale:g} on legs II, IV, VI)",
     "even_b": "Case B (6-DoF)",
     "even_c": "Case C (posture only, K_p1, K_v1 × {scale:g} on legs II, IV, VI)",
     "even_c_equal": "control run for Case C (posture only, nominal gains)",
+    "even_c_loaded": "Case C on a plant with loaded rotating links",
+    "even_c_equal_loaded": "control run for Case C on a plant with loaded rotating links",
     "bump_6dof": "6-DoF control",
     "bump_posture": "posture control only",
 }
