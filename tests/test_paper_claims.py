@@ -1,10 +1,12 @@
 """The paper's Sec. 5 claims, asserted on full co-simulations of the scenarios in scenarios/.
 
-Runs (module-scoped, all six at once on two worker processes, hexapod_cosim.runner):
+Runs (module-scoped, all eight at once on two worker processes, hexapod_cosim.runner):
 
 * Sec. 5.1, even terrain, 4 cycles (40 s), K_t = 1 N m/A: ``even_a`` (Case A: 6-DoF, K_p1/K_v1
   of legs II, IV, VI halved), ``even_b`` (Case B: 6-DoF), ``even_c`` (Case C: posture only,
-  gains as in Case A), and the control run ``even_c_equal`` (Case C with the nominal gains, ours);
+  gains as in Case A), and the control run ``even_c_equal`` (Case C with the nominal gains, ours),
+  both also on a plant whose load slows the rotating links (``even_c_loaded``,
+  ``even_c_equal_loaded``);
 * Sec. 5.2, a 50 mm bump, 15 cycles (150 s): ``bump_6dof`` and ``bump_posture``.
 
 Errors are measured - reference (plant ``body.*`` - controller ``ref.*``) after the first support
