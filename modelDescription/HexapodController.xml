@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="HexapodController"
-  guid="{3f6f8e29-2068-885c-8997-9e28e44a3bcf}"
+  guid="{f96ef298-60da-839b-99cb-1e0326ca52e4}"
   description="Controller of the six-legged robot: tripod gait (Sec. 3), PD joint control (Eq. 22); posture and walking-directional LQI (Sec. 4) in later modes"
   author="hexapod-fmu developers"
   version="0.1.0"
@@ -1493,6 +1493,15 @@
       causality="parameter"
       variability="fixed">
       <Real unit="1" start="0.95"/>
+    </ScalarVariable>
+    <!-- index 158 -->
+    <ScalarVariable
+      name="gait.first_swing"
+      valueReference="157"
+      description="support set that swings first: 1 = legs I, IV, V; 2 = legs II, III, VI (Fig. 5)"
+      causality="parameter"
+      variability="fixed">
+      <Integer min="1" max="2" start="2"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

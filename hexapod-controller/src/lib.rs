@@ -624,6 +624,18 @@ impl Model for Controller {
         for (name, desc, field) in swing {
             real_param(&mut t, name, "1", desc, field, fraction);
         }
+        t.integer("gait.first_swing", |m: &Controller| m.params.gait.first_swing as i32 + 1)
+            .parameter()
+            .min(1.0)
+            .max(2.0)
+            .description("support set that swings first: 1 = legs I, IV, V; 2 = legs II, III, VI (Fig. 5)")
+            .set_integer(|m, v| {
+                m.params.gait.first_swing = match v {
+                    1 | 2 => v as usize - 1,
+                    _ => return Err(ModelError::error(format!("gait.first_swing must be 1 or 2, got {v}"))),
+                };
+                Ok(())
+            });
         t
     }
 

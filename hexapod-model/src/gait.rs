@@ -41,6 +41,8 @@ pub struct GaitParams {
     /// Neutral rotating angle of the front legs (I, II), rad; the rear legs (V, VI) use its
     /// negative and the middle legs 0.
     pub neutral_front_angle: f64,
+    /// The support set that swings first (0 = A, 1 = B); the other carries the body first.
+    pub first_swing: usize,
 }
 
 impl Default for GaitParams {
@@ -54,6 +56,7 @@ impl Default for GaitParams {
             cycles: 4,
             start_time: 0.0,
             neutral_front_angle: 15f64.to_radians(),
+            first_swing: 1,
         }
     }
 }
@@ -149,9 +152,9 @@ impl Gait {
         BodyPose { y: self.speed() * walking, z: self.body_height, ..BodyPose::default() }
     }
 
-    /// Start time of swing number m (0-based) of tripod `set`. Tripod B swings first.
+    /// Start time of swing number m (0-based) of tripod `set`; `first_swing` swings first.
     fn swing_start(&self, set: usize, m: u32) -> f64 {
-        let k = 2 * m + if set == 1 { 0 } else { 1 };
+        let k = 2 * m + if set == self.params.first_swing { 0 } else { 1 };
         self.params.start_time + k as f64 * self.half()
     }
 
@@ -181,7 +184,8 @@ impl Gait {
         let since_start = t - p.start_time;
         let walking = p.cycles > 0 && since_start >= 0.0 && t < self.walk_end();
         let phase = if walking { (since_start / p.period).fract() } else { 0.0 };
-        let support_set = if walking { ((since_start / self.half()) as u64 % 2) as usize } else { 0 };
+        let first_support = 1 - p.first_swing;
+        let support_set = if walking { ((since_start / self.half()) as usize + first_support) % 2 } else { first_support };
         let mut swinging = [false; LEGS];
         let mut swing_progress = [0.0; LEGS];
         let feet_world = std::array::from_fn(|leg| {
@@ -364,6 +368,22 @@ mod tests {
                 }
             }
             prev = st;
+        }
+    }
+
+    #[test]
+    fn either_tripod_can_swing_first() {
+        for first in 0..2 {
+            let g = Geometry::default();
+            let gait = Gait::new(GaitParams { first_swing: first, ..GaitParams::default() }, g, g.nominal_height());
+            let st = gait.state(1.0);
+            assert_eq!(st.support_set, 1 - first);
+            for leg in 0..LEGS {
+                assert_eq!(st.swinging[leg], tripod_of(leg) == first, "first swing {first}, leg {leg}");
+            }
+            let later = gait.state(6.0);
+            assert_eq!(later.support_set, first);
+            assert!((gait.state(45.0).body.y - 0.4).abs() < 1e-12);
         }
     }
 
