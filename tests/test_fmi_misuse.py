@@ -174,6 +174,13 @@ def test_swing_fraction_outside_0_1_is_refused_when_set(controller):
     assert controller.slave.getReal([controller.vr("gait.swing_travel_end")]) == [0.95]  # unchanged
 
 
+def test_first_swing_other_than_1_or_2_is_refused(controller):
+    vr = controller.vr("gait.first_swing")
+    new = controller.expect_error(controller.slave.setInteger, [vr], [3])
+    assert any("'gait.first_swing' is outside [1, 2]" in msg for _, _, msg in new), new
+    assert controller.slave.getInteger([vr]) == [2]  # unchanged
+
+
 def test_swing_profile_that_is_no_swing_is_refused_at_initialization(controller):
     controller.slave.setupExperiment(startTime=0.0)
     controller.slave.setReal([controller.vr("gait.swing_travel_start")], [0.6])
