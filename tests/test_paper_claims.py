@@ -28,11 +28,14 @@ from hexapod_cosim.runner import Job, run_jobs
 #: and are expected to fail (strict: one that starts passing fails the suite, so this list and the
 #: docs get updated).
 NOT_REPRODUCED = {
-    "case_c_turn_from_gains": "posture-only walking turns right by about 0.01 rad with the nominal gains too; "
-    "halving the right legs' rotating PD gains turns our robot slightly left of that",
+    "case_c_turn_from_gains": "posture-only walking turns right by about 0.01 rad with the nominal gains too "
+    "(a start-up transient that follows the tripod order); halving the right legs' rotating PD gains turns our "
+    "robot slightly left of that. On a plant whose load slows the rotating links they do turn it right (below)",
 }
 
-RUNS = ("bump_6dof", "bump_posture", "even_a", "even_b", "even_c", "even_c_equal", "even_c_loaded", "even_c_equal_loaded")  # longest first
+RUNS = (  # longest first
+    "bump_6dof", "bump_posture", "even_a", "even_b", "even_c", "even_c_equal", "even_c_loaded", "even_c_equal_loaded",
+)
 T_SETTLE = m.SETTLE_TIME  # s, after the first support switch
 
 # Sec. 5.1: "the body height amplitude remains within ±0.01 m, and the pitch and roll angles are

@@ -91,7 +91,7 @@ def build_parser() -> argparse.ArgumentParser:
         "parallel, then write each run's CSV, the figures fig14..fig22 and metrics.md.",
     )
     report.add_argument("--all", dest="include_even", action="store_true",
-                        help="also run the even-terrain Cases A, B, C (Figs. 14-19) and Case C's control run")
+                        help="also run the even-terrain Cases A, B, C (Figs. 14-19) and Case C's control runs")
     report.add_argument("--out", type=Path, default=Path("report"), help="output folder (default report/)")
     report.add_argument("--design", type=Path,
                         help="design JSON of `cargo xtask design` (default report/design.json, if present)")
