@@ -117,9 +117,7 @@ impl Drop for InProcessBus {
 /// A SocketCAN interface (raw socket with CAN FD frames enabled, so it carries both kinds).
 pub struct SocketCanBus {
     socket: Arc<socketcan::CanFdSocket>,
-    rx: Receiver<io::Result<Received>>,
-    stop: Arc<AtomicBool>,
-    reader: Option<JoinHandle<()>>,
+    reader: ReaderThread<io::Result<Received>>,
     name: String,
 }
 
@@ -132,16 +130,11 @@ impl SocketCanBus {
         // the reader thread wakes up this often to see whether it should stop
         socket.set_read_timeout(Duration::from_millis(100))?;
         let socket = Arc::new(socket);
-        let (tx, rx) = mpsc::channel();
-        let stop = Arc::new(AtomicBool::new(false));
         let reader = {
             let socket = Arc::clone(&socket);
-            let stop = Arc::clone(&stop);
-            std::thread::Builder::new()
-                .name(format!("can-rx-{iface}"))
-                .spawn(move || read_loop(&socket, &tx, &stop))?
+            ReaderThread::spawn(format!("can-rx-{iface}"), move |tx, stop| read_loop(&socket, &tx, stop))?
         };
-        Ok(SocketCanBus { socket, rx, stop, reader: Some(reader), name: iface.to_owned() })
+        Ok(SocketCanBus { socket, reader, name: iface.to_owned() })
     }
 }
 
@@ -204,7 +197,7 @@ impl Bus for SocketCanBus {
     }
 
     fn recv(&mut self, timeout: Option<Duration>) -> io::Result<Option<Received>> {
-        match from_reader(&self.rx, timeout, &self.name)? {
+        match self.reader.recv(timeout, &self.name)? {
             Some(Err(e)) => Err(io::Error::new(e.kind(), format!("reading {} failed: {e}", self.name))),
             Some(Ok(r)) => Ok(Some(r)),
             None => Ok(None),
@@ -216,26 +209,48 @@ impl Bus for SocketCanBus {
     }
 }
 
-impl Drop for SocketCanBus {
-    fn drop(&mut self) {
-        self.stop.store(true, Ordering::Relaxed);
-        if let Some(h) = self.reader.take() {
-            let _ = h.join();
+/// A backend's reader thread: it queues what it reads until it is told to stop, which dropping
+/// this does (the thread checks the flag after each read timeout).
+pub(crate) struct ReaderThread<T> {
+    rx: Receiver<T>,
+    stop: Arc<AtomicBool>,
+    thread: Option<JoinHandle<()>>,
+}
+
+impl<T: Send + 'static> ReaderThread<T> {
+    /// Start `read(tx, stop)` on a thread called `name`.
+    pub(crate) fn spawn(
+        name: String,
+        read: impl FnOnce(Sender<T>, &AtomicBool) + Send + 'static,
+    ) -> io::Result<ReaderThread<T>> {
+        let (tx, rx) = mpsc::channel();
+        let stop = Arc::new(AtomicBool::new(false));
+        let flag = Arc::clone(&stop);
+        let thread = std::thread::Builder::new().name(name).spawn(move || read(tx, &flag))?;
+        Ok(ReaderThread { rx, stop, thread: Some(thread) })
+    }
+
+    /// The next item the thread queued, waiting at most `timeout` (`None`: forever); `Ok(None)`
+    /// when the time ran out, an error naming the bus `name` when the thread has stopped.
+    pub(crate) fn recv(&self, timeout: Option<Duration>, name: &str) -> io::Result<Option<T>> {
+        let item = match timeout {
+            None => self.rx.recv().map_err(|_| RecvTimeoutError::Disconnected),
+            Some(t) => self.rx.recv_timeout(t),
+        };
+        match item {
+            Ok(x) => Ok(Some(x)),
+            Err(RecvTimeoutError::Timeout) => Ok(None),
+            Err(RecvTimeoutError::Disconnected) => Err(io::Error::other(format!("the reader of {name} stopped"))),
         }
     }
 }
 
-/// The next item a backend's reader thread queued, waiting at most `timeout` (`None`: forever);
-/// `Ok(None)` when the time ran out, an error naming the bus when the reader has stopped.
-pub(crate) fn from_reader<T>(rx: &Receiver<T>, timeout: Option<Duration>, name: &str) -> io::Result<Option<T>> {
-    let item = match timeout {
-        None => rx.recv().map_err(|_| RecvTimeoutError::Disconnected),
-        Some(t) => rx.recv_timeout(t),
-    };
-    match item {
-        Ok(x) => Ok(Some(x)),
-        Err(RecvTimeoutError::Timeout) => Ok(None),
-        Err(RecvTimeoutError::Disconnected) => Err(io::Error::other(format!("the reader of {name} stopped"))),
+impl<T> Drop for ReaderThread<T> {
+    fn drop(&mut self) {
+        self.stop.store(true, Ordering::Relaxed);
+        if let Some(h) = self.thread.take() {
+            let _ = h.join();
+        }
     }
 }
 

@@ -11,12 +11,10 @@
 use std::io;
 use std::net::{Ipv4Addr, SocketAddr, SocketAddrV4, UdpSocket};
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::mpsc::{self, Receiver, Sender};
-use std::sync::Arc;
-use std::thread::JoinHandle;
+use std::sync::mpsc::Sender;
 use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 
-use crate::bus::{Bus, Frame, Received};
+use crate::bus::{Bus, Frame, ReaderThread, Received};
 
 /// python-can's default IPv4 group and port.
 pub const DEFAULT_GROUP: Ipv4Addr = Ipv4Addr::new(239, 74, 163, 2);
@@ -180,9 +178,7 @@ pub fn unpack(datagram: &[u8]) -> Option<Frame> {
 pub struct UdpMulticastBus {
     send: UdpSocket,
     dest: SocketAddrV4,
-    rx: Receiver<Received>,
-    stop: Arc<AtomicBool>,
-    reader: Option<JoinHandle<()>>,
+    reader: ReaderThread<Received>,
     name: String,
 }
 
@@ -207,16 +203,9 @@ impl UdpMulticastBus {
         send.set_multicast_loop_v4(true).map_err(ctx)?;
         send.set_multicast_ttl_v4(1).map_err(ctx)?;
         let own_port = send.local_addr().map_err(ctx)?.port();
-        let (tx, rx) = mpsc::channel();
-        let stop = Arc::new(AtomicBool::new(false));
-        let reader = {
-            let stop = Arc::clone(&stop);
-            std::thread::Builder::new()
-                .name("can-rx-udp".into())
-                .spawn(move || udp_read_loop(&recv, own_port, &tx, &stop))
-                .map_err(ctx)?
-        };
-        Ok(UdpMulticastBus { send, dest: SocketAddrV4::new(group, port), rx, stop, reader: Some(reader), name })
+        let reader = ReaderThread::spawn("can-rx-udp".into(), move |tx, stop| udp_read_loop(&recv, own_port, &tx, stop))
+            .map_err(ctx)?;
+        Ok(UdpMulticastBus { send, dest: SocketAddrV4::new(group, port), reader, name })
     }
 }
 
@@ -250,20 +239,11 @@ impl Bus for UdpMulticastBus {
     }
 
     fn recv(&mut self, timeout: Option<Duration>) -> io::Result<Option<Received>> {
-        crate::bus::from_reader(&self.rx, timeout, &self.name)
+        self.reader.recv(timeout, &self.name)
     }
 
     fn name(&self) -> &str {
         &self.name
-    }
-}
-
-impl Drop for UdpMulticastBus {
-    fn drop(&mut self) {
-        self.stop.store(true, Ordering::Relaxed);
-        if let Some(h) = self.reader.take() {
-            let _ = h.join();
-        }
     }
 }
 
