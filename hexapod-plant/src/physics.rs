@@ -74,7 +74,7 @@ struct ContactPoint {
     /// Unit direction of the last friction force in the tangent basis.
     friction_dir: [f64; 2],
     /// Force of the ground on the shank at this point in the last step (normal and friction),
-    /// world frame, N.
+    /// in the contact frame (x, y tangential, z along the normal), N; zero when not in contact.
     push: Vector3<f64>,
 }
 
@@ -413,8 +413,7 @@ impl World {
                 // The motor pulls body 2 towards the surface point, so a push is negative.
                 let fz = -joint.data.motors[2].impulse / dt;
                 // The same holds on every axis of the contact frame (frame 1, on the ground).
-                let frame = nq(&joint.data.local_frame1.rotation);
-                let push = frame * Vector3::new(-fx / dt, -fy / dt, fz);
+                let push = Vector3::new(-fx / dt, -fy / dt, fz);
                 let cp = &mut self.contacts[leg][k];
                 cp.push = Vector3::zeros();
                 match self.terrain.penetration(&p) {
@@ -494,9 +493,11 @@ impl World {
             self.contacts[leg]
                 .iter()
                 .filter(|c| c.push != Vector3::zeros())
-                .map(|c| {
+                .filter_map(|c| {
+                    let joint = self.joints.get(c.joint)?;
+                    let push = nq(&joint.data.local_frame1.rotation) * c.push;
                     let (p, _) = self.point_state(leg, &c.local);
-                    (p - origin).cross(&c.push).dot(&axis)
+                    Some((p - origin).cross(&push).dot(&axis))
                 })
                 .sum()
         })
