@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="HexapodPlant"
-  guid="{b84aead9-cce4-8256-8457-f6bb56f80511}"
+  guid="{7e783b34-7b1f-8504-b1a5-d2e313f893ad}"
   description="Six-legged robot of the 6-DoF control paper (24.9 kg, 18 worm-gear joints, G(s) = b/(s(s+a))) simulated in rapier3d, with spring-damper foot contacts and Coulomb friction"
   author="hexapod-fmu developers"
   version="0.1.0"
@@ -1310,6 +1310,15 @@
       causality="parameter"
       variability="fixed">
       <Real unit="N.m/A" min="0.0" start="6.92"/>
+    </ScalarVariable>
+    <!-- index 139 -->
+    <ScalarVariable
+      name="physics.engine"
+      valueReference="138"
+      description="physics engine: 1 = reduced floating-base engine (default), 2 = rapier3d multibody (the reference)"
+      causality="parameter"
+      variability="fixed">
+      <Integer min="1" max="2" start="1"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -1,11 +1,14 @@
-//! HexapodPlant: the paper's six-legged robot (Sec. 2, Table 1) in rapier3d, as an FMI model.
+//! HexapodPlant: the paper's six-legged robot (Sec. 2, Table 1) as an FMI model.
 //!
 //! Inputs are the 18 motor currents; outputs are what the robot's sensors (and a test bench)
 //! can measure. The physics runs on a fixed internal step; a communication step must be a
-//! whole multiple of it.
+//! whole multiple of it. Two engines move the robot ([`engine`]): the reduced floating-base
+//! engine ([`reduced`], the default) and rapier3d's multibody ([`rapier`], the reference).
 
 pub mod actuator;
-pub mod physics;
+pub mod engine;
+pub mod rapier;
+pub mod reduced;
 pub mod terrain;
 
 use fmi2_export::{DefaultExperiment, Lens, lens, Environment, Log, Model, ModelError, ModelInfo, ModelResult, VariableTable};
@@ -14,14 +17,58 @@ use hexapod_model::params::{ACTUATORS, Geometry, JOINT_LIMITS, JOINT_NAMES, JOIN
 use nalgebra::Vector3;
 
 use actuator::JointActuator;
-use physics::{ContactParams, InitialPose, World};
+pub use engine::{ContactParams, Engine, InitialPose};
 use terrain::{Bump, Terrain};
+
+/// Which engine moves the robot (`physics.engine`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EngineKind {
+    /// The reduced floating-base engine ([`reduced::Reduced`]).
+    Reduced = 1,
+    /// rapier3d's multibody ([`rapier::World`]).
+    Rapier = 2,
+}
+
+impl EngineKind {
+    pub fn from_code(code: i32) -> Option<Self> {
+        match code {
+            1 => Some(Self::Reduced),
+            2 => Some(Self::Rapier),
+            _ => None,
+        }
+    }
+}
+
+/// The engine of a built plant.
+#[derive(Clone)]
+pub enum Physics {
+    Reduced(reduced::Reduced),
+    Rapier(Box<rapier::World>),
+}
+
+impl Physics {
+    pub fn engine(&self) -> &dyn Engine {
+        match self {
+            Physics::Reduced(w) => w,
+            Physics::Rapier(w) => w.as_ref(),
+        }
+    }
+
+    fn engine_mut(&mut self) -> &mut dyn Engine {
+        match self {
+            Physics::Reduced(w) => w,
+            Physics::Rapier(w) => w.as_mut(),
+        }
+    }
+}
 
 /// Parameters of the plant (all SI).
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlantParams {
     /// Internal physics step, s.
     pub step: f64,
+    /// The engine.
+    pub engine: EngineKind,
     pub contact: ContactParams,
     pub bump_enabled: bool,
     pub bump: Bump,
@@ -38,6 +85,7 @@ impl Default for PlantParams {
     fn default() -> Self {
         Self {
             step: 1e-3,
+            engine: EngineKind::Reduced,
             contact: ContactParams::default(),
             bump_enabled: false,
             bump: Bump { height: 0.05, start_y: 0.425, length: 0.7, width: 2.0 },
@@ -79,7 +127,7 @@ pub struct Plant {
     /// Motor currents, A.
     pub current: [[f64; JOINTS]; LEGS],
     actuators: [[JointActuator; JOINTS]; LEGS],
-    world: Option<World>,
+    world: Option<Physics>,
     pub out: PlantOutputs,
 }
 
@@ -98,7 +146,12 @@ impl Plant {
     fn build(&mut self) {
         let p = &self.params;
         let terrain = Terrain { bump: p.bump_enabled.then_some(p.bump) };
-        self.world = Some(World::new(&p.geometry, &p.initial, p.contact, terrain, p.step));
+        self.world = Some(match p.engine {
+            EngineKind::Reduced => Physics::Reduced(reduced::Reduced::new(&p.geometry, &p.initial, p.contact, terrain, p.step)),
+            EngineKind::Rapier => {
+                Physics::Rapier(Box::new(rapier::World::new(&p.geometry, &p.initial, p.contact, terrain, p.step)))
+            }
+        });
         for leg in 0..LEGS {
             for j in 0..JOINTS {
                 self.actuators[leg][j] = JointActuator { angle: p.initial.angles[leg][j], rate: 0.0 };
@@ -107,13 +160,19 @@ impl Plant {
         self.refresh_outputs();
     }
 
-    pub fn world(&self) -> Option<&World> {
+    /// The engine, once built.
+    pub fn world(&self) -> Option<&dyn Engine> {
+        self.world.as_ref().map(Physics::engine)
+    }
+
+    /// The engine's concrete type, once built.
+    pub fn physics(&self) -> Option<&Physics> {
         self.world.as_ref()
     }
 
     /// Advances by `n` physics steps.
     pub fn advance(&mut self, n: usize) {
-        let Some(world) = self.world.as_mut() else { return };
+        let Some(world) = self.world.as_mut().map(Physics::engine_mut) else { return };
         let h = self.params.step;
         for _ in 0..n {
             let load = if self.params.rotating_load { world.rotating_load_torques() } else { [0.0; LEGS] };
@@ -135,7 +194,7 @@ impl Plant {
     }
 
     fn refresh_outputs(&mut self) {
-        let Some(w) = self.world.as_ref() else { return };
+        let Some(w) = self.world.as_ref().map(Physics::engine) else { return };
         let o = &mut self.out;
         (o.angle, o.rate) = w.joint_states();
         for leg in 0..LEGS {
@@ -390,6 +449,17 @@ impl Model for Plant {
             .description("motor torque constant for actuator.rotating_load (Table 2's K_t: 6.92)")
             .set_real(|m, v| {
                 m.params.motor_kt = positive("actuator.Kt", v)?;
+                Ok(())
+            });
+        t.integer("physics.engine", |m: &Plant| m.params.engine as i32)
+            .parameter()
+            .min(1.0)
+            .max(2.0)
+            .description("physics engine: 1 = reduced floating-base engine (default), 2 = rapier3d multibody (the reference)")
+            .set_integer(|m, v| {
+                m.params.engine = EngineKind::from_code(v).ok_or_else(|| {
+                    ModelError::error(format!("physics.engine must be 1 (reduced) or 2 (rapier), got {v}"))
+                })?;
                 Ok(())
             });
         t

@@ -7,7 +7,7 @@ use std::time::{Duration, Instant};
 use fmi2_export::{Environment, Log, Model};
 use hexapod_controller::Controller;
 use hexapod_model::params::{JOINTS, LEGS};
-use hexapod_plant::Plant;
+use hexapod_plant::{EngineKind, Plant};
 
 const STEP: f64 = 0.01;
 
@@ -37,12 +37,13 @@ struct Figures {
     controller_steps: Vec<Duration>,
 }
 
-fn cosimulate(cycles: i32, seconds: f64) -> Result<Figures, String> {
+fn cosimulate(engine: EngineKind, cycles: i32, seconds: f64) -> Result<Figures, String> {
     let env = Environment::default();
     let mut log = Log::default();
     let mut plant = Plant::new(&env).map_err(|e| e.to_string())?;
     let mut controller = Controller::new(&env).map_err(|e| e.to_string())?;
     controller.params.gait.cycles = cycles as u32;
+    plant.params.engine = engine;
     plant.initialize(0.0, &mut log).map_err(|e| e.to_string())?;
     controller.initialize(0.0, &mut log).map_err(|e| e.to_string())?;
     let n = (seconds / STEP).round() as usize;
@@ -66,8 +67,13 @@ pub fn run() -> Result<(), String> {
         println!("note: a debug build; run `cargo xtask bench` (a release build) for real figures");
     }
     println!("physics step 1 ms, communication step {STEP} s, one core");
-    for (label, cycles, seconds) in [("standing", 0, 10.0), ("walking (PD, 4 cycles)", 4, 40.0)] {
-        let mut f = cosimulate(cycles, seconds)?;
+    for (engine, label, cycles, seconds) in [
+        (EngineKind::Reduced, "reduced: standing", 0, 10.0),
+        (EngineKind::Reduced, "reduced: walking (PD)", 4, 40.0),
+        (EngineKind::Rapier, "rapier: standing", 0, 10.0),
+        (EngineKind::Rapier, "rapier: walking (PD)", 4, 40.0),
+    ] {
+        let mut f = cosimulate(engine, cycles, seconds)?;
         let rtf = f.simulated / f.plant.as_secs_f64();
         f.controller_steps.sort();
         let median = f.controller_steps[f.controller_steps.len() / 2];

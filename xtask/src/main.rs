@@ -8,6 +8,7 @@ use std::process::{Command, ExitCode};
 
 mod bench;
 mod design;
+mod robot;
 
 use clap::{Parser, Subcommand};
 use fmi2_export::model_description;
@@ -37,6 +38,9 @@ enum Task {
         #[arg(long)]
         params: Option<PathBuf>,
     },
+    /// Print the robot (bodies, joints, sole points, contact, initial state) as JSON: the one
+    /// description other engines (the benchmark's MuJoCo model) are built from.
+    Robot,
     /// Print speed figures: plant real-time factor standing and walking, controller step time
     /// (run with --release for meaningful numbers).
     Bench,
@@ -64,6 +68,7 @@ fn main() -> ExitCode {
         Task::Fmus { out } => build_fmus(&root().join(out)),
         Task::CheckModelDescriptions => check_model_descriptions(),
         Task::Bench => bench::run(),
+        Task::Robot => robot::run(),
         Task::Design { params } => design::run(params.as_deref()),
     };
     match result {

@@ -14,37 +14,16 @@
 //! tangential axes carry velocity motors with target 0 whose force is capped at μ F_n, in
 //! the direction of the previous step's friction force: stick below the cap, slip at it.
 
-use hexapod_model::kinematics::{joint_axes, link_poses, zero_points};
-use rapier3d_f64::dynamics::MultibodyJointHandle;
+use hexapod_model::bodies::{self, POINTS, sole_points};
+use hexapod_model::kinematics::joint_axes;
 use hexapod_model::params::{self, Geometry, JOINTS, LEGS};
 use nalgebra::{Isometry3, Rotation3, UnitQuaternion, Vector3};
+use rapier3d_f64::dynamics::MultibodyJointHandle;
 use rapier3d_f64::math::{Pose, Rotation as GRot, Vector as GVec};
 use rapier3d_f64::prelude::*;
 
+use crate::engine::{ContactParams, Engine, InitialPose, JointTargets, PointContact};
 use crate::terrain::Terrain;
-
-/// Contact points per sole.
-pub const POINTS: usize = 4;
-
-/// Parameters of the contact model (Sec. 2).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ContactParams {
-    /// Normal stiffness per point, N/m.
-    pub stiffness: f64,
-    /// Normal damping per point, N s/m.
-    pub damping: f64,
-    /// Coulomb friction coefficient.
-    pub friction: f64,
-    /// Tangential damping of the sticking contact, N s/m: a sticking point creeps at
-    /// (friction force) / this.
-    pub stick_damping: f64,
-}
-
-impl Default for ContactParams {
-    fn default() -> Self {
-        Self { stiffness: 1e5, damping: 1e4, friction: 0.35, stick_damping: 1e6 }
-    }
-}
 
 pub(crate) fn gv(v: &Vector3<f64>) -> GVec {
     GVec::new(v.x, v.y, v.z)
@@ -99,6 +78,8 @@ pub struct World {
     multibody_handle: MultibodyJointHandle,
     axes: [Vector3<f64>; LEGS],
     contacts: Vec<[ContactPoint; POINTS]>,
+    /// What the engine reports of each point after a step.
+    points: [[PointContact; POINTS]; LEGS],
     pub contact: ContactParams,
     pub terrain: Terrain,
 }
@@ -125,6 +106,7 @@ impl Clone for World {
             multibody_handle: self.multibody_handle,
             axes: self.axes,
             contacts: self.contacts.clone(),
+            points: self.points,
             contact: self.contact,
             terrain: self.terrain,
         }
@@ -135,28 +117,6 @@ impl Clone for World {
 /// Solver substeps per physics step and PGS sweeps per substep.
 pub const SUBSTEPS: usize = 1;
 pub const PGS_ITERATIONS: usize = 16;
-
-/// Principal inertia of a slender link of mass m along `dir` with length l, about its centre,
-/// with a 2 cm radius.
-fn rod_inertia(m: f64, l: f64, dir: &Vector3<f64>) -> Vector3<f64> {
-    let r = 0.02;
-    let across = m * (3.0 * r * r + l * l) / 12.0;
-    let along = 0.5 * m * r * r;
-    Vector3::new(
-        if dir.x.abs() > 0.5 { along } else { across },
-        if dir.y.abs() > 0.5 { along } else { across },
-        if dir.z.abs() > 0.5 { along } else { across },
-    )
-}
-
-/// Robot pose at the start.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct InitialPose {
-    pub x: f64,
-    pub y: f64,
-    pub yaw: f64,
-    pub angles: [[f64; JOINTS]; LEGS],
-}
 
 impl World {
     /// Builds the robot standing on the terrain at `pose`, its body lowered so that the
@@ -180,31 +140,20 @@ impl World {
         let mut joints = ImpulseJointSet::new();
         let ground = bodies.insert(RigidBodyBuilder::fixed());
 
-        // Lowest contact point below the body at the initial angles.
-        let mut lowest = f64::INFINITY;
-        for leg in 0..LEGS {
-            let poses = link_poses(leg, g, &pose.angles[leg]);
-            for p in sole_points(leg, g) {
-                lowest = lowest.min((poses[2] * nalgebra::Point3::from(p)).z);
-            }
-        }
+        // The body lowered so that the springs carry the weight at the initial angles.
         let n_points = (LEGS * POINTS) as f64;
         let sink = params::TOTAL_MASS * params::GRAVITY / (n_points * contact.stiffness);
         let body_pose = Isometry3::from_parts(
-            Vector3::new(pose.x, pose.y, -lowest - sink).into(),
+            Vector3::new(pose.x, pose.y, -bodies::lowest_point(g, &pose.angles) - sink).into(),
             UnitQuaternion::from_axis_angle(&Vector3::z_axis(), pose.yaw),
         );
 
-        let body_inertia = Vector3::new(params::I_PITCH, params::I_ROLL, params::I_PITCH + params::I_ROLL);
+        let mass = bodies::body();
         let body = bodies.insert(
             RigidBodyBuilder::dynamic()
                 .pose(gpose(&body_pose))
                 .can_sleep(false)
-                .additional_mass_properties(MassProperties::new(
-                    GVec::ZERO,
-                    params::body_link_mass(),
-                    gv(&body_inertia),
-                )),
+                .additional_mass_properties(MassProperties::new(gv(&mass.com), mass.mass, gv(&mass.inertia))),
         );
 
         let mut links = [[body; JOINTS]; LEGS];
@@ -213,31 +162,22 @@ impl World {
         let mut contacts = Vec::with_capacity(LEGS);
         let mut axes = [Vector3::zeros(); LEGS];
         for leg in 0..LEGS {
-            let (points, sole) = zero_points(leg, g);
-            let leg_axes = joint_axes(leg);
-            axes[leg] = leg_axes[1].into_inner();
-            let ends = [points[1], points[2], sole];
+            let specs = bodies::leg_links(leg, g);
+            axes[leg] = joint_axes(leg)[1].into_inner();
             let mut parent = body;
             let mut parent_origin = Vector3::zeros();
-            for j in 0..JOINTS {
-                let span = ends[j] - points[j];
-                let com = 0.5 * span;
-                let m = params::LINK_MASSES[j];
+            for (j, spec) in specs.iter().enumerate() {
+                let mp = spec.mass;
                 // Built at the zero configuration; the initial angles are applied below.
-                let zero_pose = body_pose * Isometry3::from(nalgebra::Translation3::from(points[j]));
+                let zero_pose = body_pose * Isometry3::from(nalgebra::Translation3::from(spec.joint));
                 let handle = bodies.insert(
                     RigidBodyBuilder::dynamic()
                         .pose(gpose(&zero_pose))
                         .can_sleep(false)
-                        .additional_mass_properties(MassProperties::new(
-                            gv(&com),
-                            m,
-                            gv(&rod_inertia(m, span.norm(), &span.normalize())),
-                        )),
+                        .additional_mass_properties(MassProperties::new(gv(&mp.com), mp.mass, gv(&mp.inertia))),
                 );
-                let axis = leg_axes[j].into_inner();
-                let joint = RevoluteJointBuilder::new(gv(&axis))
-                    .local_anchor1(gv(&(points[j] - parent_origin)))
+                let joint = RevoluteJointBuilder::new(gv(&spec.axis))
+                    .local_anchor1(gv(&(spec.joint - parent_origin)))
                     .local_anchor2(GVec::ZERO)
                     .contacts_enabled(false);
                 // Kinematic: the engine never changes the joint's velocity, the worm gear
@@ -245,10 +185,10 @@ impl World {
                 joint_handles[leg][j] = multibody.insert_kinematic(parent, handle, joint, true);
                 links[leg][j] = handle;
                 parent = handle;
-                parent_origin = points[j];
+                parent_origin = spec.joint;
             }
             let shank = links[leg][2];
-            let knee = points[2];
+            let knee = specs[2].joint;
             contacts.push(std::array::from_fn(|k| {
                 let local = sole_points(leg, g)[k] - knee;
                 let mut joint = GenericJointBuilder::new(JointAxesMask::empty()).contacts_enabled(false).build();
@@ -297,9 +237,28 @@ impl World {
             multibody_handle,
             axes,
             contacts,
+            points: [[PointContact::default(); POINTS]; LEGS],
             contact,
             terrain,
         }
+    }
+
+    /// Joint angles (rad): the multibody's generalized coordinates.
+    fn joint_coordinates(&self) -> [[f64; JOINTS]; LEGS] {
+        let mut q = [[0.0; JOINTS]; LEGS];
+        if let Some((mb, _)) = self.multibody.get(self.multibody_handle) {
+            for link in mb.links().skip(1) {
+                for leg in 0..LEGS {
+                    for j in 0..JOINTS {
+                        if link.assembly_id() == self.dofs[leg][j] {
+                            // A revolute joint's free coordinate is its angular x.
+                            q[leg][j] = link.joint().coords()[3];
+                        }
+                    }
+                }
+            }
+        }
+        q
     }
 
     /// The physics step, s.
@@ -309,7 +268,7 @@ impl World {
 
     /// One physics step; the joints are driven to `targets` (angle rad, rate rad/s) by the
     /// end of it.
-    pub fn step(&mut self, targets: &[[(f64, f64); JOINTS]; LEGS]) {
+    fn advance(&mut self, targets: &JointTargets) {
         let h = self.integration.dt;
         let current = self.joint_coordinates();
         if let Some((mb, _)) = self.multibody.get_mut(self.multibody_handle) {
@@ -414,6 +373,7 @@ impl World {
                 let fz = -joint.data.motors[2].impulse / dt;
                 // The same holds on every axis of the contact frame (frame 1, on the ground).
                 let push = Vector3::new(-fx / dt, -fy / dt, fz);
+                let frame = nq(&joint.data.local_frame1.rotation);
                 let cp = &mut self.contacts[leg][k];
                 cp.push = Vector3::zeros();
                 match self.terrain.penetration(&p) {
@@ -434,42 +394,33 @@ impl World {
                         cp.friction_dir = [0.0; 2];
                     }
                 }
+                self.points[leg][k] =
+                    PointContact { position: p, force: frame * cp.push, normal_force: cp.force, depth: cp.depth };
             }
         }
     }
 
+}
+
+impl Engine for World {
+    fn step(&mut self, targets: &JointTargets) {
+        self.advance(targets);
+    }
+
     /// Body pose: CoG position (m) and rotation body → world.
-    pub fn body_pose(&self) -> (Vector3<f64>, Rotation3<f64>) {
+    fn body_pose(&self) -> (Vector3<f64>, Rotation3<f64>) {
         let rb = &self.bodies[self.body];
         (nv(rb.translation()), nq(rb.rotation()).to_rotation_matrix())
     }
 
     /// Body linear velocity (m/s) and angular velocity (rad/s), world frame.
-    pub fn body_velocity(&self) -> (Vector3<f64>, Vector3<f64>) {
+    fn body_velocity(&self) -> (Vector3<f64>, Vector3<f64>) {
         let rb = &self.bodies[self.body];
         (nv(rb.linvel()), nv(rb.angvel()))
     }
 
-    /// Joint angles (rad): the multibody's generalized coordinates.
-    fn joint_coordinates(&self) -> [[f64; JOINTS]; LEGS] {
-        let mut q = [[0.0; JOINTS]; LEGS];
-        if let Some((mb, _)) = self.multibody.get(self.multibody_handle) {
-            for link in mb.links().skip(1) {
-                for leg in 0..LEGS {
-                    for j in 0..JOINTS {
-                        if link.assembly_id() == self.dofs[leg][j] {
-                            // A revolute joint's free coordinate is its angular x.
-                            q[leg][j] = link.joint().coords()[3];
-                        }
-                    }
-                }
-            }
-        }
-        q
-    }
-
     /// Measured joint angles (rad) and rates (rad/s) of all legs, as the encoders see them.
-    pub fn joint_states(&self) -> ([[f64; JOINTS]; LEGS], [[f64; JOINTS]; LEGS]) {
+    fn joint_states(&self) -> ([[f64; JOINTS]; LEGS], [[f64; JOINTS]; LEGS]) {
         let q = self.joint_coordinates();
         let mut rates = [[0.0; JOINTS]; LEGS];
         if let Some((mb, _)) = self.multibody.get(self.multibody_handle) {
@@ -483,55 +434,32 @@ impl World {
         (q, rates)
     }
 
-    /// Torque of the ground's contact forces about each leg's rotating axis in the last step,
-    /// N m, positive in the joint's positive direction: the load on the rotating link.
-    pub fn rotating_load_torques(&self) -> [f64; LEGS] {
+    fn rotating_load_torques(&self) -> [f64; LEGS] {
         let body_rotation = nq(self.bodies[self.body].rotation());
         std::array::from_fn(|leg| {
             let origin = nv(self.bodies[self.links[leg][0]].translation());
             let axis = body_rotation * joint_axes(leg)[0].into_inner();
-            self.contacts[leg]
-                .iter()
-                .filter(|c| c.push != Vector3::zeros())
-                .filter_map(|c| {
-                    let joint = self.joints.get(c.joint)?;
-                    let push = nq(&joint.data.local_frame1.rotation) * c.push;
-                    let (p, _) = self.point_state(leg, &c.local);
-                    Some((p - origin).cross(&push).dot(&axis))
-                })
-                .sum()
+            self.points[leg].iter().map(|c| (c.position - origin).cross(&c.force).dot(&axis)).sum()
         })
     }
 
-    /// Normal force on a foot (N), the sum over its points.
-    pub fn foot_force(&self, leg: usize) -> f64 {
-        self.contacts[leg].iter().map(|c| c.force).sum()
+    fn contacts(&self, leg: usize) -> &[PointContact; POINTS] {
+        &self.points[leg]
     }
 
-    /// Deepest penetration of a foot's points, m (0 when none is below the surface).
-    pub fn foot_penetration(&self, leg: usize) -> f64 {
-        self.contacts[leg].iter().map(|c| c.depth).fold(0.0, f64::max)
+    fn terrain(&self) -> &Terrain {
+        &self.terrain
     }
 
     /// Sole centre (world, m) and its velocity (m/s).
-    pub fn sole(&self, leg: usize) -> (Vector3<f64>, Vector3<f64>) {
+    fn sole(&self, leg: usize) -> (Vector3<f64>, Vector3<f64>) {
         let centre = self.contacts[leg].iter().map(|c| c.local).sum::<Vector3<f64>>() / POINTS as f64;
         self.point_state(leg, &centre)
     }
 
-    /// Tangential speed of a foot in contact, m/s (0 when the foot is in the air).
-    pub fn slip_speed(&self, leg: usize) -> f64 {
-        if self.foot_force(leg) <= 0.0 {
-            return 0.0;
-        }
-        let (p, v) = self.sole(leg);
-        let n = self.terrain.penetration(&p).map(|p| p.normal).unwrap_or_else(Vector3::z);
-        (v - n * v.dot(&n)).norm()
-    }
-
     /// Whole-robot mass (kg) and inertia about the CoG in the body frame (kg m²) at the
     /// current configuration, from the links' mass properties (valid after the first step).
-    pub fn total_inertia(&self) -> (f64, nalgebra::Matrix3<f64>) {
+    fn total_inertia(&self) -> (f64, nalgebra::Matrix3<f64>) {
         let (_, rot) = self.body_pose();
         let handles: Vec<_> = std::iter::once(self.body).chain(self.links.iter().flatten().copied()).collect();
         let parts: Vec<_> = handles
@@ -555,13 +483,6 @@ impl World {
         }
         (mass, rot.matrix().transpose() * inertia * rot.matrix())
     }
-}
-
-/// The four contact points of a sole in the body frame at the zero configuration.
-pub fn sole_points(leg: usize, g: &Geometry) -> [Vector3<f64>; POINTS] {
-    let (_, sole) = zero_points(leg, g);
-    let h = g.sole_half;
-    [(-h, -h), (h, -h), (h, h), (-h, h)].map(|(dx, dy)| sole + Vector3::new(dx, dy, 0.0))
 }
 
 /// An orthonormal frame whose z axis is `n`; x and y span the tangent plane (x along world x
