@@ -12,8 +12,9 @@ support switch (t >= 5 s, :data:`hexapod_cosim.metrics.SETTLE_TIME`).
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -44,6 +45,20 @@ SAME_FLOOR = {"m": 0.0005, "rad": 0.0005}
 ALIKE_FACTOR = 2.0
 #: or closer than this (m for height, rad for angles)
 ALIKE_FLOOR = {"m": 0.001, "rad": 0.001}
+
+#: Sec. 2: "the maximum slip velocity in the x and y directions is 0.002 m/s" (m/s)
+SLIP_SPEED = 0.002
+#: Sec. 2: "approximately 0.01 m of slippage occurs in the 5-s support phase" (m); ours: the
+#: median phase within a factor SLIP_FACTOR of it
+SLIP_PER_PHASE = 0.01
+SLIP_FACTOR = 2.0
+#: ours, for "land firmly … switching length … to stabilize the posture": six soles loaded for
+#: more than this fraction of a switching interval, on average
+SIX_LOADED = 0.5
+#: ours, for "when the position of the CoG of the body is the same as that of the bump": the
+#: height reference steps within this time (s) of the measured CoG crossing the edge (5 mm of
+#: travel at 1 cm/s, below which the CoG's sway makes "the same position" ambiguous)
+SWITCH_LAG = 0.5
 
 RUN_LABELS = {
     "even_a": "Case A",
@@ -97,6 +112,26 @@ QUOTE_BUMP_6DOF_TRACKS = (
 )
 
 
+QUOTE_LAND_FIRMLY = (
+    "An interval of 1 s, when the three support legs switch to the swinging phase after the three "
+    "swinging legs land firmly on the ground, is set as the switching length of the support legs to "
+    "stabilize the posture."
+)
+QUOTE_STATIC_STABILITY = (
+    "From these figures, it can be seen that static stability is maintained because the body CoG "
+    "projection to the walking surface is certain to remain within the polygon created by the support legs."
+)
+QUOTE_SLIP = (
+    "In the simulation, the maximum slip velocity in the x and y directions is 0.002 m/s, and "
+    "approximately 0.01 m of slippage occurs in the 5-s support phase."
+)
+QUOTE_HEIGHT_SWITCH = (
+    "In this study, in order to verify the effectiveness of the control method, the reference value of "
+    "the body height is automatically changed when the position of the CoG of the body is the same as "
+    "that of the bump."
+)
+
+
 def fmt(value: float, unit: str) -> str:
     """A value with 3 significant digits and its unit."""
     return f"{value:.3g} {unit}"
@@ -112,7 +147,8 @@ class Claim:
         quote: the sentence of the paper.
         criterion: what we check, with the threshold.
         runs: the runs it needs.
-        measure: data by run name -> (measured value as text, met?).
+        measure: data by run name -> (measured value as text, met?, the value compared with
+            the threshold: a max error, a mean yaw, a ratio).
     """
 
     key: str
@@ -120,7 +156,7 @@ class Claim:
     quote: str
     criterion: str
     runs: tuple[str, ...]
-    measure: Callable[[Mapping[str, np.ndarray]], tuple[str, bool]]
+    measure: Callable[[Mapping[str, np.ndarray]], tuple[str, bool, float]]
 
 
 @dataclass(frozen=True)
@@ -128,12 +164,37 @@ class Verdict:
     claim: Claim
     measured: str
     status: str  # "met", "not met", or "not evaluated: ..."
+    value: float | None = None
+
+
+@dataclass(frozen=True)
+class EnsembleVerdict:
+    """A claim judged over an ensemble (:mod:`hexapod_cosim.ensemble`).
+
+    Attributes:
+        claim: the claim.
+        n, n_met: members evaluated, members in which it holds.
+        spread: median and 5-95 % range of the compared value.
+        status: "met", "fragile", "not met" (:func:`hexapod_cosim.ensemble.status`).
+        nominal: the verdict of the first member (Jacobi, unperturbed), for its text.
+    """
+
+    claim: Claim
+    n: int
+    n_met: int
+    spread: Any
+    status: str
+    nominal: Verdict
+
+    @property
+    def fraction(self) -> float:
+        return self.n_met / self.n if self.n else float("nan")
 
 
 def _bound(run: str, dof: str, bound: float) -> Callable:
     def measure(data):
         s = m.dof_stats(data[run], dof)
-        return f"max |e| = {fmt(s.max_abs, s.unit)}", s.max_abs <= bound
+        return f"max |e| = {fmt(s.max_abs, s.unit)}", s.max_abs <= bound, s.max_abs
 
     return measure
 
@@ -141,7 +202,7 @@ def _bound(run: str, dof: str, bound: float) -> Callable:
 def _yaw_right(run: str) -> Callable:
     def measure(data):
         yaw = m.final_mean(data[run], "plant.body.yaw", span=m.CYCLE)
-        return f"mean yaw over the last cycle = {fmt(yaw, 'rad')}", yaw < -TURN
+        return f"mean yaw over the last cycle = {fmt(yaw, 'rad')}", yaw < -TURN, yaw
 
     return measure
 
@@ -153,6 +214,7 @@ def _turns_further(run: str, control: str) -> Callable:
             f"mean yaw over the last cycle: {RUN_LABELS[run]} {fmt(yaw, 'rad')}, {RUN_LABELS[control]} "
             f"{fmt(base, 'rad')}",
             yaw - base < -TURN,
+            yaw - base,
         )
 
     return measure
@@ -167,6 +229,7 @@ def _y_grows(run: str) -> Callable:
         return (
             f"mean |e_y| {fmt(first, 'm')} (5-15 s) -> {fmt(last, 'm')} (last cycle)",
             last > Y_GROWTH * first,
+            last / first if first > 0 else float("inf"),
         )
 
     return measure
@@ -180,6 +243,7 @@ def _ratio_below(run: str, base: str, dof: str, factor: float) -> Callable:
             f"RMS {RUN_LABELS[run]} {fmt(a, m.DOF_UNITS[dof])}, {RUN_LABELS[base]} "
             f"{fmt(b, m.DOF_UNITS[dof])}: ratio {ratio:.2f}",
             a < factor * b,
+            ratio,
         )
 
     return measure
@@ -194,6 +258,7 @@ def _same(run: str, base: str, dof: str) -> Callable:
         return (
             f"RMS {RUN_LABELS[run]} {fmt(a, unit)}, {RUN_LABELS[base]} {fmt(b, unit)}: ratio {ratio:.2f}",
             a <= max(SAME_FACTOR * b, SAME_FLOOR[unit]),
+            ratio,
         )
 
     return measure
@@ -206,7 +271,7 @@ def _alike(run: str, other: str, dof: str) -> Callable:
         a, b = m.dof_stats(data[run], dof).rms, m.dof_stats(data[other], dof).rms
         lo, hi = min(a, b), max(a, b)
         ok = hi <= ALIKE_FACTOR * lo or hi - lo <= ALIKE_FLOOR[unit]
-        return f"RMS 6-DoF {fmt(a, unit)}, posture only {fmt(b, unit)}", ok
+        return f"RMS 6-DoF {fmt(a, unit)}, posture only {fmt(b, unit)}", ok, hi / lo if lo > 0 else float("inf")
 
     return measure
 
@@ -216,7 +281,78 @@ def _larger(run: str, other: str, dof: str) -> Callable:
 
     def measure(data):
         a, b = m.dof_stats(data[run], dof).max_abs, m.dof_stats(data[other], dof).max_abs
-        return f"max |e| posture only {fmt(a, unit)}, 6-DoF {fmt(b, unit)}", a > b
+        return f"max |e| posture only {fmt(a, unit)}, 6-DoF {fmt(b, unit)}", a > b, a / b if b > 0 else float("inf")
+
+    return measure
+
+
+def _touchdown(run: str) -> Callable:
+    def measure(data):
+        d = m.touchdown_delays(data[run])
+        late = float(d.max()) if d.size else float("nan")
+        return (
+            f"{d.size} swings: landing {np.median(d):+.2f} s after the swing phase (median), latest {late:+.2f} s",
+            bool(d.size) and late < m.SWITCH_INTERVAL,
+            late,
+        )
+
+    return measure
+
+
+def _six_loaded(run: str) -> Callable:
+    def measure(data):
+        f = m.six_feet_loaded_fraction(data[run])
+        mean = float(f.mean()) if f.size else float("nan")
+        return f"{f.size} intervals: six soles loaded {mean:.0%} of the time (mean)", bool(f.size) and mean > SIX_LOADED, mean
+
+    return measure
+
+
+def _stable(run: str) -> Callable:
+    def measure(data):
+        margin = m.stability_margins(data[run])
+        worst = float(margin.min())
+        return (
+            f"least margin {fmt(worst, 'm')}; outside the polygon {np.mean(margin < 0):.1%} of the time",
+            worst >= 0.0,
+            worst,
+        )
+
+    return measure
+
+
+def _slip_speed(run: str) -> Callable:
+    def measure(data):
+        v = m.loaded_slip_speeds(data[run])
+        peak = float(v.max())
+        return f"max {fmt(peak, 'm/s')}, 99th percentile {fmt(float(np.percentile(v, 99)), 'm/s')}", peak <= SLIP_SPEED, peak
+
+    return measure
+
+
+def _slip_per_phase(run: str) -> Callable:
+    def measure(data):
+        s = m.slip_per_support_phase(data[run])
+        med = float(np.median(s))
+        ok = SLIP_PER_PHASE / SLIP_FACTOR <= med <= SLIP_PER_PHASE * SLIP_FACTOR
+        return f"{s.size} phases: median {fmt(med, 'm')}, max {fmt(float(s.max()), 'm')}", ok, med
+
+    return measure
+
+
+def _bump_edges() -> tuple[float, float]:
+    from .scenario import load_scenario
+
+    p = load_scenario("bump_6dof").parameters["plant"]
+    return float(p["terrain.bump.start_y"]), float(p["terrain.bump.length"])
+
+
+def _height_switch(run: str) -> Callable:
+    def measure(data):
+        lags = m.height_switch_lags(data[run], *_bump_edges())
+        worst = max((abs(x) for x in lags), default=float("nan"))
+        text = ", ".join(f"{k} {x:+.2f} s" for k, x in zip(("up", "down"), lags))
+        return f"reference step after the CoG crossed the edge: {text}", bool(np.isfinite(worst)) and worst <= SWITCH_LAG, worst
 
     return measure
 
@@ -267,6 +403,46 @@ def _claims() -> list[Claim]:
         f"RMS y error, t >= 5 s: Case B < {Y_IMPROVEMENT:g} x Case C (our factor)",
         ("even_b", "even_c"), _ratio_below("even_b", "even_c", "y", Y_IMPROVEMENT),
     ))
+    for run in ("even_b", "bump_6dof", "bump_posture"):
+        section = "5.1" if run.startswith("even") else "5.2"
+        claims.append(Claim(
+            f"gait.lands_firmly.{run}", section, QUOTE_LAND_FIRMLY,
+            f"{RUN_LABELS[run]}, swings ending at t >= 5 s: every sole carries >= {m.LANDED_FORCE:g} N (our "
+            f"'firmly': the touchdown force) less than {m.SWITCH_INTERVAL:g} s after its swing phase ends (the "
+            "paper's switching interval)",
+            (run,), _touchdown(run),
+        ))
+        claims.append(Claim(
+            f"gait.six_loaded.{run}", section, QUOTE_LAND_FIRMLY,
+            f"{RUN_LABELS[run]}: all six soles carry >= {m.LANDED_FORCE:g} N for more than {SIX_LOADED:.0%} of the "
+            "switching intervals, on average (ours: the interval is a six-leg stance)",
+            (run,), _six_loaded(run),
+        ))
+        claims.append(Claim(
+            f"gait.static_stability.{run}", section, QUOTE_STATIC_STABILITY,
+            f"{RUN_LABELS[run]}, t >= 5 s: the body CoG's ground projection never leaves the convex polygon of the "
+            f"soles carrying >= {m.LOADED_FORCE:.3g} N (1 % of the weight; the paper: 'certain to remain within')",
+            (run,), _stable(run),
+        ))
+    claims.append(Claim(
+        "slip.speed", "2", QUOTE_SLIP,
+        f"Case B, t >= 5 s: slip speed of the soles carrying >= {m.LOADED_FORCE:.3g} N <= {SLIP_SPEED:g} m/s "
+        "(the paper's maximum)",
+        ("even_b",), _slip_speed("even_b"),
+    ))
+    claims.append(Claim(
+        "slip.per_phase", "2", QUOTE_SLIP,
+        f"Case B: the median support phase (from the contact, >= 2 s) slips within a factor {SLIP_FACTOR:g} of "
+        f"{SLIP_PER_PHASE:g} m (ours: 'approximately')",
+        ("even_b",), _slip_per_phase("even_b"),
+    ))
+    for run in ("bump_6dof", "bump_posture"):
+        claims.append(Claim(
+            f"bump.height_switch.{run}", "5.2", QUOTE_HEIGHT_SWITCH,
+            f"{RUN_LABELS[run]}: each 0.04 m step of the height reference comes within {SWITCH_LAG:g} s of the "
+            "measured CoG crossing the bump's edge (ours)",
+            (run,), _height_switch(run),
+        ))
     for dof in m.DOF_NAMES:
         unit = m.DOF_UNITS[dof]
         claims.append(Claim(
@@ -315,9 +491,25 @@ def evaluate(data: Mapping[str, np.ndarray], missing: Mapping[str, str] | None =
             verdicts.append(Verdict(claim, "-", f"not evaluated: {why}"))
             continue
         try:
-            measured, ok = claim.measure(data)
+            measured, ok, value = claim.measure(data)
         except (KeyError, ValueError) as exc:  # a missing column, an empty window
             verdicts.append(Verdict(claim, "-", f"not evaluated: {exc}"))
             continue
-        verdicts.append(Verdict(claim, measured, "met" if ok else "not met"))
+        verdicts.append(Verdict(claim, measured, "met" if ok else "not met", float(value)))
     return verdicts
+
+
+def evaluate_ensemble(members: Sequence[Mapping[str, np.ndarray]]) -> list[EnsembleVerdict]:
+    """Every claim over an ensemble: ``members`` is one run name -> data mapping per member (the
+    first is the nominal one). A member whose runs are missing does not count for the claim."""
+    from .ensemble import Spread, status
+
+    per_member = [evaluate(d) for d in members]
+    out = []
+    for k, claim in enumerate(CLAIMS):
+        judged = [v[k] for v in per_member if v[k].status in ("met", "not met")]
+        n_met = sum(v.status == "met" for v in judged)
+        spread = Spread.of(v.value for v in judged)
+        nominal = per_member[0][k] if per_member else Verdict(claim, "-", "not evaluated: no member")
+        out.append(EnsembleVerdict(claim, len(judged), n_met, spread, status(n_met, len(judged)), nominal))
+    return out

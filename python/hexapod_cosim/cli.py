@@ -72,6 +72,10 @@ def build_parser() -> argparse.ArgumentParser:
         help="quantise every exchanged value as can-bridge's DBC and motor drivers do "
         "(the direct counterpart of a lockstep run over the CAN bus)",
     )
+    run.add_argument("--scheme", choices=["jacobi", "gauss-seidel"], default="jacobi",
+                     help="coupling scheme (default jacobi)")
+    run.add_argument("--order", type=lambda s: [r.strip() for r in s.split(",")],
+                     help="Gauss-Seidel order of the roles, e.g. plant,controller (default: plant,controller)")
     run.add_argument("--out", type=Path, help="write the result as CSV to this file")
     bar = run.add_mutually_exclusive_group()
     bar.add_argument("--progress", dest="progress", action="store_true", default=None, help="always show a progress bar")
@@ -103,6 +107,9 @@ def build_parser() -> argparse.ArgumentParser:
         help="set a parameter in every run (repeatable; overrides the scenarios)",
     )
     report.add_argument("--stop", type=float, help="stop every run at this time [s] (for a quick look)")
+    report.add_argument("--replicates", type=int,
+                        help="replicates per coupling scheme of the ensemble the claims are judged over "
+                             "(default 2; 8 with --all)")
     report.add_argument("--reuse", action="store_true",
                         help="reuse the CSVs of earlier successful runs in the output folder (runs.json)")
     report.add_argument("--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS)
@@ -144,6 +151,8 @@ def _cmd_run(args) -> int:
         progress=args.progress,
         output=args.out,
         check=check_bump_in_run,
+        scheme=args.scheme,
+        order=args.order,
     )
     where = f", written to {args.out}" if args.out else ""
     print(
@@ -166,8 +175,13 @@ def _cmd_plot(args) -> int:
 def _cmd_report(args) -> int:
     from .report import make_report
 
+    from .ensemble import FULL, SMALL
+
     if args.workers is not None and args.workers < 1:
         raise ConfigError(f"--workers must be at least 1, got {args.workers}")
+    replicates = args.replicates if args.replicates is not None else (FULL if args.include_even else SMALL)
+    if replicates < 1:
+        raise ConfigError(f"--replicates must be at least 1, got {replicates}")
     outcomes, files = make_report(
         args.out,
         include_even=args.include_even,
@@ -177,6 +191,7 @@ def _cmd_report(args) -> int:
         overrides=args.sets,
         reuse=args.reuse,
         stop=args.stop,
+        replicates=replicates,
     )
     for path in files:
         print(path)

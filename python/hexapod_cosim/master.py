@@ -1,4 +1,4 @@
-"""A fixed-step FMI 2.0 Co-Simulation master (Jacobi scheme).
+"""A fixed-step FMI 2.0 Co-Simulation master (Jacobi or Gauss-Seidel scheme).
 
 Sequence of FMI calls, for every FMU (the roles in the order given):
 
@@ -24,6 +24,14 @@ writes its output one sample after it read the sensors. The communication points
 ``t_start + k*h`` (as :func:`fmpy.simulate_fmu` does), not by summing ``h``, so that no error
 accumulates over a long run.
 
+FMI leaves the coupling scheme to the importer, and the closed loop is chaotic at the millimetre
+level, so a statement about it should hold under every scheme an importer may use. With
+``scheme="gauss-seidel"`` (and ``order``, default the roles' order) step 4 becomes sequential:
+for each FMU in ``order``, set its inputs from the newest values (the outputs at ``t_{k+1}`` of
+the FMUs already stepped, at ``t_k`` of the others), ``fmi2DoStep``, then read its outputs.
+Plant first, the controller sees the angles at ``t_{k+1}`` (no computation delay); controller
+first, the plant sees the currents computed in the same step.
+
 Every output of every FMU is recorded (column ``"<role>.<name>"``, plus ``"time"``) into a numpy
 structured array of ``float64``; Integer and Boolean outputs are stored as their numeric values.
 """
@@ -45,6 +53,9 @@ from .errors import ConfigError, CosimError
 from .fmu import Fmu, claim_logger
 from .quantize import Quantization, resolve
 from .table import write_csv
+
+#: The coupling schemes :meth:`Master.run` knows.
+SCHEMES = ("jacobi", "gauss-seidel")
 
 #: On a terminal, a run of more than this many communication steps shows its progress bar at once;
 PROGRESS_MIN_STEPS = 20_000
@@ -291,9 +302,12 @@ class Master:
                 detail="non-finite output(s): " + ", ".join(n.partition(".")[2] for n in names[:6]),
             )
 
-    def exchange(self, row: np.ndarray) -> None:
-        """Set every connected input from the outputs in ``row`` (quantised where asked)."""
+    def exchange(self, row: np.ndarray, only: Fmu | None = None) -> None:
+        """Set every connected input (of the FMU ``only``, when given) from the outputs in
+        ``row`` (quantised where asked)."""
         for fmu, buf, src, quant in self._in_buffers:
+            if only is not None and fmu is not only:
+                continue
             values = row[src]
             for j, q in quant:
                 values[j] = q.apply(values[j])
@@ -310,15 +324,32 @@ class Master:
             fmu.do_step(t_now, h)
         self.time = t_next
 
+    def read_outputs_of(self, fmu: Fmu, row: np.ndarray) -> None:
+        """Fill the columns of ``fmu``'s outputs in ``row``."""
+        for owner, buf, idx in self._out_buffers:
+            if owner is fmu:
+                row[idx] = owner.read(buf)
+
+    def _order(self, order: Iterable[str] | None) -> list[Fmu]:
+        roles = list(self.fmus) if order is None else list(order)
+        if sorted(roles) != sorted(self.fmus):
+            raise ConfigError(
+                f"the Gauss-Seidel order {', '.join(roles)} must name each FMU once: {', '.join(self.fmus)}"
+            )
+        return [self.fmus[r] for r in roles]
+
     def run(
         self,
         stop_time: float,
         step: float | None = None,
         start_time: float = 0.0,
         progress: bool | None = None,
+        scheme: str = "jacobi",
+        order: Iterable[str] | None = None,
     ) -> CosimResult:
         """Initialise and run from ``start_time`` to ``stop_time`` (s) with the fixed
-        communication step ``step`` (s; default :meth:`default_step`).
+        communication step ``step`` (s; default :meth:`default_step`), coupled by ``scheme``
+        (``"jacobi"`` or ``"gauss-seidel"`` in ``order``, a sequence of roles).
 
         ``progress``: ``True``/``False`` forces the tqdm bar on/off; ``None`` shows it only when
         stderr is a terminal, and then at once for runs of more than :data:`PROGRESS_MIN_STEPS`
@@ -330,6 +361,9 @@ class Master:
         span = float(stop_time) - float(start_time)
         if not (math.isfinite(span) and span > 0):
             raise ConfigError(f"the stop time {stop_time} s must be after the start time {start_time} s")
+        if scheme not in SCHEMES:
+            raise ConfigError(f"unknown coupling scheme '{scheme}' (known: {', '.join(SCHEMES)})")
+        sequence = self._order(order) if scheme == "gauss-seidel" else None
         n_steps = round(span / h)
         if n_steps < 1 or abs(n_steps * h - span) > 1e-9 * max(1.0, abs(span)):
             raise ConfigError(
@@ -362,9 +396,20 @@ class Master:
                 t_now = start_time + k * h
                 t_next = start_time + (k + 1) * h
                 self.time = t_now
-                self.exchange(rows[k])
-                self.step(t_now, t_next)
-                self.read_outputs(rows[k + 1])
+                if sequence is None:
+                    self.exchange(rows[k])
+                    self.step(t_now, t_next)
+                    self.read_outputs(rows[k + 1])
+                else:
+                    # Gauss-Seidel: row k+1 starts as row k and takes each FMU's outputs at
+                    # t_{k+1} as soon as it has stepped.
+                    rows[k + 1] = rows[k]
+                    for fmu in sequence:
+                        self.exchange(rows[k + 1], only=fmu)
+                        fmu.do_step(t_now, t_next - t_now)
+                        self.read_outputs_of(fmu, rows[k + 1])
+                    self.time = t_next
+                    rows[k + 1, 0] = t_next
                 self._check_finite(rows[k + 1])
                 bar.update(1)
         except CosimError as exc:
@@ -413,6 +458,8 @@ def run_cosimulation(
     progress: bool | None = None,
     output: str | Path | None = None,
     check=None,
+    scheme: str = "jacobi",
+    order: Iterable[str] | None = None,
 ) -> CosimResult:
     """Run one co-simulation and return its :class:`CosimResult`.
 
@@ -427,6 +474,7 @@ def run_cosimulation(
         )
         result["plant.body.y"]     # numpy array, m
 
+    ``scheme``, ``order``: the coupling (see the module's documentation).
     ``output``: also write the result as CSV to this path.
     ``check``: called with the :class:`Master` once its FMUs are loaded and its parameters
     checked, before anything runs; it may raise :class:`ConfigError` (e.g.
@@ -436,7 +484,7 @@ def run_cosimulation(
     with Master(fmus, connections, parameters, quantize) as master:
         if check is not None:
             check(master)
-        result = master.run(stop_time, step, start_time, progress)
+        result = master.run(stop_time, step, start_time, progress, scheme, order)
     if output is not None:
         result.write_csv(output)
     return result

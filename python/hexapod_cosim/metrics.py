@@ -98,6 +98,26 @@ def final_mean(data: np.ndarray, column: str, span: float = 1.0) -> float:
     return float(np.mean(np.asarray(data[column], dtype=float)[t >= t[-1] - span - 1e-9]))
 
 
+def height_switch_lags(data: np.ndarray, start_y: float, length: float) -> list[float]:
+    """Sec. 5.2's height reference "is automatically changed when the position of the CoG of the
+    body is the same as that of the bump": for each step of ``controller.ref.height`` (up, then
+    down), the time (s) from the measured CoG (``plant.body.y``) first crossing the bump's edge
+    (start, then end) to the step; negative when the reference stepped first. A step that never
+    came, or an edge the CoG never crossed, gives nan."""
+    t = np.asarray(data["time"], dtype=float)
+    y = np.asarray(data["plant.body.y"], dtype=float)
+    ref = np.asarray(data["controller.ref.height"], dtype=float)
+    steps = np.flatnonzero(np.abs(np.diff(ref)) > 0.02)  # the 0.04 m steps, not the ramps
+    out = []
+    for k, edge in enumerate((start_y, start_y + length)):
+        crossed = np.flatnonzero(y >= edge)
+        if k >= len(steps) or crossed.size == 0:
+            out.append(float("nan"))
+            continue
+        out.append(float(t[steps[k] + 1] - t[crossed[0]]))
+    return out
+
+
 def over_interval(data: np.ndarray, start_y: float, length: float) -> tuple[float, float] | None:
     """First and last time (s) at which the CoG (``plant.body.y``) is over [start_y, start_y +
     length], or ``None`` if it never is."""
@@ -107,3 +127,151 @@ def over_interval(data: np.ndarray, start_y: float, length: float) -> tuple[floa
         return None
     t = np.asarray(data["time"], dtype=float)[inside]
     return float(t[0]), float(t[-1])
+
+
+# ------------------------------------------------------------------------------------------------
+# The walk's conditions the paper states (Sec. 2, 3, 4.4), measured from the contact
+# ------------------------------------------------------------------------------------------------
+
+LEGS = 6
+#: N, a sole "lands firmly" once it carries this much: the controller's touchdown force
+#: (gait.touchdown_force, the force at which Sec. 5.2 stops a swing leg); ours
+LANDED_FORCE = 20.0
+#: N, a sole "carries load" above this (1 % of the robot's weight; ours, above the contact
+#: model's numerical noise and below any force that matters for the balance)
+LOADED_FORCE = 0.01 * 24.9 * 9.81
+#: s, Sec. 4.4: "An interval of 1 s … is set as the switching length of the support legs"
+SWITCH_INTERVAL = 1.0
+
+
+def _runs_of(flags: np.ndarray) -> list[tuple[int, int]]:
+    """[start, end) index pairs of the runs of True in a boolean array."""
+    f = np.concatenate(([False], np.asarray(flags, dtype=bool), [False]))
+    edges = np.flatnonzero(np.diff(f.astype(np.int8)))
+    return list(zip(edges[::2], edges[1::2]))
+
+
+def touchdown_delays(data: np.ndarray, t0: float = SETTLE_TIME, force: float = LANDED_FORCE) -> np.ndarray:
+    """For every swing (controller ``leg[i].swinging``) that ends at t >= t0: the time from the
+    end of the swing phase to the first instant the sole carries ``force`` (s; negative when it
+    landed before the phase ended, inf when it never did). Contact is looked for from the swing's
+    second half on; a swing that ends less than two switching intervals before the run ends and
+    has not landed yet is left out (its landing cannot be seen)."""
+    t = np.asarray(data["time"], dtype=float)
+    out = []
+    for leg in range(1, LEGS + 1):
+        swinging = np.asarray(data[f"controller.leg[{leg}].swinging"]) > 0.5
+        f = np.asarray(data[f"plant.leg[{leg}].foot.force"], dtype=float)
+        for i0, i1 in _runs_of(swinging):
+            if i1 >= len(t) or t[i1] < t0:
+                continue
+            half = i0 + (i1 - i0) // 2
+            landed = np.flatnonzero(f[half:] >= force)
+            if landed.size:
+                out.append(t[half + landed[0]] - t[i1])
+            elif t[-1] - t[i1] >= 2 * SWITCH_INTERVAL:
+                out.append(np.inf)
+    return np.asarray(out, dtype=float)
+
+
+def switching_intervals(data: np.ndarray, t0: float = SETTLE_TIME) -> list[tuple[int, int]]:
+    """[start, end) index pairs of the support-switching intervals (no leg swinging) that start
+    at t >= t0 and end before the run does."""
+    t = np.asarray(data["time"], dtype=float)
+    any_swing = np.zeros(len(t), dtype=bool)
+    for leg in range(1, LEGS + 1):
+        any_swing |= np.asarray(data[f"controller.leg[{leg}].swinging"]) > 0.5
+    return [(i0, i1) for i0, i1 in _runs_of(~any_swing) if t[i0] >= t0 and i1 < len(t)]
+
+
+def six_feet_loaded_fraction(data: np.ndarray, t0: float = SETTLE_TIME, force: float = LANDED_FORCE) -> np.ndarray:
+    """For every support-switching interval: the fraction of it during which all six soles carry
+    ``force``."""
+    forces = np.stack([np.asarray(data[f"plant.leg[{leg}].foot.force"], dtype=float) for leg in range(1, LEGS + 1)])
+    all_six = (forces >= force).all(axis=0)
+    return np.asarray([all_six[i0:i1].mean() for i0, i1 in switching_intervals(data, t0)], dtype=float)
+
+
+def _hull(points: np.ndarray) -> np.ndarray:
+    """Convex hull of 2-D points, counter-clockwise (Andrew's monotone chain)."""
+    pts = sorted(map(tuple, points))
+    if len(pts) <= 2:
+        return np.asarray(pts, dtype=float)
+
+    def cross(o, a, b):
+        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+    lower: list = []
+    for p in pts:
+        while len(lower) >= 2 and cross(lower[-2], lower[-1], p) <= 0:
+            lower.pop()
+        lower.append(p)
+    upper: list = []
+    for p in reversed(pts):
+        while len(upper) >= 2 and cross(upper[-2], upper[-1], p) <= 0:
+            upper.pop()
+        upper.append(p)
+    return np.asarray(lower[:-1] + upper[:-1], dtype=float)
+
+
+def _segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
+    ab = b - a
+    s = 0.0 if not ab.any() else float(np.clip(np.dot(p - a, ab) / np.dot(ab, ab), 0.0, 1.0))
+    return float(np.linalg.norm(p - (a + s * ab)))
+
+
+def support_margin(point: np.ndarray, feet: np.ndarray) -> float:
+    """Signed distance (m) of ``point`` from the boundary of the convex hull of ``feet`` (2-D):
+    positive inside, negative outside; a hull of fewer than three feet has no inside."""
+    if len(feet) == 0:
+        return -np.inf
+    hull = _hull(feet)
+    if len(hull) == 1:
+        return -float(np.linalg.norm(point - hull[0]))
+    edges = [(hull[k], hull[(k + 1) % len(hull)]) for k in range(len(hull))]
+    dist = min(_segment_distance(point, a, b) for a, b in edges)
+    if len(hull) < 3:
+        return -dist
+    inside = all((b[0] - a[0]) * (point[1] - a[1]) - (b[1] - a[1]) * (point[0] - a[0]) >= 0 for a, b in edges)
+    return dist if inside else -dist
+
+
+def stability_margins(data: np.ndarray, t0: float = SETTLE_TIME, force: float = LOADED_FORCE) -> np.ndarray:
+    """Sec. 3's static stability at every sample t >= t0: the signed distance (m) of the body
+    CoG's ground projection (``body.x``, ``body.y``) inside the polygon of the soles that carry
+    ``force`` (positive inside)."""
+    mask = window(data, t0)
+    cog = np.stack([np.asarray(data["plant.body.x"])[mask], np.asarray(data["plant.body.y"])[mask]], axis=1)
+    feet = np.stack([
+        np.stack([np.asarray(data[f"plant.leg[{leg}].foot.{a}"])[mask] for a in ("x", "y")], axis=1)
+        for leg in range(1, LEGS + 1)
+    ], axis=1)
+    loaded = np.stack([np.asarray(data[f"plant.leg[{leg}].foot.force"])[mask] >= force for leg in range(1, LEGS + 1)], axis=1)
+    return np.asarray([support_margin(cog[k], feet[k][loaded[k]]) for k in range(len(cog))], dtype=float)
+
+
+def loaded_slip_speeds(data: np.ndarray, t0: float = SETTLE_TIME, force: float = LOADED_FORCE) -> np.ndarray:
+    """Slip speeds (m/s) of the soles that carry ``force``, t >= t0, all legs pooled."""
+    mask = window(data, t0)
+    return np.concatenate([
+        np.asarray(data[f"plant.leg[{leg}].foot.slip_speed"], dtype=float)[mask]
+        [np.asarray(data[f"plant.leg[{leg}].foot.force"], dtype=float)[mask] >= force]
+        for leg in range(1, LEGS + 1)
+    ])
+
+
+def slip_per_support_phase(data: np.ndarray, t0: float = SETTLE_TIME, force: float = LOADED_FORCE,
+                           min_duration: float = 2.0) -> np.ndarray:
+    """For every support phase taken from the contact (a sole carrying ``force`` for at least
+    ``min_duration`` s, starting at t >= t0 and ended before the run ends): the distance (m) its
+    sole slipped, the integral of its slip speed."""
+    t = np.asarray(data["time"], dtype=float)
+    out = []
+    for leg in range(1, LEGS + 1):
+        f = np.asarray(data[f"plant.leg[{leg}].foot.force"], dtype=float)
+        v = np.asarray(data[f"plant.leg[{leg}].foot.slip_speed"], dtype=float)
+        for i0, i1 in _runs_of(f >= force):
+            if t[i0] < t0 or i1 >= len(t) or t[i1 - 1] - t[i0] < min_duration:
+                continue
+            out.append(float(np.trapezoid(v[i0:i1], t[i0:i1])))
+    return np.asarray(out, dtype=float)

@@ -38,6 +38,7 @@ from typing import Any
 import numpy as np
 
 from . import claims as _claims
+from . import ensemble as _ens
 from . import figures as _fig
 from . import metrics as m
 from .errors import ConfigError
@@ -333,6 +334,76 @@ def _status(name: str, o: Outcome) -> str:
     return "ok"
 
 
+def run_ensemble(
+    names: Sequence[str],
+    nominal: Mapping[str, Outcome],
+    replicates: int,
+    workers: int | None = None,
+    fmus: Mapping[str, str | Path | None] | None = None,
+    overrides: Iterable[tuple[str, Any]] = (),
+    stop: float | None = None,
+    log: Callable[[str], None] = lambda s: None,
+) -> list[dict[str, np.ndarray]]:
+    """The runs ``names`` under every member of the ensemble (:mod:`hexapod_cosim.ensemble`): one
+    run name -> data mapping per member, the nominal one (Jacobi, unperturbed: ``nominal``) first.
+    Failed runs are left out of their member (and logged)."""
+    members = _ens.members(replicates)
+    others = [mb for mb in members if mb != _ens.Member("jacobi", 0)]
+    fmus = {k: v for k, v in (fmus or {}).items() if v is not None} or None
+    jobs = _ens.jobs(names, others, list(overrides), fmus=fmus, stop=stop)
+    t0 = time.perf_counter()
+    if jobs:
+        log(f"report: ensemble of {len(members)} members ({len(_ens.SCHEMES)} coupling schemes x {replicates} "
+            f"replicate(s)): {len(jobs)} more runs")
+    outcomes = run_jobs(jobs, workers=workers) if jobs else {}
+    for name, o in outcomes.items():
+        if not o.ok:
+            log(f"report: {name} FAILED: {o.error}")
+    if jobs:
+        log(f"report: ensemble runs done in {time.perf_counter() - t0:.0f} s")
+    grouped = _ens.by_member(outcomes, names, others)
+    out = [{n: o.data for n, o in nominal.items() if o.ok}]
+    out += [{n: o.data for n, o in runs.items() if o.ok} for runs in grouped.values()]
+    return out
+
+
+def claims_section(outcomes: Mapping[str, Outcome], members: Sequence[Mapping[str, np.ndarray]]) -> list[str]:
+    """The claims over the ensemble ``members`` (see :func:`run_ensemble`)."""
+    n = len(members)
+    L = ["## The paper's claims", "",
+         "Each row quotes the paper and states the criterion (the paper gives numbers only for Case B's posture; "
+         "the other thresholds are ours and say so). The closed loop is chaotic at the millimetre level, so each "
+         f"claim is judged over an ensemble of {n} member(s): the coupling schemes Jacobi, Gauss-Seidel plant "
+         "first and controller first, each unperturbed and with the initial yaw moved by ±1, ±2, … nrad "
+         f"(`hexapod_cosim.ensemble`). **met**: it holds in at least {_ens.MET_FRACTION:.0%} of the members, "
+         f"**fragile**: in {_ens.FRAGILE_FRACTION:.0%} or more, **not met**: fewer (our fractions). *measured* is "
+         "the nominal run (Jacobi, unperturbed); *value* is the compared quantity's median and 5-95 % range over "
+         "the ensemble.", ""]
+    verdicts = [v for v in _claims.evaluate_ensemble(members) if all(r in outcomes for r in v.claim.runs)]
+    skipped = [c for c in _claims.CLAIMS if not all(r in outcomes for r in c.runs)]
+    if skipped:
+        L.append(f"The {len(skipped)} checks on the even-terrain Cases A, B, C (Sec. 5.1) are skipped: they need `--all`.")
+        L.append("")
+    counts = {s: sum(v.status == s for v in verdicts) for s in ("met", "fragile", "not met")}
+    L.append(f"**{counts['met']} met, {counts['fragile']} fragile, {counts['not met']} not met, "
+             f"{len(verdicts) - sum(counts.values())} not evaluated** (ensemble of {n}).")
+    L.append("")
+    groups: dict[str, list] = {}
+    for v in verdicts:
+        groups.setdefault(v.claim.quote, []).append(v)
+    for quote, group in groups.items():
+        L.append(f"### Sec. {group[0].claim.section}: {' vs '.join(_claims.RUN_LABELS[r] for r in group[0].claim.runs)}")
+        L.append("")
+        L.append(f"> “{quote}”")
+        L.append("")
+        L += _table(["criterion", "measured (nominal run)", "holds in", "value: median [5 %, 95 %]", "verdict"],
+                    [[v.claim.criterion, v.nominal.measured, f"{v.n_met} of {v.n}", v.spread.text(),
+                      f"**{v.status}**" if v.n else v.nominal.status]
+                     for v in group])
+        L.append("")
+    return L
+
+
 def metrics_markdown(
     outcomes: Mapping[str, Outcome],
     include_even: bool,
@@ -340,6 +411,7 @@ def metrics_markdown(
     figures: Sequence[Path],
     total_wall: float,
     workers: int,
+    members: Sequence[Mapping[str, np.ndarray]] | None = None,
 ) -> str:
     L: list[str] = ["# Sec. 5 report: 6-DoF control of the hexapod, co-simulated", ""]
     L.append(f"Generated {_dt.datetime.now().isoformat(timespec='seconds')} by `python -m hexapod_cosim report"
@@ -386,32 +458,9 @@ def metrics_markdown(
         L += _table(["quantity", "value"], _extras(o.data))
         L.append("")
 
-    L += ["## The paper's claims", "",
-          "Each row quotes the paper, states the criterion (the paper gives numbers only for Case B's posture; "
-          "the other thresholds are ours and say so) and gives the measured value.", ""]
-    data = {n: o.data for n, o in outcomes.items() if o.ok}
-    missing = {n: (f"failed ({o.error})" if not o.ok else "") for n, o in outcomes.items()}
-    verdicts = [v for v in _claims.evaluate(data, missing) if all(r in outcomes for r in v.claim.runs)]
-    skipped = [c for c in _claims.CLAIMS if not all(r in outcomes for r in c.runs)]
-    if skipped:
-        L.append(f"The {len(skipped)} checks on the even-terrain Cases A, B, C (Sec. 5.1) are skipped: they need `--all`.")
-        L.append("")
-    counts = {s: sum(v.status == s for v in verdicts) for s in ("met", "not met")}
-    L.append(f"**{counts['met']} met, {counts['not met']} not met, "
-             f"{len(verdicts) - counts['met'] - counts['not met']} not evaluated.**")
-    L.append("")
-    groups: dict[str, list] = {}
-    for v in verdicts:
-        groups.setdefault(v.claim.quote, []).append(v)
-    for quote, group in groups.items():
-        L.append(f"### Sec. {group[0].claim.section}: {' vs '.join(_claims.RUN_LABELS[r] for r in group[0].claim.runs)}")
-        L.append("")
-        L.append(f"> “{quote}”")
-        L.append("")
-        L += _table(["criterion", "measured", "verdict"],
-                    [[v.claim.criterion, v.measured, f"**{v.status}**" if v.status in ("met", "not met") else v.status]
-                     for v in group])
-        L.append("")
+    if members is None:
+        members = [{n: o.data for n, o in outcomes.items() if o.ok}]
+    L += claims_section(outcomes, members)
 
     L += design_section(design)
     L.append("")
@@ -438,8 +487,12 @@ def make_report(
     reuse: bool = False,
     stop: float | None = None,
     log: Callable[[str], None] | None = None,
+    replicates: int = 1,
 ) -> tuple[dict[str, Outcome], list[Path]]:
     """Run the cases and write CSVs, figures and ``metrics.md`` into ``out_dir``.
+
+    The claims are judged over an ensemble of the three coupling schemes x ``replicates``
+    (:mod:`hexapod_cosim.ensemble`); the CSVs and figures are the nominal run's.
 
     ``design``: the design JSON (default ``report/design.json``; an explicitly given file must
     exist). Returns the outcomes and the files written (figures, ``metrics.md``).
@@ -454,11 +507,12 @@ def make_report(
     names = list(BUMP) + even  # longest runs first
     n_workers = default_workers(len(names)) if workers is None else workers
     outcomes = run_cases(names, out_dir, n_workers, fmus, overrides, reuse, stop, log)
+    members = run_ensemble(names, outcomes, replicates, n_workers, fmus, overrides, stop, log)
     ordered = {n: outcomes[n] for n in even + list(BUMP)}
     figures = even_figures(out_dir, ordered if include_even else None) + bump_figures(out_dir, ordered)
     metrics = out_dir / "metrics.md"
     metrics.write_text(
-        metrics_markdown(ordered, include_even, design_path, figures, time.perf_counter() - t0, n_workers),
+        metrics_markdown(ordered, include_even, design_path, figures, time.perf_counter() - t0, n_workers, members),
         encoding="utf-8",
     )
     log(f"report: wrote {metrics} and {len(figures)} figures in {time.perf_counter() - t0:.0f} s")

@@ -44,6 +44,7 @@ class Job:
         csv: write the result table there as CSV (in the worker).
         stop: override the scenario's stop time (s).
         keep_data: return the result table in :attr:`Outcome.data` (else only the CSV).
+        scheme, order: the coupling (:mod:`hexapod_cosim.master`).
     """
 
     name: str
@@ -53,6 +54,8 @@ class Job:
     csv: Path | None = None
     stop: float | None = None
     keep_data: bool = True
+    scheme: str = "jacobi"
+    order: Sequence[str] | None = None
 
 
 @dataclass
@@ -113,7 +116,7 @@ def run_job(job: Job) -> Outcome:
         outcome.stop_time = scenario.stop if job.stop is None else job.stop
         result = run_scenario(
             scenario, fmus=job.fmus, overrides=list(job.overrides), output=job.csv, progress=False,
-            stop=job.stop,
+            stop=job.stop, scheme=job.scheme, order=job.order,
         )
     except Exception as exc:  # noqa: BLE001 - reported in the outcome, the other jobs go on
         outcome.error = _one_line(exc)
@@ -138,7 +141,7 @@ def _absolute(job: Job) -> Job:
         scenario = str(job.scenario)  # the worker reports it
     fmus = {role: Path(p).resolve() for role, p in job.fmus.items()} if job.fmus else None
     csv = Path(job.csv).resolve() if job.csv is not None else None
-    return Job(job.name, scenario, list(job.overrides), fmus, csv, job.stop, job.keep_data)
+    return Job(job.name, scenario, list(job.overrides), fmus, csv, job.stop, job.keep_data, job.scheme, job.order)
 
 
 def default_workers(n_jobs: int) -> int:

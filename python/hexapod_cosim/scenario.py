@@ -331,6 +331,8 @@ def run_scenario(
     progress: bool | None = False,
     stop: float | None = None,
     step: float | None = None,
+    scheme: str = "jacobi",
+    order: Iterable[str] | None = None,
 ):
     """Run a scenario (a :class:`Scenario` or a name for :func:`load_scenario`) through
     :func:`~hexapod_cosim.master.run_cosimulation` and return its
@@ -338,7 +340,8 @@ def run_scenario(
 
     ``fmus``: role -> FMU file, overriding the scenario's; ``overrides``: ``"role.name"`` ->
     value on top of the scenario's parameters; ``stop``/``step`` override the scenario's times;
-    ``output``: also write the CSV there.
+    ``scheme``/``order``: the coupling (:mod:`hexapod_cosim.master`); ``output``: also write the
+    CSV there.
     """
     from .master import run_cosimulation
 
@@ -355,4 +358,6 @@ def run_scenario(
         progress=progress,
         output=output,
         check=check_bump_in_run,
+        scheme=scheme,
+        order=order,
     )
