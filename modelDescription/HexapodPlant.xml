@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="HexapodPlant"
-  guid="{7e783b34-7b1f-8504-b1a5-d2e313f893ad}"
+  guid="{829d109a-f108-8b8e-b36c-e2500bb8d26d}"
   description="Six-legged robot of the 6-DoF control paper (24.9 kg, 18 worm-gear joints, G(s) = b/(s(s+a))) simulated in rapier3d, with spring-damper foot contacts and Coulomb friction"
   author="hexapod-fmu developers"
   version="0.1.0"
@@ -1003,7 +1003,7 @@
       description="internal physics step; a communication step must be a whole multiple of it"
       causality="parameter"
       variability="fixed">
-      <Real unit="s" min="1e-5" max="0.01" start="0.001"/>
+      <Real unit="s" min="1e-5" max="0.01" start="0.0005"/>
     </ScalarVariable>
     <!-- index 105 -->
     <ScalarVariable

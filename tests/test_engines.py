@@ -8,7 +8,9 @@ both engines. Criterion (ours, written before the comparison was run): for every
 ensembles' ranges [min, max], each widened by the metric's tolerance, overlap. The tolerances are
 the resolution at which the paper's claims are judged: 1 mm for positions and heights, 1 mrad for
 angles, 2 mm/s (the paper's "maximum slip velocity … 0.002 m/s") for slip speeds, 2 mm per cycle
-for the advance, 0.01 mm for the static sinking (a tenth of it).
+for the advance, 0.01 mm for the static sinking (a tenth of it). Both engines run at
+physics.step = 1 ms here (the same step for both; the reduced engine's convergence in the step is
+the step study of docs/decisions.md).
 """
 
 from __future__ import annotations
@@ -63,7 +65,7 @@ def _stand_metrics(d: np.ndarray) -> dict[str, tuple[float, float]]:
 def ensembles(fmus):
     jobs = []
     for engine, code in ENGINES.items():
-        for job in ens.jobs(SCENARIOS, MEMBERS, [("plant.physics.engine", code)], fmus=fmus):
+        for job in ens.jobs(SCENARIOS, MEMBERS, [("plant.physics.engine", code), ("plant.physics.step", 1e-3)], fmus=fmus):
             job.name = f"{engine}:{job.name}"
             jobs.append(job)
     outcomes = run_jobs(jobs, workers=2)

@@ -84,7 +84,7 @@ pub struct PlantParams {
 impl Default for PlantParams {
     fn default() -> Self {
         Self {
-            step: 1e-3,
+            step: 5e-4,
             engine: EngineKind::Reduced,
             contact: ContactParams::default(),
             bump_enabled: false,

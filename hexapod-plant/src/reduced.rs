@@ -33,6 +33,9 @@ use hexapod_model::params::{self, Geometry, JOINTS, LEGS};
 use crate::engine::{ContactParams, Engine, InitialPose, JointTargets, PointContact};
 use crate::terrain::Terrain;
 
+/// Points up to this far above the surface are candidates of a step (m): a contact that closes
+/// within the step acts in it. 5 mm is what a point approaching at 5 m/s covers in 1 ms.
+const CONTACT_MARGIN: f64 = 0.005;
 /// Newton iterations per step at most, and the tolerance on the momentum residual (N s).
 const MAX_NEWTON: usize = 30;
 const NEWTON_TOL: f64 = 1e-10;
@@ -112,8 +115,8 @@ impl Robot {
 }
 
 /// One contact point prepared for a step: where it is with the joints at their end-of-step
-/// angles and the body where it was at the start, relative to the CoM (world frame), and how
-/// it moves relative to the body.
+/// angles and the body where it was at the start, relative to the CoM (world frame), and its
+/// mean velocity relative to the body over the step.
 #[derive(Debug, Clone, Copy)]
 struct Candidate {
     arm: Vector3<f64>,
@@ -131,7 +134,8 @@ fn contact_force(c: &ContactParams, h: f64, p: &Candidate, nu: &Vector6<f64>) ->
     let n = p.normal;
     let depth = p.depth - h * n.dot(&body_motion);
     let f_n = c.stiffness * depth - c.damping * n.dot(&u);
-    if f_n <= 0.0 {
+    // Unilateral: only a point inside the ground at the end of the step, and only pushing.
+    if depth <= 0.0 || f_n <= 0.0 {
         return (Vector3::zeros(), 0.0, Matrix3::zeros());
     }
     // d f_n / d u (the point's velocity; its displacement over the step is h u).
@@ -217,7 +221,7 @@ impl Reduced {
             unconverged_steps: 0,
             newton_iterations: 0,
         };
-        world.measure(&[[Vector3::zeros(); POINTS]; LEGS]);
+        world.measure(&[[Vector3::zeros(); POINTS]; LEGS], &[[0.0; POINTS]; LEGS]);
         world
     }
 
@@ -268,7 +272,7 @@ impl Reduced {
     /// Moves the whole robot by `d` (world, m), for tests.
     pub fn translate(&mut self, d: Vector3<f64>) {
         self.com += d;
-        self.measure(&[[Vector3::zeros(); POINTS]; LEGS]);
+        self.measure(&[[Vector3::zeros(); POINTS]; LEGS], &[[0.0; POINTS]; LEGS]);
     }
 
     /// Sets the body's velocity (world frame: CoM velocity, angular velocity), for tests.
@@ -292,18 +296,15 @@ impl Reduced {
     }
 
     /// Contact state of every point at the current pose, given the forces of the last step.
-    fn measure(&mut self, forces: &[[Vector3<f64>; POINTS]; LEGS]) {
+    fn measure(&mut self, forces: &[[Vector3<f64>; POINTS]; LEGS], normal_forces: &[[f64; POINTS]; LEGS]) {
         for leg in 0..LEGS {
             for k in 0..POINTS {
                 let (x, _) = self.point_state(leg, k);
-                let pen = self.terrain.penetration(&x);
-                let f = forces[leg][k];
-                let normal = pen.map(|p| p.normal).unwrap_or_else(Vector3::z);
                 self.contacts[leg][k] = PointContact {
                     position: x,
-                    force: f,
-                    normal_force: f.dot(&normal).max(0.0),
-                    depth: pen.map(|p| p.depth).unwrap_or(0.0),
+                    force: forces[leg][k],
+                    normal_force: normal_forces[leg][k],
+                    depth: self.terrain.penetration(&x).map(|p| p.depth).unwrap_or(0.0),
                 };
             }
         }
@@ -329,7 +330,7 @@ impl Engine for Reduced {
                 (self.q[leg][j], self.qd[leg][j]) = targets[leg][j];
             }
         }
-        self.config = self.robot.configuration(&self.q, &self.qd);
+        let before = std::mem::replace(&mut self.config, self.robot.configuration(&self.q, &self.qd));
         let r = self.rotation_matrix;
         let cfg = &self.config;
         let inertia = r * cfg.inertia * r.transpose();
@@ -338,12 +339,15 @@ impl Engine for Reduced {
         let mut candidates = [[None; POINTS]; LEGS];
         for leg in 0..LEGS {
             for k in 0..POINTS {
-                let (x, xd) = cfg.points[leg][k];
-                let arm = r * (x - cfg.com);
-                if let Some(pen) = self.terrain.penetration(&(self.com + arm)) {
+                let arm = r * (cfg.points[leg][k].0 - cfg.com);
+                if let Some(pen) = self.terrain.contact(&(self.com + arm), CONTACT_MARGIN) {
+                    // The legs' share of the point's motion over the step, as a mean velocity:
+                    // then the point's displacement over the step is exactly h u⁺, and a
+                    // sticking point (u⁺ = 0) does not move.
+                    let start = r * (before.points[leg][k].0 - before.com);
                     candidates[leg][k] = Some(Candidate {
                         arm,
-                        relative_velocity: r * (xd - cfg.com_rate),
+                        relative_velocity: (arm - start) / h,
                         depth: pen.depth,
                         normal: pen.normal,
                     });
@@ -363,6 +367,7 @@ impl Engine for Reduced {
             nu.fixed_rows_mut::<3>(3).copy_from(&ch.solve(&(h0 - leg_momentum)));
         }
         let mut forces = [[Vector3::zeros(); POINTS]; LEGS];
+        let mut normal_forces = [[0.0; POINTS]; LEGS];
         let mut derivatives = [[Matrix3::zeros(); POINTS]; LEGS];
         let mut converged = false;
         for _ in 0..MAX_NEWTON {
@@ -372,8 +377,8 @@ impl Engine for Reduced {
             for leg in 0..LEGS {
                 for k in 0..POINTS {
                     let Some(p) = &candidates[leg][k] else { continue };
-                    let (f, _, d) = contact_force(&c, h, p, &nu);
-                    (forces[leg][k], derivatives[leg][k]) = (f, d);
+                    let (f, f_n, d) = contact_force(&c, h, p, &nu);
+                    (forces[leg][k], normal_forces[leg][k], derivatives[leg][k]) = (f, f_n, d);
                     force += f;
                     torque += p.arm.cross(&f);
                 }
@@ -434,7 +439,7 @@ impl Engine for Reduced {
         self.rotation = UnitQuaternion::from_scaled_axis(h * w) * self.rotation;
         self.rotation_matrix = self.rotation.to_rotation_matrix();
         self.update_velocities();
-        self.measure(&forces);
+        self.measure(&forces, &normal_forces);
     }
 
     fn body_pose(&self) -> (Vector3<f64>, Rotation3<f64>) {

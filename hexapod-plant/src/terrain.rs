@@ -66,6 +66,19 @@ impl Terrain {
     }
 }
 
+impl Terrain {
+    /// Like [`Terrain::penetration`], but a point up to `margin` above the surface below it is
+    /// returned too, with a negative depth (the gap) and that surface's normal: a contact that
+    /// may close within the coming step.
+    pub fn contact(&self, p: &Vector3<f64>, margin: f64) -> Option<Penetration> {
+        if let Some(pen) = self.penetration(p) {
+            return Some(pen);
+        }
+        let gap = p.z - self.height(p.x, p.y);
+        (gap < margin).then(|| Penetration { depth: -gap, normal: Vector3::z() })
+    }
+}
+
 impl Bump {
     fn contains_xy(&self, x: f64, y: f64) -> bool {
         x.abs() <= 0.5 * self.width && y >= self.start_y && y <= self.start_y + self.length

@@ -11,7 +11,7 @@ const STEPS: usize = 500; // of 1 ms
 
 /// Leg I's rotating angle after the sweep (rad), and the sweep's mean load power τ·θ̇ (W).
 fn sweep(rotating_load: bool) -> (f64, f64) {
-    let mut plant = Plant::initialized(PlantParams { rotating_load, ..PlantParams::default() });
+    let mut plant = Plant::initialized(PlantParams { rotating_load, step: 1e-3, ..PlantParams::default() });
     plant.advance(200); // settle on the ground
     let start = plant.out.angle[0][0];
     plant.current[0][0] = CURRENT;

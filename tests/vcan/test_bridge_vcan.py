@@ -1,10 +1,10 @@
 """The CAN bridge on a real SocketCAN bus (vcan0 of a Linux kernel), both hexapod roles.
 
 Runs inside the QEMU guest of scripts/vcan-vm (``make test-vcan``). The guest emulates the CPU
-(TCG), about 90x slower than this host for the plant's floating-point work, so the plant runs
-with ``physics.step`` = 5 ms here (its default is 1 ms; 20 s of walking then takes about a
-minute) and the real-time tests use the C mock FMUs, which keep up with the wall clock even
-when emulated. The driver logic, codec and timing under test are the bridge's, not the FMUs'.
+(TCG), about 90x slower than this host for the plant's floating-point work. The plant runs at
+its default engine and step (the reduced engine is fast enough for that even emulated; rapier
+needed 5 ms here), and the real-time tests use the C mock FMUs, which keep up with the wall
+clock even when emulated. The driver logic, codec and timing under test are the bridge's, not the FMUs'.
 """
 
 from __future__ import annotations
@@ -33,7 +33,7 @@ DURATION = 20.0  # s of simulated walking (Case B, 6-DoF control); tests/test_vc
 PERIOD = 0.01  # s, the controller's default sample period
 CYCLES = round(DURATION / PERIOD)
 CTRL_SETS = {"control.mode": 3, "posture.Kt": 1.0, "gait.cycles": 4}
-PLANT_SETS = {"terrain.bump.enabled": False, "physics.step": 0.005}
+PLANT_SETS = {"terrain.bump.enabled": False}
 
 def sets(values: dict) -> list[str]:
     out = []
