@@ -46,8 +46,11 @@ test: venv fmus
 	$(PY) -m pytest tests -q
 
 bench: venv fmus bridge
+	.venv/bin/pip install -q -r requirements-bench.txt
 	cargo xtask bench
 	$(PY) scripts/bench_cosim.py
+	mkdir -p build && cargo xtask robot > build/robot.json.tmp && mv build/robot.json.tmp build/robot.json
+	$(PY) scripts/bench_mujoco.py
 	cargo bench -p can-bridge --bench codec
 	scripts/vcan-vm/run.sh -- scripts/bench_can.sh
 

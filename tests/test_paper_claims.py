@@ -28,10 +28,50 @@ from hexapod_cosim import ensemble as ens
 from hexapod_cosim import metrics as m
 from hexapod_cosim.runner import run_jobs
 
-#: Claims whose ensemble verdict is not "met" (docs/reproduction.md), with the measured reason. The
+#: Claims whose ensemble verdict is not "met" (docs/reproduction.md), with the measured reason
+#: (the CI ensemble: 3 coupling schemes x 2 replicates, reduced engine at 0.5 ms, 2026-12-15). The
 #: tests stay and are expected to fail (strict: one that starts passing fails the suite, so this
 #: table and the docs get updated).
-NOT_REPRODUCED: dict[str, str] = {}
+_LAG = "the joints lag their ramp references by a/(b K_p) = 0.35-0.54 s (Eq. 22 on Table 1's G(s)), " \
+    "and the swing reference reaches the ground as the swing phase ends (docs/decisions.md)"
+NOT_REPRODUCED: dict[str, str] = {
+    "C.turns_right": "fragile, 4 of 6 members: mean yaw over the last cycle -4.8 to -5.7 mrad against -5 mrad",
+    "C.turn_from_gains": "0 of 6: posture-only walking turns right with the nominal gains too (-2.4 mrad); the "
+    "halved gains add -0.8 to -3.2 mrad, less than 5 mrad: self-locking joints are delayed, not shortened, by "
+    "a halved gain. On the loaded-rotating-link plant the claim is met",
+    "C.y_grows": "0 of 6: Case C's mean |y error| grows 1.16x (6.2 -> 7.2 mm), not 1.5x",
+    "C.x_grows": "0 of 6: Case C's mean |x error| falls from 1.0 to 0.65 mm after the start-up transient",
+    "C.yaw_grows": "0 of 6: Case C's mean |yaw error| stays at 4.8-5.6 mrad (ratio 0.87-0.98): the turn is "
+    "made in the first support phase",
+    "B.oscillates_more.height": "0 of 6: Case B's and Case C's RMS posture errors are equal to 1 %",
+    "B.oscillates_more.pitch": "0 of 6: Case B's and Case C's RMS posture errors are equal to 1 %",
+    "B.oscillates_more.roll": "0 of 6: Case B's and Case C's RMS posture errors are equal to 1 %",
+    "B.fig19": "0 of 6: leg III's RMS F_xy is 0.92 of leg IV's (0.027 vs 0.029 N)",
+    "A.fig17.leg4": "0 of 6: tau_41 is +0.025 to +0.042 N m above Case B's, not below",
+    "A.fig17.leg6": "0 of 6: tau_61 is +0.050 to +0.060 N m above Case B's, not below",
+    "A.fig17.leg5": "0 of 6: tau_51 is -0.009 to -0.014 N m below Case B's, not above",
+    "gait.lands_firmly.even_b": "0 of 6: soles land 1.15 s (median) after the swing phase, latest 1.29 s: " + _LAG,
+    "gait.lands_firmly.bump_6dof": "0 of 6: median landing 0.19 s before the phase ends, latest 1.32 s after: " + _LAG,
+    "gait.lands_firmly.bump_posture": "0 of 6: median landing 0.19 s before the phase ends, latest 1.31 s after: " + _LAG,
+    "gait.six_loaded.even_b": "0 of 6: the six soles are never loaded together; stiff contacts (4e5 N/m per sole) "
+    "and mm-level leg-length differences let the landing tripod lift the other",
+    "gait.six_loaded.bump_6dof": "0 of 6: the six soles are loaded together for less than 1 % of the intervals",
+    "gait.six_loaded.bump_posture": "0 of 6: the six soles are loaded together for less than 1 % of the intervals",
+    "gait.static_stability.even_b": "2 of 6: the nominal run keeps a 9.6 mm margin, other members leave the "
+    "polygon by up to 10.5 mm",
+    "gait.static_stability.bump_6dof": "0 of 6: outside the loaded soles' polygon 13 % of the time (down to -0.2 to "
+    "-0.5 m): two feet carry the robot while a third stands on the bump's edge or in the air",
+    "gait.static_stability.bump_posture": "0 of 6: outside the loaded soles' polygon 15 % of the time",
+    "slip.speed": "0 of 6: loaded soles slip at up to 9.5-10 mm/s (99th percentile 4.5 mm/s), 5x the paper's 2 mm/s",
+    "slip.per_phase": "0 of 6: 2.9 mm per support phase (median), below the paper's approximately 10 mm",
+    "bump.height_switch.bump_posture": "0 of 6: the reference steps on the planned CoG, 2.3 s early on the way up and "
+    "6.7 s early on the way down (posture-only walking lags its plan)",
+    "bump.deviation.x": "fragile, 4 of 6: posture-only max |x error| 0.96-1.36x the 6-DoF run's",
+    "bump.deviation.yaw": "2 of 6: posture-only max |yaw error| 0.73-1.05x the 6-DoF run's",
+    "bump.grows.bump_posture.yaw": "fragile, 3 of 6: the posture-only yaw error grows 1.04-2.3x from the bump on",
+    "bump.steady.bump_6dof.x": "0 of 6: the 6-DoF x error grows 4.3-5.0x from the bump on (3 -> 13 mm)",
+    "bump.steady.bump_6dof.yaw": "0 of 6: the 6-DoF yaw error grows 1.8-2.1x from the bump on (6 -> 11 mrad)",
+}
 
 RUNS = (  # longest first
     "bump_6dof", "bump_posture", "even_c_loaded", "even_c_equal_loaded", "even_a", "even_b", "even_c", "even_c_equal",

@@ -60,6 +60,20 @@ SIX_LOADED = 0.5
 #: travel at 1 cm/s, below which the CoG's sway makes "the same position" ambiguous)
 SWITCH_LAG = 0.5
 
+#: ours, for "Body posture oscillations become large in comparison with Case C": Case B's RMS
+#: error more than this times Case C's (10 %: more than the ensemble's spread of these RMS values)
+OSCILLATION_FACTOR = 1.1
+#: Sec. 5.1: "the movement range of the rotating link in Legs II, IV, and VI became 84.7% that
+#: of Legs I, III, and V" (Case A); ours: within this many percentage points
+RANGE_RATIO = 0.847
+RANGE_TOLERANCE = 0.05
+#: ours, for "the errors … can be seen to increase" (Case C, x and yaw): last cycle over the
+#: first cycle after the switch above this
+GROWTH = 1.0
+#: ours, for the bump: a deviation "increases" when its max over the bump and after is more than
+#: this times its max before the bump
+BUMP_GROWTH = 1.5
+
 RUN_LABELS = {
     "even_a": "Case A",
     "even_b": "Case B",
@@ -129,6 +143,30 @@ QUOTE_HEIGHT_SWITCH = (
     "In this study, in order to verify the effectiveness of the control method, the reference value of "
     "the body height is automatically changed when the position of the CoG of the body is the same as "
     "that of the bump."
+)
+
+
+QUOTE_B_OSCILLATES = (
+    "Body posture oscillations become large in comparison with Case C. This is because the FB control "
+    "produced by the posture control generates the control input used to eliminate the disturbance input "
+    "created by the walking directional control shown in Eq. (19)."
+)
+QUOTE_C_ERRORS_GROW = (
+    "In addition, since the repair motion works solely on posture control, the errors of the body position "
+    "and the yaw angle can be seen to increase."
+)
+QUOTE_A_RANGE = (
+    "In this case, the movement range of the rotating link in Legs II, IV, and VI became 84.7% that of Legs "
+    "I, III, and V."
+)
+QUOTE_FIG19 = (
+    "In Fig. 19, the correction force acting on the shank of Leg III is larger than that on the shank of Leg "
+    "IV, and the slippage of Leg III is larger than that of Leg IV due to this influence."
+)
+QUOTE_FIG17 = (
+    "This is because the FB control inputs of the rotating links in Legs II, IV, and VI generate negative "
+    "inputs when compared with Case B, and the FB control inputs in Legs I and V generate positive inputs, as "
+    "shown in Fig. 17."
 )
 
 
@@ -340,6 +378,77 @@ def _slip_per_phase(run: str) -> Callable:
     return measure
 
 
+def _rms_larger(run: str, other: str, dof: str, factor: float) -> Callable:
+    unit = m.DOF_UNITS[dof]
+
+    def measure(data):
+        a, b = m.dof_stats(data[run], dof).rms, m.dof_stats(data[other], dof).rms
+        return (f"RMS {RUN_LABELS[run]} {fmt(a, unit)}, {RUN_LABELS[other]} {fmt(b, unit)}", a > factor * b,
+                a / b if b > 0 else float("inf"))
+
+    return measure
+
+
+def _grows(run: str, dof: str, factor: float) -> Callable:
+    unit = m.DOF_UNITS[dof]
+
+    def measure(data):
+        d = data[run]
+        end = float(d["time"][-1])
+        first = m.mean_abs_error(d, dof, m.SETTLE_TIME, m.SETTLE_TIME + m.CYCLE)
+        last = m.mean_abs_error(d, dof, end - m.CYCLE)
+        ratio = last / first if first > 0 else float("inf")
+        return f"mean |e| {fmt(first, unit)} (5-15 s) -> {fmt(last, unit)} (last cycle)", ratio > factor, ratio
+
+    return measure
+
+
+def _range_ratio(run: str) -> Callable:
+    def measure(data):
+        ratio = m.rotating_range_ratio(data[run])
+        return f"right / left range {ratio:.1%}", abs(ratio - RANGE_RATIO) <= RANGE_TOLERANCE, ratio
+
+    return measure
+
+
+def _shank_force(run: str) -> Callable:
+    def measure(data):
+        f3, f4 = (m.support_rms(data[run], f"controller.leg[{leg}].fb_force_xy", leg) for leg in (3, 4))
+        return f"RMS over the support phases: leg III {fmt(f3, 'N')}, leg IV {fmt(f4, 'N')}", f3 > f4, f3 / f4 if f4 else float("inf")
+
+    return measure
+
+
+def _fb_torque_sign(run: str, base: str, leg: int, sign: float) -> Callable:
+    def measure(data):
+        diff = m.support_mean(data[run], f"controller.leg[{leg}].rotating.fb_torque", leg) - m.support_mean(
+            data[base], f"controller.leg[{leg}].rotating.fb_torque", leg)
+        return f"mean tau_{leg}1 in support, Case A - Case B = {fmt(diff, 'N m')}", sign * diff > 0, diff
+
+    return measure
+
+
+def _bump_growth(run: str, dof: str) -> Callable:
+    unit = m.DOF_UNITS[dof]
+
+    def measure(data):
+        before, over = m.bump_deviation(data[run], dof, *_bump_edges())
+        g = over / before if before > 0 else float("inf")
+        return f"max |e| before the bump {fmt(before, unit)}, from the bump on {fmt(over, unit)}: x{g:.2f}", g, g
+
+    return measure
+
+
+def _bump_growth_claim(run: str, dof: str, grows: bool) -> Callable:
+    inner = _bump_growth(run, dof)
+
+    def measure(data):
+        text, g, _ = inner(data)
+        return text, (g > BUMP_GROWTH) if grows else (g <= BUMP_GROWTH), g
+
+    return measure
+
+
 def _bump_edges() -> tuple[float, float]:
     from .scenario import load_scenario
 
@@ -443,6 +552,36 @@ def _claims() -> list[Claim]:
             "measured CoG crossing the bump's edge (ours)",
             (run,), _height_switch(run),
         ))
+    for dof in ("height", "pitch", "roll"):
+        claims.append(Claim(
+            f"B.oscillates_more.{dof}", "5.1", QUOTE_B_OSCILLATES,
+            f"RMS {dof} error, t >= 5 s: Case B > {OSCILLATION_FACTOR:g} x Case C (our factor)",
+            ("even_b", "even_c"), _rms_larger("even_b", "even_c", dof, OSCILLATION_FACTOR),
+        ))
+    for dof in ("x", "yaw"):
+        claims.append(Claim(
+            f"C.{dof}_grows", "5.1", QUOTE_C_ERRORS_GROW,
+            f"Case C: mean |{dof} error| over the last cycle > {GROWTH:g} x over the first cycle after the switch "
+            "(5-15 s; ours: any growth)",
+            ("even_c",), _grows("even_c", dof, GROWTH),
+        ))
+    claims.append(Claim(
+        "A.range", "5.1", QUOTE_A_RANGE,
+        f"Case A, t >= 5 s: the mean range of the rotating angles of legs II, IV, VI over that of legs I, III, V "
+        f"within {RANGE_TOLERANCE:.0%} of {RANGE_RATIO:.1%} (ours: the tolerance)",
+        ("even_a",), _range_ratio("even_a"),
+    ))
+    claims.append(Claim(
+        "B.fig19", "5.1", QUOTE_FIG19,
+        "Case B: RMS of F_ixy over the support phases (t >= 5 s), leg III > leg IV",
+        ("even_b",), _shank_force("even_b"),
+    ))
+    for leg, sign in ((2, -1.0), (4, -1.0), (6, -1.0), (1, 1.0), (5, 1.0)):
+        claims.append(Claim(
+            f"A.fig17.leg{leg}", "5.1", QUOTE_FIG17,
+            f"mean tau_{leg}1 over leg {leg}'s support phases (t >= 5 s): Case A {'<' if sign < 0 else '>'} Case B",
+            ("even_a", "even_b"), _fb_torque_sign("even_a", "even_b", leg, sign),
+        ))
     for dof in m.DOF_NAMES:
         unit = m.DOF_UNITS[dof]
         claims.append(Claim(
@@ -465,6 +604,14 @@ def _claims() -> list[Claim]:
             f"max |{dof} error|, t >= 5 s: posture only > 6-DoF",
             ("bump_6dof", "bump_posture"), _larger("bump_posture", "bump_6dof", dof),
         ))
+    for dof in ("x", "y", "yaw"):
+        for run, grows in (("bump_posture", True), ("bump_6dof", False)):
+            claims.append(Claim(
+                f"bump.{'grows' if grows else 'steady'}.{run}.{dof}", "5.2", QUOTE_BUMP_DEVIATION,
+                f"{RUN_LABELS[run]}: max |{dof} error| from the bump's leading edge on "
+                f"{'>' if grows else '<='} {BUMP_GROWTH:g} x its max before the bump (t >= 5 s; ours)",
+                (run,), _bump_growth_claim(run, dof, grows),
+            ))
     for dof, bound in (("x", POSITION_BOUND), ("y", POSITION_BOUND), ("yaw", YAW_BOUND)):
         unit = m.DOF_UNITS[dof]
         claims.append(Claim(

@@ -275,3 +275,43 @@ def slip_per_support_phase(data: np.ndarray, t0: float = SETTLE_TIME, force: flo
                 continue
             out.append(float(np.trapezoid(v[i0:i1], t[i0:i1])))
     return np.asarray(out, dtype=float)
+
+
+# ------------------------------------------------------------------------------------------------
+# Quantities of Figs. 16-19 and of the bump run
+# ------------------------------------------------------------------------------------------------
+
+
+def _support(data: np.ndarray, leg: int, t0: float) -> np.ndarray:
+    return window(data, t0) & (np.asarray(data[f"controller.leg[{leg}].swinging"]) < 0.5)
+
+
+def support_mean(data: np.ndarray, column: str, leg: int, t0: float = SETTLE_TIME) -> float:
+    """Mean of ``column`` over leg ``leg``'s support phases (t >= t0)."""
+    return float(np.mean(np.asarray(data[column], dtype=float)[_support(data, leg, t0)]))
+
+
+def support_rms(data: np.ndarray, column: str, leg: int, t0: float = SETTLE_TIME) -> float:
+    """RMS of ``column`` over leg ``leg``'s support phases (t >= t0)."""
+    return float(np.sqrt(np.mean(np.asarray(data[column], dtype=float)[_support(data, leg, t0)] ** 2)))
+
+
+def rotating_range_ratio(data: np.ndarray, t0: float = SETTLE_TIME) -> float:
+    """Mean movement range (max - min, t >= t0) of the rotating angles of legs II, IV, VI over
+    that of legs I, III, V (Sec. 5.1's 84.7 % for Case A)."""
+    w = window(data, t0)
+    span = {leg: float(np.ptp(np.asarray(data[f"plant.leg[{leg}].rotating.angle"])[w])) for leg in range(1, LEGS + 1)}
+    return float(np.mean([span[k] for k in (2, 4, 6)]) / np.mean([span[k] for k in (1, 3, 5)]))
+
+
+def bump_deviation(data: np.ndarray, dof: str, start_y: float, length: float, t0: float = SETTLE_TIME) -> tuple[float, float]:
+    """max |error| of ``dof`` from t0 until the measured CoG reaches the bump's leading edge, and
+    from then on (m or rad)."""
+    t = np.asarray(data["time"], dtype=float)
+    y = np.asarray(data["plant.body.y"], dtype=float)
+    reached = np.flatnonzero(y >= start_y)
+    t_edge = t[reached[0]] if reached.size else t[-1]
+    e = np.abs(error(data, dof))
+    before = e[(t >= t0) & (t < t_edge)]
+    after = e[t >= t_edge]
+    return (float(before.max()) if before.size else float("nan"), float(after.max()) if after.size else float("nan"))
