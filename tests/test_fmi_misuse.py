@@ -163,9 +163,9 @@ def test_do_step_with_zero_or_negative_step(fmu, size):
 
 
 def test_plant_step_not_a_multiple_of_physics_step(plant):
-    assert float(plant.var("physics.step").start) == pytest.approx(0.001)
+    assert float(plant.var("physics.step").start) == pytest.approx(0.0005)
     plant.initialize()
-    plant.expect_error(plant.slave.doStep, 0.0, 0.0015)
+    plant.expect_error(plant.slave.doStep, 0.0, 0.00075)
 
 
 def test_swing_fraction_outside_0_1_is_refused_when_set(controller):

@@ -85,7 +85,7 @@ def test_unknown_variable_in_connection_table(fmus, tmp_path):
 def test_step_the_plant_refuses(fmus):
     done = cli(
         "run", "--plant", fmus["plant"], "--controller", fmus["controller"], "--stop", "0.003",
-        "--step", "0.0015",
+        "--step", "0.00075",
     )
     assert_one_line_error(done, "fmi2DoStep")
 

@@ -105,8 +105,13 @@ T_END = 40.0
 DT = 0.1
 
 
-def synthetic(errors: dict | None = None, t_end: float = T_END, y_speed: float = 0.01) -> np.ndarray:
-    """A result table with the columns the report reads; body = reference + errors[dof](t)."""
+def synthetic(errors: dict | None = None, t_end: float = T_END, y_speed: float = 0.01, bump: bool = False,
+              right_range: float = 1.0, fb_offset: dict | None = None) -> np.ndarray:
+    """A result table with the columns the report reads; body = reference + errors[dof](t). The
+    soles carry 60 N while not swinging and land as their swing ends, slipping at 1.5 mm/s;
+    ``bump``: the height reference steps by 0.04 m while the measured CoG is over the bump;
+    ``right_range``: the right legs' rotating amplitude over the left's; ``fb_offset``: leg ->
+    offset of its rotating FB torque (N m)."""
     t = np.round(np.arange(0.0, t_end + DT / 2, DT), 10)
     cols = {"time": t}
     refs = {"x": 0 * t, "y": y_speed * t, "yaw": 0 * t, "height": 0.312 + 0 * t, "pitch": 0 * t, "roll": 0 * t}
@@ -114,18 +119,25 @@ def synthetic(errors: dict | None = None, t_end: float = T_END, y_speed: float =
         e = (errors or {}).get(dof, lambda t: 0 * t)(t)
         cols[f"controller.ref.{dof}"] = ref
         cols[f"plant.body.{dof}"] = ref + e
+    if bump:
+        y = cols["plant.body.y"]
+        step = 0.04 * ((y >= 0.425) & (y < 0.425 + 0.7))
+        cols["controller.ref.height"] = cols["controller.ref.height"] + step
+        cols["plant.body.height"] = cols["plant.body.height"] + step
     for i in range(1, 7):
         swinging = ((t // 5).astype(int) % 2 == (0 if i in (2, 3, 6) else 1)) & (t % 5 < 4)
         cols[f"controller.leg[{i}].swinging"] = swinging.astype(float)
         cols[f"plant.leg[{i}].foot.x"] = (0.355 if i % 2 == 0 else -0.355) + 0.001 * np.sin(t)
-        cols[f"plant.leg[{i}].foot.y"] = y_speed * t + 0.1
-        for name in ("foot.force", "foot.slip_speed", "foot.penetration"):
-            cols[f"plant.leg[{i}].{name}"] = 0 * t + 0.001
-        cols[f"plant.leg[{i}].rotating.angle"] = 0.2 * np.sin(2 * np.pi * t / 10)
+        cols[f"plant.leg[{i}].foot.y"] = cols["plant.body.y"] + (0.3, 0.3, 0.0, 0.0, -0.3, -0.3)[i - 1]
+        cols[f"plant.leg[{i}].foot.force"] = np.where(swinging, 0.0, 60.0)
+        cols[f"plant.leg[{i}].foot.slip_speed"] = np.where(swinging, 0.0, 0.0015)
+        cols[f"plant.leg[{i}].foot.penetration"] = 0 * t + 0.001
+        amplitude = 0.2 * (right_range if i % 2 == 0 else 1.0)
+        cols[f"plant.leg[{i}].rotating.angle"] = amplitude * np.sin(2 * np.pi * t / 10)
         cols[f"controller.leg[{i}].rotating.angle_ref"] = 0.2 * np.sin(2 * np.pi * t / 10 + 0.05)
-        cols[f"controller.leg[{i}].rotating.fb_torque"] = 0.1 * np.sin(t + i)
+        cols[f"controller.leg[{i}].rotating.fb_torque"] = 0.1 * np.sin(t + i) + (fb_offset or {}).get(i, 0.0)
         cols[f"controller.leg[{i}].thigh.fb_current"] = 0.05 * np.cos(t + i)
-        cols[f"controller.leg[{i}].fb_force_xy"] = 0.02 * np.sin(0.5 * t + i)
+        cols[f"controller.leg[{i}].fb_force_xy"] = (0.03 if i == 3 else 0.02) * np.sin(0.5 * t + i)
     data = np.zeros(len(t), dtype=[(k, np.float64) for k in cols])
     for k, v in cols.items():
         data[k] = v
@@ -137,16 +149,18 @@ def noise(amplitude):
 
 
 GOOD = {  # data sets that meet every claim
-    "even_a": synthetic({d: noise(0.001) for d in m.DOF_NAMES}),
+    "even_a": synthetic({d: noise(0.001) for d in m.DOF_NAMES}, right_range=0.85,
+                        fb_offset={2: -0.01, 4: -0.01, 6: -0.01, 1: 0.01, 5: 0.01}),
     "even_b": synthetic({d: noise(0.001) for d in m.DOF_NAMES}),
     "even_c": synthetic({"y": lambda t: -0.0005 * t - 0.001, "yaw": lambda t: -0.0005 * t,
-                         "height": noise(0.001)}),
+                         "x": lambda t: 0.0001 * t, "height": noise(0.0008)}),
     "even_c_equal": synthetic({"y": lambda t: -0.0005 * t - 0.001, "height": noise(0.001)}),
     "even_c_loaded": synthetic({"yaw": lambda t: -0.0005 * t}),
     "even_c_equal_loaded": synthetic({"height": noise(0.001)}),
-    "bump_6dof": synthetic({"height": noise(0.01), "pitch": noise(0.02), "x": noise(0.005)}, 150.0),
-    "bump_posture": synthetic({"height": noise(0.012), "pitch": noise(0.018), "x": noise(0.03),
-                               "y": lambda t: -0.001 * t, "yaw": lambda t: -0.002 * t}, 150.0),
+    "bump_6dof": synthetic({"height": noise(0.01), "pitch": noise(0.02), "x": noise(0.005)}, 150.0, bump=True),
+    "bump_posture": synthetic({"height": noise(0.012), "pitch": noise(0.018),
+                               "x": lambda t: np.where(t < 50.0, 0.01, 0.03) * np.sin(3.1 * t),
+                               "y": lambda t: -0.001 * t, "yaw": lambda t: -0.002 * t}, 150.0, bump=True),
 }
 
 
@@ -195,6 +209,32 @@ def test_claims_fail_on_data_that_breaks_them():
     same = dict(GOOD, even_c_equal=GOOD["even_c"])
     status = {v.claim.key: v.status for v in cl.evaluate(same)}
     assert status["C.turn_from_gains"] == "not met" and status["C.turns_right"] == "met"
+
+
+def test_the_walks_conditions_fail_on_a_walk_that_breaks_them():
+    late = synthetic({d: noise(0.001) for d in m.DOF_NAMES})
+    t = late["time"]
+    for i in range(1, 7):
+        swing = late[f"controller.leg[{i}].swinging"] > 0.5
+        after = np.concatenate(([False], swing[:-1])) | swing
+        landing = np.zeros(len(t), dtype=bool)
+        for k in np.flatnonzero(swing[:-1] & ~swing[1:]):  # 1.5 s with no load after each swing
+            landing[k + 1:k + 16] = True
+        late[f"plant.leg[{i}].foot.force"] = np.where(after | landing, 0.0, 60.0)
+        late[f"plant.leg[{i}].foot.slip_speed"] = np.where(swing, 0.0, 0.003)
+    assert m.touchdown_delays(late).min() == pytest.approx(1.5)
+    status = {v.claim.key: v.status for v in cl.evaluate(dict(GOOD, even_b=late))}
+    assert status["gait.lands_firmly.even_b"] == "not met"
+    assert status["gait.six_loaded.even_b"] == "not met"
+    assert status["slip.speed"] == "not met"
+    assert status["gait.lands_firmly.bump_6dof"] == "met"
+
+
+def test_the_support_margin_is_signed():
+    feet = np.array([[-0.3, 0.3], [0.3, 0.0], [-0.3, -0.3]])
+    assert m.support_margin(np.array([0.0, 0.0]), feet) > 0.1
+    assert m.support_margin(np.array([0.5, 0.0]), feet) == pytest.approx(-0.2)
+    assert m.support_margin(np.array([0.0, 0.0]), feet[:2]) < 0  # two feet have no inside
 
 
 def test_claims_without_their_runs_are_not_evaluated():
@@ -274,7 +314,7 @@ def test_metrics_tabulate_errors_claims_and_designs(full_report):
     for name in list(rp.EVEN) + list(rp.CONTROL) + list(rp.BUMP):
         assert f"### {name}:" in text
     assert "max \\|e\\|" in text and "RMS e" in text
-    assert f"**{len(cl.CLAIMS)} met, 0 not met, 0 not evaluated.**" in text
+    assert f"**{len(cl.CLAIMS)} met, 0 fragile, 0 not met, 0 not evaluated** (ensemble of 1)." in text
     assert cl.QUOTE_B_POSTURE in text
     assert "| posture | toy | 1 |" in text and "| yes |" in text
 

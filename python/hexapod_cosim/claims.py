@@ -433,7 +433,7 @@ def _bump_growth(run: str, dof: str) -> Callable:
 
     def measure(data):
         before, over = m.bump_deviation(data[run], dof, *_bump_edges())
-        g = over / before if before > 0 else float("inf")
+        g = over / before if before > 0 else (1.0 if over == 0 else float("inf"))
         return f"max |e| before the bump {fmt(before, unit)}, from the bump on {fmt(over, unit)}: x{g:.2f}", g, g
 
     return measure
@@ -646,12 +646,15 @@ def evaluate(data: Mapping[str, np.ndarray], missing: Mapping[str, str] | None =
     return verdicts
 
 
-def evaluate_ensemble(members: Sequence[Mapping[str, np.ndarray]]) -> list[EnsembleVerdict]:
+def evaluate_ensemble(
+    members: Sequence[Mapping[str, np.ndarray]], missing: Mapping[str, str] | None = None
+) -> list[EnsembleVerdict]:
     """Every claim over an ensemble: ``members`` is one run name -> data mapping per member (the
-    first is the nominal one). A member whose runs are missing does not count for the claim."""
+    first is the nominal one; ``missing`` says why its absent runs are absent). A member whose
+    runs are missing does not count for the claim."""
     from .ensemble import Spread, status
 
-    per_member = [evaluate(d) for d in members]
+    per_member = [evaluate(d, missing if k == 0 else None) for k, d in enumerate(members)]
     out = []
     for k, claim in enumerate(CLAIMS):
         judged = [v[k] for v in per_member if v[k].status in ("met", "not met")]

@@ -379,7 +379,8 @@ def claims_section(outcomes: Mapping[str, Outcome], members: Sequence[Mapping[st
          f"**fragile**: in {_ens.FRAGILE_FRACTION:.0%} or more, **not met**: fewer (our fractions). *measured* is "
          "the nominal run (Jacobi, unperturbed); *value* is the compared quantity's median and 5-95 % range over "
          "the ensemble.", ""]
-    verdicts = [v for v in _claims.evaluate_ensemble(members) if all(r in outcomes for r in v.claim.runs)]
+    missing = {n: (f"failed ({o.error})" if not o.ok else "") for n, o in outcomes.items()}
+    verdicts = [v for v in _claims.evaluate_ensemble(members, missing) if all(r in outcomes for r in v.claim.runs)]
     skipped = [c for c in _claims.CLAIMS if not all(r in outcomes for r in c.runs)]
     if skipped:
         L.append(f"The {len(skipped)} checks on the even-terrain Cases A, B, C (Sec. 5.1) are skipped: they need `--all`.")
