@@ -219,6 +219,14 @@ impl Plant {
         o.yaw_rate = wb.z;
     }
 
+    /// Physics steps whose contact solve did not converge (reduced engine; 0 for rapier).
+    pub fn unconverged_steps(&self) -> u64 {
+        match &self.world {
+            Some(Physics::Reduced(w)) => w.unconverged_steps,
+            _ => 0,
+        }
+    }
+
     fn all_finite(&self) -> bool {
         let o = &self.out;
         o.position.iter().chain(o.velocity.iter()).all(|v| v.is_finite())
@@ -481,7 +489,7 @@ impl Model for Plant {
         Ok(())
     }
 
-    fn do_step(&mut self, _time: f64, step: f64, _log: &mut Log) -> ModelResult {
+    fn do_step(&mut self, time: f64, step: f64, log: &mut Log) -> ModelResult {
         let dt = self.params.step;
         let n = (step / dt).round();
         if n < 1.0 || (n * dt - step).abs() > 1e-9 * step.max(dt) {
@@ -489,9 +497,18 @@ impl Model for Plant {
                 "communication step {step} s is not a whole multiple of physics.step = {dt} s"
             )));
         }
+        let unconverged = self.unconverged_steps();
         self.advance(n as usize);
         if !self.all_finite() {
             return Err(ModelError::error("the physics diverged (non-finite state)"));
+        }
+        let more = self.unconverged_steps() - unconverged;
+        if more > 0 {
+            log.info(format!(
+                "t = {time} s: the reduced engine's contact solve stopped short of its tolerance in {more} physics step(s) \
+                 ({} so far)",
+                self.unconverged_steps()
+            ));
         }
         Ok(())
     }

@@ -325,11 +325,8 @@ impl Engine for Reduced {
         let h = self.h;
         let c = self.contact;
         let m = self.robot.mass;
-        for leg in 0..LEGS {
-            for j in 0..JOINTS {
-                (self.q[leg][j], self.qd[leg][j]) = targets[leg][j];
-            }
-        }
+        self.q = targets.map(|leg| leg.map(|(angle, _)| angle));
+        self.qd = targets.map(|leg| leg.map(|(_, rate)| rate));
         let before = std::mem::replace(&mut self.config, self.robot.configuration(&self.q, &self.qd));
         let r = self.rotation_matrix;
         let cfg = &self.config;
