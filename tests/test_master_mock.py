@@ -55,6 +55,32 @@ def test_jacobi_exchange(mock_run):
     assert list(support[:4]) == [1, 2, 1, 2]  # Integer output recorded
 
 
+@pytest.mark.parametrize("order", [("plant", "controller"), ("controller", "plant")])
+def test_gauss_seidel_exchange(mock_pair, order):
+    """Plant first: the controller steps on the angle at t_{k+1} (current[k+1] = -K angle[k+1]);
+    controller first: the plant steps on the current computed in the same step
+    (angle[k+1] = angle[k] + h current[k+1])."""
+    result = run_cosimulation(mock_pair, stop_time=0.2, progress=False, scheme="gauss-seidel", order=order)
+    for i in LEGS:
+        for j in JOINTS:
+            angle = result[f"plant.leg[{i}].{j}.angle"]
+            current = result[f"controller.leg[{i}].{j}.current"]
+            if order[0] == "plant":
+                assert np.allclose(angle[1:], angle[:-1] + H * current[:-1], rtol=0, atol=1e-15)
+                assert np.allclose(current[1:], -MOCK_GAIN * angle[1:], rtol=0, atol=1e-15)
+            else:
+                assert np.allclose(current[1:], -MOCK_GAIN * angle[:-1], rtol=0, atol=1e-15)
+                assert np.allclose(angle[1:], angle[:-1] + H * current[1:], rtol=0, atol=1e-15)
+    assert np.allclose(result.time, np.arange(21) * H)
+
+
+def test_unknown_scheme_or_order_is_refused(mock_pair):
+    with pytest.raises(ConfigError, match="unknown coupling scheme"):
+        run_cosimulation(mock_pair, stop_time=0.1, progress=False, scheme="newton")
+    with pytest.raises(ConfigError, match="must name each FMU once"):
+        run_cosimulation(mock_pair, stop_time=0.1, progress=False, scheme="gauss-seidel", order=("plant",))
+
+
 def test_csv_round_trip(mock_run):
     result, path = mock_run
     header = path.read_text().splitlines()[0].split(",")
