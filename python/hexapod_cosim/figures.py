@@ -199,23 +199,29 @@ def body_errors(
 
 
 def _support_only(run: Run, leg: int, column: str) -> np.ndarray:
-    """The column with NaN where the leg swings (so that the line breaks between footholds)."""
+    """The column with NaN where the leg's sole carries less than 1 % of the weight
+    (:data:`hexapod_cosim.metrics.LOADED_FORCE`): the support phase taken from the contact, not
+    from the controller's swing flag, so that a foot still travelling in the air is not drawn as
+    slip (issue 9). The line breaks between footholds."""
+    from .metrics import LOADED_FORCE
+
     values = np.array(run.data[column], dtype=float)
-    swinging = f"controller.leg[{leg}].swinging"
-    if run.has(swinging):
-        values[np.asarray(run.data[swinging]) > 0.5] = np.nan
+    force = f"plant.leg[{leg}].foot.force"
+    if run.has(force):
+        values[np.asarray(run.data[force]) < LOADED_FORCE] = np.nan
     return values
 
 
 def support_legs(runs: Sequence[Run], path: Path, title: str, note: str | None = None) -> Path:
-    """Three panels, like Fig. 15: (a) the sole of leg III while in support, (b) the CoG with its
-    reference, (c) the sole of leg IV while in support; x (mm, lateral) against y (m, travel)."""
+    """Three panels, like Fig. 15: (a) the sole of leg III while it carries load, (b) the CoG with
+    its reference, (c) the sole of leg IV while it carries load; x (mm, lateral) against y (m,
+    travel)."""
     plt = _pyplot()
     fig, axes = plt.subplots(1, 3, figsize=(15, 7.5), layout="constrained")
     panels = (
-        (axes[0], 3, "(a) sole of leg III (left), support phases"),
+        (axes[0], 3, "(a) sole of leg III (left), while loaded"),
         (axes[1], None, "(b) CoG"),
-        (axes[2], 4, "(c) sole of leg IV (right), support phases"),
+        (axes[2], 4, "(c) sole of leg IV (right), while loaded"),
     )
     for ax, leg, panel_title in panels:
         for run in runs:
