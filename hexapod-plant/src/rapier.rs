@@ -76,7 +76,6 @@ pub struct World {
     /// Index of each leg joint's degree of freedom in the multibody's generalized coordinates.
     dofs: [[usize; JOINTS]; LEGS],
     multibody_handle: MultibodyJointHandle,
-    axes: [Vector3<f64>; LEGS],
     contacts: Vec<[ContactPoint; POINTS]>,
     /// What the engine reports of each point after a step.
     points: [[PointContact; POINTS]; LEGS],
@@ -104,7 +103,6 @@ impl Clone for World {
             links: self.links,
             dofs: self.dofs,
             multibody_handle: self.multibody_handle,
-            axes: self.axes,
             contacts: self.contacts.clone(),
             points: self.points,
             contact: self.contact,
@@ -160,10 +158,8 @@ impl World {
         let mut multibody = MultibodyJointSet::new();
         let mut joint_handles = [[None; JOINTS]; LEGS];
         let mut contacts = Vec::with_capacity(LEGS);
-        let mut axes = [Vector3::zeros(); LEGS];
         for leg in 0..LEGS {
             let specs = bodies::leg_links(leg, g);
-            axes[leg] = joint_axes(leg)[1].into_inner();
             let mut parent = body;
             let mut parent_origin = Vector3::zeros();
             for (j, spec) in specs.iter().enumerate() {
@@ -235,7 +231,6 @@ impl World {
             links,
             dofs,
             multibody_handle,
-            axes,
             contacts,
             points: [[PointContact::default(); POINTS]; LEGS],
             contact,

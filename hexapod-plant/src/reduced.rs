@@ -225,11 +225,6 @@ impl Reduced {
         world
     }
 
-    /// The total mass, kg.
-    pub fn mass(&self) -> f64 {
-        self.robot.mass
-    }
-
     /// Linear momentum (N s) and angular momentum about the CoM (N m s), world frame.
     pub fn momenta(&self) -> (Vector3<f64>, Vector3<f64>) {
         (self.momentum, self.angular_momentum)
