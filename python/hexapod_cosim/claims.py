@@ -428,22 +428,15 @@ def _fb_torque_sign(run: str, base: str, leg: int, sign: float) -> Callable:
     return measure
 
 
-def _bump_growth(run: str, dof: str) -> Callable:
+def _bump_growth(run: str, dof: str, grows: bool) -> Callable:
+    """max |error| from the bump's leading edge on over its max before the bump: above
+    BUMP_GROWTH (``grows``) or not."""
     unit = m.DOF_UNITS[dof]
 
     def measure(data):
         before, over = m.bump_deviation(data[run], dof, *_bump_edges())
         g = over / before if before > 0 else (1.0 if over == 0 else float("inf"))
-        return f"max |e| before the bump {fmt(before, unit)}, from the bump on {fmt(over, unit)}: x{g:.2f}", g, g
-
-    return measure
-
-
-def _bump_growth_claim(run: str, dof: str, grows: bool) -> Callable:
-    inner = _bump_growth(run, dof)
-
-    def measure(data):
-        text, g, _ = inner(data)
+        text = f"max |e| before the bump {fmt(before, unit)}, from the bump on {fmt(over, unit)}: x{g:.2f}"
         return text, (g > BUMP_GROWTH) if grows else (g <= BUMP_GROWTH), g
 
     return measure
@@ -610,7 +603,7 @@ def _claims() -> list[Claim]:
                 f"bump.{'grows' if grows else 'steady'}.{run}.{dof}", "5.2", QUOTE_BUMP_DEVIATION,
                 f"{RUN_LABELS[run]}: max |{dof} error| from the bump's leading edge on "
                 f"{'>' if grows else '<='} {BUMP_GROWTH:g} x its max before the bump (t >= 5 s; ours)",
-                (run,), _bump_growth_claim(run, dof, grows),
+                (run,), _bump_growth(run, dof, grows),
             ))
     for dof, bound in (("x", POSITION_BOUND), ("y", POSITION_BOUND), ("yaw", YAW_BOUND)):
         unit = m.DOF_UNITS[dof]
