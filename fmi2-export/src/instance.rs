@@ -461,6 +461,23 @@ fn lookup<M, T: Scalar<M>>(table: &VariableTable<M>, vr: u32) -> Result<&Variabl
     Ok(var)
 }
 
+/// The last line of defence: no non-finite output or calculated parameter leaves the FMU
+/// with fmi2OK. An error names the first such variable.
+fn finite_outputs<M>(table: &VariableTable<M>, model: &M) -> Result<(), ModelError> {
+    for var in table.variables() {
+        if !matches!(var.causality, Causality::Output | Causality::CalculatedParameter) {
+            continue;
+        }
+        if let Access::Real { get, .. } = &var.access {
+            let v = get(model);
+            if !v.is_finite() {
+                return Err(ModelError::error(format!("{} '{}' would be {v:?}", var.causality.as_str(), var.name)));
+            }
+        }
+    }
+    Ok(())
+}
+
 /// A short text of an argument list for the call trace.
 fn list<T: Debug>(items: &[T]) -> String {
     const MAX: usize = 32;
@@ -489,6 +506,10 @@ pub struct Instance<M: Model> {
     stop_time: Option<f64>,
     /// FMU states handed out by fmi2GetFMUstate, by address; only these are accepted back.
     snapshots: HashMap<usize, Box<Snapshot<M>>>,
+    /// Initialization Mode: the model as fmi2ExitInitializationMode will make it from the
+    /// values set so far, with the log of that initialisation. Built when a value is read
+    /// (the initial unknowns are valid in this mode), dropped by every set.
+    preview: Option<Box<(M, Log)>>,
 }
 
 impl<M: Model> Instance<M> {
@@ -521,6 +542,9 @@ impl<M: Model> Instance<M> {
         let Some(instance_name) = instance_name else {
             return error("instanceName is NULL".into());
         };
+        if instance_name.trim().is_empty() {
+            return error(format!("instanceName {instance_name:?} is empty; the importer must name the instance"));
+        }
         if fmu_type != fmi2Type::CoSimulation {
             return error(format!("fmuType is {fmu_type:?}; this FMU supports Co-Simulation only"));
         }
@@ -564,6 +588,7 @@ impl<M: Model> Instance<M> {
             start_time: 0.0,
             stop_time: None,
             snapshots: HashMap::new(),
+            preview: None,
         }))
     }
 
@@ -749,16 +774,29 @@ impl<M: Model> Instance<M> {
         fmi2Status::Ok
     }
 
-    /// Calls `model.initialize(start_time)`; on success the instance is in StepComplete
-    /// at time = start time. A `Discard` from the model keeps InitializationMode.
+    /// Calls `model.initialize(start_time)` (or takes the model that a read in
+    /// Initialization Mode already initialised from the same values: the same bits); on
+    /// success the instance is in StepComplete at time = start time. A `Discard` from the
+    /// model keeps InitializationMode.
     pub fn exit_initialization_mode(&mut self) -> fmi2Status {
         const F: &str = "fmi2ExitInitializationMode";
         self.trace(F, String::new);
         if let Err(s) = self.require(F, &[InitializationMode]) {
             return s;
         }
-        let mut log = Log::default();
-        let result = self.model.initialize(self.start_time, &mut log);
+        let (result, mut log) = match self.preview.take() {
+            Some(preview) => {
+                let (model, log) = *preview;
+                self.model = model;
+                (Ok(()), log)
+            }
+            None => {
+                let mut log = Log::default();
+                let result = self.model.initialize(self.start_time, &mut log);
+                let result = result.and_then(|()| finite_outputs(&self.table, &self.model));
+                (result, log)
+            }
+        };
         let warned = self.forward(F, &mut log);
         let ok = result.is_ok();
         let status = self.model_result(F, result, warned);
@@ -790,6 +828,7 @@ impl<M: Model> Instance<M> {
         match M::new(&self.env) {
             Ok(model) => {
                 self.model = model;
+                self.preview = None;
                 self.state = Instantiated;
                 self.time = 0.0;
                 self.start_time = 0.0;
@@ -810,13 +849,48 @@ impl<M: Model> Instance<M> {
         if vrs.len() != values.len() {
             return self.fail(function, format!("{} value references but {} values", vrs.len(), values.len()));
         }
+        if let Err(s) = self.ensure_preview(function) {
+            return s;
+        }
+        // In Initialization Mode the values are those the model will have at the start time.
+        let model = self.preview.as_ref().map_or(&self.model, |p| &p.0);
+        let mut failure = None;
         for (&vr, value) in vrs.iter().zip(values.iter_mut()) {
             match lookup::<M, T>(&self.table, vr) {
-                Ok(var) => *value = T::getter(&var.access).expect("type checked by lookup")(&self.model),
-                Err(e) => return self.fail(function, e),
+                Ok(var) => *value = T::getter(&var.access).expect("type checked by lookup")(model),
+                Err(e) => {
+                    failure = Some(e);
+                    break;
+                }
             }
         }
-        fmi2Status::Ok
+        match failure {
+            Some(e) => self.fail(function, e),
+            None => fmi2Status::Ok,
+        }
+    }
+
+    /// In Initialization Mode, initialises a copy of the model from the values set so far
+    /// (once per set), so that outputs and calculated parameters can be read before
+    /// fmi2ExitInitializationMode (FMI 2.0, 4.2.4: the initial unknowns are valid then).
+    fn ensure_preview(&mut self, function: &str) -> Result<(), fmi2Status> {
+        if self.state != InitializationMode || self.preview.is_some() {
+            return Ok(());
+        }
+        let mut model = self.model.clone();
+        let mut log = Log::default();
+        let result = model.initialize(self.start_time, &mut log).and_then(|()| finite_outputs(&self.table, &model));
+        match result {
+            Ok(()) => {
+                self.preview = Some(Box::new((model, log)));
+                Ok(())
+            }
+            Err(e) => {
+                let warned = self.forward(function, &mut log);
+                let e = ModelError { message: format!("the values at the start time cannot be computed from the values set so far: {}", e.message), ..e };
+                Err(self.model_result(function, Err(e), warned))
+            }
+        }
     }
 
     fn set_values<T: Scalar<M>>(&mut self, function: &str, vrs: &[u32], values: &[T]) -> fmi2Status {
@@ -846,6 +920,7 @@ impl<M: Model> Instance<M> {
                 return self.fail(function, e);
             }
         }
+        self.preview = None;
         for (&vr, &value) in vrs.iter().zip(values) {
             let Some(var) = self.table.get(vr) else { unreachable!("checked above") };
             let Some(Some(set)) = T::setter(&var.access) else { unreachable!("checked above") };
@@ -953,6 +1028,7 @@ impl<M: Model> Instance<M> {
         match self.snapshots.get(&(state as usize)) {
             Some(s) => {
                 let s = (**s).clone();
+                self.preview = None;
                 self.model = s.model;
                 self.state = s.state;
                 self.time = s.time;
@@ -1021,7 +1097,7 @@ impl<M: Model> Instance<M> {
             return self.fail(F, format!("the step would end at {end:?} s, after the stop time {stop:?} s"));
         }
         let mut log = Log::default();
-        let result = self.model.do_step(current, step, &mut log);
+        let result = self.model.do_step(current, step, &mut log).and_then(|()| finite_outputs(&self.table, &self.model));
         let warned = self.forward(F, &mut log);
         match result {
             Ok(()) => {
@@ -1041,16 +1117,16 @@ impl<M: Model> Instance<M> {
         self.require(function, STATUS_STATES)
     }
 
-    /// The answer for a status kind this function does not provide (fmi2Discard, as the
-    /// standard prescribes for "status cannot be retrieved"), or for the asynchronous ones
-    /// (an error: there is never a pending step).
+    /// The answer for a status kind this function does not provide: fmi2Discard, as FMI
+    /// 2.0.4 (4.2.3) prescribes when "the status cannot be retrieved"; the instance stays
+    /// usable. fmi2DoStepStatus and fmi2PendingStatus never have an answer: steps are never
+    /// asynchronous.
     fn no_status(&mut self, function: &str, kind: fmi2StatusKind) -> fmi2Status {
-        match kind {
-            fmi2StatusKind::DoStepStatus | fmi2StatusKind::PendingStatus => {
-                self.fail(function, format!("{kind:?} is not available: there are no asynchronous steps"))
-            }
-            _ => self.report(function, fmi2Status::Discard, format!("{kind:?} is not provided by this function")),
-        }
+        let why = match kind {
+            fmi2StatusKind::DoStepStatus | fmi2StatusKind::PendingStatus => "there are no asynchronous steps",
+            _ => "it is not provided by this function",
+        };
+        self.report(function, fmi2Status::Discard, format!("{kind:?} is not available: {why}"))
     }
 
     pub fn get_status(&mut self, kind: fmi2StatusKind, _value: &mut fmi2Status) -> fmi2Status {

@@ -5,10 +5,12 @@
 //! * [`model`], [`variables`]: what a model provides;
 //! * [`units`]: the SI units a variable may carry;
 //! * [`xml`]: `modelDescription.xml` and its content-derived GUID;
+//! * [`grid`]: a model's fixed internal time grid, anchored to absolute time;
 //! * [`instance`]: the FMI 2.0 Co-Simulation state machine (safe Rust);
 //! * [`ffi`]: the C functions behind the symbols that [`export_fmi2!`] generates.
 
 pub mod ffi;
+pub mod grid;
 pub mod instance;
 pub mod model;
 pub mod units;
@@ -21,7 +23,8 @@ mod testing;
 /// The FMI type definitions used by the generated functions (`fmi_rs::fmi2::types`).
 pub use fmi_rs;
 
+pub use grid::Grid;
 pub use instance::{Instance, Logger, State};
-pub use model::{DefaultExperiment, Environment, Log, LogLevel, Model, ModelError, ModelInfo, ModelResult, Severity};
+pub use model::{DefaultExperiment, Dependencies, Environment, Log, LogLevel, Model, ModelError, ModelInfo, ModelResult, Severity};
 pub use variables::{Access, Lens, Causality, Initial, VarBuilder, VarType, Variability, Variable, VariableTable};
 pub use xml::{guid, model_description};

@@ -100,6 +100,27 @@ pub struct ModelInfo {
     pub default_experiment: Option<DefaultExperiment>,
     /// `canHandleVariableCommunicationStepSize`.
     pub variable_step_size: bool,
+    /// What the outputs depend on (`dependencies` of `<ModelStructure>`).
+    pub dependencies: Dependencies,
+}
+
+/// What the outputs depend on, declared in `<ModelStructure>` so that an importer need not
+/// assume that every output depends on every input (an algebraic loop around every FMU).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Dependencies {
+    /// At communication points: whether an output can change when an input is set, without
+    /// a step (direct feedthrough). `false` declares `dependencies=""` on every output.
+    pub feedthrough: bool,
+    /// In Initialization Mode: whether the initial unknowns depend on the inputs. They are
+    /// always declared to depend on every variable with initial exact (the parameters).
+    pub initial_on_inputs: bool,
+}
+
+impl Dependencies {
+    /// No output depends directly on an input, in either mode.
+    pub const NONE: Self = Self { feedthrough: false, initial_on_inputs: false };
+    /// Every output may depend on every input (what an importer assumes when nothing is declared).
+    pub const ALL: Self = Self { feedthrough: true, initial_on_inputs: true };
 }
 
 /// A co-simulation model.

@@ -1,7 +1,7 @@
 //! The toy model of `tests/common/toy.rs`, for the unit tests.
 #![allow(dead_code)]
 
-use crate::{DefaultExperiment, Environment, Log, Model, ModelError, ModelInfo, ModelResult, VariableTable};
+use crate::{DefaultExperiment, Dependencies, Environment, Log, Model, ModelError, ModelInfo, ModelResult, VariableTable};
 
 include!("../tests/common/toy.rs");
 

@@ -392,19 +392,39 @@ impl Description {
         x.push_str("  </ModelVariables>\n");
 
         x.push_str("  <ModelStructure>\n");
-        let unknowns = |x: &mut String, element: &str, selected: Vec<usize>| {
+        let unknowns = |x: &mut String, element: &str, selected: Vec<usize>, dependencies: Option<&str>| {
             if !selected.is_empty() {
                 let _ = writeln!(x, "    <{element}>");
                 for i in selected {
-                    let _ = writeln!(x, "      <Unknown index=\"{}\"/>", i + 1);
+                    match dependencies {
+                        Some(d) => {
+                            let _ = writeln!(x, "      <Unknown index=\"{}\" dependencies=\"{d}\"/>", i + 1);
+                        }
+                        None => {
+                            let _ = writeln!(x, "      <Unknown index=\"{}\"/>", i + 1);
+                        }
+                    }
                 }
                 let _ = writeln!(x, "    </{element}>");
             }
         };
-        unknowns(&mut x, "Outputs", self.output_positions());
-        unknowns(&mut x, "InitialUnknowns", self.initial_unknown_positions());
+        let deps = info.dependencies;
+        // At communication points the knowns are the inputs: none, or all (attribute absent).
+        let output_deps = (!deps.feedthrough).then(String::new);
+        unknowns(&mut x, "Outputs", self.output_positions(), output_deps.as_deref());
+        // In Initialization Mode the knowns are the inputs and the variables with initial exact.
+        let initial_deps = (!deps.initial_on_inputs).then(|| self.initial_knowns_without_inputs());
+        unknowns(&mut x, "InitialUnknowns", self.initial_unknown_positions(), initial_deps.as_deref());
         x.push_str("  </ModelStructure>\n</fmiModelDescription>\n");
         x
+    }
+
+    /// The `ScalarVariable` indices (ascending, space-separated) of the variables with initial
+    /// exact: the knowns of Initialization Mode other than the inputs.
+    fn initial_knowns_without_inputs(&self) -> String {
+        let known = |r: &Row| r.causality != Causality::Input && r.effective_initial == Some(Initial::Exact);
+        let indices: Vec<String> = (0..self.rows.len()).filter(|&i| known(&self.rows[i])).map(|i| (i + 1).to_string()).collect();
+        indices.join(" ")
     }
 
     /// Table positions of `<Outputs>`: exactly the variables with causality output.

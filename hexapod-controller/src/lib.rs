@@ -7,7 +7,8 @@
 //! whose foot force exceeds a threshold stops its downward motion.
 //!
 //! Timing: the controller samples its inputs every `control.period` seconds, at the sample
-//! times that fall in a communication step [t, t + h), using the inputs set for that step.
+//! times t_start + k·control.period of an absolute grid ([`fmi2_export::grid`]) that fall in a
+//! communication step [t, t + h), using the inputs set for that step.
 //! The currents computed from the sample at t are the outputs after the step, so a master
 //! that exchanges values between steps applies them during [t + h, t + 2h): a one-period
 //! computation delay, as on the robot's digital controller.
@@ -18,7 +19,7 @@ pub mod lqr;
 pub mod pd;
 pub mod rate;
 
-use fmi2_export::{DefaultExperiment, Lens, lens, Environment, Log, Model, ModelError, ModelInfo, ModelResult, VariableTable};
+use fmi2_export::{DefaultExperiment, Dependencies, Grid, Lens, lens, Environment, Log, Model, ModelError, ModelInfo, ModelResult, VariableTable};
 use hexapod_model::gait::{Gait, GaitParams, neutral_angles};
 use hexapod_model::params::{Geometry, JOINT_NAMES, JOINTS, KP, KV, LEGS};
 
@@ -235,8 +236,8 @@ pub struct Controller {
     correction_at_liftoff: [[f64; 2]; LEGS],
     /// Whether inverse kinematics had to clamp a target (reported once).
     ik_clamp_reported: bool,
-    /// Time of the next sample, s.
-    next_sample: f64,
+    /// The sample instants t_start + k·control.period (from initialisation on).
+    samples: Option<Grid>,
 }
 
 impl Controller {
@@ -255,7 +256,7 @@ impl Controller {
             correction: [[0.0; 2]; LEGS],
             correction_at_liftoff: [[0.0; 2]; LEGS],
             ik_clamp_reported: false,
-            next_sample: 0.0,
+            samples: None,
         }
     }
 
@@ -446,6 +447,7 @@ impl Model for Controller {
             generation_tool: concat!("fmi2-export ", env!("CARGO_PKG_VERSION")),
             default_experiment: Some(DefaultExperiment { start_time: 0.0, stop_time: 10.0, step_size: 0.01 }),
             variable_step_size: true,
+            dependencies: Dependencies::NONE,
         }
     }
 
@@ -658,20 +660,19 @@ impl Model for Controller {
             _ => Some(Feedback::new(self.params.design, self.params.geometry, self.params.current_limit).map_err(ModelError::error)?),
         };
         // The first sample is taken by the first step, from the inputs set for it.
-        self.next_sample = start_time;
+        self.samples = Some(Grid::new(start_time, self.params.period)?);
         log.info(format!("controller mode {mode:?}, sample period {} s", self.params.period));
         Ok(())
     }
 
     fn do_step(&mut self, time: f64, step: f64, log: &mut Log) -> ModelResult {
-        let end = time + step;
-        let period = self.params.period;
-        // Samples due in [time, end): each uses the inputs set for this step.
-        let eps = 1e-9 * period;
-        while self.next_sample < end - eps {
-            let t = self.next_sample;
-            self.sample(t, log);
-            self.next_sample = t + period;
+        let mut grid = self.samples.ok_or_else(|| ModelError::error("the controller is not initialised"))?;
+        // Samples due in [time, time + step), at t_k = t_start + k·control.period: each uses
+        // the inputs set for this step.
+        let due = grid.due(time + step)?;
+        self.samples = Some(grid);
+        for k in due {
+            self.sample(grid.point(k), log);
         }
         Ok(())
     }

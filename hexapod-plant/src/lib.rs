@@ -1,8 +1,10 @@
 //! HexapodPlant: the paper's six-legged robot (Sec. 2, Table 1) as an FMI model.
 //!
 //! Inputs are the 18 motor currents; outputs are what the robot's sensors (and a test bench)
-//! can measure. The physics runs on a fixed internal step; a communication step must be a
-//! whole multiple of it. Two engines move the robot ([`engine`]): the reduced floating-base
+//! can measure. The physics runs on a fixed grid of absolute time, t_k = t_start + k·physics.step
+//! ([`fmi2_export::grid`]): any positive communication step is accepted, one that ends between
+//! grid points advances to the last grid point it passes (the outputs are that point's) and
+//! carries the rest, so the result never depends on how the importer splits time. Two engines move the robot ([`engine`]): the reduced floating-base
 //! engine ([`reduced`], the default) and rapier3d's multibody ([`rapier`], the reference).
 
 pub mod actuator;
@@ -11,7 +13,7 @@ pub mod rapier;
 pub mod reduced;
 pub mod terrain;
 
-use fmi2_export::{DefaultExperiment, Lens, lens, Environment, Log, Model, ModelError, ModelInfo, ModelResult, VariableTable};
+use fmi2_export::{DefaultExperiment, Dependencies, Grid, Lens, lens, Environment, Log, Model, ModelError, ModelInfo, ModelResult, VariableTable};
 use hexapod_model::gait::{BodyPose, GaitParams, neutral_angles};
 use hexapod_model::params::{ACTUATORS, Geometry, JOINT_LIMITS, JOINT_NAMES, JOINTS, LEGS};
 use nalgebra::Vector3;
@@ -128,6 +130,8 @@ pub struct Plant {
     pub current: [[f64; JOINTS]; LEGS],
     actuators: [[JointActuator; JOINTS]; LEGS],
     world: Option<Physics>,
+    /// The physics grid, from the start time (built with the world).
+    grid: Option<Grid>,
     pub out: PlantOutputs,
 }
 
@@ -135,12 +139,13 @@ impl Plant {
     /// A plant with the given parameters, already initialised (for Rust tests and benches).
     pub fn initialized(params: PlantParams) -> Self {
         let mut p = Self::with_params(params);
+        p.grid = Grid::new(0.0, p.params.step).ok();
         p.build();
         p
     }
 
     fn with_params(params: PlantParams) -> Self {
-        Self { params, current: [[0.0; JOINTS]; LEGS], actuators: Default::default(), world: None, out: PlantOutputs::default() }
+        Self { params, current: [[0.0; JOINTS]; LEGS], actuators: Default::default(), world: None, grid: None, out: PlantOutputs::default() }
     }
 
     fn build(&mut self) {
@@ -256,6 +261,7 @@ impl Model for Plant {
             generation_tool: concat!("fmi2-export ", env!("CARGO_PKG_VERSION")),
             default_experiment: Some(DefaultExperiment { start_time: 0.0, stop_time: 10.0, step_size: 0.01 }),
             variable_step_size: true,
+            dependencies: Dependencies::NONE,
         }
     }
 
@@ -332,7 +338,7 @@ impl Model for Plant {
             .unit("s")
             .min(1e-5)
             .max(1e-2)
-            .description("internal physics step; a communication step must be a whole multiple of it")
+            .description("internal physics step; the plant advances on the grid start time + k physics.step")
             .set_real(|m, v| {
                 m.params.step = positive("physics.step", v)?;
                 Ok(())
@@ -477,7 +483,8 @@ impl Model for Plant {
         Ok(Self::with_params(PlantParams::default()))
     }
 
-    fn initialize(&mut self, _start_time: f64, log: &mut Log) -> ModelResult {
+    fn initialize(&mut self, start_time: f64, log: &mut Log) -> ModelResult {
+        self.grid = Some(Grid::new(start_time, self.params.step)?);
         self.build();
         if !self.all_finite() {
             return Err(ModelError::error("the initial state is not finite"));
@@ -490,15 +497,10 @@ impl Model for Plant {
     }
 
     fn do_step(&mut self, time: f64, step: f64, log: &mut Log) -> ModelResult {
-        let dt = self.params.step;
-        let n = (step / dt).round();
-        if n < 1.0 || (n * dt - step).abs() > 1e-9 * step.max(dt) {
-            return Err(ModelError::error(format!(
-                "communication step {step} s is not a whole multiple of physics.step = {dt} s"
-            )));
-        }
+        let grid = self.grid.as_mut().ok_or_else(|| ModelError::error("the plant is not initialised"))?;
+        let steps = grid.reached(time + step)?.count();
         let unconverged = self.unconverged_steps();
-        self.advance(n as usize);
+        self.advance(steps);
         if !self.all_finite() {
             return Err(ModelError::error("the physics diverged (non-finite state)"));
         }

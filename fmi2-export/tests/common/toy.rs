@@ -63,6 +63,7 @@ impl Model for Toy {
             generation_tool: "",
             default_experiment: Some(DefaultExperiment { start_time: 0.0, stop_time: 10.0, step_size: 0.1 }),
             variable_step_size: true,
+            dependencies: Dependencies::NONE,
         }
     }
 
