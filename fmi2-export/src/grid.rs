@@ -178,7 +178,8 @@ mod tests {
     #[test]
     fn absurd_steps_are_refused() {
         let mut g = Grid::new(0.0, 1e-3).unwrap();
-        assert!(g.reached(1e300).unwrap_err().message.contains("at most"));
+        assert!(g.reached(1e5).unwrap_err().message.contains("at most"), "1e8 steps in one call");
+        assert!(g.reached(1e300).unwrap_err().message.contains("too coarse"));
         assert!(g.reached(f64::INFINITY).is_err());
         assert_eq!(g.done(), 0, "nothing advanced");
         assert!(Grid::new(1e300, 1e-3).unwrap_err().message.contains("too coarse"));

@@ -111,9 +111,13 @@ mod xml_tests {
         let initial: Vec<u32> = md.initialUnknowns.iter().map(|u| u.index).collect();
         // the outputs (initial calculated) and the calculated parameter rate, ascending.
         assert_eq!(initial, [vr::Y + 1, vr::ABOVE + 1, vr::STEPS + 1, vr::RATE + 1]);
-        assert!(md.outputs.iter().chain(&md.initialUnknowns).all(|u| u.dependencies.is_none()));
+        // No feedthrough: the outputs depend on no input; in Initialization Mode every initial
+        // unknown depends on the variables with initial exact (tau, gain, substeps, y0).
+        assert!(md.outputs.iter().all(|u| u.dependencies.as_deref() == Some(&[][..])), "{text}");
+        let exact = [vr::TAU + 1, vr::GAIN + 1, vr::SUBSTEPS + 1, vr::Y0 + 1];
+        assert!(md.initialUnknowns.iter().all(|u| u.dependencies.as_deref() == Some(&exact[..])), "{text}");
         assert!(md.derivatives.is_empty());
-        assert!(text.contains("<Unknown index=\"10\"/>"));
+        assert!(text.contains("<Unknown index=\"10\" dependencies=\"6 7 8 9\"/>"), "{text}");
     }
 
     #[test]

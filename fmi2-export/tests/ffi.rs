@@ -257,8 +257,54 @@ fn guid_mismatch_and_bad_arguments_give_null() {
     assert!(c.is_null());
     assert!(log.lock().unwrap()[0].2.contains("instanceName is NULL"));
 
+    for blank in ["", "  \t"] {
+        let (c, log) = instantiate(Some(blank), fmi2Type::CoSimulation, Some(&guid()), None, false);
+        assert!(c.is_null(), "instanceName {blank:?}");
+        assert!(log.lock().unwrap()[0].2.contains("is empty; the importer must name the instance"));
+    }
+
     let c = unsafe { fmi2Instantiate(c"x".as_ptr(), fmi2Type::CoSimulation, guid().as_ptr(), null(), null(), 0, 0) };
     assert!(c.is_null(), "NULL callbacks");
+}
+
+/// FMI 2.0, 4.2.4: outputs and calculated parameters (the initial unknowns) may be read in
+/// Initialization Mode; they are what the model will have at the start time, given what was
+/// set so far, and exiting does not change them.
+#[test]
+fn initial_unknowns_are_valid_in_initialization_mode() {
+    let f = Fmu::new(false);
+    unsafe {
+        assert_eq!(fmi2SetupExperiment(f.c, 0, 0.0, 2.0, 0, 0.0), OK);
+        assert_eq!(fmi2EnterInitializationMode(f.c), OK);
+    }
+    assert_eq!(f.set_real(vr::Y0, 0.75), OK);
+    assert_eq!(f.set_real(vr::TAU, 0.5), OK);
+    assert_eq!(f.real(vr::Y), 0.75);
+    assert_eq!(f.real(vr::RATE), 2.0);
+    assert!(f.boolean(vr::ABOVE));
+    // A later set is taken into account by the next read.
+    assert_eq!(f.set_real(vr::TAU, 0.25), OK);
+    assert_eq!(f.real(vr::RATE), 4.0);
+    assert!(f.take_log().is_empty(), "the initialisation is logged once, at exit, not per read");
+    unsafe {
+        assert_eq!(fmi2SetDebugLogging(f.c, fmi2True, 0, null()), OK);
+        assert_eq!(fmi2ExitInitializationMode(f.c), OK);
+    }
+    assert_eq!(f.real(vr::RATE).to_bits(), 4.0f64.to_bits());
+    assert_eq!(f.real(vr::Y).to_bits(), 0.75f64.to_bits());
+    let log = f.take_log();
+    assert_eq!(log.iter().filter(|(_, _, m)| m.contains("initialized at t = 2 s")).count(), 1, "{log:?}");
+
+}
+
+/// The last line of defence: a step that would leave a non-finite output is an error naming it.
+#[test]
+fn a_non_finite_output_is_never_returned_with_ok() {
+    let f = Fmu::initialized();
+    assert_eq!(f.set_real(vr::GAIN, 1e308), OK);
+    assert_eq!(f.set_real(vr::U, 99.0), OK);
+    assert_eq!(f.step(0.0, 1.0), Error);
+    f.assert_logged(Error, "fmi2DoStep: step from 0.0 s by 1.0 s failed: output 'y' would be NaN");
 }
 
 #[test]
@@ -466,13 +512,16 @@ fn discarded_step_and_status_functions() {
     assert_eq!(f.step(0.0, 0.5), Discard);
     assert_eq!(unsafe { fmi2Terminate(f.c) }, OK, "terminate after a discarded step");
 
+    // FMI 2.0.4, 4.2.3: a status that cannot be retrieved is fmi2Discard, and the instance
+    // stays usable.
     let f = Fmu::initialized();
     let mut status = OK;
-    assert_eq!(unsafe { fmi2GetStatus(f.c, fmi2StatusKind::DoStepStatus, &mut status) }, Error);
-    f.assert_logged(Error, "fmi2GetStatus: fmi2DoStepStatus is not available: there are no asynchronous steps");
-    let f = Fmu::initialized();
+    assert_eq!(unsafe { fmi2GetStatus(f.c, fmi2StatusKind::DoStepStatus, &mut status) }, Discard);
+    f.assert_logged(Discard, "fmi2GetStatus: fmi2DoStepStatus is not available: there are no asynchronous steps");
     let mut s: fmi2String = null();
-    assert_eq!(unsafe { fmi2GetStringStatus(f.c, fmi2StatusKind::PendingStatus, &mut s) }, Error);
+    assert_eq!(unsafe { fmi2GetStringStatus(f.c, fmi2StatusKind::PendingStatus, &mut s) }, Discard);
+    assert_eq!(unsafe { fmi2GetStatus(f.c, fmi2StatusKind::PendingStatus, &mut status) }, Discard);
+    assert_eq!(f.step(0.0, 0.5), OK, "the instance is still usable");
     let f = Fmu::new(false);
     assert_eq!(unsafe { fmi2GetRealStatus(f.c, fmi2StatusKind::LastSuccessfulTime, &mut time) }, Error);
     f.assert_logged(Error, "fmi2GetRealStatus: not allowed in state Instantiated");
