@@ -901,8 +901,19 @@ impl<M: Model> Instance<M> {
         if vrs.len() != values.len() {
             return self.fail(function, format!("{} value references but {} values", vrs.len(), values.len()));
         }
-        // Check every value first, so that a rejected call changes nothing.
-        for (&vr, &value) in vrs.iter().zip(values) {
+        // Check every value first, so that a rejected call changes nothing. An input value
+        // outside its declared range (or not finite) is not an error but a faulty sample: it
+        // is not taken, the input keeps its previous value, and the call returns fmi2Warning.
+        let mut held: Vec<(usize, String)> = Vec::new();
+        for (k, (&vr, &value)) in vrs.iter().zip(values).enumerate() {
+            if let Ok(var) = lookup::<M, T>(&self.table, vr)
+                && var.causality == Causality::Input
+                && settable_in(var, self.state)
+                && let Err(e) = value.check(var)
+            {
+                held.push((k, format!("{e} (vr {vr}); the input keeps its previous value")));
+                continue;
+            }
             let checked = lookup::<M, T>(&self.table, vr).and_then(|var| {
                 if !settable_in(var, self.state) {
                     let initial = var.effective_initial().map_or("none", Initial::as_str);
@@ -921,7 +932,10 @@ impl<M: Model> Instance<M> {
             }
         }
         self.preview = None;
-        for (&vr, &value) in vrs.iter().zip(values) {
+        for (k, (&vr, &value)) in vrs.iter().zip(values).enumerate() {
+            if held.iter().any(|&(h, _)| h == k) {
+                continue;
+            }
             let Some(var) = self.table.get(vr) else { unreachable!("checked above") };
             let Some(Some(set)) = T::setter(&var.access) else { unreachable!("checked above") };
             if let Err(e) = set(&mut self.model, value) {
@@ -930,7 +944,13 @@ impl<M: Model> Instance<M> {
                 return self.model_result(function, Err(e), false);
             }
         }
-        fmi2Status::Ok
+        if held.is_empty() {
+            return fmi2Status::Ok;
+        }
+        for (_, message) in &held {
+            self.logger.log(fmi2Status::Warning, Category::StatusWarning, &format!("{function}: {message}"));
+        }
+        fmi2Status::Warning
     }
 
     pub fn get_real(&mut self, vr: &[u32], values: &mut [f64]) -> fmi2Status {

@@ -320,12 +320,34 @@ fn resource_location_that_is_not_a_file_uri_is_a_warning() {
     unsafe { fmi2FreeInstance(c) };
 }
 
+/// An input value that is not finite or outside its range is a faulty sample: it is not taken
+/// (the input keeps its value), the call warns, and the instance goes on.
+#[test]
+fn faulty_input_samples_are_held_with_a_warning() {
+    let f = Fmu::initialized();
+    assert_eq!(f.set_real(vr::U, 0.25), OK);
+    for (value, needle) in [
+        (f64::NAN, "value NaN for variable 'u' is not finite (vr 0); the input keeps its previous value"),
+        (f64::INFINITY, "value inf for variable 'u' is not finite"),
+        (f64::NEG_INFINITY, "value -inf for variable 'u' is not finite"),
+    ] {
+        assert_eq!(f.set_real(vr::U, value), Warning, "{needle}");
+        f.assert_logged(Warning, needle);
+        assert_eq!(f.real(vr::U), 0.25);
+    }
+    // The other values of the same call are taken.
+    let vrs = [vr::U, vr::GAIN];
+    let values = [f64::NAN, 2.0];
+    assert_eq!(unsafe { fmi2SetReal(f.c, vrs.as_ptr(), 2, values.as_ptr()) }, Warning);
+    assert_eq!((f.real(vr::U), f.real(vr::GAIN)), (0.25, 2.0));
+    assert_eq!(f.step(0.0, 0.1), OK);
+}
+
 #[test]
 fn non_finite_and_out_of_range_reals_are_rejected() {
     for (vr, value, needle) in [
-        (vr::U, f64::NAN, "value NaN for variable 'u' is not finite"),
-        (vr::U, f64::INFINITY, "value inf for variable 'u' is not finite"),
-        (vr::U, f64::NEG_INFINITY, "value -inf for variable 'u' is not finite"),
+        (vr::TAU, f64::NAN, "value NaN for variable 'tau' is not finite"),
+        (vr::TAU, f64::INFINITY, "value inf for variable 'tau' is not finite"),
         (vr::TAU, 2000.0, "value 2000.0 for variable 'tau' is outside [0.0, 1000.0] s"),
         (vr::TAU, -1.0, "value -1.0 for variable 'tau' is outside [0.0, 1000.0] s"),
     ] {

@@ -394,44 +394,48 @@ impl Controller {
 /// A touchdown less than this above the planned ground (m) is taken to be on the ground.
 const TOUCHDOWN_DEAD_BAND: f64 = 0.01;
 
-fn positive(name: &str, v: f64) -> ModelResult<f64> {
-    if v > 0.0 && v.is_finite() { Ok(v) } else { Err(ModelError::error(format!("{name} must be > 0, got {v}"))) }
-}
-
 type Field = Lens<ControllerParams>;
 
+/// The physical range of a parameter, declared as its min/max in the model description and
+/// checked by the FMI layer at every set; `above` excludes the minimum itself (a period, a
+/// design weight that must be positive). The bounds follow the rule of docs/decisions.md,
+/// "Parameter ranges": what a robot of this kind can physically have, with room for sweeps.
+#[derive(Clone, Copy)]
+struct Range {
+    min: f64,
+    max: f64,
+    above: bool,
+}
 
+/// [min, max].
+const fn within(min: f64, max: f64) -> Range {
+    Range { min, max, above: false }
+}
+
+/// (min, max]: the minimum itself is excluded.
+const fn above(min: f64, max: f64) -> Range {
+    Range { min, max, above: true }
+}
+
+const ANGLE: Range = within(-std::f64::consts::PI, std::f64::consts::PI);
+const FRACTION: Range = within(0.0, 1.0);
 
 /// Declares a Real parameter stored in a field of [`ControllerParams`].
-fn real_param(
-    t: &mut VariableTable<Controller>,
-    name: &str,
-    unit: &'static str,
-    description: &str,
-    (get, field): Field,
-    check: fn(&str, f64) -> ModelResult<f64>,
-) {
+fn real_param(t: &mut VariableTable<Controller>, name: &str, unit: &'static str, description: &str, (get, field): Field, range: Range) {
     let owned = name.to_string();
     t.real(name, move |m: &Controller| get(&m.params))
         .parameter()
         .unit(unit)
+        .min(range.min)
+        .max(range.max)
         .description(description)
         .set_real(move |m, v| {
-            *field(&mut m.params) = check(&owned, v)?;
+            if range.above && v <= range.min {
+                return Err(ModelError::error(format!("{owned} must be > {}, got {v}", range.min)));
+            }
+            *field(&mut m.params) = v;
             Ok(())
         });
-}
-
-fn any(_: &str, v: f64) -> ModelResult<f64> {
-    Ok(v)
-}
-
-fn non_negative(name: &str, v: f64) -> ModelResult<f64> {
-    if v >= 0.0 { Ok(v) } else { Err(ModelError::error(format!("{name} must be ≥ 0, got {v}"))) }
-}
-
-fn fraction(name: &str, v: f64) -> ModelResult<f64> {
-    if (0.0..=1.0).contains(&v) { Ok(v) } else { Err(ModelError::error(format!("{name} must be in [0, 1], got {v}"))) }
 }
 
 impl Model for Controller {
@@ -459,6 +463,8 @@ impl Model for Controller {
                 t.real(format!("leg[{}].{}.angle", leg + 1, JOINT_NAMES[j]), move |m: &Controller| m.inputs.angle[leg][j])
                     .input()
                     .unit("rad")
+                    .min(ANGLE.min)
+                    .max(ANGLE.max)
                     .description("encoder: joint angle")
                     .set_real(move |m, v| {
                         m.inputs.angle[leg][j] = v;
@@ -466,18 +472,20 @@ impl Model for Controller {
                     });
             }
         }
-        let sensors: [(&str, &str, &str, Lens<Inputs>); 6] = [
-            ("body.pitch", "rad", "posture sensor: pitch (front up positive)", lens!(Inputs: pitch)),
-            ("body.roll", "rad", "posture sensor: roll (right side up positive)", lens!(Inputs: roll)),
-            ("body.height", "m", "body-height sensor: CoG height above the starting ground level", lens!(Inputs: height)),
-            ("body.x", "m", "laser range finder: CoG x", lens!(Inputs: x)),
-            ("body.y", "m", "laser range finder: CoG y (travel direction)", lens!(Inputs: y)),
-            ("body.yaw", "rad", "laser range finder: yaw", lens!(Inputs: yaw)),
+        let sensors: [(&str, &str, &str, Lens<Inputs>, Range); 6] = [
+            ("body.pitch", "rad", "posture sensor: pitch (front up positive)", lens!(Inputs: pitch), ANGLE),
+            ("body.roll", "rad", "posture sensor: roll (right side up positive)", lens!(Inputs: roll), ANGLE),
+            ("body.height", "m", "body-height sensor: CoG height above the starting ground level", lens!(Inputs: height), within(-1.0, 2.0)),
+            ("body.x", "m", "laser range finder: CoG x", lens!(Inputs: x), within(-1e3, 1e3)),
+            ("body.y", "m", "laser range finder: CoG y (travel direction)", lens!(Inputs: y), within(-1e3, 1e3)),
+            ("body.yaw", "rad", "laser range finder: yaw", lens!(Inputs: yaw), ANGLE),
         ];
-        for (name, unit, desc, (get, field)) in sensors {
+        for (name, unit, desc, (get, field), range) in sensors {
             t.real(name, move |m: &Controller| get(&m.inputs))
                 .input()
                 .unit(unit)
+                .min(range.min)
+                .max(range.max)
                 .description(desc)
                 .set_real(move |m, v| {
                     *field(&mut m.inputs) = v;
@@ -488,6 +496,8 @@ impl Model for Controller {
             t.real(format!("leg[{}].foot.force", leg + 1), move |m: &Controller| m.inputs.foot_force[leg])
                 .input()
                 .unit("N")
+                .min(-1e4)
+                .max(1e4)
                 .description("foot force sensor: normal force")
                 .set_real(move |m, v| {
                     m.inputs.foot_force[leg] = v;
@@ -548,7 +558,7 @@ impl Model for Controller {
         }
 
         // Parameters.
-        real_param(&mut t, "control.period", "s", "sample period (10 ms fits the CAN layout into 26 % of 1 Mbit/s; docs/decisions.md)", lens!(ControllerParams: period), positive);
+        real_param(&mut t, "control.period", "s", "sample period (10 ms fits the CAN layout into 26 % of 1 Mbit/s; docs/decisions.md)", lens!(ControllerParams: period), above(0.0, 1.0));
         t.integer("control.mode", |m: &Controller| m.params.mode)
             .parameter()
             .min(1.0)
@@ -558,18 +568,19 @@ impl Model for Controller {
                 m.params.mode = v;
                 Ok(())
             });
-        real_param(&mut t, "control.rate_filter", "s", "time constant of the low-pass filter on the joint-rate estimate", lens!(ControllerParams: rate_filter), non_negative);
-        real_param(&mut t, "control.current_limit", "A", "motor-driver current limit", lens!(ControllerParams: current_limit), positive);
-        real_param(&mut t, "gait.period", "s", "walking cycle period T", lens!(ControllerParams: gait.period), positive);
-        real_param(&mut t, "gait.stride", "m", "body travel per walking cycle (the paper's '10 cm per step'; docs/decisions.md)", lens!(ControllerParams: gait.stride), non_negative);
-        real_param(&mut t, "gait.swing_height", "m", "height the sole rises in swing", lens!(ControllerParams: gait.swing_height), non_negative);
-        real_param(&mut t, "gait.switch_time", "s", "support-switching interval with all six feet down", lens!(ControllerParams: gait.switch_time), non_negative);
-        real_param(&mut t, "gait.start_time", "s", "time walking starts", lens!(ControllerParams: gait.start_time), non_negative);
-        real_param(&mut t, "gait.neutral_front_angle", "rad", "neutral rotating angle of the front legs (rear: its negative)", lens!(ControllerParams: gait.neutral_front_angle), any);
-        real_param(&mut t, "gait.height_offset", "m", "body-height reference minus the nominal height l_is + l_3 + l_4", lens!(ControllerParams: height_offset), any);
+        real_param(&mut t, "control.rate_filter", "s", "time constant of the low-pass filter on the joint-rate estimate", lens!(ControllerParams: rate_filter), within(0.0, 10.0));
+        real_param(&mut t, "control.current_limit", "A", "motor-driver current limit", lens!(ControllerParams: current_limit), above(0.0, 100.0));
+        real_param(&mut t, "gait.period", "s", "walking cycle period T", lens!(ControllerParams: gait.period), above(0.0, 600.0));
+        real_param(&mut t, "gait.stride", "m", "body travel per walking cycle (the paper's '10 cm per step'; docs/decisions.md)", lens!(ControllerParams: gait.stride), within(0.0, 1.0));
+        real_param(&mut t, "gait.swing_height", "m", "height the sole rises in swing", lens!(ControllerParams: gait.swing_height), within(0.0, 0.3));
+        real_param(&mut t, "gait.switch_time", "s", "support-switching interval with all six feet down", lens!(ControllerParams: gait.switch_time), within(0.0, 300.0));
+        real_param(&mut t, "gait.start_time", "s", "time walking starts", lens!(ControllerParams: gait.start_time), within(0.0, 1e6));
+        real_param(&mut t, "gait.neutral_front_angle", "rad", "neutral rotating angle of the front legs (rear: its negative)", lens!(ControllerParams: gait.neutral_front_angle), within(-1.5707963267948966, 1.5707963267948966));
+        real_param(&mut t, "gait.height_offset", "m", "body-height reference minus the nominal height l_is + l_3 + l_4", lens!(ControllerParams: height_offset), within(-0.3, 0.3));
         t.integer("gait.cycles", |m: &Controller| m.params.gait.cycles as i32)
             .parameter()
             .min(0.0)
+            .max(1e6)
             .description("number of walking cycles (0: stand still)")
             .set_integer(|m, v| {
                 m.params.gait.cycles = u32::try_from(v).map_err(|_| ModelError::error(format!("gait.cycles must be ≥ 0, got {v}")))?;
@@ -582,12 +593,12 @@ impl Model for Controller {
                 m.params.bump.enabled = v;
                 Ok(())
             });
-        real_param(&mut t, "terrain.bump.start_y", "m", "y of the bump's leading edge (as on the plant)", lens!(ControllerParams: bump.start_y), any);
-        real_param(&mut t, "terrain.bump.length", "m", "bump extent along y (as on the plant)", lens!(ControllerParams: bump.length), non_negative);
-        real_param(&mut t, "gait.bump_height_offset", "m", "added to the height reference while the CoG is over the bump (Sec. 5.2: 0.04)", lens!(ControllerParams: bump_height_offset), any);
-        real_param(&mut t, "gait.touchdown_force", "N", "foot force above which a swing leg stops moving down", lens!(ControllerParams: touchdown_force), positive);
-        real_param(&mut t, "geometry.l1", "m", "rotating-link length l_1 (blank in Table 1)", lens!(ControllerParams: geometry.l1), non_negative);
-        real_param(&mut t, "geometry.lis", "m", "knee offset l_is (blank in Table 1)", lens!(ControllerParams: geometry.lis), non_negative);
+        real_param(&mut t, "terrain.bump.start_y", "m", "y of the bump's leading edge (as on the plant)", lens!(ControllerParams: bump.start_y), within(-100.0, 100.0));
+        real_param(&mut t, "terrain.bump.length", "m", "bump extent along y (as on the plant)", lens!(ControllerParams: bump.length), within(0.0, 100.0));
+        real_param(&mut t, "gait.bump_height_offset", "m", "added to the height reference while the CoG is over the bump (Sec. 5.2: 0.04)", lens!(ControllerParams: bump_height_offset), within(-0.3, 0.3));
+        real_param(&mut t, "gait.touchdown_force", "N", "foot force above which a swing leg stops moving down", lens!(ControllerParams: touchdown_force), above(0.0, 1e3));
+        real_param(&mut t, "geometry.l1", "m", "rotating-link length l_1 (blank in Table 1)", lens!(ControllerParams: geometry.l1), within(0.0, 1.0));
+        real_param(&mut t, "geometry.lis", "m", "knee offset l_is (blank in Table 1)", lens!(ControllerParams: geometry.lis), within(0.0, 1.0));
         let gains: [(&str, &str, &str, Field); 6] = [
             ("pd.kp[1]", "A/rad", "proportional gain K_p1, rotating link (Table 2)", lens!(ControllerParams: pd.kp[0])),
             ("pd.kp[2]", "A/rad", "proportional gain K_p2, thigh (Table 2)", lens!(ControllerParams: pd.kp[1])),
@@ -597,24 +608,25 @@ impl Model for Controller {
             ("pd.kv[3]", "A.s/rad", "velocity gain K_v3, shank (Table 2)", lens!(ControllerParams: pd.kv[2])),
         ];
         for (name, unit, desc, field) in gains {
-            real_param(&mut t, name, unit, desc, field, non_negative);
+            let range = if name.starts_with("pd.kp") { within(0.0, 1e4) } else { within(0.0, 1e3) };
+            real_param(&mut t, name, unit, desc, field, range);
         }
-        real_param(&mut t, "pd.case_a_scale", "1", "factor on K_p1, K_v1 of legs II, IV, VI (Case A: 0.5)", lens!(ControllerParams: pd.case_a_scale), non_negative);
-        let design: [(&str, &str, &str, Field); 11] = [
-            ("posture.Ke", "N/m", "imaginary spring K_e of Eq. (3) (Table 2)", lens!(ControllerParams: design.ke)),
-            ("posture.Ce", "N.s/m", "imaginary damper C_e of Eq. (3) (Table 2)", lens!(ControllerParams: design.ce)),
-            ("posture.J", "kg.m2", "thigh drive inertia J of Eq. (5) (Table 2)", lens!(ControllerParams: design.j)),
-            ("posture.c", "N.m.s/rad", "thigh drive damping c of Eq. (5) (Table 2)", lens!(ControllerParams: design.c)),
-            ("posture.Kt", "N.m/A", "torque constant K_t of Eq. (5) (Table 2: 6.92; Sec. 5 also uses 1)", lens!(ControllerParams: design.kt)),
-            ("posture.q", "1", "posture LQI weight on the integrated errors, Eq. (14) (Table 2: 1e3)", lens!(ControllerParams: design.posture_q)),
-            ("posture.r", "1", "posture LQI weight on the inputs, Eq. (14) (Table 2: 1)", lens!(ControllerParams: design.posture_r)),
-            ("walking.q", "1", "walking LQI weight on the integrated errors, Eq. (14) (Table 2: 1e2)", lens!(ControllerParams: design.walking_q)),
-            ("walking.r", "1", "walking LQI weight on the inputs, Eq. (14) (Table 2: 1)", lens!(ControllerParams: design.walking_r)),
-            ("correction.Kc1", "1", "reference-correction gain K_c1 of Fig. 13 (Table 2)", lens!(ControllerParams: design.kc1)),
-            ("correction.Kc3", "1", "reference-correction gain K_c3 of Fig. 13 (Table 2)", lens!(ControllerParams: design.kc3)),
+        real_param(&mut t, "pd.case_a_scale", "1", "factor on K_p1, K_v1 of legs II, IV, VI (Case A: 0.5)", lens!(ControllerParams: pd.case_a_scale), within(0.0, 10.0));
+        let design: [(&str, &str, &str, Field, Range); 11] = [
+            ("posture.Ke", "N/m", "imaginary spring K_e of Eq. (3) (Table 2)", lens!(ControllerParams: design.ke), above(0.0, 1e9)),
+            ("posture.Ce", "N.s/m", "imaginary damper C_e of Eq. (3) (Table 2)", lens!(ControllerParams: design.ce), above(0.0, 1e9)),
+            ("posture.J", "kg.m2", "thigh drive inertia J of Eq. (5) (Table 2)", lens!(ControllerParams: design.j), above(0.0, 100.0)),
+            ("posture.c", "N.m.s/rad", "thigh drive damping c of Eq. (5) (Table 2)", lens!(ControllerParams: design.c), above(0.0, 1e4)),
+            ("posture.Kt", "N.m/A", "torque constant K_t of Eq. (5) (Table 2: 6.92; Sec. 5 also uses 1)", lens!(ControllerParams: design.kt), above(0.0, 100.0)),
+            ("posture.q", "1", "posture LQI weight on the integrated errors, Eq. (14) (Table 2: 1e3)", lens!(ControllerParams: design.posture_q), above(0.0, 1e12)),
+            ("posture.r", "1", "posture LQI weight on the inputs, Eq. (14) (Table 2: 1)", lens!(ControllerParams: design.posture_r), above(0.0, 1e12)),
+            ("walking.q", "1", "walking LQI weight on the integrated errors, Eq. (14) (Table 2: 1e2)", lens!(ControllerParams: design.walking_q), above(0.0, 1e12)),
+            ("walking.r", "1", "walking LQI weight on the inputs, Eq. (14) (Table 2: 1)", lens!(ControllerParams: design.walking_r), above(0.0, 1e12)),
+            ("correction.Kc1", "1", "reference-correction gain K_c1 of Fig. 13 (Table 2)", lens!(ControllerParams: design.kc1), above(0.0, 1e3)),
+            ("correction.Kc3", "1", "reference-correction gain K_c3 of Fig. 13 (Table 2)", lens!(ControllerParams: design.kc3), above(0.0, 1e3)),
         ];
-        for (name, unit, desc, field) in design {
-            real_param(&mut t, name, unit, desc, field, positive);
+        for (name, unit, desc, field, range) in design {
+            real_param(&mut t, name, unit, desc, field, range);
         }
         // Appended at the end, so the value references of the earlier variables stay as they were.
         let swing: [(&str, &str, Field); 4] = [
@@ -624,7 +636,7 @@ impl Model for Controller {
             ("gait.swing_travel_end", "fraction of the swing at which the sole stops moving forward (docs/decisions.md, Swing profile)", lens!(ControllerParams: gait.swing.travel_end)),
         ];
         for (name, desc, field) in swing {
-            real_param(&mut t, name, "1", desc, field, fraction);
+            real_param(&mut t, name, "1", desc, field, FRACTION);
         }
         t.integer("gait.first_swing", |m: &Controller| m.params.gait.first_swing as i32 + 1)
             .parameter()

@@ -273,6 +273,8 @@ impl Model for Plant {
                 t.real(format!("{n}.current"), move |m: &Plant| m.current[leg][j])
                     .input()
                     .unit("A")
+                    .min(-100.0)
+                    .max(100.0)
                     .description(format!("motor current command of the {} joint of leg {}", JOINT_NAMES[j], leg + 1))
                     .set_real(move |m, v| {
                         m.current[leg][j] = v;
@@ -347,6 +349,7 @@ impl Model for Plant {
             .parameter()
             .unit("N/m")
             .min(0.0)
+            .max(1e9)
             .description("normal spring per contact point (4 per sole; paper: 1e5)")
             .set_real(|m, v| {
                 m.params.contact.stiffness = positive("contact.stiffness", v)?;
@@ -356,6 +359,7 @@ impl Model for Plant {
             .parameter()
             .unit("N.s/m")
             .min(0.0)
+            .max(1e8)
             .description("normal damper per contact point (paper: 1e4)")
             .set_real(|m, v| {
                 m.params.contact.damping = v;
@@ -365,6 +369,7 @@ impl Model for Plant {
             .parameter()
             .unit("1")
             .min(0.0)
+            .max(10.0)
             .description("Coulomb friction coefficient (paper: 0.35)")
             .set_real(|m, v| {
                 m.params.contact.friction = v;
@@ -374,6 +379,7 @@ impl Model for Plant {
             .parameter()
             .unit("N.s/m")
             .min(0.0)
+            .max(1e8)
             .description("tangential damping of a sticking point (creep speed = friction force / this)")
             .set_real(|m, v| {
                 m.params.contact.stick_damping = positive("contact.stick_damping", v)?;
@@ -386,16 +392,19 @@ impl Model for Plant {
                 m.params.bump_enabled = v;
                 Ok(())
             });
-        let bump: [(&str, &str, Lens<Bump>); 4] = [
-            ("terrain.bump.height", "bump height (paper: 0.05)", lens!(Bump: height)),
-            ("terrain.bump.start_y", "y of the bump's leading edge", lens!(Bump: start_y)),
-            ("terrain.bump.length", "bump extent along y", lens!(Bump: length)),
-            ("terrain.bump.width", "bump extent along x, centred on x = 0", lens!(Bump: width)),
+        // Ranges: docs/decisions.md, "Parameter ranges".
+        let bump: [(&str, &str, Lens<Bump>, (f64, f64)); 4] = [
+            ("terrain.bump.height", "bump height (paper: 0.05)", lens!(Bump: height), (0.0, 0.5)),
+            ("terrain.bump.start_y", "y of the bump's leading edge", lens!(Bump: start_y), (-100.0, 100.0)),
+            ("terrain.bump.length", "bump extent along y", lens!(Bump: length), (0.0, 100.0)),
+            ("terrain.bump.width", "bump extent along x, centred on x = 0", lens!(Bump: width), (0.0, 100.0)),
         ];
-        for (name, desc, (get, field)) in bump {
+        for (name, desc, (get, field), (min, max)) in bump {
             t.real(name, move |m: &Plant| get(&m.params.bump))
                 .parameter()
                 .unit("m")
+                .min(min)
+                .max(max)
                 .description(desc)
                 .set_real(move |m, v| {
                     *field(&mut m.params.bump) = v;
@@ -411,21 +420,24 @@ impl Model for Plant {
                 .parameter()
                 .unit("m")
                 .min(0.0)
+                .max(1.0)
                 .description(desc)
                 .set_real(move |m, v| {
                     *field(&mut m.params.geometry) = v;
                     Ok(())
                 });
         }
-        let initial: [(&str, &str, &str, Lens<InitialPose>); 3] = [
-            ("initial.x", "m", "initial CoG x", lens!(InitialPose: x)),
-            ("initial.y", "m", "initial CoG y", lens!(InitialPose: y)),
-            ("initial.yaw", "rad", "initial yaw", lens!(InitialPose: yaw)),
+        let initial: [(&str, &str, &str, Lens<InitialPose>, f64); 3] = [
+            ("initial.x", "m", "initial CoG x", lens!(InitialPose: x), 1e3),
+            ("initial.y", "m", "initial CoG y", lens!(InitialPose: y), 1e3),
+            ("initial.yaw", "rad", "initial yaw", lens!(InitialPose: yaw), std::f64::consts::PI),
         ];
-        for (name, unit, desc, (get, field)) in initial {
+        for (name, unit, desc, (get, field), bound) in initial {
             t.real(name, move |m: &Plant| get(&m.params.initial))
                 .parameter()
                 .unit(unit)
+                .min(-bound)
+                .max(bound)
                 .description(desc)
                 .set_real(move |m, v| {
                     *field(&mut m.params.initial) = v;
@@ -460,6 +472,7 @@ impl Model for Plant {
             .parameter()
             .unit("N.m/A")
             .min(0.0)
+            .max(100.0)
             .description("motor torque constant for actuator.rotating_load (Table 2's K_t: 6.92)")
             .set_real(|m, v| {
                 m.params.motor_kt = positive("actuator.Kt", v)?;
