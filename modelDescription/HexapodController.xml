@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="HexapodController"
-  guid="{f96ef298-60da-839b-99cb-1e0326ca52e4}"
+  guid="{5070dfa5-1c59-866b-b8b4-2b7ed4fa4270}"
   description="Controller of the six-legged robot: tripod gait (Sec. 3), PD joint control (Eq. 22); posture and walking-directional LQI (Sec. 4) in later modes"
   author="hexapod-fmu developers"
   version="0.1.0"
@@ -88,7 +88,7 @@
       description="encoder: joint angle"
       causality="input"
       variability="continuous">
-      <Real unit="rad" start="0.0"/>
+      <Real unit="rad" min="-3.141592653589793" max="3.141592653589793" start="0.0"/>
     </ScalarVariable>
     <!-- index 2 -->
     <ScalarVariable
@@ -97,7 +97,7 @@
       description="encoder: joint angle"
       causality="input"
       variability="continuous">
-      <Real unit="rad" start="0.0"/>
+      <Real unit="rad" min="-3.141592653589793" max="3.141592653589793" start="0.0"/>
     </ScalarVariable>
     <!-- index 3 -->
     <ScalarVariable
@@ -106,7 +106,7 @@
       description="encoder: joint angle"
       causality="input"
       variability="continuous">
-      <Real unit="rad" start="0.0"/>
+      <Real unit="rad" min="-3.141592653589793" max="3.141592653589793" start="0.0"/>
     </ScalarVariable>
     <!-- index 4 -->
     <ScalarVariable
@@ -115,7 +115,7 @@
       description="encoder: joint angle"
       causality="input"
       variability="continuous">
-      <Real unit="rad" start="0.0"/>
+      <Real unit="rad" min="-3.141592653589793" max="3.141592653589793" start="0.0"/>
     </ScalarVariable>
     <!-- index 5 -->
     <ScalarVariable
@@ -124,7 +124,7 @@
       description="encoder: joint angle"
       causality="input"
       variability="continuous">
-      <Real unit="rad" start="0.0"/>
+      <Real unit="rad" min="-3.141592653589793" max="3.141592653589793" start="0.0"/>
     </ScalarVariable>
     <!-- index 6 -->
     <ScalarVariable
@@ -133,7 +133,7 @@
       description="encoder: joint angle"
       causality="input"
       variability="continuous">
-      <Real unit="rad" start="0.0"/>
+      <Real unit="rad" min="-3.141592653589793" max="3.141592653589793" start="0.0"/>
     </ScalarVariable>
     <!-- index 7 -->
     <ScalarVariable
@@ -142,7 +142,7 @@
       description="encoder: joint angle"
       causality="input"
       variability="continuous">
-      <Real unit="rad" start="0.0"/>
+      <Real unit="rad" min="-3.141592653589793" max="3.141592653589793" start="0.0"/>
     </ScalarVariable>
     <!-- index 8 -->
     <ScalarVariable
@@ -151,7 +151,7 @@
       description="encoder: joint angle"
       causality="input"
       variability="continuous">
-      <Real unit="rad" start="0.0"/>
+      <Real unit="rad" min="-3.141592653589793" max="3.141592653589793" start="0.0"/>
     </ScalarVariable>
     <!-- index 9 -->
     <ScalarVariable
@@ -160,7 +160,7 @@
       description="encoder: joint angle"
       causality="input"
       variability="continuous">
-      <Real unit="rad" start="0.0"/>
+      <Real unit="rad" min="-3.141592653589793" max="3.141592653589793" start="0.0"/>
     </ScalarVariable>
     <!-- index 10 -->
     <ScalarVariable
@@ -169,7 +169,7 @@
       description="encoder: joint angle"
       causality="input"
       variability="continuous">
-      <Real unit="rad" start="0.0"/>
+      <Real unit="rad" min="-3.141592653589793" max="3.141592653589793" start="0.0"/>
     </ScalarVariable>
     <!-- index 11 -->
     <ScalarVariable
@@ -178,7 +178,7 @@
       description="encoder: joint angle"
       causality="input"
       variability="continuous">
-      <Real unit="rad" start="0.0"/>
+      <Real unit="rad" min="-3.141592653589793" max="3.141592653589793" start="0.0"/>
     </ScalarVariable>
     <!-- index 12 -->
     <ScalarVariable
@@ -187,7 +187,7 @@
       description="encoder: joint angle"
       causality="input"
       variability="continuous">
-      <Real unit="rad" start="0.0"/>
+      <Real unit="rad" min="-3.141592653589793" max="3.141592653589793" start="0.0"/>
     </ScalarVariable>
     <!-- index 13 -->
     <ScalarVariable
@@ -196,7 +196,7 @@
       description="encoder: joint angle"
       causality="input"
       variability="continuous">
-      <Real unit="rad" start="0.0"/>
+      <Real unit="rad" min="-3.141592653589793" max="3.141592653589793" start="0.0"/>
     </ScalarVariable>
     <!-- index 14 -->
     <ScalarVariable
@@ -205,7 +205,7 @@
       description="encoder: joint angle"
       causality="input"
       variability="continuous">
-      <Real unit="rad" start="0.0"/>
+      <Real unit="rad" min="-3.141592653589793" max="3.141592653589793" start="0.0"/>
     </ScalarVariable>
     <!-- index 15 -->
     <ScalarVariable
@@ -214,7 +214,7 @@
       description="encoder: joint angle"
       causality="input"
       variability="continuous">
-      <Real unit="rad" start="0.0"/>
+      <Real unit="rad" min="-3.141592653589793" max="3.141592653589793" start="0.0"/>
     </ScalarVariable>
     <!-- index 16 -->
     <ScalarVariable
@@ -223,7 +223,7 @@
       description="encoder: joint angle"
       causality="input"
       variability="continuous">
-      <Real unit="rad" start="0.0"/>
+      <Real unit="rad" min="-3.141592653589793" max="3.141592653589793" start="0.0"/>
     </ScalarVariable>
     <!-- index 17 -->
     <ScalarVariable
@@ -232,7 +232,7 @@
       description="encoder: joint angle"
       causality="input"
       variability="continuous">
-      <Real unit="rad" start="0.0"/>
+      <Real unit="rad" min="-3.141592653589793" max="3.141592653589793" start="0.0"/>
     </ScalarVariable>
     <!-- index 18 -->
     <ScalarVariable
@@ -241,7 +241,7 @@
       description="encoder: joint angle"
       causality="input"
       variability="continuous">
-      <Real unit="rad" start="0.0"/>
+      <Real unit="rad" min="-3.141592653589793" max="3.141592653589793" start="0.0"/>
     </ScalarVariable>
     <!-- index 19 -->
     <ScalarVariable
@@ -250,7 +250,7 @@
       description="posture sensor: pitch (front up positive)"
       causality="input"
       variability="continuous">
-      <Real unit="rad" start="0.0"/>
+      <Real unit="rad" min="-3.141592653589793" max="3.141592653589793" start="0.0"/>
     </ScalarVariable>
     <!-- index 20 -->
     <ScalarVariable
@@ -259,7 +259,7 @@
       description="posture sensor: roll (right side up positive)"
       causality="input"
       variability="continuous">
-      <Real unit="rad" start="0.0"/>
+      <Real unit="rad" min="-3.141592653589793" max="3.141592653589793" start="0.0"/>
     </ScalarVariable>
     <!-- index 21 -->
     <ScalarVariable
@@ -268,7 +268,7 @@
       description="body-height sensor: CoG height above the starting ground level"
       causality="input"
       variability="continuous">
-      <Real unit="m" start="0.0"/>
+      <Real unit="m" min="-1.0" max="2.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 22 -->
     <ScalarVariable
@@ -277,7 +277,7 @@
       description="laser range finder: CoG x"
       causality="input"
       variability="continuous">
-      <Real unit="m" start="0.0"/>
+      <Real unit="m" min="-1000.0" max="1000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 23 -->
     <ScalarVariable
@@ -286,7 +286,7 @@
       description="laser range finder: CoG y (travel direction)"
       causality="input"
       variability="continuous">
-      <Real unit="m" start="0.0"/>
+      <Real unit="m" min="-1000.0" max="1000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 24 -->
     <ScalarVariable
@@ -295,7 +295,7 @@
       description="laser range finder: yaw"
       causality="input"
       variability="continuous">
-      <Real unit="rad" start="0.0"/>
+      <Real unit="rad" min="-3.141592653589793" max="3.141592653589793" start="0.0"/>
     </ScalarVariable>
     <!-- index 25 -->
     <ScalarVariable
@@ -304,7 +304,7 @@
       description="foot force sensor: normal force"
       causality="input"
       variability="continuous">
-      <Real unit="N" start="0.0"/>
+      <Real unit="N" min="-10000.0" max="10000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 26 -->
     <ScalarVariable
@@ -313,7 +313,7 @@
       description="foot force sensor: normal force"
       causality="input"
       variability="continuous">
-      <Real unit="N" start="0.0"/>
+      <Real unit="N" min="-10000.0" max="10000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 27 -->
     <ScalarVariable
@@ -322,7 +322,7 @@
       description="foot force sensor: normal force"
       causality="input"
       variability="continuous">
-      <Real unit="N" start="0.0"/>
+      <Real unit="N" min="-10000.0" max="10000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 28 -->
     <ScalarVariable
@@ -331,7 +331,7 @@
       description="foot force sensor: normal force"
       causality="input"
       variability="continuous">
-      <Real unit="N" start="0.0"/>
+      <Real unit="N" min="-10000.0" max="10000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 29 -->
     <ScalarVariable
@@ -340,7 +340,7 @@
       description="foot force sensor: normal force"
       causality="input"
       variability="continuous">
-      <Real unit="N" start="0.0"/>
+      <Real unit="N" min="-10000.0" max="10000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 30 -->
     <ScalarVariable
@@ -349,7 +349,7 @@
       description="foot force sensor: normal force"
       causality="input"
       variability="continuous">
-      <Real unit="N" start="0.0"/>
+      <Real unit="N" min="-10000.0" max="10000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 31 -->
     <ScalarVariable
@@ -1132,7 +1132,7 @@
       description="sample period (10 ms fits the CAN layout into 26 % of 1 Mbit/s; docs/decisions.md)"
       causality="parameter"
       variability="fixed">
-      <Real unit="s" start="0.01"/>
+      <Real unit="s" min="0.0" max="1.0" start="0.01"/>
     </ScalarVariable>
     <!-- index 118 -->
     <ScalarVariable
@@ -1150,7 +1150,7 @@
       description="time constant of the low-pass filter on the joint-rate estimate"
       causality="parameter"
       variability="fixed">
-      <Real unit="s" start="0.02"/>
+      <Real unit="s" min="0.0" max="10.0" start="0.02"/>
     </ScalarVariable>
     <!-- index 120 -->
     <ScalarVariable
@@ -1159,7 +1159,7 @@
       description="motor-driver current limit"
       causality="parameter"
       variability="fixed">
-      <Real unit="A" start="10.0"/>
+      <Real unit="A" min="0.0" max="100.0" start="10.0"/>
     </ScalarVariable>
     <!-- index 121 -->
     <ScalarVariable
@@ -1168,7 +1168,7 @@
       description="walking cycle period T"
       causality="parameter"
       variability="fixed">
-      <Real unit="s" start="10.0"/>
+      <Real unit="s" min="0.0" max="600.0" start="10.0"/>
     </ScalarVariable>
     <!-- index 122 -->
     <ScalarVariable
@@ -1177,7 +1177,7 @@
       description="body travel per walking cycle (the paper&apos;s &apos;10 cm per step&apos;; docs/decisions.md)"
       causality="parameter"
       variability="fixed">
-      <Real unit="m" start="0.1"/>
+      <Real unit="m" min="0.0" max="1.0" start="0.1"/>
     </ScalarVariable>
     <!-- index 123 -->
     <ScalarVariable
@@ -1186,7 +1186,7 @@
       description="height the sole rises in swing"
       causality="parameter"
       variability="fixed">
-      <Real unit="m" start="0.055"/>
+      <Real unit="m" min="0.0" max="0.3" start="0.055"/>
     </ScalarVariable>
     <!-- index 124 -->
     <ScalarVariable
@@ -1195,7 +1195,7 @@
       description="support-switching interval with all six feet down"
       causality="parameter"
       variability="fixed">
-      <Real unit="s" start="1.0"/>
+      <Real unit="s" min="0.0" max="300.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 125 -->
     <ScalarVariable
@@ -1204,7 +1204,7 @@
       description="time walking starts"
       causality="parameter"
       variability="fixed">
-      <Real unit="s" start="0.0"/>
+      <Real unit="s" min="0.0" max="1000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 126 -->
     <ScalarVariable
@@ -1213,7 +1213,7 @@
       description="neutral rotating angle of the front legs (rear: its negative)"
       causality="parameter"
       variability="fixed">
-      <Real unit="rad" start="0.2617993877991494"/>
+      <Real unit="rad" min="-1.5707963267948966" max="1.5707963267948966" start="0.2617993877991494"/>
     </ScalarVariable>
     <!-- index 127 -->
     <ScalarVariable
@@ -1222,7 +1222,7 @@
       description="body-height reference minus the nominal height l_is + l_3 + l_4"
       causality="parameter"
       variability="fixed">
-      <Real unit="m" start="0.0"/>
+      <Real unit="m" min="-0.3" max="0.3" start="0.0"/>
     </ScalarVariable>
     <!-- index 128 -->
     <ScalarVariable
@@ -1231,7 +1231,7 @@
       description="number of walking cycles (0: stand still)"
       causality="parameter"
       variability="fixed">
-      <Integer min="0" start="4"/>
+      <Integer min="0" max="1000000" start="4"/>
     </ScalarVariable>
     <!-- index 129 -->
     <ScalarVariable
@@ -1249,7 +1249,7 @@
       description="y of the bump&apos;s leading edge (as on the plant)"
       causality="parameter"
       variability="fixed">
-      <Real unit="m" start="0.425"/>
+      <Real unit="m" min="-100.0" max="100.0" start="0.425"/>
     </ScalarVariable>
     <!-- index 131 -->
     <ScalarVariable
@@ -1258,7 +1258,7 @@
       description="bump extent along y (as on the plant)"
       causality="parameter"
       variability="fixed">
-      <Real unit="m" start="0.7"/>
+      <Real unit="m" min="0.0" max="100.0" start="0.7"/>
     </ScalarVariable>
     <!-- index 132 -->
     <ScalarVariable
@@ -1267,7 +1267,7 @@
       description="added to the height reference while the CoG is over the bump (Sec. 5.2: 0.04)"
       causality="parameter"
       variability="fixed">
-      <Real unit="m" start="0.04"/>
+      <Real unit="m" min="-0.3" max="0.3" start="0.04"/>
     </ScalarVariable>
     <!-- index 133 -->
     <ScalarVariable
@@ -1276,7 +1276,7 @@
       description="foot force above which a swing leg stops moving down"
       causality="parameter"
       variability="fixed">
-      <Real unit="N" start="20.0"/>
+      <Real unit="N" min="0.0" max="1000.0" start="20.0"/>
     </ScalarVariable>
     <!-- index 134 -->
     <ScalarVariable
@@ -1285,7 +1285,7 @@
       description="rotating-link length l_1 (blank in Table 1)"
       causality="parameter"
       variability="fixed">
-      <Real unit="m" start="0.082"/>
+      <Real unit="m" min="0.0" max="1.0" start="0.082"/>
     </ScalarVariable>
     <!-- index 135 -->
     <ScalarVariable
@@ -1294,7 +1294,7 @@
       description="knee offset l_is (blank in Table 1)"
       causality="parameter"
       variability="fixed">
-      <Real unit="m" start="0.0"/>
+      <Real unit="m" min="0.0" max="1.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 136 -->
     <ScalarVariable
@@ -1303,7 +1303,7 @@
       description="proportional gain K_p1, rotating link (Table 2)"
       causality="parameter"
       variability="fixed">
-      <Real unit="A/rad" start="26.7"/>
+      <Real unit="A/rad" min="0.0" max="10000.0" start="26.7"/>
     </ScalarVariable>
     <!-- index 137 -->
     <ScalarVariable
@@ -1312,7 +1312,7 @@
       description="proportional gain K_p2, thigh (Table 2)"
       causality="parameter"
       variability="fixed">
-      <Real unit="A/rad" start="33.3"/>
+      <Real unit="A/rad" min="0.0" max="10000.0" start="33.3"/>
     </ScalarVariable>
     <!-- index 138 -->
     <ScalarVariable
@@ -1321,7 +1321,7 @@
       description="proportional gain K_p3, shank (Table 2)"
       causality="parameter"
       variability="fixed">
-      <Real unit="A/rad" start="42.5"/>
+      <Real unit="A/rad" min="0.0" max="10000.0" start="42.5"/>
     </ScalarVariable>
     <!-- index 139 -->
     <ScalarVariable
@@ -1330,7 +1330,7 @@
       description="velocity gain K_v1, rotating link (Table 2)"
       causality="parameter"
       variability="fixed">
-      <Real unit="A.s/rad" start="0.267"/>
+      <Real unit="A.s/rad" min="0.0" max="1000.0" start="0.267"/>
     </ScalarVariable>
     <!-- index 140 -->
     <ScalarVariable
@@ -1339,7 +1339,7 @@
       description="velocity gain K_v2, thigh (Table 2)"
       causality="parameter"
       variability="fixed">
-      <Real unit="A.s/rad" start="0.333"/>
+      <Real unit="A.s/rad" min="0.0" max="1000.0" start="0.333"/>
     </ScalarVariable>
     <!-- index 141 -->
     <ScalarVariable
@@ -1348,7 +1348,7 @@
       description="velocity gain K_v3, shank (Table 2)"
       causality="parameter"
       variability="fixed">
-      <Real unit="A.s/rad" start="0.425"/>
+      <Real unit="A.s/rad" min="0.0" max="1000.0" start="0.425"/>
     </ScalarVariable>
     <!-- index 142 -->
     <ScalarVariable
@@ -1357,7 +1357,7 @@
       description="factor on K_p1, K_v1 of legs II, IV, VI (Case A: 0.5)"
       causality="parameter"
       variability="fixed">
-      <Real unit="1" start="1.0"/>
+      <Real unit="1" min="0.0" max="10.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 143 -->
     <ScalarVariable
@@ -1366,7 +1366,7 @@
       description="imaginary spring K_e of Eq. (3) (Table 2)"
       causality="parameter"
       variability="fixed">
-      <Real unit="N/m" start="1000.0"/>
+      <Real unit="N/m" min="0.0" max="1000000000.0" start="1000.0"/>
     </ScalarVariable>
     <!-- index 144 -->
     <ScalarVariable
@@ -1375,7 +1375,7 @@
       description="imaginary damper C_e of Eq. (3) (Table 2)"
       causality="parameter"
       variability="fixed">
-      <Real unit="N.s/m" start="100.0"/>
+      <Real unit="N.s/m" min="0.0" max="1000000000.0" start="100.0"/>
     </ScalarVariable>
     <!-- index 145 -->
     <ScalarVariable
@@ -1384,7 +1384,7 @@
       description="thigh drive inertia J of Eq. (5) (Table 2)"
       causality="parameter"
       variability="fixed">
-      <Real unit="kg.m2" start="8.34"/>
+      <Real unit="kg.m2" min="0.0" max="100.0" start="8.34"/>
     </ScalarVariable>
     <!-- index 146 -->
     <ScalarVariable
@@ -1393,7 +1393,7 @@
       description="thigh drive damping c of Eq. (5) (Table 2)"
       causality="parameter"
       variability="fixed">
-      <Real unit="N.m.s/rad" start="66.2"/>
+      <Real unit="N.m.s/rad" min="0.0" max="10000.0" start="66.2"/>
     </ScalarVariable>
     <!-- index 147 -->
     <ScalarVariable
@@ -1402,7 +1402,7 @@
       description="torque constant K_t of Eq. (5) (Table 2: 6.92; Sec. 5 also uses 1)"
       causality="parameter"
       variability="fixed">
-      <Real unit="N.m/A" start="6.92"/>
+      <Real unit="N.m/A" min="0.0" max="100.0" start="6.92"/>
     </ScalarVariable>
     <!-- index 148 -->
     <ScalarVariable
@@ -1411,7 +1411,7 @@
       description="posture LQI weight on the integrated errors, Eq. (14) (Table 2: 1e3)"
       causality="parameter"
       variability="fixed">
-      <Real unit="1" start="1000.0"/>
+      <Real unit="1" min="0.0" max="1000000000000.0" start="1000.0"/>
     </ScalarVariable>
     <!-- index 149 -->
     <ScalarVariable
@@ -1420,7 +1420,7 @@
       description="posture LQI weight on the inputs, Eq. (14) (Table 2: 1)"
       causality="parameter"
       variability="fixed">
-      <Real unit="1" start="1.0"/>
+      <Real unit="1" min="0.0" max="1000000000000.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 150 -->
     <ScalarVariable
@@ -1429,7 +1429,7 @@
       description="walking LQI weight on the integrated errors, Eq. (14) (Table 2: 1e2)"
       causality="parameter"
       variability="fixed">
-      <Real unit="1" start="100.0"/>
+      <Real unit="1" min="0.0" max="1000000000000.0" start="100.0"/>
     </ScalarVariable>
     <!-- index 151 -->
     <ScalarVariable
@@ -1438,7 +1438,7 @@
       description="walking LQI weight on the inputs, Eq. (14) (Table 2: 1)"
       causality="parameter"
       variability="fixed">
-      <Real unit="1" start="1.0"/>
+      <Real unit="1" min="0.0" max="1000000000000.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 152 -->
     <ScalarVariable
@@ -1447,7 +1447,7 @@
       description="reference-correction gain K_c1 of Fig. 13 (Table 2)"
       causality="parameter"
       variability="fixed">
-      <Real unit="1" start="0.035"/>
+      <Real unit="1" min="0.0" max="1000.0" start="0.035"/>
     </ScalarVariable>
     <!-- index 153 -->
     <ScalarVariable
@@ -1456,7 +1456,7 @@
       description="reference-correction gain K_c3 of Fig. 13 (Table 2)"
       causality="parameter"
       variability="fixed">
-      <Real unit="1" start="0.035"/>
+      <Real unit="1" min="0.0" max="1000.0" start="0.035"/>
     </ScalarVariable>
     <!-- index 154 -->
     <ScalarVariable
@@ -1465,7 +1465,7 @@
       description="fraction of the swing in which the sole rises"
       causality="parameter"
       variability="fixed">
-      <Real unit="1" start="0.35"/>
+      <Real unit="1" min="0.0" max="1.0" start="0.35"/>
     </ScalarVariable>
     <!-- index 155 -->
     <ScalarVariable
@@ -1474,7 +1474,7 @@
       description="fraction of the swing in which the sole comes down (at its end)"
       causality="parameter"
       variability="fixed">
-      <Real unit="1" start="0.15"/>
+      <Real unit="1" min="0.0" max="1.0" start="0.15"/>
     </ScalarVariable>
     <!-- index 156 -->
     <ScalarVariable
@@ -1483,7 +1483,7 @@
       description="fraction of the swing at which the sole starts to move forward"
       causality="parameter"
       variability="fixed">
-      <Real unit="1" start="0.2"/>
+      <Real unit="1" min="0.0" max="1.0" start="0.2"/>
     </ScalarVariable>
     <!-- index 157 -->
     <ScalarVariable
@@ -1492,7 +1492,7 @@
       description="fraction of the swing at which the sole stops moving forward (docs/decisions.md, Swing profile)"
       causality="parameter"
       variability="fixed">
-      <Real unit="1" start="0.95"/>
+      <Real unit="1" min="0.0" max="1.0" start="0.95"/>
     </ScalarVariable>
     <!-- index 158 -->
     <ScalarVariable
@@ -1506,180 +1506,180 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="31"/>
-      <Unknown index="32"/>
-      <Unknown index="33"/>
-      <Unknown index="34"/>
-      <Unknown index="35"/>
-      <Unknown index="36"/>
-      <Unknown index="37"/>
-      <Unknown index="38"/>
-      <Unknown index="39"/>
-      <Unknown index="40"/>
-      <Unknown index="41"/>
-      <Unknown index="42"/>
-      <Unknown index="43"/>
-      <Unknown index="44"/>
-      <Unknown index="45"/>
-      <Unknown index="46"/>
-      <Unknown index="47"/>
-      <Unknown index="48"/>
-      <Unknown index="49"/>
-      <Unknown index="50"/>
-      <Unknown index="51"/>
-      <Unknown index="52"/>
-      <Unknown index="53"/>
-      <Unknown index="54"/>
-      <Unknown index="55"/>
-      <Unknown index="56"/>
-      <Unknown index="57"/>
-      <Unknown index="58"/>
-      <Unknown index="59"/>
-      <Unknown index="60"/>
-      <Unknown index="61"/>
-      <Unknown index="62"/>
-      <Unknown index="63"/>
-      <Unknown index="64"/>
-      <Unknown index="65"/>
-      <Unknown index="66"/>
-      <Unknown index="67"/>
-      <Unknown index="68"/>
-      <Unknown index="69"/>
-      <Unknown index="70"/>
-      <Unknown index="71"/>
-      <Unknown index="72"/>
-      <Unknown index="73"/>
-      <Unknown index="74"/>
-      <Unknown index="75"/>
-      <Unknown index="76"/>
-      <Unknown index="77"/>
-      <Unknown index="78"/>
-      <Unknown index="79"/>
-      <Unknown index="80"/>
-      <Unknown index="81"/>
-      <Unknown index="82"/>
-      <Unknown index="83"/>
-      <Unknown index="84"/>
-      <Unknown index="85"/>
-      <Unknown index="86"/>
-      <Unknown index="87"/>
-      <Unknown index="88"/>
-      <Unknown index="89"/>
-      <Unknown index="90"/>
-      <Unknown index="91"/>
-      <Unknown index="92"/>
-      <Unknown index="93"/>
-      <Unknown index="94"/>
-      <Unknown index="95"/>
-      <Unknown index="96"/>
-      <Unknown index="97"/>
-      <Unknown index="98"/>
-      <Unknown index="99"/>
-      <Unknown index="100"/>
-      <Unknown index="101"/>
-      <Unknown index="102"/>
-      <Unknown index="103"/>
-      <Unknown index="104"/>
-      <Unknown index="105"/>
-      <Unknown index="106"/>
-      <Unknown index="107"/>
-      <Unknown index="108"/>
-      <Unknown index="109"/>
-      <Unknown index="110"/>
-      <Unknown index="111"/>
-      <Unknown index="112"/>
-      <Unknown index="113"/>
-      <Unknown index="114"/>
-      <Unknown index="115"/>
-      <Unknown index="116"/>
+      <Unknown index="31" dependencies=""/>
+      <Unknown index="32" dependencies=""/>
+      <Unknown index="33" dependencies=""/>
+      <Unknown index="34" dependencies=""/>
+      <Unknown index="35" dependencies=""/>
+      <Unknown index="36" dependencies=""/>
+      <Unknown index="37" dependencies=""/>
+      <Unknown index="38" dependencies=""/>
+      <Unknown index="39" dependencies=""/>
+      <Unknown index="40" dependencies=""/>
+      <Unknown index="41" dependencies=""/>
+      <Unknown index="42" dependencies=""/>
+      <Unknown index="43" dependencies=""/>
+      <Unknown index="44" dependencies=""/>
+      <Unknown index="45" dependencies=""/>
+      <Unknown index="46" dependencies=""/>
+      <Unknown index="47" dependencies=""/>
+      <Unknown index="48" dependencies=""/>
+      <Unknown index="49" dependencies=""/>
+      <Unknown index="50" dependencies=""/>
+      <Unknown index="51" dependencies=""/>
+      <Unknown index="52" dependencies=""/>
+      <Unknown index="53" dependencies=""/>
+      <Unknown index="54" dependencies=""/>
+      <Unknown index="55" dependencies=""/>
+      <Unknown index="56" dependencies=""/>
+      <Unknown index="57" dependencies=""/>
+      <Unknown index="58" dependencies=""/>
+      <Unknown index="59" dependencies=""/>
+      <Unknown index="60" dependencies=""/>
+      <Unknown index="61" dependencies=""/>
+      <Unknown index="62" dependencies=""/>
+      <Unknown index="63" dependencies=""/>
+      <Unknown index="64" dependencies=""/>
+      <Unknown index="65" dependencies=""/>
+      <Unknown index="66" dependencies=""/>
+      <Unknown index="67" dependencies=""/>
+      <Unknown index="68" dependencies=""/>
+      <Unknown index="69" dependencies=""/>
+      <Unknown index="70" dependencies=""/>
+      <Unknown index="71" dependencies=""/>
+      <Unknown index="72" dependencies=""/>
+      <Unknown index="73" dependencies=""/>
+      <Unknown index="74" dependencies=""/>
+      <Unknown index="75" dependencies=""/>
+      <Unknown index="76" dependencies=""/>
+      <Unknown index="77" dependencies=""/>
+      <Unknown index="78" dependencies=""/>
+      <Unknown index="79" dependencies=""/>
+      <Unknown index="80" dependencies=""/>
+      <Unknown index="81" dependencies=""/>
+      <Unknown index="82" dependencies=""/>
+      <Unknown index="83" dependencies=""/>
+      <Unknown index="84" dependencies=""/>
+      <Unknown index="85" dependencies=""/>
+      <Unknown index="86" dependencies=""/>
+      <Unknown index="87" dependencies=""/>
+      <Unknown index="88" dependencies=""/>
+      <Unknown index="89" dependencies=""/>
+      <Unknown index="90" dependencies=""/>
+      <Unknown index="91" dependencies=""/>
+      <Unknown index="92" dependencies=""/>
+      <Unknown index="93" dependencies=""/>
+      <Unknown index="94" dependencies=""/>
+      <Unknown index="95" dependencies=""/>
+      <Unknown index="96" dependencies=""/>
+      <Unknown index="97" dependencies=""/>
+      <Unknown index="98" dependencies=""/>
+      <Unknown index="99" dependencies=""/>
+      <Unknown index="100" dependencies=""/>
+      <Unknown index="101" dependencies=""/>
+      <Unknown index="102" dependencies=""/>
+      <Unknown index="103" dependencies=""/>
+      <Unknown index="104" dependencies=""/>
+      <Unknown index="105" dependencies=""/>
+      <Unknown index="106" dependencies=""/>
+      <Unknown index="107" dependencies=""/>
+      <Unknown index="108" dependencies=""/>
+      <Unknown index="109" dependencies=""/>
+      <Unknown index="110" dependencies=""/>
+      <Unknown index="111" dependencies=""/>
+      <Unknown index="112" dependencies=""/>
+      <Unknown index="113" dependencies=""/>
+      <Unknown index="114" dependencies=""/>
+      <Unknown index="115" dependencies=""/>
+      <Unknown index="116" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="31"/>
-      <Unknown index="32"/>
-      <Unknown index="33"/>
-      <Unknown index="34"/>
-      <Unknown index="35"/>
-      <Unknown index="36"/>
-      <Unknown index="37"/>
-      <Unknown index="38"/>
-      <Unknown index="39"/>
-      <Unknown index="40"/>
-      <Unknown index="41"/>
-      <Unknown index="42"/>
-      <Unknown index="43"/>
-      <Unknown index="44"/>
-      <Unknown index="45"/>
-      <Unknown index="46"/>
-      <Unknown index="47"/>
-      <Unknown index="48"/>
-      <Unknown index="49"/>
-      <Unknown index="50"/>
-      <Unknown index="51"/>
-      <Unknown index="52"/>
-      <Unknown index="53"/>
-      <Unknown index="54"/>
-      <Unknown index="55"/>
-      <Unknown index="56"/>
-      <Unknown index="57"/>
-      <Unknown index="58"/>
-      <Unknown index="59"/>
-      <Unknown index="60"/>
-      <Unknown index="61"/>
-      <Unknown index="62"/>
-      <Unknown index="63"/>
-      <Unknown index="64"/>
-      <Unknown index="65"/>
-      <Unknown index="66"/>
-      <Unknown index="67"/>
-      <Unknown index="68"/>
-      <Unknown index="69"/>
-      <Unknown index="70"/>
-      <Unknown index="71"/>
-      <Unknown index="72"/>
-      <Unknown index="73"/>
-      <Unknown index="74"/>
-      <Unknown index="75"/>
-      <Unknown index="76"/>
-      <Unknown index="77"/>
-      <Unknown index="78"/>
-      <Unknown index="79"/>
-      <Unknown index="80"/>
-      <Unknown index="81"/>
-      <Unknown index="82"/>
-      <Unknown index="83"/>
-      <Unknown index="84"/>
-      <Unknown index="85"/>
-      <Unknown index="86"/>
-      <Unknown index="87"/>
-      <Unknown index="88"/>
-      <Unknown index="89"/>
-      <Unknown index="90"/>
-      <Unknown index="91"/>
-      <Unknown index="92"/>
-      <Unknown index="93"/>
-      <Unknown index="94"/>
-      <Unknown index="95"/>
-      <Unknown index="96"/>
-      <Unknown index="97"/>
-      <Unknown index="98"/>
-      <Unknown index="99"/>
-      <Unknown index="100"/>
-      <Unknown index="101"/>
-      <Unknown index="102"/>
-      <Unknown index="103"/>
-      <Unknown index="104"/>
-      <Unknown index="105"/>
-      <Unknown index="106"/>
-      <Unknown index="107"/>
-      <Unknown index="108"/>
-      <Unknown index="109"/>
-      <Unknown index="110"/>
-      <Unknown index="111"/>
-      <Unknown index="112"/>
-      <Unknown index="113"/>
-      <Unknown index="114"/>
-      <Unknown index="115"/>
-      <Unknown index="116"/>
+      <Unknown index="31" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="32" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="33" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="34" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="35" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="36" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="37" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="38" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="39" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="40" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="41" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="42" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="43" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="44" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="45" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="46" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="47" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="48" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="49" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="50" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="51" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="52" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="53" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="54" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="55" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="56" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="57" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="58" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="59" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="60" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="61" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="62" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="63" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="64" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="65" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="66" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="67" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="68" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="69" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="70" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="71" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="72" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="73" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="74" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="75" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="76" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="77" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="78" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="79" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="80" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="81" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="82" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="83" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="84" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="85" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="86" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="87" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="88" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="89" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="90" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="91" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="92" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="93" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="94" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="95" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="96" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="97" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="98" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="99" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="100" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="101" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="102" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="103" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="104" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="105" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="106" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="107" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="108" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="109" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="110" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="111" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="112" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="113" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="114" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="115" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
+      <Unknown index="116" dependencies="117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144 145 146 147 148 149 150 151 152 153 154 155 156 157 158"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

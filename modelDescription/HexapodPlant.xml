@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="HexapodPlant"
-  guid="{829d109a-f108-8b8e-b36c-e2500bb8d26d}"
+  guid="{440e7755-3d19-88e7-92de-6a6bf7d9b550}"
   description="Six-legged robot of the 6-DoF control paper (24.9 kg, 18 worm-gear joints, G(s) = b/(s(s+a))) simulated in rapier3d, with spring-damper foot contacts and Coulomb friction"
   author="hexapod-fmu developers"
   version="0.1.0"
@@ -76,7 +76,7 @@
       description="motor current command of the rotating joint of leg 1"
       causality="input"
       variability="continuous">
-      <Real unit="A" start="0.0"/>
+      <Real unit="A" min="-100.0" max="100.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 2 -->
     <ScalarVariable
@@ -85,7 +85,7 @@
       description="motor current command of the thigh joint of leg 1"
       causality="input"
       variability="continuous">
-      <Real unit="A" start="0.0"/>
+      <Real unit="A" min="-100.0" max="100.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 3 -->
     <ScalarVariable
@@ -94,7 +94,7 @@
       description="motor current command of the shank joint of leg 1"
       causality="input"
       variability="continuous">
-      <Real unit="A" start="0.0"/>
+      <Real unit="A" min="-100.0" max="100.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 4 -->
     <ScalarVariable
@@ -103,7 +103,7 @@
       description="motor current command of the rotating joint of leg 2"
       causality="input"
       variability="continuous">
-      <Real unit="A" start="0.0"/>
+      <Real unit="A" min="-100.0" max="100.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 5 -->
     <ScalarVariable
@@ -112,7 +112,7 @@
       description="motor current command of the thigh joint of leg 2"
       causality="input"
       variability="continuous">
-      <Real unit="A" start="0.0"/>
+      <Real unit="A" min="-100.0" max="100.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 6 -->
     <ScalarVariable
@@ -121,7 +121,7 @@
       description="motor current command of the shank joint of leg 2"
       causality="input"
       variability="continuous">
-      <Real unit="A" start="0.0"/>
+      <Real unit="A" min="-100.0" max="100.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 7 -->
     <ScalarVariable
@@ -130,7 +130,7 @@
       description="motor current command of the rotating joint of leg 3"
       causality="input"
       variability="continuous">
-      <Real unit="A" start="0.0"/>
+      <Real unit="A" min="-100.0" max="100.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 8 -->
     <ScalarVariable
@@ -139,7 +139,7 @@
       description="motor current command of the thigh joint of leg 3"
       causality="input"
       variability="continuous">
-      <Real unit="A" start="0.0"/>
+      <Real unit="A" min="-100.0" max="100.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 9 -->
     <ScalarVariable
@@ -148,7 +148,7 @@
       description="motor current command of the shank joint of leg 3"
       causality="input"
       variability="continuous">
-      <Real unit="A" start="0.0"/>
+      <Real unit="A" min="-100.0" max="100.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 10 -->
     <ScalarVariable
@@ -157,7 +157,7 @@
       description="motor current command of the rotating joint of leg 4"
       causality="input"
       variability="continuous">
-      <Real unit="A" start="0.0"/>
+      <Real unit="A" min="-100.0" max="100.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 11 -->
     <ScalarVariable
@@ -166,7 +166,7 @@
       description="motor current command of the thigh joint of leg 4"
       causality="input"
       variability="continuous">
-      <Real unit="A" start="0.0"/>
+      <Real unit="A" min="-100.0" max="100.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 12 -->
     <ScalarVariable
@@ -175,7 +175,7 @@
       description="motor current command of the shank joint of leg 4"
       causality="input"
       variability="continuous">
-      <Real unit="A" start="0.0"/>
+      <Real unit="A" min="-100.0" max="100.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 13 -->
     <ScalarVariable
@@ -184,7 +184,7 @@
       description="motor current command of the rotating joint of leg 5"
       causality="input"
       variability="continuous">
-      <Real unit="A" start="0.0"/>
+      <Real unit="A" min="-100.0" max="100.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 14 -->
     <ScalarVariable
@@ -193,7 +193,7 @@
       description="motor current command of the thigh joint of leg 5"
       causality="input"
       variability="continuous">
-      <Real unit="A" start="0.0"/>
+      <Real unit="A" min="-100.0" max="100.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 15 -->
     <ScalarVariable
@@ -202,7 +202,7 @@
       description="motor current command of the shank joint of leg 5"
       causality="input"
       variability="continuous">
-      <Real unit="A" start="0.0"/>
+      <Real unit="A" min="-100.0" max="100.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 16 -->
     <ScalarVariable
@@ -211,7 +211,7 @@
       description="motor current command of the rotating joint of leg 6"
       causality="input"
       variability="continuous">
-      <Real unit="A" start="0.0"/>
+      <Real unit="A" min="-100.0" max="100.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 17 -->
     <ScalarVariable
@@ -220,7 +220,7 @@
       description="motor current command of the thigh joint of leg 6"
       causality="input"
       variability="continuous">
-      <Real unit="A" start="0.0"/>
+      <Real unit="A" min="-100.0" max="100.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 18 -->
     <ScalarVariable
@@ -229,7 +229,7 @@
       description="motor current command of the shank joint of leg 6"
       causality="input"
       variability="continuous">
-      <Real unit="A" start="0.0"/>
+      <Real unit="A" min="-100.0" max="100.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 19 -->
     <ScalarVariable
@@ -1000,7 +1000,7 @@
     <ScalarVariable
       name="physics.step"
       valueReference="103"
-      description="internal physics step; a communication step must be a whole multiple of it"
+      description="internal physics step; the plant advances on the grid start time + k physics.step"
       causality="parameter"
       variability="fixed">
       <Real unit="s" min="1e-5" max="0.01" start="0.0005"/>
@@ -1012,7 +1012,7 @@
       description="normal spring per contact point (4 per sole; paper: 1e5)"
       causality="parameter"
       variability="fixed">
-      <Real unit="N/m" min="0.0" start="100000.0"/>
+      <Real unit="N/m" min="0.0" max="1000000000.0" start="100000.0"/>
     </ScalarVariable>
     <!-- index 106 -->
     <ScalarVariable
@@ -1021,7 +1021,7 @@
       description="normal damper per contact point (paper: 1e4)"
       causality="parameter"
       variability="fixed">
-      <Real unit="N.s/m" min="0.0" start="10000.0"/>
+      <Real unit="N.s/m" min="0.0" max="100000000.0" start="10000.0"/>
     </ScalarVariable>
     <!-- index 107 -->
     <ScalarVariable
@@ -1030,7 +1030,7 @@
       description="Coulomb friction coefficient (paper: 0.35)"
       causality="parameter"
       variability="fixed">
-      <Real unit="1" min="0.0" start="0.35"/>
+      <Real unit="1" min="0.0" max="10.0" start="0.35"/>
     </ScalarVariable>
     <!-- index 108 -->
     <ScalarVariable
@@ -1039,7 +1039,7 @@
       description="tangential damping of a sticking point (creep speed = friction force / this)"
       causality="parameter"
       variability="fixed">
-      <Real unit="N.s/m" min="0.0" start="1000000.0"/>
+      <Real unit="N.s/m" min="0.0" max="100000000.0" start="1000000.0"/>
     </ScalarVariable>
     <!-- index 109 -->
     <ScalarVariable
@@ -1057,7 +1057,7 @@
       description="bump height (paper: 0.05)"
       causality="parameter"
       variability="fixed">
-      <Real unit="m" start="0.05"/>
+      <Real unit="m" min="0.0" max="0.5" start="0.05"/>
     </ScalarVariable>
     <!-- index 111 -->
     <ScalarVariable
@@ -1066,7 +1066,7 @@
       description="y of the bump&apos;s leading edge"
       causality="parameter"
       variability="fixed">
-      <Real unit="m" start="0.425"/>
+      <Real unit="m" min="-100.0" max="100.0" start="0.425"/>
     </ScalarVariable>
     <!-- index 112 -->
     <ScalarVariable
@@ -1075,7 +1075,7 @@
       description="bump extent along y"
       causality="parameter"
       variability="fixed">
-      <Real unit="m" start="0.7"/>
+      <Real unit="m" min="0.0" max="100.0" start="0.7"/>
     </ScalarVariable>
     <!-- index 113 -->
     <ScalarVariable
@@ -1084,7 +1084,7 @@
       description="bump extent along x, centred on x = 0"
       causality="parameter"
       variability="fixed">
-      <Real unit="m" start="2.0"/>
+      <Real unit="m" min="0.0" max="100.0" start="2.0"/>
     </ScalarVariable>
     <!-- index 114 -->
     <ScalarVariable
@@ -1093,7 +1093,7 @@
       description="rotating-link length l_1 (blank in Table 1)"
       causality="parameter"
       variability="fixed">
-      <Real unit="m" min="0.0" start="0.082"/>
+      <Real unit="m" min="0.0" max="1.0" start="0.082"/>
     </ScalarVariable>
     <!-- index 115 -->
     <ScalarVariable
@@ -1102,7 +1102,7 @@
       description="knee offset l_is (blank in Table 1)"
       causality="parameter"
       variability="fixed">
-      <Real unit="m" min="0.0" start="0.0"/>
+      <Real unit="m" min="0.0" max="1.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 116 -->
     <ScalarVariable
@@ -1111,7 +1111,7 @@
       description="initial CoG x"
       causality="parameter"
       variability="fixed">
-      <Real unit="m" start="0.0"/>
+      <Real unit="m" min="-1000.0" max="1000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 117 -->
     <ScalarVariable
@@ -1120,7 +1120,7 @@
       description="initial CoG y"
       causality="parameter"
       variability="fixed">
-      <Real unit="m" start="0.0"/>
+      <Real unit="m" min="-1000.0" max="1000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 118 -->
     <ScalarVariable
@@ -1129,7 +1129,7 @@
       description="initial yaw"
       causality="parameter"
       variability="fixed">
-      <Real unit="rad" start="0.0"/>
+      <Real unit="rad" min="-3.141592653589793" max="3.141592653589793" start="0.0"/>
     </ScalarVariable>
     <!-- index 119 -->
     <ScalarVariable
@@ -1309,7 +1309,7 @@
       description="motor torque constant for actuator.rotating_load (Table 2&apos;s K_t: 6.92)"
       causality="parameter"
       variability="fixed">
-      <Real unit="N.m/A" min="0.0" start="6.92"/>
+      <Real unit="N.m/A" min="0.0" max="100.0" start="6.92"/>
     </ScalarVariable>
     <!-- index 139 -->
     <ScalarVariable
@@ -1323,178 +1323,178 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="19"/>
-      <Unknown index="20"/>
-      <Unknown index="21"/>
-      <Unknown index="22"/>
-      <Unknown index="23"/>
-      <Unknown index="24"/>
-      <Unknown index="25"/>
-      <Unknown index="26"/>
-      <Unknown index="27"/>
-      <Unknown index="28"/>
-      <Unknown index="29"/>
-      <Unknown index="30"/>
-      <Unknown index="31"/>
-      <Unknown index="32"/>
-      <Unknown index="33"/>
-      <Unknown index="34"/>
-      <Unknown index="35"/>
-      <Unknown index="36"/>
-      <Unknown index="37"/>
-      <Unknown index="38"/>
-      <Unknown index="39"/>
-      <Unknown index="40"/>
-      <Unknown index="41"/>
-      <Unknown index="42"/>
-      <Unknown index="43"/>
-      <Unknown index="44"/>
-      <Unknown index="45"/>
-      <Unknown index="46"/>
-      <Unknown index="47"/>
-      <Unknown index="48"/>
-      <Unknown index="49"/>
-      <Unknown index="50"/>
-      <Unknown index="51"/>
-      <Unknown index="52"/>
-      <Unknown index="53"/>
-      <Unknown index="54"/>
-      <Unknown index="55"/>
-      <Unknown index="56"/>
-      <Unknown index="57"/>
-      <Unknown index="58"/>
-      <Unknown index="59"/>
-      <Unknown index="60"/>
-      <Unknown index="61"/>
-      <Unknown index="62"/>
-      <Unknown index="63"/>
-      <Unknown index="64"/>
-      <Unknown index="65"/>
-      <Unknown index="66"/>
-      <Unknown index="67"/>
-      <Unknown index="68"/>
-      <Unknown index="69"/>
-      <Unknown index="70"/>
-      <Unknown index="71"/>
-      <Unknown index="72"/>
-      <Unknown index="73"/>
-      <Unknown index="74"/>
-      <Unknown index="75"/>
-      <Unknown index="76"/>
-      <Unknown index="77"/>
-      <Unknown index="78"/>
-      <Unknown index="79"/>
-      <Unknown index="80"/>
-      <Unknown index="81"/>
-      <Unknown index="82"/>
-      <Unknown index="83"/>
-      <Unknown index="84"/>
-      <Unknown index="85"/>
-      <Unknown index="86"/>
-      <Unknown index="87"/>
-      <Unknown index="88"/>
-      <Unknown index="89"/>
-      <Unknown index="90"/>
-      <Unknown index="91"/>
-      <Unknown index="92"/>
-      <Unknown index="93"/>
-      <Unknown index="94"/>
-      <Unknown index="95"/>
-      <Unknown index="96"/>
-      <Unknown index="97"/>
-      <Unknown index="98"/>
-      <Unknown index="99"/>
-      <Unknown index="100"/>
-      <Unknown index="101"/>
-      <Unknown index="102"/>
-      <Unknown index="103"/>
+      <Unknown index="19" dependencies=""/>
+      <Unknown index="20" dependencies=""/>
+      <Unknown index="21" dependencies=""/>
+      <Unknown index="22" dependencies=""/>
+      <Unknown index="23" dependencies=""/>
+      <Unknown index="24" dependencies=""/>
+      <Unknown index="25" dependencies=""/>
+      <Unknown index="26" dependencies=""/>
+      <Unknown index="27" dependencies=""/>
+      <Unknown index="28" dependencies=""/>
+      <Unknown index="29" dependencies=""/>
+      <Unknown index="30" dependencies=""/>
+      <Unknown index="31" dependencies=""/>
+      <Unknown index="32" dependencies=""/>
+      <Unknown index="33" dependencies=""/>
+      <Unknown index="34" dependencies=""/>
+      <Unknown index="35" dependencies=""/>
+      <Unknown index="36" dependencies=""/>
+      <Unknown index="37" dependencies=""/>
+      <Unknown index="38" dependencies=""/>
+      <Unknown index="39" dependencies=""/>
+      <Unknown index="40" dependencies=""/>
+      <Unknown index="41" dependencies=""/>
+      <Unknown index="42" dependencies=""/>
+      <Unknown index="43" dependencies=""/>
+      <Unknown index="44" dependencies=""/>
+      <Unknown index="45" dependencies=""/>
+      <Unknown index="46" dependencies=""/>
+      <Unknown index="47" dependencies=""/>
+      <Unknown index="48" dependencies=""/>
+      <Unknown index="49" dependencies=""/>
+      <Unknown index="50" dependencies=""/>
+      <Unknown index="51" dependencies=""/>
+      <Unknown index="52" dependencies=""/>
+      <Unknown index="53" dependencies=""/>
+      <Unknown index="54" dependencies=""/>
+      <Unknown index="55" dependencies=""/>
+      <Unknown index="56" dependencies=""/>
+      <Unknown index="57" dependencies=""/>
+      <Unknown index="58" dependencies=""/>
+      <Unknown index="59" dependencies=""/>
+      <Unknown index="60" dependencies=""/>
+      <Unknown index="61" dependencies=""/>
+      <Unknown index="62" dependencies=""/>
+      <Unknown index="63" dependencies=""/>
+      <Unknown index="64" dependencies=""/>
+      <Unknown index="65" dependencies=""/>
+      <Unknown index="66" dependencies=""/>
+      <Unknown index="67" dependencies=""/>
+      <Unknown index="68" dependencies=""/>
+      <Unknown index="69" dependencies=""/>
+      <Unknown index="70" dependencies=""/>
+      <Unknown index="71" dependencies=""/>
+      <Unknown index="72" dependencies=""/>
+      <Unknown index="73" dependencies=""/>
+      <Unknown index="74" dependencies=""/>
+      <Unknown index="75" dependencies=""/>
+      <Unknown index="76" dependencies=""/>
+      <Unknown index="77" dependencies=""/>
+      <Unknown index="78" dependencies=""/>
+      <Unknown index="79" dependencies=""/>
+      <Unknown index="80" dependencies=""/>
+      <Unknown index="81" dependencies=""/>
+      <Unknown index="82" dependencies=""/>
+      <Unknown index="83" dependencies=""/>
+      <Unknown index="84" dependencies=""/>
+      <Unknown index="85" dependencies=""/>
+      <Unknown index="86" dependencies=""/>
+      <Unknown index="87" dependencies=""/>
+      <Unknown index="88" dependencies=""/>
+      <Unknown index="89" dependencies=""/>
+      <Unknown index="90" dependencies=""/>
+      <Unknown index="91" dependencies=""/>
+      <Unknown index="92" dependencies=""/>
+      <Unknown index="93" dependencies=""/>
+      <Unknown index="94" dependencies=""/>
+      <Unknown index="95" dependencies=""/>
+      <Unknown index="96" dependencies=""/>
+      <Unknown index="97" dependencies=""/>
+      <Unknown index="98" dependencies=""/>
+      <Unknown index="99" dependencies=""/>
+      <Unknown index="100" dependencies=""/>
+      <Unknown index="101" dependencies=""/>
+      <Unknown index="102" dependencies=""/>
+      <Unknown index="103" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="19"/>
-      <Unknown index="20"/>
-      <Unknown index="21"/>
-      <Unknown index="22"/>
-      <Unknown index="23"/>
-      <Unknown index="24"/>
-      <Unknown index="25"/>
-      <Unknown index="26"/>
-      <Unknown index="27"/>
-      <Unknown index="28"/>
-      <Unknown index="29"/>
-      <Unknown index="30"/>
-      <Unknown index="31"/>
-      <Unknown index="32"/>
-      <Unknown index="33"/>
-      <Unknown index="34"/>
-      <Unknown index="35"/>
-      <Unknown index="36"/>
-      <Unknown index="37"/>
-      <Unknown index="38"/>
-      <Unknown index="39"/>
-      <Unknown index="40"/>
-      <Unknown index="41"/>
-      <Unknown index="42"/>
-      <Unknown index="43"/>
-      <Unknown index="44"/>
-      <Unknown index="45"/>
-      <Unknown index="46"/>
-      <Unknown index="47"/>
-      <Unknown index="48"/>
-      <Unknown index="49"/>
-      <Unknown index="50"/>
-      <Unknown index="51"/>
-      <Unknown index="52"/>
-      <Unknown index="53"/>
-      <Unknown index="54"/>
-      <Unknown index="55"/>
-      <Unknown index="56"/>
-      <Unknown index="57"/>
-      <Unknown index="58"/>
-      <Unknown index="59"/>
-      <Unknown index="60"/>
-      <Unknown index="61"/>
-      <Unknown index="62"/>
-      <Unknown index="63"/>
-      <Unknown index="64"/>
-      <Unknown index="65"/>
-      <Unknown index="66"/>
-      <Unknown index="67"/>
-      <Unknown index="68"/>
-      <Unknown index="69"/>
-      <Unknown index="70"/>
-      <Unknown index="71"/>
-      <Unknown index="72"/>
-      <Unknown index="73"/>
-      <Unknown index="74"/>
-      <Unknown index="75"/>
-      <Unknown index="76"/>
-      <Unknown index="77"/>
-      <Unknown index="78"/>
-      <Unknown index="79"/>
-      <Unknown index="80"/>
-      <Unknown index="81"/>
-      <Unknown index="82"/>
-      <Unknown index="83"/>
-      <Unknown index="84"/>
-      <Unknown index="85"/>
-      <Unknown index="86"/>
-      <Unknown index="87"/>
-      <Unknown index="88"/>
-      <Unknown index="89"/>
-      <Unknown index="90"/>
-      <Unknown index="91"/>
-      <Unknown index="92"/>
-      <Unknown index="93"/>
-      <Unknown index="94"/>
-      <Unknown index="95"/>
-      <Unknown index="96"/>
-      <Unknown index="97"/>
-      <Unknown index="98"/>
-      <Unknown index="99"/>
-      <Unknown index="100"/>
-      <Unknown index="101"/>
-      <Unknown index="102"/>
-      <Unknown index="103"/>
+      <Unknown index="19" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="20" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="21" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="22" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="23" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="24" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="25" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="26" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="27" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="28" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="29" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="30" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="31" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="32" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="33" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="34" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="35" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="36" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="37" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="38" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="39" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="40" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="41" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="42" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="43" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="44" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="45" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="46" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="47" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="48" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="49" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="50" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="51" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="52" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="53" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="54" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="55" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="56" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="57" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="58" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="59" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="60" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="61" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="62" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="63" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="64" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="65" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="66" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="67" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="68" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="69" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="70" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="71" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="72" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="73" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="74" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="75" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="76" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="77" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="78" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="79" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="80" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="81" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="82" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="83" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="84" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="85" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="86" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="87" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="88" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="89" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="90" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="91" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="92" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="93" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="94" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="95" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="96" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="97" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="98" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="99" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="100" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="101" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="102" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="103" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>
