@@ -144,9 +144,23 @@ def test_unknown_value_reference(fmu):
     fmu.expect_error(fmu.slave.setReal, [unknown], [0.0])
 
 
-def test_nan_input(fmu):
+@pytest.mark.parametrize("value", [math.nan, math.inf, 1e308])
+def test_a_faulty_input_sample_is_held_with_a_warning(fmu, value):
+    """A non-finite or out-of-range input is a faulty sample (a sensor, a bus): fmi2SetReal
+    returns fmi2Warning with a message, the input keeps its value, the instance goes on."""
     fmu.initialize()
-    fmu.expect_error(fmu.slave.setReal, [fmu.first("input").valueReference], [math.nan])
+    vr = fmu.first("input").valueReference
+    before = fmu.slave.getReal([vr])[0]
+    n = len(fmu.messages)
+    fmu.slave.setReal([vr], [value])  # fmpy raises for fmi2Discard and worse
+    assert any(s == 1 and "keeps its previous value" in m for s, _, m in fmu.messages[n:]), fmu.messages[n:]
+    assert fmu.slave.getReal([vr])[0] == before
+    fmu.slave.doStep(0.0, _step(fmu))
+
+
+def test_nan_parameter(fmu):
+    param = fmu.first("parameter")
+    fmu.expect_error(fmu.slave.setReal, [param.valueReference], [math.nan])
 
 
 def test_do_step_not_at_the_end_of_the_previous_step(fmu):
@@ -162,15 +176,16 @@ def test_do_step_with_zero_or_negative_step(fmu, size):
     fmu.expect_error(fmu.slave.doStep, 0.0, size)
 
 
-def test_plant_step_not_a_multiple_of_physics_step(plant):
-    assert float(plant.var("physics.step").start) == pytest.approx(0.0005)
+def test_a_step_that_needs_too_many_physics_steps_is_refused(plant):
+    """A step of 1e5 s is 2e8 physics steps: refused at once (fmi2Error), not hours of work."""
     plant.initialize()
-    plant.expect_error(plant.slave.doStep, 0.0, 0.00075)
+    new = plant.expect_error(plant.slave.doStep, 0.0, 1e5)
+    assert any("at most 10000000" in msg for _, _, msg in new), new
 
 
 def test_swing_fraction_outside_0_1_is_refused_when_set(controller):
     new = controller.expect_error(controller.slave.setReal, [controller.vr("gait.swing_travel_end")], [1.2])
-    assert any("gait.swing_travel_end must be in [0, 1], got 1.2" in msg for _, _, msg in new), new
+    assert any("value 1.2 for variable 'gait.swing_travel_end' is outside [0.0, 1.0]" in msg for _, _, msg in new), new
     assert controller.slave.getReal([controller.vr("gait.swing_travel_end")]) == [0.95]  # unchanged
 
 

@@ -83,9 +83,10 @@ def test_unknown_variable_in_connection_table(fmus, tmp_path):
 
 
 def test_step_the_plant_refuses(fmus):
+    # 2e8 physics steps in one communication step: the plant refuses it (fmi2Error).
     done = cli(
-        "run", "--plant", fmus["plant"], "--controller", fmus["controller"], "--stop", "0.003",
-        "--step", "0.00075",
+        "run", "--plant", fmus["plant"], "--controller", fmus["controller"], "--stop", "1e5",
+        "--step", "1e5",
     )
     assert_one_line_error(done, "fmi2DoStep")
 
