@@ -10,7 +10,7 @@ import pytest
 
 from hexapod_cosim import ConfigError, load_table, parse_table, validate
 from hexapod_cosim.connections import HEXAPOD_TABLE, Connection
-from hexapod_cosim.quantize import Quantization, resolve
+from hexapod_cosim.quantize import Quantization, Quantizer, resolve
 from hexapod_cosim.scenario import find_scenario, load_scenario, parse_scenario
 
 LEGS = range(1, 7)
@@ -155,6 +155,36 @@ def test_quantization_rounds_to_nearest_multiple():
         Quantization(0.0)
     with pytest.raises(ConfigError):
         Quantization.parse({"step": 0.1})
+
+
+@pytest.mark.parametrize("positions", ["all", "some"])
+def test_vectorised_quantizer_is_bit_identical_to_apply(positions):
+    """The master's in-place Quantizer must give exactly Quantization.apply, element by element,
+    for every kind of clipping (none, min only, max only, both), offsets and ties."""
+    kinds = [
+        Quantization(0.01),
+        Quantization(0.5, offset=0.1, min=-1.0, max=1.0),
+        Quantization(0.001, min=0.0),
+        Quantization(0.25, offset=-5.0, max=2.0),
+        Quantization(1e-4, min=-3.2767, max=3.2767),
+    ]
+    rng = np.random.default_rng(15)
+    size = 40
+    chosen = list(range(size)) if positions == "all" else list(range(1, size, 3))
+    quants = [kinds[j % len(kinds)] for j in range(len(chosen))]
+    quantizer = Quantizer(chosen, quants, size)
+    ties = np.array([0.125, -0.125, 0.005, -0.005, 0.35, -0.0, 0.0, 7.0, -7.0, 1e-300])
+    for trial in range(20):
+        values = rng.normal(0.0, 3.0, size) * 10.0 ** rng.integers(-4, 2, size)
+        values[: len(ties)] = ties if trial % 2 else ties[::-1]
+        expected = values.copy()
+        for pos, q in zip(chosen, quants):
+            expected[pos] = q.apply(values[pos])
+        got = values.copy()
+        quantizer(got)
+        assert got.tobytes() == expected.tobytes()
+    with pytest.raises(ValueError, match="distinct"):
+        Quantizer([0, 0], kinds[:2], 3)
 
 
 def test_quantization_selectors():

@@ -90,6 +90,79 @@ class Quantization:
         raise ConfigError(f"{where}: expected a number or a table, got {spec!r}")
 
 
+class Quantizer:
+    """Several :class:`Quantization` s applied to chosen elements of a value array, in place and
+    vectorised, for the master's step loop.
+
+    ``quantizer(values)`` replaces ``values[positions[j]]`` by
+    ``quantizations[j].apply(values[positions[j]])`` for every ``j`` -- the same floating-point
+    operations, element by element, hence bit for bit the same result -- without allocating:
+    the scratch arrays are made once, here.
+    """
+
+    def __init__(self, positions: Sequence[int], quantizations: Sequence[Quantization], size: int):
+        if len(positions) != len(quantizations):
+            raise ValueError("one quantisation per position is needed")
+        pos = np.asarray(positions, dtype=np.intp)
+        if pos.size and (pos.min() < 0 or pos.max() >= size or len(set(pos.tolist())) != pos.size):
+            raise ValueError(f"positions must be distinct and within [0, {size})")
+        self.size = size
+        # all elements in order: work on ``values`` itself, no gather/scatter
+        self._pos = None if np.array_equal(pos, np.arange(size)) else pos
+        self._offset = np.array([q.offset for q in quantizations], dtype=np.float64)
+        self._resolution = np.array([q.resolution for q in quantizations], dtype=np.float64)
+        self._x = np.empty(pos.size)
+        self._a = np.empty(pos.size)
+        # Quantization.apply clips through np.clip, which is np.minimum with only a max,
+        # np.maximum with only a min and the clip ufunc with both (they differ in the sign of
+        # a zero): the same function per element, grouped by which bounds it has.
+        self._clips: list[tuple[Any, np.ndarray | None, tuple[np.ndarray, ...]]] = []
+        groups = {
+            (True, True): (np.clip, lambda q: (q.min, q.max)),
+            (True, False): (np.maximum, lambda q: (q.min,)),
+            (False, True): (np.minimum, lambda q: (q.max,)),
+        }
+        for has, (ufunc, bounds_of) in groups.items():
+            members = [
+                j for j, q in enumerate(quantizations) if (q.min is not None, q.max is not None) == has
+            ]
+            if not members:
+                continue
+            index = None if len(members) == pos.size else np.array(members, dtype=np.intp)
+            bounds = tuple(
+                np.array(b, dtype=np.float64)
+                for b in zip(*(bounds_of(quantizations[j]) for j in members))
+            )
+            self._clips.append((ufunc, index, bounds))
+
+    def __call__(self, values: np.ndarray) -> None:
+        """Quantise the chosen elements of ``values`` (a float64 array of :attr:`size`)."""
+        x, a = self._x, self._a
+        if self._pos is None:
+            x[...] = values
+        else:
+            values.take(self._pos, None, x, "clip")
+        # q = offset + resolution * (sign(x) * floor(|x| + 0.5)), x = (v - offset) / resolution
+        np.subtract(x, self._offset, out=x)
+        np.divide(x, self._resolution, out=x)
+        np.absolute(x, out=a)
+        np.add(a, 0.5, out=a)
+        np.floor(a, out=a)
+        np.sign(x, out=x)
+        np.multiply(x, a, out=x)
+        np.multiply(self._resolution, x, out=x)
+        np.add(self._offset, x, out=x)
+        for ufunc, index, bounds in self._clips:
+            if index is None:
+                ufunc(x, *bounds, out=x)
+            else:
+                x[index] = ufunc(x[index], *bounds)
+        if self._pos is None:
+            values[...] = x
+        else:
+            values.put(self._pos, x)
+
+
 def _selector_regex(selector: str) -> re.Pattern:
     return re.compile("^" + ".*".join(re.escape(part) for part in selector.split("*")) + "$")
 
