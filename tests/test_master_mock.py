@@ -11,6 +11,7 @@ import pytest
 
 from hexapod_cosim import ConfigError, CosimError, Master, read_csv, run_cosimulation
 from hexapod_cosim.cli import main
+from hexapod_cosim.fmu import Fmu, ValueBuffer
 from mockfmu import JOINTS, LEGS, MOCK_GAIN
 
 H = 0.01  # s, the mock controller's control.period
@@ -141,6 +142,44 @@ def test_refused_step_reports_the_fmu_message(mock_pair):
     assert "plant (MockPlant)" in str(err)
     assert any("not a multiple of physics.step" in m.message for m in err.messages)
     assert "not a multiple of physics.step" in str(err)
+
+
+def test_prepared_calls_report_like_checked_calls(mock_pair):
+    """The step loop's prepared fmi2Set/fmi2Get/fmi2DoStep fail with the same CosimError as the
+    checked calls: call, status, time, detail and the messages the FMU logged during that call
+    (not older ones)."""
+    with Fmu(mock_pair["plant"], "plant") as fmu:
+        fmu.instantiate()
+        fmu.setup_experiment(0.0, 1.0)
+        fmu.enter_initialization_mode()
+        fmu.exit_initialization_mode()
+        inputs = fmu.buffer(fmu.names("input"), "Real")
+        inputs.values[:] = 0.0
+        inputs.values[2] = np.nan
+        step = fmu.stepper()
+        step(0.0, 0.01)
+        assert fmu.time == 0.01
+        # a message nobody collected: it must not appear in the next call's report
+        assert fmu.c_function("fmi2SetReal")(fmu.slave.component, inputs.vr, inputs.n, inputs._c_values) == 3
+        unknown = ValueBuffer("Real", [10_000])
+        cases = [
+            (fmu.writer(inputs), lambda: fmu.write(inputs), "fmi2SetReal", "value is not finite"),
+            (fmu.reader(unknown), lambda: fmu.read(unknown), "fmi2GetReal", "unknown value reference"),
+            (lambda: step(0.5, 0.01), lambda: fmu.do_step(0.5, 0.01), "fmi2DoStep", "end of the previous step"),
+        ]
+        for prepared_call, checked_call, name, reason in cases:
+            with pytest.raises(CosimError) as prepared:
+                prepared_call()
+            with pytest.raises(CosimError) as checked:
+                checked_call()
+            p, c = prepared.value, checked.value
+            assert (p.call, p.status, p.time, p.detail) == (c.call, c.status, c.time, c.detail)
+            assert p.call == name and p.status == 3
+            assert [m.message for m in p.messages] == [m.message for m in c.messages]
+            assert len(p.messages) == 1 and reason in p.messages[0].message
+            assert str(p) == str(c)
+        assert p.time == 0.5 and p.detail == "step 0.01 s"
+        assert fmu.time == 0.01  # a failed step does not advance the time
 
 
 def test_stop_not_a_multiple_of_the_step(mock_pair):

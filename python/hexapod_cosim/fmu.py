@@ -11,7 +11,13 @@
   :class:`~hexapod_cosim.errors.CosimError` naming the FMU, the call and the messages logged during
   the call;
 * values are set and read by name, typed by the model description (Real/Integer/Boolean), and
-  through pre-allocated :class:`ValueBuffer` objects for the per-step exchange.
+  through pre-allocated :class:`ValueBuffer` objects for the per-step exchange;
+* for the master's step loop, :meth:`Fmu.reader`, :meth:`Fmu.writer` and :meth:`Fmu.stepper`
+  return *prepared calls*: the FMI function of the FMU's shared library, bound once with its
+  FMI 2.0 signature (``argtypes``/``restype``, :meth:`Fmu.c_function`), called with arguments
+  fixed in advance -- no name lookup, string formatting or fmpy wrapper per call. Their error
+  report is the same :class:`~hexapod_cosim.errors.CosimError` as that of the other calls; the
+  messages are read only when a call does not return ``fmi2OK``.
 
 About the logger: an FMI 2.0 logger is a C variadic function (``message`` is a printf format).
 ctypes cannot receive variadic arguments, so fmpy ships a small native proxy
@@ -28,6 +34,7 @@ from __future__ import annotations
 
 import ctypes
 import itertools
+from collections.abc import Callable
 import math
 import re
 import shutil
@@ -47,9 +54,11 @@ from fmpy.fmi2 import (
     fmi2CallbackFunctions,
     fmi2CallbackLoggerTYPE,
     fmi2CoSimulation,
+    fmi2Component,
     fmi2False,
     fmi2Integer,
     fmi2Real,
+    fmi2Status,
     fmi2String,
     fmi2True,
     fmi2ValueReference,
@@ -181,16 +190,45 @@ def coerce_value(var, value: Any, fmu_label: str = "") -> Any:
 class ValueBuffer:
     """Pre-allocated value references and values of one type, for fast repeated get/set.
 
-    ``values`` is a numpy view on the ctypes array handed to the FMU.
+    ``values`` is a numpy view on the ctypes array handed to the FMU. ``storage``, if given, is
+    that ctypes array (of the type's C type and of length ``len(vrs)``), e.g. a slice of a larger
+    array that the FMU then fills in place; by default the buffer allocates its own.
     """
 
-    def __init__(self, kind: str, vrs: Iterable[int]):
+    def __init__(self, kind: str, vrs: Iterable[int], storage: ctypes.Array | None = None):
         vrs = list(vrs)
         self.kind = kind
         self.n = len(vrs)
         self.vr = (fmi2ValueReference * self.n)(*vrs)
-        self._c_values = (_CTYPES[kind] * self.n)()
+        if storage is None:
+            storage = (_CTYPES[kind] * self.n)()
+        elif not (
+            isinstance(storage, ctypes.Array)
+            and storage._type_ is _CTYPES[kind]
+            and len(storage) == self.n
+        ):
+            raise TypeError(
+                f"storage of a {kind} buffer of {self.n} values must be a ctypes array of "
+                f"{self.n} {_CTYPES[kind].__name__}, got {storage!r}"
+            )
+        self._c_values = storage
         self.values = np.ctypeslib.as_array(self._c_values) if self.n else np.zeros(0, _NUMPY[kind])
+
+
+#: FMI 2.0 signatures (fmi2FunctionTypes.h) of the functions :meth:`Fmu.c_function` binds.
+_VALUE_ARGS = {
+    kind: (fmi2Component, ctypes.POINTER(fmi2ValueReference), ctypes.c_size_t, ctypes.POINTER(ctype))
+    for kind, ctype in _CTYPES.items()
+}
+_SIGNATURES = {
+    **{f"fmi2Get{kind}": args for kind, args in _VALUE_ARGS.items()},
+    **{f"fmi2Set{kind}": args for kind, args in _VALUE_ARGS.items()},
+    "fmi2DoStep": (fmi2Component, fmi2Real, fmi2Real, fmi2Boolean),
+}
+
+
+def _no_call() -> None:
+    """The prepared call of an empty buffer: FMI needs no call for no values."""
 
 
 # --------------------------------------------------------------------------------------------
@@ -238,6 +276,7 @@ class Fmu:
         self.log: list[LogMessage] = _LogSink(self._resolve_escapes)
         self._log_mark = 0
         self._env_key = next(_ENV_KEYS)
+        self._c_functions: dict[str, Any] = {}
         self._callbacks = None
         self._instantiated = False
         self.time: float | None = None  # last communication point reached (s)
@@ -328,14 +367,90 @@ class Fmu:
         except FMICallException as exc:
             status = exc.status
         if status != 0:
-            raise CosimError(
-                self.label,
-                name,
-                status,
-                self.new_messages(),
-                time=self.time if time is None else time,
-                detail=detail,
-            )
+            raise self._error(name, status, detail=detail, time=time)
+
+    def _error(
+        self, name: str, status: int, detail: str | None = None, time: float | None = None
+    ) -> CosimError:
+        """The report of the call ``name`` that returned ``status``, with the messages the FMU
+        logged during it and the time (default: :attr:`time`)."""
+        return CosimError(
+            self.label,
+            name,
+            status,
+            self.new_messages(),
+            time=self.time if time is None else time,
+            detail=detail,
+        )
+
+    # -- prepared calls (the master's step loop) -----------------------------------------------
+
+    def c_function(self, name: str):
+        """The FMI function ``name`` of this FMU's shared library as a ctypes function with its
+        FMI 2.0 ``argtypes`` and ``restype`` (``fmi2Status``), bound once per FMU.
+
+        Only the functions of the step loop are known: ``fmi2Get<Type>``/``fmi2Set<Type>`` of
+        Real, Integer and Boolean, and ``fmi2DoStep``.
+        """
+        fn = self._c_functions.get(name)
+        if fn is None:
+            if name not in _SIGNATURES:
+                raise ValueError(f"no prepared call for {name}; known: {', '.join(_SIGNATURES)}")
+            if self.slave is None:
+                raise ConfigError(f"the {self.label} FMU is closed")
+            prototype = ctypes.CFUNCTYPE(fmi2Status, *_SIGNATURES[name])
+            try:
+                fn = prototype((name, self.slave.dll))
+            except AttributeError:
+                raise ConfigError(f"the {self.label} FMU's library does not export {name}") from None
+            self._c_functions[name] = fn
+        return fn
+
+    def _component(self):
+        if not self._instantiated:
+            raise ConfigError(f"the {self.label} FMU is not instantiated: no call can be prepared")
+        return self.slave.component
+
+    def _prepared(self, name: str, buf: ValueBuffer) -> Callable[[], None]:
+        if not buf.n:
+            return _no_call
+        fn = self.c_function(name)
+        component = self._component()
+        vr, n, values = buf.vr, buf.n, buf._c_values
+        log = self.log
+
+        def call() -> None:
+            self._log_mark = len(log)  # the report names only the messages of this call
+            status = fn(component, vr, n, values)
+            if status:
+                raise self._error(name, status)
+
+        return call
+
+    def reader(self, buf: ValueBuffer) -> Callable[[], None]:
+        """A prepared ``fmi2Get<Type>`` that fills ``buf.values`` from the FMU (as :meth:`read`,
+        without returning them). The FMU must be instantiated."""
+        return self._prepared(f"fmi2Get{buf.kind}", buf)
+
+    def writer(self, buf: ValueBuffer) -> Callable[[], None]:
+        """A prepared ``fmi2Set<Type>`` that sends ``buf.values`` to the FMU (as :meth:`write`)."""
+        return self._prepared(f"fmi2Set{buf.kind}", buf)
+
+    def stepper(self) -> Callable[[float, float], None]:
+        """A prepared :meth:`do_step`: ``step(time, h)`` calls ``fmi2DoStep(time, h)`` and
+        sets :attr:`time` to ``time + h``; the same report as :meth:`do_step` on failure."""
+        fn = self.c_function("fmi2DoStep")
+        component = self._component()
+        log = self.log
+
+        def step(time: float, h: float) -> None:
+            self._log_mark = len(log)
+            status = fn(component, time, h, fmi2True)
+            if status:
+                raise self._error("fmi2DoStep", status, detail=f"step {h:.6g} s", time=time)
+            self.time = time + h
+
+        return step
 
     def instantiate(self, logging_on: bool = False, visible: bool = False) -> None:
         """``fmi2Instantiate`` with this FMU's logger; :class:`CosimError` if it returns NULL."""
@@ -398,14 +513,17 @@ class Fmu:
 
     # -- values ----------------------------------------------------------------------------------
 
-    def buffer(self, names: Iterable[str], kind: str | None = None) -> ValueBuffer:
-        """A :class:`ValueBuffer` for ``names`` (all of one type, ``kind`` if given)."""
+    def buffer(
+        self, names: Iterable[str], kind: str | None = None, storage: ctypes.Array | None = None
+    ) -> ValueBuffer:
+        """A :class:`ValueBuffer` for ``names`` (all of one type, ``kind`` if given; values in
+        ``storage`` if given, see :class:`ValueBuffer`)."""
         variables = [self.variable(n) for n in names]
         kinds = {v.type for v in variables} | ({kind} if kind else set())
         if len(kinds) > 1:
             raise ConfigError(f"{self.label}: a buffer needs variables of one type, got {kinds}")
         kind = kinds.pop() if kinds else (kind or "Real")
-        return ValueBuffer(kind, [v.valueReference for v in variables])
+        return ValueBuffer(kind, [v.valueReference for v in variables], storage)
 
     def read(self, buf: ValueBuffer) -> np.ndarray:
         """Fill ``buf.values`` from the FMU (``fmi2Get<Type>``) and return it."""
@@ -458,7 +576,8 @@ class Fmu:
     # -- teardown --------------------------------------------------------------------------------
 
     def close(self) -> None:
-        """Free the instance (without status checks) and remove the extracted files."""
+        """Free the instance (without status checks) and remove the extracted files. Prepared
+        calls must not be used afterwards (the library is unloaded)."""
         slave = getattr(self, "slave", None)
         if slave is not None:
             try:
@@ -469,6 +588,7 @@ class Fmu:
             except Exception:
                 pass
             self.slave = None
+        self._c_functions.clear()  # they point into the unloaded library
         _SINKS_BY_ENV.pop(self._env_key, None)
         if _SINKS_BY_NAME.get(getattr(slave, "instanceName", None)) is self.log:
             del _SINKS_BY_NAME[slave.instanceName]
