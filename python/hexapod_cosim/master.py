@@ -34,10 +34,20 @@ first, the plant sees the currents computed in the same step.
 
 Every output of every FMU is recorded (column ``"<role>.<name>"``, plus ``"time"``) into a numpy
 structured array of ``float64``; Integer and Boolean outputs are stored as their numeric values.
+
+The step loop costs little beside the FMUs' own work: per step and FMU it makes one
+``fmi2Set<Type>`` per type of its inputs, ``fmi2DoStep`` and one ``fmi2Get<Type>`` per type of
+its outputs (FMI 2.0 has no call for several types: the hexapod controller's Real, Integer and
+Boolean outputs take three gets), each a prepared call of :class:`~hexapod_cosim.fmu.Fmu` with
+value-reference and value arrays allocated before the loop. The Real outputs are written by the
+FMU straight into the master's working row, the inputs are gathered from it (and quantised,
+where asked, by one vectorised :class:`~hexapod_cosim.quantize.Quantizer` per buffer), and each
+recorded row is one gather from it into the preallocated result.
 """
 
 from __future__ import annotations
 
+import ctypes
 import math
 import sys
 import time as _time
@@ -47,11 +57,12 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from fmpy.fmi2 import fmi2Real
 
 from . import connections as _conn
 from .errors import ConfigError, CosimError
-from .fmu import Fmu, claim_logger
-from .quantize import Quantization, resolve
+from .fmu import Fmu, ValueBuffer, claim_logger
+from .quantize import Quantization, Quantizer, resolve
 from .table import write_csv
 
 #: The coupling schemes :meth:`Master.run` knows.
@@ -61,6 +72,8 @@ SCHEMES = ("jacobi", "gauss-seidel")
 PROGRESS_MIN_STEPS = 20_000
 #: a shorter one only once it has taken this long (wall-clock seconds).
 PROGRESS_DELAY_S = 2.0
+#: The progress bar is updated once per this many communication steps.
+PROGRESS_CHUNK = 256
 
 
 @dataclass
@@ -206,8 +219,8 @@ class Master:
     def _build_exchange(self, quantize) -> None:
         # Columns: time, then every output of every FMU in model-description order.
         self.columns = ["time"]
-        self._out_buffers: list[tuple[Fmu, Any, np.ndarray]] = []  # (fmu, buffer, column idx)
         col_of: dict[str, int] = {}
+        groups: list[tuple[Fmu, str, list[str]]] = []  # the outputs of one FMU and type
         for role, fmu in self.fmus.items():
             outputs = [n for n in fmu.names("output") if fmu.variables[n].type != "String"]
             first = len(self.columns)
@@ -217,18 +230,35 @@ class Master:
             for kind in ("Real", "Integer", "Boolean"):
                 names = [n for n in outputs if fmu.variables[n].type == kind]
                 if names:
-                    idx = np.array([col_of[f"{role}.{n}"] for n in names], dtype=np.intp)
-                    self._out_buffers.append((fmu, fmu.buffer(names, kind), idx))
-        self._real_outputs = {
-            role: [n for n in fmu.names("output") if fmu.variables[n].type == "Real"]
-            for role, fmu in self.fmus.items()
-        }
+                    groups.append((fmu, kind, names))
+
+        # The working row ("slots"): one float64 per column holding the newest output values,
+        # those of one FMU and type side by side (slot 0, the time's, stays unused). fmi2GetReal
+        # writes straight into it; an Integer/Boolean get is copied into it; the inputs are
+        # gathered from it; a recorded row is one gather from it into the column order.
+        width = len(self.columns)
+        self._slots_c = (fmi2Real * width)()
+        self._slots = np.ctypeslib.as_array(self._slots_c)
+        self._slot_of_column = np.zeros(width, dtype=np.intp)
+        #: (fmu, buffer, slots to copy an Integer/Boolean buffer into, or None for Real)
+        self._outputs: list[tuple[Fmu, ValueBuffer, np.ndarray | None]] = []
+        slot = 1
+        for fmu, kind, names in groups:
+            n = len(names)
+            self._slot_of_column[[col_of[f"{fmu.role}.{name}"] for name in names]] = np.arange(slot, slot + n)
+            if kind == "Real":
+                storage = (fmi2Real * n).from_buffer(self._slots_c, slot * ctypes.sizeof(fmi2Real))
+                self._outputs.append((fmu, fmu.buffer(names, kind, storage), None))
+            else:
+                self._outputs.append((fmu, fmu.buffer(names, kind), self._slots[slot : slot + n]))
+            slot += n
 
         types = [self.fmus[c.src_role].variables[c.src_name].type for c in self.table]
         self.quantization = resolve(quantize, self.table.connections, types)
 
-        # Inputs: per destination FMU and type, a gather from the recorded row.
-        self._in_buffers: list[tuple[Fmu, Any, np.ndarray, list[tuple[int, Quantization]]]] = []
+        # Inputs: per destination FMU and type, a gather from the slots (quantised where asked).
+        #: (fmu, buffer, source slots, quantiser or None)
+        self._inputs: list[tuple[Fmu, ValueBuffer, np.ndarray, Quantizer | None]] = []
         for role, fmu in self.fmus.items():
             for kind in ("Real", "Integer", "Boolean"):
                 conns = [
@@ -239,9 +269,10 @@ class Master:
                 if not conns:
                     continue
                 buf = fmu.buffer([c.dst_name for _, c in conns], kind)
-                src = np.array([col_of[c.source] for _, c in conns], dtype=np.intp)
+                src = self._slot_of_column[[col_of[c.source] for _, c in conns]]
                 quant = [(j, self.quantization[k]) for j, (k, _) in enumerate(conns) if k in self.quantization]
-                self._in_buffers.append((fmu, buf, src, quant))
+                quantizer = Quantizer([j for j, _ in quant], [q for _, q in quant], buf.n) if quant else None
+                self._inputs.append((fmu, buf, src, quantizer))
 
     def default_step(self) -> float:
         """The communication step (s) the connection table names (e.g. the value of
@@ -281,12 +312,23 @@ class Master:
             fmu.exit_initialization_mode()
         self.time = float(start_time)
 
-    def read_outputs(self, row: np.ndarray) -> np.ndarray:
-        """Fill ``row`` (length ``len(columns)``) with all outputs at :attr:`time`."""
-        row[0] = self.time
-        for fmu, buf, idx in self._out_buffers:
-            row[idx] = fmu.read(buf)
-        return row
+    def _prepare(self) -> dict[Fmu, tuple[list, Any, list]]:
+        """The prepared calls of the step loop, per FMU: (input setters, stepper, output
+        getters), each a call without arguments but the stepper's ``(time, h)``: one
+        ``fmi2Set<Type>`` / ``fmi2Get<Type>`` per FMU and type (FMI 2.0 has no call for
+        several types). The FMUs must be instantiated."""
+        plan: dict[Fmu, tuple[list, Any, list]] = {fmu: ([], fmu.stepper(), []) for fmu in self.fmus.values()}
+        take = self._slots.take
+        for fmu, buf, src, quantizer in self._inputs:
+            plan[fmu][0].append(_input_call(take, fmu.writer(buf), buf, src, quantizer))
+        for fmu, buf, dst in self._outputs:
+            read = fmu.reader(buf)
+            plan[fmu][2].append(read if dst is None else _copying_call(read, buf.values, dst))
+        return plan
+
+    def _record(self, row: np.ndarray) -> None:
+        """Copy the slots into ``row`` (column order; the time column is not written)."""
+        self._slots.take(self._slot_of_column, None, row, "clip")
 
     def _check_finite(self, row: np.ndarray) -> None:
         bad = ~np.isfinite(row)
@@ -301,34 +343,6 @@ class Master:
                 time=self.time,
                 detail="non-finite output(s): " + ", ".join(n.partition(".")[2] for n in names[:6]),
             )
-
-    def exchange(self, row: np.ndarray, only: Fmu | None = None) -> None:
-        """Set every connected input (of the FMU ``only``, when given) from the outputs in
-        ``row`` (quantised where asked)."""
-        for fmu, buf, src, quant in self._in_buffers:
-            if only is not None and fmu is not only:
-                continue
-            values = row[src]
-            for j, q in quant:
-                values[j] = q.apply(values[j])
-            if buf.kind == "Real":
-                buf.values[:] = values
-            else:
-                buf.values[:] = np.rint(values)
-            fmu.write(buf)
-
-    def step(self, t_now: float, t_next: float) -> None:
-        """``fmi2DoStep(t_now, t_next - t_now)`` on every FMU."""
-        h = t_next - t_now
-        for fmu in self.fmus.values():
-            fmu.do_step(t_now, h)
-        self.time = t_next
-
-    def read_outputs_of(self, fmu: Fmu, row: np.ndarray) -> None:
-        """Fill the columns of ``fmu``'s outputs in ``row``."""
-        for owner, buf, idx in self._out_buffers:
-            if owner is fmu:
-                row[idx] = owner.read(buf)
 
     def _order(self, order: Iterable[str] | None) -> list[Fmu]:
         roles = list(self.fmus) if order is None else list(order)
@@ -374,7 +388,17 @@ class Master:
         wall0 = _time.perf_counter()
         rows = np.empty((n_steps + 1, len(self.columns)), dtype=np.float64)
         self.initialize(start_time, float(stop_time))
-        self.read_outputs(rows[0])
+        plan = self._prepare()
+        sets = [call for fmu in self.fmus.values() for call in plan[fmu][0]]
+        steps = [plan[fmu][1] for fmu in self.fmus.values()]
+        gets = [call for fmu in self.fmus.values() for call in plan[fmu][2]]
+        # Gauss-Seidel: per FMU in order, its inputs from the newest values, its step, its outputs
+        chain = None if sequence is None else [plan[fmu] for fmu in sequence]
+
+        for get in gets:
+            get()
+        self._record(rows[0])
+        rows[0, 0] = self.time
         self._check_finite(rows[0])
 
         from tqdm import tqdm
@@ -390,33 +414,52 @@ class Master:
             leave=False,
             file=sys.stderr,
         )
+        # Per step only the prepared calls, one gather to record the row and one dot product to
+        # test it (a non-finite value, or one over 1e154, makes it non-finite; _check_finite
+        # then decides); the bar is updated once per PROGRESS_CHUNK steps and the time column
+        # written after the loop.
+        slots = self._slots
+        dot = slots.dot
+        record = slots.take
+        slot_of_column = self._slot_of_column
+        isfinite = math.isfinite
         k = 0
+        t_next = start_time + 0 * h
         try:
-            for k in range(n_steps):
-                t_now = start_time + k * h
-                t_next = start_time + (k + 1) * h
-                self.time = t_now
-                if sequence is None:
-                    self.exchange(rows[k])
-                    self.step(t_now, t_next)
-                    self.read_outputs(rows[k + 1])
-                else:
-                    # Gauss-Seidel: row k+1 starts as row k and takes each FMU's outputs at
-                    # t_{k+1} as soon as it has stepped.
-                    rows[k + 1] = rows[k]
-                    for fmu in sequence:
-                        self.exchange(rows[k + 1], only=fmu)
-                        fmu.do_step(t_now, t_next - t_now)
-                        self.read_outputs_of(fmu, rows[k + 1])
-                    self.time = t_next
-                    rows[k + 1, 0] = t_next
-                self._check_finite(rows[k + 1])
-                bar.update(1)
+            for first in range(0, n_steps, PROGRESS_CHUNK):
+                last = min(first + PROGRESS_CHUNK, n_steps)
+                for k in range(first, last):
+                    t_now = t_next
+                    t_next = start_time + (k + 1) * h
+                    h_k = t_next - t_now
+                    if chain is None:
+                        for set_inputs in sets:
+                            set_inputs()
+                        for do_step in steps:
+                            do_step(t_now, h_k)
+                        for get in gets:
+                            get()
+                    else:
+                        for fmu_sets, do_step, fmu_gets in chain:
+                            for set_inputs in fmu_sets:
+                                set_inputs()
+                            do_step(t_now, h_k)
+                            for get in fmu_gets:
+                                get()
+                    row = rows[k + 1]
+                    record(slot_of_column, None, row, "clip")
+                    if not isfinite(dot(slots)):
+                        self.time = t_next
+                        self._check_finite(row)
+                bar.update(last - first)
         except CosimError as exc:
+            _write_times(rows[: k + 1], start_time, h)
             exc.partial = self._structured(rows[: k + 1])
             raise
         finally:
             bar.close()
+        self.time = t_next
+        _write_times(rows, start_time, h)
         for fmu in self.fmus.values():
             fmu.terminate()
         return CosimResult(
@@ -445,6 +488,56 @@ class Master:
 
     def __exit__(self, *exc) -> None:
         self.close()
+
+
+def _input_call(take, write, buf: ValueBuffer, src: np.ndarray, quantizer: Quantizer | None):
+    """Gather ``buf``'s values from the master's slots (``take`` = the slots' ``take``),
+    quantise them if asked, round them for an Integer/Boolean input, then ``write()``."""
+    values = buf.values
+    if buf.kind == "Real":
+        if quantizer is None:
+
+            def call() -> None:
+                take(src, None, values, "clip")
+                write()
+
+        else:
+
+            def call() -> None:
+                take(src, None, values, "clip")
+                quantizer(values)
+                write()
+
+        return call
+
+    gathered = np.empty(buf.n)
+
+    def call() -> None:
+        take(src, None, gathered, "clip")
+        if quantizer is not None:
+            quantizer(gathered)
+        np.rint(gathered, out=gathered)
+        values[...] = gathered
+        write()
+
+    return call
+
+
+def _copying_call(read, values: np.ndarray, dst: np.ndarray):
+    """``read()``, then copy the (Integer/Boolean) ``values`` into the slots ``dst``."""
+
+    def call() -> None:
+        read()
+        dst[...] = values
+
+    return call
+
+
+def _write_times(rows: np.ndarray, start_time: float, h: float) -> None:
+    """The time column of rows 1.. : ``start_time + k h``, the communication points as the
+    loop computes them (row 0 holds the start time already)."""
+    if len(rows) > 1:
+        rows[1:, 0] = start_time + np.arange(1, len(rows)) * h
 
 
 def run_cosimulation(
