@@ -3,10 +3,15 @@
 
 Runs the plant and controller FMUs through hexapod_cosim's master, standing 10 s, walking
 (PD, 4 cycles) 40 s and the 150 s bump scenario of Sec. 5.2 (bump_6dof), and prints the wall
-time, the real-time factor, the time spent inside each FMU's fmi2DoStep and the rest (the
-master: get/set, recording), in total and per communication step.
+time, the real-time factor and its split:
 
-    .venv/bin/python scripts/bench_cosim.py [--plant FMU] [--controller FMU]
+* plant, controller: the time spent inside each FMU's ``fmi2DoStep`` (the C function, timed
+  around the ctypes call);
+* setup: instantiation, parameters and initialisation of both FMUs (``Master.initialize``);
+* master: the rest of the run -- the step loop's ``fmi2Get``/``fmi2Set`` calls (including
+  the FMUs' own work in them), the exchange, the recording -- also per communication step.
+
+    .venv/bin/python scripts/bench_cosim.py [--plant FMU] [--controller FMU] [--step H]
 """
 
 from __future__ import annotations
@@ -19,8 +24,47 @@ from pathlib import Path
 
 from hexapod_cosim import HexapodCosimError, run_cosimulation, run_scenario
 from hexapod_cosim.fmu import Fmu
+from hexapod_cosim.master import Master
 
 RUNS = [("standing", 0, 10.0), ("walking (PD, 4 cycles)", 4, 40.0), ("bump_6dof (scenario)", None, 150.0)]
+
+
+def _instrument(spent: dict[str, float]):
+    """Time every FMU's fmi2DoStep (in ``spent[role]``) and Master.initialize (in
+    ``spent["setup"]``); returns the function that undoes it."""
+    original_c_function = Fmu.c_function
+    original_initialize = Master.initialize
+    clock = time.perf_counter
+
+    def c_function(self, name):
+        fn = original_c_function(self, name)
+        if name != "fmi2DoStep":
+            return fn
+        role = self.role
+
+        def timed(*args):
+            t0 = clock()
+            status = fn(*args)
+            spent[role] += clock() - t0
+            return status
+
+        return timed
+
+    def initialize(self, *args, **kwargs):
+        t0 = clock()
+        try:
+            return original_initialize(self, *args, **kwargs)
+        finally:
+            spent["setup"] += clock() - t0
+
+    Fmu.c_function = c_function
+    Master.initialize = initialize
+
+    def undo():
+        Fmu.c_function = original_c_function
+        Master.initialize = original_initialize
+
+    return undo
 
 
 def main() -> int:
@@ -31,18 +75,12 @@ def main() -> int:
     args = parser.parse_args()
 
     spent: dict[str, float] = defaultdict(float)
-    original = Fmu.do_step
-
-    def timed(self, t, h):
-        t0 = time.perf_counter()
-        try:
-            return original(self, t, h)
-        finally:
-            spent[self.role] += time.perf_counter() - t0
-
-    Fmu.do_step = timed
-    print(f"communication step {args.step} s, FMUs through fmpy's FMU2Slave, one core")
+    undo = _instrument(spent)
+    print(f"communication step {args.step} s, FMUs through hexapod_cosim's master, one core")
+    print("split: plant / controller = inside fmi2DoStep; master = the rest of the step loop")
     try:
+        from tqdm import tqdm  # noqa: F401 -- imported here, not in the first run's timing
+
         for label, cycles, seconds in RUNS:
             spent.clear()
             fmus = {"plant": args.plant, "controller": args.controller}
@@ -57,19 +95,20 @@ def main() -> int:
                     progress=False,
                 )
             steps = len(result.data) - 1
-            master = result.wall_time - spent["plant"] - spent["controller"]
+            plant, controller, setup = spent["plant"], spent["controller"], spent["setup"]
+            master = result.wall_time - plant - controller - setup
             print(
                 f"{label:24} {result.wall_time:6.2f} s wall for {seconds:5.1f} s simulated = "
-                f"{seconds / result.wall_time:5.1f}x real time: plant {spent['plant']:5.2f} s, controller "
-                f"{spent['controller']:5.2f} s, master {master:5.2f} s; per step "
-                f"{spent['plant'] / steps * 1e6:6.1f} / {spent['controller'] / steps * 1e6:5.1f} / "
-                f"{master / steps * 1e6:5.1f} us"
+                f"{seconds / result.wall_time:5.1f}x real time: plant {plant:5.2f} s, controller "
+                f"{controller:5.2f} s, master {master:5.2f} s, setup {setup:5.3f} s; per step "
+                f"{plant / steps * 1e6:6.1f} / {controller / steps * 1e6:5.1f} / "
+                f"{master / steps * 1e6:5.1f} us (plant / controller / master)"
             )
     except HexapodCosimError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 1
     finally:
-        Fmu.do_step = original
+        undo()
     return 0
 
 
