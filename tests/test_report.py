@@ -19,6 +19,7 @@ import pytest
 from conftest import REPO
 from hexapod_cosim import ConfigError, load_scenario
 from hexapod_cosim import claims as cl
+from hexapod_cosim import figures as fg
 from hexapod_cosim import metrics as m
 from hexapod_cosim import report as rp
 from hexapod_cosim.runner import Job, Outcome, run_jobs
@@ -307,6 +308,68 @@ def test_report_writes_every_figure(full_report):
     assert [p.name for p in figures] == list(rp.EVEN_FIGURES) + list(rp.BUMP_FIGURES)
     for p in figures:
         assert p.stat().st_size > 20_000, p
+
+
+def _close(fig):
+    import matplotlib.pyplot as plt
+
+    plt.close(fig)
+
+
+def test_fig14_height_is_zero_referenced_and_overlapping_cases_get_a_difference_strip():
+    """Cases whose height errors differ by 1 µm overlap: the panel shows height - reference and
+    a strip of each case minus Case B; x errors 10 mm apart need no strip."""
+    runs = [
+        fg.Run(name, synthetic({"height": noise(0.001 + 1e-6 * k), "x": lambda t, k=k: 0.01 * k * np.sin(t)}), name)
+        for k, name in enumerate(rp.EVEN)
+    ]
+    fig, panels, strips = fg.draw_body_dofs(runs, "Fig. 14", zero_referenced=("height",), differences=True,
+                                            baseline="even_b")
+    try:
+        dofs = list(m.DOF_NAMES)
+        height, x = dofs.index("height"), dofs.index("x")
+        assert strips[x] is None and strips[height] is not None
+        drawn = {line.get_label(): line.get_ydata() for line in panels[height].get_lines()}
+        for run in runs:  # zero-referenced: measured - the run's own reference, not 0.312 m
+            assert np.array_equal(drawn[run.name], m.error(run.data, "height"))
+        assert np.all(np.asarray(drawn["reference"]) == 0.0)
+        assert "reference" in panels[height].get_title()
+        differences = [line.get_ydata() for line in strips[height].get_lines() if line.get_label() == "_difference"]
+        base = m.error(runs[1].data, "height")
+        assert len(differences) == 2
+        assert np.allclose(differences[0], m.error(runs[0].data, "height") - base, rtol=0, atol=1e-15)
+        assert np.allclose(differences[1], m.error(runs[2].data, "height") - base, rtol=0, atol=1e-15)
+        assert np.max(np.abs(differences[1])) == pytest.approx(1e-6, rel=0.01)
+    finally:
+        _close(fig)
+
+
+def test_fig22_draws_each_runs_own_height_reference():
+    six, posture = GOOD["bump_6dof"], GOOD["bump_posture"]  # the posture run's CoG lags: later steps
+    assert not np.array_equal(six["controller.ref.height"], posture["controller.ref.height"])
+    runs = [fg.Run("bump_6dof", six, "6-DoF"), fg.Run("bump_posture", posture, "posture only")]
+    fig, panels, _ = fg.draw_body_dofs(runs, "Fig. 22", own_references=("height",))
+    try:
+        height = panels[list(m.DOF_NAMES).index("height")]
+        refs = {line.get_label(): line.get_ydata() for line in height.get_lines()
+                if line.get_label().startswith("reference")}
+        assert np.array_equal(refs["reference (6-DoF)"], six["controller.ref.height"])
+        assert np.array_equal(refs["reference (posture only)"], posture["controller.ref.height"])
+        assert len(refs) == 2 and not any("coincide" in t.get_text() for t in height.texts)
+        for k, panel in enumerate(panels):  # the other DoFs: one (black) reference
+            if k != list(m.DOF_NAMES).index("height"):
+                labels = [line.get_label() for line in panel.get_lines()]
+                assert [label for label in labels if "reference" in label] == ["reference"]
+    finally:
+        _close(fig)
+    same = fg.Run("bump_posture", six, "posture only")
+    fig, panels, _ = fg.draw_body_dofs([runs[0], same], "Fig. 22", own_references=("height",))
+    try:
+        height = panels[list(m.DOF_NAMES).index("height")]
+        assert sum(line.get_label().startswith("reference") for line in height.get_lines()) == 2
+        assert any("references coincide" in t.get_text() for t in height.texts)
+    finally:
+        _close(fig)
 
 
 def test_metrics_tabulate_errors_claims_and_designs(full_report):

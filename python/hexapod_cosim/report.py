@@ -16,7 +16,10 @@ It writes into the output folder (default ``report/``):
 * ``fig14_even_6dof.png`` (+ ``fig14_even_errors.png``), ``fig15_support_legs.png``,
   ``fig16_rotating_angles.png``, ``fig17_fb_torques.png``, ``fig18_thigh_fb_currents.png``,
   ``fig19_fb_forces.png`` -- Cases A, B, C overlaid (without ``--all`` these say they need it);
-* ``fig22_bump_6dof.png`` (+ ``fig22_bump_errors.png``) -- the bump pair, each with its reference;
+  in Fig. 14 the height is drawn zero-referenced (minus each run's own reference), and a panel
+  where the cases overlap gets a strip of each case minus Case B;
+* ``fig22_bump_6dof.png`` (+ ``fig22_bump_errors.png``) -- the bump pair; panel (d) draws each
+  run's own height reference (``controller.ref.height`` of its table);
 * ``metrics.md`` -- per run and DoF the max |error| and RMS error (t >= 5 s), the paper's claims
   (:mod:`hexapod_cosim.claims`) with the measured values and "met"/"not met", and, when the design
   JSON of ``cargo xtask design`` exists, each LQI design's largest closed-loop real part.
@@ -214,9 +217,11 @@ def even_figures(out_dir: Path, outcomes: Mapping[str, Outcome] | None) -> list[
     reference_run = next((r for r in runs if r.name == "even_c"), runs[0])
     written = [
         _fig.body_dofs(runs, out_dir / "fig14_even_6dof.png",
-                       "Fig. 14: body 6-DoF walking on even terrain (4 cycles)", note=note),
+                       "Fig. 14: body 6-DoF walking on even terrain (4 cycles)",
+                       zero_referenced=("height",), differences=True, baseline="even_b", note=note),
         _fig.body_errors(runs, out_dir / "fig14_even_errors.png",
-                         "Fig. 14, as errors: body 6-DoF minus reference on even terrain", note=note),
+                         "Fig. 14, as errors: body 6-DoF minus reference on even terrain",
+                         differences=True, baseline="even_b", note=note),
         _fig.support_legs(runs, out_dir / "fig15_support_legs.png",
                           "Fig. 15: soles of legs III and IV in support phase, and the CoG", note=note),
         _fig.leg_panels(runs, out_dir / "fig16_rotating_angles.png",
@@ -246,7 +251,7 @@ def bump_figures(out_dir: Path, outcomes: Mapping[str, Outcome]) -> list[Path]:
     return [
         _fig.body_dofs(runs, out_dir / "fig22_bump_6dof.png",
                        "Fig. 22: body 6-DoF walking over a 50 mm bump (15 cycles)",
-                       each_reference=True, shade=span, note=note),
+                       own_references=("height",), shade=span, note=note),
         _fig.body_errors(runs, out_dir / "fig22_bump_errors.png",
                          "Fig. 22, as errors: body 6-DoF minus reference over the bump", shade=span, note=note),
     ]
