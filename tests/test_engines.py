@@ -92,9 +92,6 @@ APART = {
     "response: RMS x error reduced 1.5 mm vs rapier 2.8-3.6 mm, RMS yaw 2.5 vs 6.7-9.6 mrad over the three "
     "coupling schemes (docs/decisions.md, 'Plant engines': the engines differ in the friction law); "
     "the closed-loop run even_b and standing agree",
-    "bump_6dof": "the bump run's RMS y error: reduced 2.10-2.54 mm, rapier 3.63-3.95 mm, 1.1 mm apart against the "
-    "1 mm tolerance (every other metric overlaps); the same friction difference as walk_pd's, which the walking "
-    "control mostly but not wholly corrects",
 }
 
 
