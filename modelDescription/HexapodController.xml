@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="HexapodController"
-  guid="{5070dfa5-1c59-866b-b8b4-2b7ed4fa4270}"
+  guid="{c7cce007-ac5a-86ac-951c-8d384ffbe355}"
   description="Controller of the six-legged robot: tripod gait (Sec. 3), PD joint control (Eq. 22); posture and walking-directional LQI (Sec. 4) in later modes"
   author="hexapod-fmu developers"
   version="0.1.0"
@@ -21,7 +21,7 @@
     canBeInstantiatedOnlyOncePerProcess="false"
     canNotUseMemoryManagementFunctions="true"
     canGetAndSetFMUstate="true"
-    canSerializeFMUstate="false"
+    canSerializeFMUstate="true"
     providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">

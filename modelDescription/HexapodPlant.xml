@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="HexapodPlant"
-  guid="{440e7755-3d19-88e7-92de-6a6bf7d9b550}"
+  guid="{c1458b4d-240a-8f3e-ae65-9fe10e9925f7}"
   description="Six-legged robot of the 6-DoF control paper (24.9 kg, 18 worm-gear joints, G(s) = b/(s(s+a))) simulated in rapier3d, with spring-damper foot contacts and Coulomb friction"
   author="hexapod-fmu developers"
   version="0.1.0"
@@ -21,7 +21,7 @@
     canBeInstantiatedOnlyOncePerProcess="false"
     canNotUseMemoryManagementFunctions="true"
     canGetAndSetFMUstate="true"
-    canSerializeFMUstate="false"
+    canSerializeFMUstate="true"
     providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">

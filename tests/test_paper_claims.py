@@ -68,6 +68,10 @@ NOT_REPRODUCED: dict[str, str] = {
     "6.7 s early on the way down (posture-only walking lags its plan)",
     "bump.deviation.x": "fragile, 4 of 6: posture-only max |x error| 0.96-1.36x the 6-DoF run's",
     "bump.deviation.yaw": "2 of 6: posture-only max |yaw error| 0.73-1.05x the 6-DoF run's",
+    "A.same.yaw": "fragile, 4 of 6: Case A's RMS yaw error is 1.89-2.02x Case B's against 2x; met (5 of 6 or more) "
+    "before the controller's samples moved onto the absolute grid (2026-12-15): the verdict sits at the threshold",
+    "bump.grows.bump_posture.x": "fragile, 5 of 6: the posture-only x error grows 1.53-1.98x (median 1.88) from the "
+    "bump on against 1.5x, one member below; met before the samples moved onto the absolute grid (2026-12-15)",
     "bump.grows.bump_posture.yaw": "fragile, 3 of 6: the posture-only yaw error grows 1.04-2.3x from the bump on",
     "bump.steady.bump_6dof.x": "0 of 6: the 6-DoF x error grows 4.3-5.0x from the bump on (3 -> 13 mm)",
     "bump.steady.bump_6dof.yaw": "0 of 6: the 6-DoF yaw error grows 1.8-2.1x from the bump on (6 -> 11 mrad)",

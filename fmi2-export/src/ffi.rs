@@ -392,35 +392,47 @@ pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstat
     }
 }
 
-const NO_SERIALIZATION: &str = "serialization of FMU states (canSerializeFMUstate=\"false\")";
-
-pub unsafe fn serialized_fmu_state_size<M: Model>(
-    c: fmi2Component,
-    _state: fmi2FMUstate,
-    _size: *mut usize,
-) -> fmi2Status {
+pub unsafe fn serialized_fmu_state_size<M: Model>(c: fmi2Component, state: fmi2FMUstate, size: *mut usize) -> fmi2Status {
     const F: &str = "fmi2SerializedFMUstateSize";
-    unsafe { with::<M>(c, F, |i| i.not_supported(F, NO_SERIALIZATION)) }
+    unsafe {
+        with::<M>(c, F, |i| match size.as_mut() {
+            Some(size) => i.serialized_fmu_state_size(state, size),
+            None => null(i, F, "size"),
+        })
+    }
 }
 
 pub unsafe fn serialize_fmu_state<M: Model>(
     c: fmi2Component,
-    _state: fmi2FMUstate,
-    _bytes: *mut fmi2Byte,
-    _size: usize,
+    state: fmi2FMUstate,
+    bytes: *mut fmi2Byte,
+    size: usize,
 ) -> fmi2Status {
     const F: &str = "fmi2SerializeFMUstate";
-    unsafe { with::<M>(c, F, |i| i.not_supported(F, NO_SERIALIZATION)) }
+    unsafe {
+        with::<M>(c, F, |i| match output(bytes.cast::<u8>(), size) {
+            Some(out) => i.serialize_fmu_state(state, out),
+            None => null(i, F, "serializedState"),
+        })
+    }
 }
 
 pub unsafe fn de_serialize_fmu_state<M: Model>(
     c: fmi2Component,
-    _bytes: *const fmi2Byte,
-    _size: usize,
-    _state: *mut fmi2FMUstate,
+    bytes: *const fmi2Byte,
+    size: usize,
+    state: *mut fmi2FMUstate,
 ) -> fmi2Status {
     const F: &str = "fmi2DeSerializeFMUstate";
-    unsafe { with::<M>(c, F, |i| i.not_supported(F, NO_SERIALIZATION)) }
+    unsafe {
+        with::<M>(c, F, |i| {
+            let Some(bytes) = input(bytes.cast::<u8>(), size) else { return null(i, F, "serializedState") };
+            match state.as_mut() {
+                Some(state) => i.deserialize_fmu_state(bytes, state),
+                None => null(i, F, "FMUstate"),
+            }
+        })
+    }
 }
 
 pub unsafe fn get_directional_derivative<M: Model>(

@@ -29,7 +29,7 @@ pub const SNAP: f64 = 1e-9;
 pub const MAX_STEPS_PER_CALL: u64 = 10_000_000;
 
 /// The grid `t_k = origin + k·period` and how far along it the model is.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Grid {
     origin: f64,
     period: f64,

@@ -32,6 +32,7 @@ use fmi_rs::fmi2::types::{
 };
 
 use crate::model::{Environment, Log, LogLevel, Model, ModelError, Severity};
+use crate::state;
 use crate::variables::{Access, Causality, Getter, Initial, Setter, VarType, Variability, Variable, VariableTable};
 
 /// The log categories of `modelDescription.xml` (name, description), all accepted by
@@ -227,6 +228,19 @@ pub enum State {
     Fatal,
 }
 
+impl State {
+    const ALL: [State; 7] = [Instantiated, InitializationMode, StepComplete, StepFailed, Terminated, Error, Fatal];
+
+    /// The state's code in a serialized FMU state.
+    fn code(self) -> u8 {
+        Self::ALL.iter().position(|&s| s == self).expect("listed") as u8
+    }
+
+    fn from_code(code: u8) -> Option<Self> {
+        Self::ALL.get(usize::from(code)).copied()
+    }
+}
+
 impl fmt::Display for State {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         Debug::fmt(self, f)
@@ -352,6 +366,8 @@ struct Snapshot<M> {
     time: f64,
     start_time: f64,
     stop_time: Option<f64>,
+    /// The serialized form, once fmi2SerializedFMUstateSize computed it.
+    bytes: Option<Vec<u8>>,
 }
 
 /// Accessors of one scalar type, so that get/set are written once for Real/Integer/Boolean.
@@ -1012,6 +1028,7 @@ impl<M: Model> Instance<M> {
             time: self.time,
             start_time: self.start_time,
             stop_time: self.stop_time,
+            bytes: None,
         }
     }
 
@@ -1075,6 +1092,110 @@ impl<M: Model> Instance<M> {
             }
             None => self.fail(F, format!("FMUstate {:p} was not created by this instance or has been freed", *state)),
         }
+    }
+
+    /// The serialized form of FMU state `state` (computed once, kept with the state).
+    fn serialized(&mut self, function: &str, state: fmi2FMUstate) -> Result<&[u8], fmi2Status> {
+        let guid = match crate::xml::guid::<M>() {
+            Ok(g) => g,
+            Err(e) => return Err(self.fail(function, format!("cannot derive the model description: {e}"))),
+        };
+        let Some(snapshot) = self.snapshots.get(&(state as usize)) else {
+            let why = if state.is_null() { "FMUstate is NULL".to_owned() } else { format!("FMUstate {state:p} was not created by this instance or has been freed") };
+            return Err(self.fail(function, why));
+        };
+        if snapshot.bytes.is_none() {
+            let model = match snapshot.model.serialize() {
+                Some(Ok(bytes)) => bytes,
+                Some(Err(e)) => return Err(self.fail(function, format!("this FMU state cannot be serialized: {}", e.message))),
+                None => return Err(self.fail(function, "not supported: serialization of FMU states (canSerializeFMUstate=\"false\")")),
+            };
+            let layer = state::LayerState {
+                state: snapshot.state.code(),
+                time: snapshot.time,
+                start_time: snapshot.start_time,
+                stop_time: snapshot.stop_time,
+            };
+            let blob = state::write(&guid, layer, &model);
+            if let Some(s) = self.snapshots.get_mut(&(state as usize)) {
+                s.bytes = Some(blob);
+            }
+        }
+        Ok(self.snapshots[&(state as usize)].bytes.as_deref().expect("just computed"))
+    }
+
+    /// `fmi2SerializedFMUstateSize`.
+    pub fn serialized_fmu_state_size(&mut self, state: fmi2FMUstate, size: &mut usize) -> fmi2Status {
+        const F: &str = "fmi2SerializedFMUstateSize";
+        self.trace(F, || format!("FMUstate = {state:p}"));
+        if let Err(s) = self.require(F, FMU_STATE_STATES) {
+            return s;
+        }
+        match self.serialized(F, state) {
+            Ok(bytes) => {
+                *size = bytes.len();
+                fmi2Status::Ok
+            }
+            Err(s) => s,
+        }
+    }
+
+    /// `fmi2SerializeFMUstate`: `out` must have the size fmi2SerializedFMUstateSize gave.
+    pub fn serialize_fmu_state(&mut self, state: fmi2FMUstate, out: &mut [u8]) -> fmi2Status {
+        const F: &str = "fmi2SerializeFMUstate";
+        self.trace(F, || format!("FMUstate = {state:p}, size = {}", out.len()));
+        if let Err(s) = self.require(F, FMU_STATE_STATES) {
+            return s;
+        }
+        let n = out.len();
+        match self.serialized(F, state) {
+            Ok(bytes) if bytes.len() == n => {
+                out.copy_from_slice(bytes);
+                fmi2Status::Ok
+            }
+            Ok(bytes) => {
+                let len = bytes.len();
+                self.fail(F, format!("size = {n}, but the serialized FMU state has {len} bytes (fmi2SerializedFMUstateSize)"))
+            }
+            Err(s) => s,
+        }
+    }
+
+    /// `fmi2DeSerializeFMUstate`: a new FMU state of this instance from `bytes`.
+    pub fn deserialize_fmu_state(&mut self, bytes: &[u8], state: &mut fmi2FMUstate) -> fmi2Status {
+        const F: &str = "fmi2DeSerializeFMUstate";
+        self.trace(F, || format!("size = {}", bytes.len()));
+        if let Err(s) = self.require(F, FMU_STATE_STATES) {
+            return s;
+        }
+        let guid = match crate::xml::guid::<M>() {
+            Ok(g) => g,
+            Err(e) => return self.fail(F, format!("cannot derive the model description: {e}")),
+        };
+        let (layer, model) = match state::read(bytes, &guid) {
+            Ok(parts) => parts,
+            Err(e) => return self.fail(F, e),
+        };
+        let Some(machine) = State::from_code(layer.state) else {
+            return self.fail(F, format!("the serialized FMU state has an unknown state-machine code {}", layer.state));
+        };
+        let model = match M::deserialize(model) {
+            Ok(m) => m,
+            Err(e) => return self.fail(F, format!("the model state cannot be restored: {}", e.message)),
+        };
+        let snapshot = Snapshot {
+            model,
+            state: machine,
+            time: layer.time,
+            start_time: layer.start_time,
+            stop_time: layer.stop_time,
+            bytes: Some(bytes.to_vec()),
+        };
+        let boxed = Box::new(snapshot);
+        let address = &*boxed as *const Snapshot<M> as usize;
+        self.snapshots.insert(address, boxed);
+        *state = address as fmi2FMUstate;
+        fmi2Status::Ok
     }
 
     /// Number of FMU states currently allocated (for tests and diagnostics).

@@ -4,6 +4,7 @@
 //!
 //! * [`model`], [`variables`]: what a model provides;
 //! * [`units`]: the SI units a variable may carry;
+//! * [`state`]: serialized FMU states;
 //! * [`xml`]: `modelDescription.xml` and its content-derived GUID;
 //! * [`grid`]: a model's fixed internal time grid, anchored to absolute time;
 //! * [`instance`]: the FMI 2.0 Co-Simulation state machine (safe Rust);
@@ -13,6 +14,7 @@ pub mod ffi;
 pub mod grid;
 pub mod instance;
 pub mod model;
+pub mod state;
 pub mod units;
 pub mod variables;
 pub mod xml;

@@ -145,4 +145,17 @@ pub trait Model: Clone + Send + 'static {
     /// Advances the model from `time` by `step` seconds. The layer has already checked that
     /// `time` is the end of the previous step and that `step` is finite and positive.
     fn do_step(&mut self, time: f64, step: f64, log: &mut Log) -> ModelResult;
+
+    /// `fmi2SerializeFMUstate`: the model's whole state as bytes ([`crate::state::encode`]
+    /// does it for a serde type); the layer adds the header ([`crate::state`]). `None` (the
+    /// default): the model cannot, and the model description says canSerializeFMUstate="false".
+    /// Decided on a model in its start state; an `Err` refuses one particular state.
+    fn serialize(&self) -> Option<ModelResult<Vec<u8>>> {
+        None
+    }
+
+    /// The inverse of [`Model::serialize`]: the model from its bytes.
+    fn deserialize(_bytes: &[u8]) -> ModelResult<Self> {
+        Err(ModelError::error("this model cannot deserialize FMU states"))
+    }
 }

@@ -1,7 +1,7 @@
 //! The toy model of `tests/common/toy.rs`, for the unit tests.
 #![allow(dead_code)]
 
-use crate::{DefaultExperiment, Dependencies, Environment, Log, Model, ModelError, ModelInfo, ModelResult, VariableTable};
+use crate::{DefaultExperiment, Dependencies, Environment, Log, Model, ModelError, ModelInfo, ModelResult, VariableTable, state};
 
 include!("../tests/common/toy.rs");
 
@@ -56,7 +56,7 @@ mod xml_tests {
         assert_eq!(cs.modelIdentifier, "toy");
         assert!(cs.canHandleVariableCommunicationStepSize);
         assert!(cs.canGetAndSetFMUstate && cs.canNotUseMemoryManagementFunctions);
-        assert!(!cs.canSerializeFMUstate && !cs.providesDirectionalDerivative && !cs.needsExecutionTool);
+        assert!(cs.canSerializeFMUstate && !cs.providesDirectionalDerivative && !cs.needsExecutionTool);
         assert!(!cs.canBeInstantiatedOnlyOncePerProcess);
         assert_eq!(md.modelName, "Toy");
         assert_eq!(md.description.as_deref(), Some("First-order lag <test> & \"quotes\""));

@@ -194,12 +194,14 @@ struct Row {
 
 struct Description {
     info: ModelInfo,
+    /// `canSerializeFMUstate`: the model in its start state offers [`Model::serialize`].
+    can_serialize: bool,
     rows: Vec<Row>,
     units: Vec<&'static units::Unit>,
 }
 
 impl Description {
-    fn new<M>(info: &ModelInfo, table: &VariableTable<M>, model: &M) -> Result<Self, String> {
+    fn new<M: Model>(info: &ModelInfo, table: &VariableTable<M>, model: &M) -> Result<Self, String> {
         let mut problems = Vec::new();
         let mut p = |msg: String| problems.push(msg);
 
@@ -293,7 +295,7 @@ impl Description {
             ));
         }
         let units = used_units.into_iter().filter_map(units::lookup).collect();
-        Ok(Self { info: info.clone(), rows, units })
+        Ok(Self { info: info.clone(), can_serialize: model.serialize().is_some(), rows, units })
     }
 
     fn render(&self, guid: &str) -> String {
@@ -326,10 +328,11 @@ impl Description {
              canHandleVariableCommunicationStepSize=\"{}\"\n    canInterpolateInputs=\"false\"\n    \
              maxOutputDerivativeOrder=\"0\"\n    canRunAsynchronuously=\"false\"\n    \
              canBeInstantiatedOnlyOncePerProcess=\"false\"\n    canNotUseMemoryManagementFunctions=\"true\"\n    \
-             canGetAndSetFMUstate=\"true\"\n    canSerializeFMUstate=\"false\"\n    \
+             canGetAndSetFMUstate=\"true\"\n    canSerializeFMUstate=\"{}\"\n    \
              providesDirectionalDerivative=\"false\"/>",
             escape(info.model_identifier),
-            info.variable_step_size
+            info.variable_step_size,
+            self.can_serialize
         );
 
         if !self.units.is_empty() {

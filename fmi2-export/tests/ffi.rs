@@ -726,13 +726,57 @@ fn logging_on_at_instantiation_traces_every_call() {
     assert_eq!(log[0].2, "fmi2GetReal(vr = [0])");
 }
 
+/// Serialize at 0.5 s in one instance, deserialize into another, continue: the same bits as
+/// the uninterrupted run. Bad blobs are refused with fmi2Error and a message.
+#[test]
+fn serialized_fmu_states_resume_bit_exactly_in_another_instance() {
+    let run = |f: &Fmu, from: u32, to: u32| {
+        for k in from..to {
+            assert_eq!(f.step(f64::from(k) * 0.1, 0.1), OK);
+        }
+    };
+    let a = Fmu::initialized();
+    a.set_real(vr::U, 1.0);
+    run(&a, 0, 5);
+    let mut state: fmi2FMUstate = null_mut();
+    assert_eq!(unsafe { fmi2GetFMUstate(a.c, &mut state) }, OK);
+    let mut size = 0;
+    assert_eq!(unsafe { fmi2SerializedFMUstateSize(a.c, state, &mut size) }, OK);
+    let mut blob = vec![0u8; size];
+    assert_eq!(unsafe { fmi2SerializeFMUstate(a.c, state, blob.as_mut_ptr().cast(), size) }, OK);
+    run(&a, 5, 10);
+
+    let b = Fmu::new(false);
+    let mut restored: fmi2FMUstate = null_mut();
+    assert_eq!(unsafe { fmi2DeSerializeFMUstate(b.c, blob.as_ptr().cast(), size, &mut restored) }, OK, "{:?}", b.take_log());
+    assert_eq!(unsafe { fmi2SetFMUstate(b.c, restored) }, OK);
+    assert_eq!(b.integer(vr::STEPS), 5);
+    run(&b, 5, 10);
+    assert_eq!(b.real(vr::Y).to_bits(), a.real(vr::Y).to_bits());
+    assert_eq!(unsafe { fmi2FreeFMUstate(b.c, &mut restored) }, OK);
+    assert_eq!(unsafe { fmi2SerializeFMUstate(a.c, state, blob.as_mut_ptr().cast(), size - 1) }, Error);
+    a.assert_logged(Error, "but the serialized FMU state has");
+
+    let mut corrupted = blob.clone();
+    *corrupted.last_mut().unwrap() ^= 0x40;
+    for (bad, needle) in [
+        (&blob[..size / 2], "corrupted or truncated"),
+        (&blob[..4], "truncated"),
+        (&corrupted[..], "checksum mismatch"),
+        (&b"not a state at all"[..], "wrong magic"),
+    ] {
+        let c = Fmu::new(false);
+        let mut s: fmi2FMUstate = null_mut();
+        assert_eq!(unsafe { fmi2DeSerializeFMUstate(c.c, bad.as_ptr().cast(), bad.len(), &mut s) }, Error, "{needle}");
+        c.assert_logged(Error, needle);
+        assert!(s.is_null());
+    }
+}
+
 #[test]
 fn unsupported_functions_are_errors() {
     type Call = fn(fmi2Component) -> fmi2Status;
-    let calls: [(Call, &str); 7] = [
-        (|c| unsafe { fmi2SerializedFMUstateSize(c, null_mut(), null_mut()) }, "fmi2SerializedFMUstateSize: not supported"),
-        (|c| unsafe { fmi2SerializeFMUstate(c, null_mut(), null_mut(), 0) }, "fmi2SerializeFMUstate: not supported"),
-        (|c| unsafe { fmi2DeSerializeFMUstate(c, null(), 0, null_mut()) }, "fmi2DeSerializeFMUstate: not supported"),
+    let calls: [(Call, &str); 4] = [
         (
             |c| unsafe { fmi2GetDirectionalDerivative(c, null(), 0, null(), 0, null(), null_mut()) },
             "fmi2GetDirectionalDerivative: not supported",

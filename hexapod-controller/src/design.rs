@@ -25,7 +25,7 @@ pub const POSTURE_STATES: [&str; 15] = [
 pub const WALKING_STATES: [&str; 9] = ["e_x", "e_y", "e_yaw", "x", "y", "yaw", "x_rate", "y_rate", "yaw_rate"];
 
 /// An augmented LQI design (Eq. 13-16).
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, serde::Deserialize)]
 pub struct Lqi {
     pub name: String,
     /// Support set, 1 = (I, IV, V), 2 = (II, III, VI).
@@ -205,7 +205,7 @@ pub fn walking(support_set: usize, middle: f64, d: &DesignParams, g: &Geometry) 
 
 /// The designs the controller runs with: posture per support set, walking per support set
 /// and sign of the middle leg's angle (index 0: +5°, 1: −5°).
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct Designs {
     pub posture: [Lqi; 2],
     pub walking: [[Lqi; 2]; 2],

@@ -29,7 +29,7 @@ pub struct Command {
 
 /// Body references of the feedback: height deviation from nominal, pitch, roll (posture);
 /// x, y, yaw and their rates (walking).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct References {
     /// Planned thigh angles θ_ri2 (rad) and rates (rad/s) of every leg: the equilibrium of
     /// Eq. (3-b), Δθ_i2eq (0 on even ground at the nominal height).
@@ -41,7 +41,7 @@ pub struct References {
 }
 
 /// Runtime state of the LQI feedback.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct Feedback {
     designs: Designs,
     design: DesignParams,

@@ -50,7 +50,7 @@ impl Mode {
 }
 
 /// Table 2 values the LQI designs use (posture model Eq. 3-8, weights of Eq. 14).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct DesignParams {
     /// Imaginary impedance of Eq. (3): spring K_e (N/m) and damper C_e (N s/m).
     pub ke: f64,
@@ -90,7 +90,7 @@ impl Default for DesignParams {
 }
 
 /// All parameters of the controller.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ControllerParams {
     /// Sample period, s.
     pub period: f64,
@@ -114,7 +114,7 @@ pub struct ControllerParams {
 }
 
 /// Where the bump is: its leading edge and length along y (m).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct BumpMap {
     pub enabled: bool,
     pub start_y: f64,
@@ -147,7 +147,7 @@ impl Default for ControllerParams {
 }
 
 /// Sensor inputs (what the robot's sensors measure).
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Inputs {
     /// Encoders, rad.
     pub angle: [[f64; JOINTS]; LEGS],
@@ -165,7 +165,7 @@ pub struct Inputs {
 }
 
 /// Outputs.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Outputs {
     /// Motor current commands, A.
     pub current: [[f64; JOINTS]; LEGS],
@@ -215,7 +215,7 @@ impl Default for Outputs {
 }
 
 /// The controller model.
-#[derive(Clone)]
+#[derive(Clone, serde::Serialize, serde::Deserialize)]
 pub struct Controller {
     pub params: ControllerParams,
     pub inputs: Inputs,
@@ -675,6 +675,15 @@ impl Model for Controller {
         self.samples = Some(Grid::new(start_time, self.params.period)?);
         log.info(format!("controller mode {mode:?}, sample period {} s", self.params.period));
         Ok(())
+    }
+
+    /// The whole model through serde (postcard), for fmi2SerializeFMUstate.
+    fn serialize(&self) -> Option<ModelResult<Vec<u8>>> {
+        Some(fmi2_export::state::encode(self))
+    }
+
+    fn deserialize(bytes: &[u8]) -> ModelResult<Self> {
+        fmi2_export::state::decode(bytes)
     }
 
     fn do_step(&mut self, time: f64, step: f64, log: &mut Log) -> ModelResult {

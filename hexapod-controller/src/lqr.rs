@@ -10,7 +10,7 @@
 use nalgebra::{DMatrix, DVector};
 
 /// A solved LQ design.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct Lqr {
     /// Stabilising solution of Eq. (16).
     pub p: DMatrix<f64>,

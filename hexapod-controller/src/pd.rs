@@ -3,7 +3,7 @@
 use hexapod_model::params::JOINTS;
 
 /// PD gains per joint (rotating, thigh, shank): K_pj (A/rad), K_vj (A s/rad), Table 2.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PdGains {
     pub kp: [f64; JOINTS],
     pub kv: [f64; JOINTS],

@@ -18,7 +18,7 @@ pub const POINTS: usize = 4;
 pub const LINK_RADIUS: f64 = 0.02;
 
 /// Mass properties of one rigid body in its own frame.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct MassProps {
     /// Mass, kg.
     pub mass: f64,
@@ -36,7 +36,7 @@ impl MassProps {
 }
 
 /// One leg link at the zero configuration (all joint angles 0).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct LinkSpec {
     /// Its joint's position in the body frame, m (the link frame's origin; the link frame has
     /// the body's orientation at the zero configuration).

@@ -22,7 +22,7 @@ pub fn tripod_of(leg: usize) -> usize {
 }
 
 /// Gait parameters.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct GaitParams {
     /// Walking cycle period T, s.
     pub period: f64,
@@ -62,7 +62,7 @@ impl Default for GaitParams {
 }
 
 /// Body reference pose: position in the world (m) and yaw, pitch, roll (rad).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct BodyPose {
     pub x: f64,
     pub y: f64,
@@ -113,7 +113,7 @@ pub struct GaitState {
 }
 
 /// The tripod gait planner.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct Gait {
     pub params: GaitParams,
     pub geometry: Geometry,
@@ -240,7 +240,7 @@ impl Gait {
 /// finish the travel only just before touch-down, so that a lagging rotating link is still
 /// short of its foothold when the foot lands, the landing error Sec. 5.1 names for Case C.
 /// The choice and its effect on the reproduction: `docs/decisions.md`, "Swing profile".
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SwingProfile {
     /// Fraction of the swing in which the sole rises (half cosine), 0 < rise.
     pub rise: f64,

@@ -27,7 +27,7 @@ pub const SHOULDER_X: [f64; LEGS] = [-0.105, 0.105, -0.105, 0.105, -0.105, 0.105
 pub const SHOULDER_Y: [f64; LEGS] = [0.285, 0.285, 0.01, 0.01, -0.285, -0.285];
 
 /// Leg geometry (Table 1, plus the two lengths the table leaves blank).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Geometry {
     /// Rotating-link length l_1, m (blank in Table 1; default from the 710 mm width,
     /// see `docs/decisions.md`).
@@ -63,7 +63,7 @@ impl Geometry {
 }
 
 /// Second-order actuator G_ij(s) = b / (s (s + a)) of Eq. (1), Table 1.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Actuator {
     /// a_ij, 1/s.
     pub a: f64,

@@ -6,7 +6,7 @@
 use hexapod_model::params::Actuator;
 
 /// State of one actuated joint.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct JointActuator {
     /// Joint angle, rad.
     pub angle: f64,

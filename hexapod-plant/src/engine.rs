@@ -13,7 +13,7 @@ use crate::terrain::Terrain;
 pub type JointTargets = [[(f64, f64); JOINTS]; LEGS];
 
 /// Parameters of the contact model (Sec. 2).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ContactParams {
     /// Normal stiffness per point, N/m.
     pub stiffness: f64,
@@ -33,7 +33,7 @@ impl Default for ContactParams {
 }
 
 /// Robot pose at the start.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct InitialPose {
     pub x: f64,
     pub y: f64,
@@ -42,7 +42,7 @@ pub struct InitialPose {
 }
 
 /// One sole point after a step.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct PointContact {
     /// Position, world, m.
     pub position: Vector3<f64>,

@@ -23,7 +23,7 @@ pub use engine::{ContactParams, Engine, InitialPose};
 use terrain::{Bump, Terrain};
 
 /// Which engine moves the robot (`physics.engine`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum EngineKind {
     /// The reduced floating-base engine ([`reduced::Reduced`]).
     Reduced = 1,
@@ -42,7 +42,7 @@ impl EngineKind {
 }
 
 /// The engine of a built plant.
-#[derive(Clone)]
+#[derive(Clone, serde::Serialize, serde::Deserialize)]
 pub enum Physics {
     Reduced(reduced::Reduced),
     Rapier(Box<rapier::World>),
@@ -65,7 +65,7 @@ impl Physics {
 }
 
 /// Parameters of the plant (all SI).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PlantParams {
     /// Internal physics step, s.
     pub step: f64,
@@ -100,7 +100,7 @@ impl Default for PlantParams {
 }
 
 /// Everything the plant outputs, refreshed after initialisation and after every step.
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PlantOutputs {
     /// Joint angles (rad) and rates (rad/s) as the encoders measure them.
     pub angle: [[f64; JOINTS]; LEGS],
@@ -123,7 +123,7 @@ pub struct PlantOutputs {
 }
 
 /// The plant model.
-#[derive(Clone)]
+#[derive(Clone, serde::Serialize, serde::Deserialize)]
 pub struct Plant {
     pub params: PlantParams,
     /// Motor currents, A.
@@ -507,6 +507,15 @@ impl Model for Plant {
             self.params.step, self.params.contact.stiffness, self.params.contact.damping, self.params.contact.friction
         ));
         Ok(())
+    }
+
+    /// The whole model through serde (postcard), for fmi2SerializeFMUstate.
+    fn serialize(&self) -> Option<ModelResult<Vec<u8>>> {
+        Some(fmi2_export::state::encode(self))
+    }
+
+    fn deserialize(bytes: &[u8]) -> ModelResult<Self> {
+        fmi2_export::state::decode(bytes)
     }
 
     fn do_step(&mut self, time: f64, step: f64, log: &mut Log) -> ModelResult {

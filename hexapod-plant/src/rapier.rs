@@ -41,7 +41,7 @@ fn gpose(p: &Isometry3<f64>) -> Pose {
     Pose::from_parts(gv(&p.translation.vector), gq(&p.rotation))
 }
 
-#[derive(Clone)]
+#[derive(Clone, serde::Serialize, serde::Deserialize)]
 struct ContactPoint {
     joint: ImpulseJointHandle,
     /// Point in the shank's frame, m.
@@ -57,8 +57,11 @@ struct ContactPoint {
     push: Vector3<f64>,
 }
 
-/// The rapier world of the robot.
+/// The rapier world of the robot. Serialized with rapier's own serde support; the pipeline is
+/// workspace only (see `Clone`) and is created afresh.
+#[derive(serde::Serialize, serde::Deserialize)]
 pub struct World {
+    #[serde(skip, default = "PhysicsPipeline::new")]
     pipeline: PhysicsPipeline,
     integration: IntegrationParameters,
     islands: IslandManager,

@@ -41,7 +41,7 @@ const MAX_NEWTON: usize = 30;
 const NEWTON_TOL: f64 = 1e-10;
 
 /// The robot's body-frame kinematics at one set of joint angles and rates.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 struct Configuration {
     /// The robot's CoM, body frame, m.
     com: Vector3<f64>,
@@ -58,7 +58,7 @@ struct Configuration {
 }
 
 /// The fixed description of the robot the engine moves.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 struct Robot {
     geometry: Geometry,
     body: MassProps,
@@ -117,7 +117,7 @@ impl Robot {
 /// One contact point prepared for a step: where it is with the joints at their end-of-step
 /// angles and the body where it was at the start, relative to the CoM (world frame), and its
 /// mean velocity relative to the body over the step.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, serde::Serialize, serde::Deserialize)]
 struct Candidate {
     arm: Vector3<f64>,
     relative_velocity: Vector3<f64>,
@@ -161,7 +161,7 @@ fn skew(a: &Vector3<f64>) -> Matrix3<f64> {
 }
 
 /// The reduced floating-base world.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct Reduced {
     robot: Robot,
     h: f64,

@@ -3,7 +3,7 @@
 use nalgebra::Vector3;
 
 /// A box bump on the ground, spanning `x` from −width/2 to width/2.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Bump {
     /// Height, m (Sec. 5.2: 50 mm).
     pub height: f64,
@@ -15,14 +15,14 @@ pub struct Bump {
     pub width: f64,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Terrain {
     pub bump: Option<Bump>,
 }
 
 /// Where a point is inside the ground: how deep, and the outward normal of the nearest
 /// surface.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Penetration {
     /// Depth below the surface, m (> 0).
     pub depth: f64,

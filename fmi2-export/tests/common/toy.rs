@@ -28,7 +28,7 @@ pub mod vr {
     pub const COUNT: u32 = 11;
 }
 
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct Toy {
     /// Input, m.
     pub u: f64,
@@ -163,6 +163,14 @@ impl Model for Toy {
         self.above = self.y > 0.5;
         self.steps += 1;
         Ok(())
+    }
+
+    fn serialize(&self) -> Option<ModelResult<Vec<u8>>> {
+        Some(state::encode(self))
+    }
+
+    fn deserialize(bytes: &[u8]) -> ModelResult<Self> {
+        state::decode(bytes)
     }
 }
 
