@@ -394,3 +394,98 @@ def test_fmpy_simulate_fmu_with_a_stop_time_not_a_multiple_of_the_step(plant_fmu
     result = simulate_fmu(str(plant_fmu), stop_time=1.0033, step_size=0.01, output=["body.height"])
     assert math.isfinite(result["body.height"][-1])
     assert result["time"][-1] == pytest.approx(1.0033)
+
+
+# -- 4. Serialized FMU state --------------------------------------------------------------------
+
+_RESUME = r"""
+import sys
+sys.path.insert(0, sys.argv[1])
+from fmiharness import LoggedSlave
+import numpy as np
+path, blob_file, out_file, t0, t1 = sys.argv[2], sys.argv[3], sys.argv[4], float(sys.argv[5]), float(sys.argv[6])
+s = LoggedSlave(path, instance="resumed")
+s.instantiate()
+state = s.slave.deSerializeFMUstate(open(blob_file, "rb").read())
+s.slave.setFMUstate(state)
+s.slave.freeFMUstate(state)
+h = 0.01
+for k in range(round((t1 - t0) / h)):
+    s.slave.doStep(t0 + k * h, h)
+outputs = [v.valueReference for v in s.md.modelVariables if v.causality == "output" and v.type == "Real"]
+np.save(out_file, np.array(s.slave.getReal(outputs)))
+s.close()
+"""
+
+
+def _drive(s, t0, t1, h=0.01):
+    for k in range(round((t1 - t0) / h)):
+        s.slave.doStep(t0 + k * h, h)
+
+
+@pytest.mark.parametrize(
+    "role, parameters",
+    [("plant_fmu", {}), ("plant_fmu", {"physics.engine": 2}), ("controller_fmu", {})],
+    ids=["plant-reduced", "plant-rapier", "controller"],
+)
+def test_a_serialized_state_resumes_in_another_process_bit_for_bit(request, tmp_path, role, parameters):
+    """Serialize at 5 s, deserialize in a fresh instance of another process, go on to 10 s: the
+    same bits as the uninterrupted run (constant inputs, so the FMU alone decides)."""
+    path = request.getfixturevalue(role)
+    s = _slave(path, "serialize")
+    try:
+        s.slave.setupExperiment(startTime=0.0)
+        for name, value in parameters.items():
+            s.slave.setInteger([s.vr(name)], [value])
+        s.slave.enterInitializationMode()
+        s.slave.exitInitializationMode()
+        inputs = [v.valueReference for v in s.names("input")]
+        s.slave.setReal(inputs, [0.05 * (k % 3 - 1) for k in range(len(inputs))])
+        _drive(s, 0.0, 5.0)
+        state = s.slave.getFMUstate()
+        blob = bytes(s.slave.serializeFMUstate(state))
+        s.slave.freeFMUstate(state)
+        _drive(s, 5.0, 10.0)
+        outputs = [v.valueReference for v in s.names("output")]
+        uninterrupted = np.array(s.slave.getReal(outputs))
+    finally:
+        s.close()
+    (tmp_path / "state.bin").write_bytes(blob)
+    import sys
+
+    done = subprocess.run(
+        [sys.executable, "-c", _RESUME, str(Path(__file__).parent), str(path), str(tmp_path / "state.bin"),
+         str(tmp_path / "out.npy"), "5.0", "10.0"],
+        capture_output=True, text=True, timeout=600,
+    )
+    assert done.returncode == 0, done.stderr
+    resumed = np.load(tmp_path / "out.npy")
+    assert resumed.tobytes() == uninterrupted.tobytes()
+
+
+def test_bad_serialized_states_are_refused_with_a_message(plant_fmu, controller_fmu):
+    s = _slave(plant_fmu, "blob")
+    try:
+        s.setup()
+        s.slave.exitInitializationMode()
+        state = s.slave.getFMUstate()
+        blob = bytes(s.slave.serializeFMUstate(state))
+    finally:
+        s.close()
+    corrupted = bytearray(blob)
+    corrupted[len(blob) // 2] ^= 0x10
+    cases = {
+        "truncated": (plant_fmu, blob[: len(blob) // 3], "corrupted or truncated"),
+        "corrupted": (plant_fmu, bytes(corrupted), "checksum mismatch"),
+        "empty": (plant_fmu, b"\0", "truncated"),
+        "other FMU": (controller_fmu, blob, "of another model"),
+    }
+    for label, (path, bad, needle) in cases.items():
+        other = _slave(path, f"bad-{label[:5]}")
+        try:
+            with pytest.raises(FMICallException) as info:
+                other.slave.deSerializeFMUstate(bad)
+            assert info.value.status == 3, label
+            assert any(needle in m for _, _, m in other.messages), (label, other.messages)
+        finally:
+            other.close()

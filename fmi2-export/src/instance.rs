@@ -1161,7 +1161,8 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    /// `fmi2DeSerializeFMUstate`: a new FMU state of this instance from `bytes`.
+    /// `fmi2DeSerializeFMUstate`: an FMU state of this instance from `bytes` (a new one when
+    /// `*state` is NULL, else `*state`, which must be one of this instance's, overwritten).
     pub fn deserialize_fmu_state(&mut self, bytes: &[u8], state: &mut fmi2FMUstate) -> fmi2Status {
         const F: &str = "fmi2DeSerializeFMUstate";
         self.trace(F, || format!("size = {}", bytes.len()));
@@ -1191,11 +1192,19 @@ impl<M: Model> Instance<M> {
             stop_time: layer.stop_time,
             bytes: Some(bytes.to_vec()),
         };
-        let boxed = Box::new(snapshot);
-        let address = &*boxed as *const Snapshot<M> as usize;
-        self.snapshots.insert(address, boxed);
-        *state = address as fmi2FMUstate;
-        fmi2Status::Ok
+        if state.is_null() {
+            let boxed = Box::new(snapshot);
+            let address = &*boxed as *const Snapshot<M> as usize;
+            self.snapshots.insert(address, boxed);
+            *state = address as fmi2FMUstate;
+            fmi2Status::Ok
+        } else if let Some(existing) = self.snapshots.get_mut(&(*state as usize)) {
+            // FMI 2.0, 2.1.8: a non-NULL FMUstate is one of ours, to be overwritten.
+            **existing = snapshot;
+            fmi2Status::Ok
+        } else {
+            self.fail(F, format!("FMUstate {:p} was not created by this instance or has been freed", *state))
+        }
     }
 
     /// Number of FMU states currently allocated (for tests and diagnostics).
