@@ -29,7 +29,8 @@ from hexapod_cosim import metrics as m
 from hexapod_cosim.runner import run_jobs
 
 #: Claims whose ensemble verdict is not "met" (docs/reproduction.md), with the measured reason
-#: (the CI ensemble: 3 coupling schemes x 2 replicates, reduced engine at 0.5 ms, 2026-12-15). The
+#: (the CI ensemble: 3 coupling schemes x 2 replicates, reduced engine at 0.5 ms, 2026-12-15, after the
+#: controller's samples moved onto the absolute grid: 29 met, 5 fragile, 26 not met). The
 #: tests stay and are expected to fail (strict: one that starts passing fails the suite, so this
 #: table and the docs get updated).
 _LAG = "the joints lag their ramp references by a/(b K_p) = 0.35-0.54 s (Eq. 22 on Table 1's G(s)), " \
@@ -57,8 +58,8 @@ NOT_REPRODUCED: dict[str, str] = {
     "and mm-level leg-length differences let the landing tripod lift the other",
     "gait.six_loaded.bump_6dof": "0 of 6: the six soles are loaded together for less than 1 % of the intervals",
     "gait.six_loaded.bump_posture": "0 of 6: the six soles are loaded together for less than 1 % of the intervals",
-    "gait.static_stability.even_b": "2 of 6: the nominal run keeps a 9.6 mm margin, other members leave the "
-    "polygon by up to 10.5 mm",
+    "gait.static_stability.even_b": "fragile, 5 of 6: the nominal run keeps a 9.6 mm margin, one member leaves the "
+    "polygon by up to 4.8 mm",
     "gait.static_stability.bump_6dof": "0 of 6: outside the loaded soles' polygon 13 % of the time (down to -0.2 to "
     "-0.5 m): two feet carry the robot while a third stands on the bump's edge or in the air",
     "gait.static_stability.bump_posture": "0 of 6: outside the loaded soles' polygon 15 % of the time",
@@ -66,13 +67,13 @@ NOT_REPRODUCED: dict[str, str] = {
     "slip.per_phase": "0 of 6: 2.9 mm per support phase (median), below the paper's approximately 10 mm",
     "bump.height_switch.bump_posture": "0 of 6: the reference steps on the planned CoG, 2.3 s early on the way up and "
     "6.7 s early on the way down (posture-only walking lags its plan)",
-    "bump.deviation.x": "fragile, 4 of 6: posture-only max |x error| 0.96-1.36x the 6-DoF run's",
+    "bump.deviation.x": "fragile, 5 of 6: posture-only max |x error| 0.95-1.39x the 6-DoF run's",
     "bump.deviation.yaw": "2 of 6: posture-only max |yaw error| 0.73-1.05x the 6-DoF run's",
     "A.same.yaw": "fragile, 4 of 6: Case A's RMS yaw error is 1.89-2.02x Case B's against 2x; met (5 of 6 or more) "
     "before the controller's samples moved onto the absolute grid (2026-12-15): the verdict sits at the threshold",
     "bump.grows.bump_posture.x": "fragile, 5 of 6: the posture-only x error grows 1.53-1.98x (median 1.88) from the "
     "bump on against 1.5x, one member below; met before the samples moved onto the absolute grid (2026-12-15)",
-    "bump.grows.bump_posture.yaw": "fragile, 3 of 6: the posture-only yaw error grows 1.04-2.3x from the bump on",
+    "bump.grows.bump_posture.yaw": "0 of 6: the posture-only yaw error grows 0.87-1.3x from the bump on, not 1.5x",
     "bump.steady.bump_6dof.x": "0 of 6: the 6-DoF x error grows 4.3-5.0x from the bump on (3 -> 13 mm)",
     "bump.steady.bump_6dof.yaw": "0 of 6: the 6-DoF yaw error grows 1.8-2.1x from the bump on (6 -> 11 mrad)",
 }
