@@ -7,13 +7,18 @@
 
 PY := .venv/bin/python
 
-.PHONY: demo report report-all test test-vcan bridge fmus venv bench clean
+.PHONY: demo report report-all test test-vcan bridge fmus ssp venv bench clean
 
 venv:
 	scripts/bootstrap.sh
 
 fmus:
 	cargo xtask fmus
+
+# The coupled system as SSP 1.0: both FMUs, the master's connection table, the start values
+# (python -m hexapod_cosim ssp; the table's one expansion lives in the Python package).
+ssp: venv fmus
+	$(PY) -m hexapod_cosim ssp --out build/fmu/Hexapod.ssp
 
 # The design JSON of the LQI gains (cargo xtask design), written only when the command succeeds.
 DESIGN_JSON = mkdir -p report && cargo xtask design > report/design.json.tmp && mv report/design.json.tmp report/design.json
@@ -22,12 +27,12 @@ DESIGN_JSON = mkdir -p report && cargo xtask design > report/design.json.tmp && 
 # only, run in parallel): report/*.csv, report/fig*.png, report/metrics.md
 demo: report
 
-report: venv fmus
+report: venv fmus ssp
 	$(DESIGN_JSON)
 	$(PY) -m hexapod_cosim report --out report/ --design report/design.json
 
 # report-all: also the even-terrain Cases A, B, C of Sec. 5.1 (Figs. 14-19)
-report-all: venv fmus
+report-all: venv fmus ssp
 	$(DESIGN_JSON)
 	$(PY) -m hexapod_cosim report --all --out report/ --design report/design.json
 
@@ -39,7 +44,7 @@ bridge:
 test-vcan: venv fmus bridge
 	scripts/vcan-vm/run.sh --timeout 1500 -- $(PY) -m pytest tests/vcan -q -p no:cacheprovider
 
-test: venv fmus
+test: venv fmus ssp
 	cargo test --workspace --release --no-fail-fast
 	cargo xtask check-model-descriptions
 	$(MAKE) test-vcan

@@ -7,8 +7,14 @@ reproduced with fmpy's low-level API, independently of the project's master.
   sliver step), random step sizes and the project's master all end at the same state, bit for bit.
 * ModelStructure: no output depends directly on an input (declared ``dependencies=""``, and
   measured: setting an input without a step changes no output).
+* Serialized FMU states resume in another process bit for bit; bad blobs are refused.
 * Status queries and edge cases as FMI 2.0.4 says; only fmi2* symbols exported.
 * No silent NaN: a faulty sample is held, absurd parameters are refused.
+* The SSP of the system validates against SSP 1.0 and runs in fmpy.ssp.
+* The importer matrix: the project's master, an independent master that sums time like
+  OMSimulator (bit-identical to it), independent Gauss-Seidel masters in both orders
+  (bit-identical to the project's Gauss-Seidel), fmpy.ssp on the SSP, and fmpy.simulate_fmu
+  on the plant alone with a stop time that is not a multiple of the step.
 """
 
 from __future__ import annotations
@@ -342,31 +348,48 @@ def test_every_parameter_has_a_physical_range(fmu):
 # -- 8. Importers: the project's master and a master that sums time like OMSimulator ----------
 
 
-def _summing_master(fmus, stop, h):
-    """A Jacobi master written against fmpy's low-level API (not hexapod_cosim's), summing time
-    as OMSimulator does; returns the outputs of both FMUs at the end."""
+def _summing_master(fmus, stop, h, order=None):
+    """A master written against fmpy's low-level API (not hexapod_cosim's), summing time as
+    OMSimulator does: Jacobi, or Gauss-Seidel in ``order`` (roles); returns the outputs of both
+    FMUs at the end."""
     table = conn.load_table(None)
     slaves = {role: _slave(path, f"sum-{role}") for role, path in fmus.items()}
+
+    def getter(s, kind):
+        return s.slave.getReal if kind == "Real" else s.slave.getInteger if kind == "Integer" else s.slave.getBoolean
+
+    def setter(s, kind):
+        return s.slave.setReal if kind == "Real" else s.slave.setInteger if kind == "Integer" else s.slave.setBoolean
+
     try:
         for s in slaves.values():
             s.setup(stop=stop)
         for s in slaves.values():
             s.slave.exitInitializationMode()
-        src = [(slaves[c.src_role], slaves[c.src_role].vr(c.src_name)) for c in table]
-        dst = [(slaves[c.dst_role], slaves[c.dst_role].vr(c.dst_name)) for c in table]
-        kinds = [slaves[c.src_role].var(c.src_name).type for c in table]
+        links = [
+            (slaves[c.src_role], slaves[c.src_role].vr(c.src_name), c.dst_role, slaves[c.dst_role].vr(c.dst_name),
+             slaves[c.src_role].var(c.src_name).type)
+            for c in table
+        ]
+
+        def feed(role=None):
+            """Set the inputs (of ``role`` only, when given) from the sources' current outputs."""
+            values = [(dst_role, dvr, kind, getter(src, kind)([svr])[0]) for src, svr, dst_role, dvr, kind in links
+                      if role is None or dst_role == role]
+            for dst_role, dvr, kind, v in values:
+                setter(slaves[dst_role], kind)([dvr], [v])
+
         t = 0.0
         while t < stop - 1e-12:
-            values = []
-            for (s, vr), kind in zip(src, kinds):
-                get = s.slave.getReal if kind == "Real" else s.slave.getInteger if kind == "Integer" else s.slave.getBoolean
-                values.append(get([vr])[0])
-            for (s, vr), kind, v in zip(dst, kinds, values):
-                put = s.slave.setReal if kind == "Real" else s.slave.setInteger if kind == "Integer" else s.slave.setBoolean
-                put([vr], [v])
             step = min(h, stop - t)
-            for s in slaves.values():
-                s.slave.doStep(t, step)
+            if order is None:
+                feed()
+                for s in slaves.values():
+                    s.slave.doStep(t, step)
+            else:
+                for role in order:
+                    feed(role)
+                    slaves[role].slave.doStep(t, step)
             t += step
         return {role: dict(zip((v.name for v in s.names("output")), s.reals(s.names("output")))) for role, s in slaves.items()}
     finally:
@@ -374,17 +397,27 @@ def _summing_master(fmus, stop, h):
             s.close()
 
 
-def test_summed_time_master_equals_the_project_master_bit_for_bit(fmus):
-    stop, h = 3.0, 0.01
-    summed = _summing_master(fmus, stop, h)
-    ours = run_cosimulation(fmus, stop_time=stop, step=h, progress=False)
-    last = ours.data[-1]
-    differ = [
+def _differ(independent, result):
+    last = result.data[-1]
+    return [
         f"{role}.{name}"
-        for role, values in summed.items()
+        for role, values in independent.items()
         for name, v in values.items()
         if np.float64(v).tobytes() != np.float64(last[f"{role}.{name}"]).tobytes()
     ]
+
+
+def test_summed_time_master_equals_the_project_master_bit_for_bit(fmus):
+    stop, h = 3.0, 0.01
+    differ = _differ(_summing_master(fmus, stop, h), run_cosimulation(fmus, stop_time=stop, step=h, progress=False))
+    assert not differ, f"{len(differ)} outputs differ, e.g. {differ[:6]}"
+
+
+@pytest.mark.parametrize("order", [("plant", "controller"), ("controller", "plant")], ids=["plant-first", "controller-first"])
+def test_an_independent_gauss_seidel_master_equals_the_project_one(fmus, order):
+    stop, h = 3.0, 0.01
+    ours = run_cosimulation(fmus, stop_time=stop, step=h, progress=False, scheme="gauss-seidel", order=order)
+    differ = _differ(_summing_master(fmus, stop, h, order=order), ours)
     assert not differ, f"{len(differ)} outputs differ, e.g. {differ[:6]}"
 
 
@@ -489,3 +522,68 @@ def test_bad_serialized_states_are_refused_with_a_message(plant_fmu, controller_
             assert any(needle in m for _, _, m in other.messages), (label, other.messages)
         finally:
             other.close()
+
+
+# -- 7. The coupled system as SSP ----------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def ssp_file(fmus, tmp_path_factory):
+    from hexapod_cosim.ssp import write_ssp
+
+    return write_ssp(tmp_path_factory.mktemp("ssp") / "Hexapod.ssp", fmus)
+
+
+def test_the_ssp_validates_and_carries_the_connection_table(ssp_file, fmus):
+    from fmpy.ssp.ssd import read_ssd
+
+    ssd = read_ssd(str(ssp_file), validate=True)  # against the SSP 1.0 schema shipped with fmpy
+    names = sorted(c.name for c in ssd.system.elements)
+    assert names == ["controller", "plant"]
+    table = conn.load_table(None)
+    got = {(c.startElement, c.startConnector, c.endElement, c.endConnector) for c in ssd.system.connections}
+    assert got == {(c.src_role, c.src_name, c.dst_role, c.dst_name) for c in table}
+    with zipfile.ZipFile(ssp_file) as z:
+        for path in fmus.values():
+            assert z.read(f"resources/{path.name}") == path.read_bytes()
+
+
+def _master_rows(fmus, n, h):
+    return run_cosimulation(fmus, stop_time=n * h, step=h, progress=False).data
+
+
+def test_fmpy_ssp_runs_the_system(ssp_file):
+    from fmpy.ssp.simulation import simulate_ssp
+
+    result = simulate_ssp(str(ssp_file), stop_time=2.0, step_size=0.01)
+    assert np.isfinite(result["plant.body.height"]).all()
+    assert 0.2 < result["plant.body.height"][-1] < 0.5
+
+
+def test_fmpy_ssp_with_the_first_inputs_patched_equals_the_master(ssp_file, fmus, monkeypatch):
+    """fmpy.ssp starts every connection at 0; started from the outputs after initialisation
+    instead (what the project's master does), the same FMUs give the same bits."""
+    from fmpy.ssp import simulation as sim
+
+    original = sim.instantiate_fmu
+    instantiated = []
+
+    def instantiate_and_read_outputs(component, *args, **kwargs):
+        original(component, *args, **kwargs)
+        instantiated.append(component)
+        for connector in component.connectors:
+            if connector.kind == "output":
+                connector.value = sim.get_value(component, connector.name)
+        system = component.parent
+        if len(instantiated) == len(sim.find_components(system)):  # the last one: feed the inputs
+            for start, end in sim.get_connections(system):
+                end.value = start.value
+
+    monkeypatch.setattr(sim, "instantiate_fmu", instantiate_and_read_outputs)
+    h, stop = 0.01, 2.0
+    result = sim.simulate_ssp(str(ssp_file), stop_time=stop, step_size=h)
+    # fmpy.ssp sums its time and labels each row with the start of the step it ends.
+    n = len(result)
+    ours = _master_rows(fmus, n, h)[-1]
+    for column in ("plant.body.y", "plant.body.height", "plant.body.yaw", "controller.leg[1].thigh.current"):
+        assert np.float64(result[column][-1]).tobytes() == np.float64(ours[column]).tobytes(), column

@@ -1,4 +1,4 @@
-"""Command line: ``python -m hexapod_cosim {run,plot,report,info} ...``.
+"""Command line: ``python -m hexapod_cosim {run,plot,report,info,ssp} ...``.
 
 Examples::
 
@@ -9,6 +9,7 @@ Examples::
     python -m hexapod_cosim plot build/run.csv --out report/
     python -m hexapod_cosim report --all --out report/ --design report/design.json
     python -m hexapod_cosim info build/fmu/HexapodPlant.fmu
+    python -m hexapod_cosim ssp --out build/fmu/Hexapod.ssp [--scenario bump_6dof]
 
 Errors in the input (a missing file, an unknown variable, a bad scenario, a step an FMU refuses)
 print one line ``error: ...`` on stderr and exit with status 2 (bad input) or 1 (the simulation
@@ -114,6 +115,14 @@ def build_parser() -> argparse.ArgumentParser:
                         help="reuse the CSVs of earlier successful runs in the output folder (runs.json)")
     report.add_argument("--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS)
 
+    ssp = sub.add_parser("ssp", help="write the coupled system as an SSP 1.0 file (both FMUs, the connections)")
+    ssp.add_argument("--out", type=Path, required=True, help="the .ssp file to write")
+    ssp.add_argument("--scenario", help="bind this scenario's parameters and times (default: the start values)")
+    ssp.add_argument("--plant", type=Path, help=f"plant FMU (default {DEFAULT_PLANT})")
+    ssp.add_argument("--controller", type=Path, help=f"controller FMU (default {DEFAULT_CONTROLLER})")
+    ssp.add_argument("--connections", type=Path, help="connection table (default: the package's hexapod.toml)")
+    ssp.add_argument("--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS)
+
     info = sub.add_parser("info", help="list the variables of an FMU")
     info.add_argument("fmu", type=Path)
     info.add_argument("--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS)
@@ -203,6 +212,26 @@ def _cmd_report(args) -> int:
     return 0
 
 
+def _cmd_ssp(args) -> int:
+    from .master import normalize_parameters
+    from .scenario import load_scenario, resolve_fmus, scenario_parameters
+    from .ssp import write_ssp
+
+    scenario = load_scenario(args.scenario) if args.scenario else None
+    fmus = resolve_fmus(scenario, {"plant": args.plant, "controller": args.controller})
+    parameters = normalize_parameters(scenario_parameters(scenario, []), fmus) if scenario else None
+    out = write_ssp(
+        args.out,
+        fmus,
+        connections=args.connections or (scenario.connections if scenario else None),
+        parameters=parameters,
+        start=scenario.start if scenario else 0.0,
+        stop=scenario.stop if scenario else None,
+    )
+    print(out)
+    return 0
+
+
 def _cmd_info(args) -> int:
     from .fmu import Fmu
 
@@ -227,6 +256,8 @@ def main(argv: list[str] | None = None) -> int:
             return _cmd_plot(args)
         if args.command == "report":
             return _cmd_report(args)
+        if args.command == "ssp":
+            return _cmd_ssp(args)
         return _cmd_info(args)
     except HexapodCosimError as exc:
         if debug:
