@@ -120,13 +120,15 @@ def test_a_set_in_initialization_mode_is_seen_by_the_next_read(plant_fmu):
 # -- 2. Any positive communication step, anchored to absolute time -----------------------------
 
 
-def _plant_alone(plant_fmu, steps, instance, stop=10.0):
-    """Run the plant from 0 with the given communication steps (s); its outputs at the end."""
-    s = _slave(plant_fmu, instance)
+def _alone(path, steps, instance, stop=10.0):
+    """Run an FMU alone from 0 with the given communication steps (s) and constant inputs; its
+    outputs at the end."""
+    s = _slave(path, instance)
     try:
         s.setup(stop=stop)
         s.slave.exitInitializationMode()
-        # A constant current on every joint: the legs move, so a lost or extra physics step shows.
+        # Constant inputs that make things move (currents on the plant's joints, angle errors on
+        # the controller's), so a lost or extra internal step shows.
         inputs = [v.valueReference for v in s.names("input")]
         s.slave.setReal(inputs, [0.05 * (k % 3 - 1) for k in range(len(inputs))])
         t = 0.0
@@ -171,9 +173,10 @@ def _random(stop, seed):
     return steps
 
 
-def test_summed_sliver_and_random_steps_end_at_the_same_grid_state(plant_fmu):
+def test_summed_sliver_and_random_steps_end_at_the_same_grid_state(fmu):
     stop = 10.0
-    t_ref, reference = _plant_alone(plant_fmu, _multiplied(0.01, stop), "grid-ref", stop)
+    path = fmu.path
+    t_ref, reference = _alone(path, _multiplied(0.01, stop), "grid-ref", stop)
     runs = {
         "summed (t += 0.01, final sliver)": _summed(0.01, stop),
         "random steps": _random(stop, 1),
@@ -181,7 +184,7 @@ def test_summed_sliver_and_random_steps_end_at_the_same_grid_state(plant_fmu):
         "3.7 ms steps": _summed(0.0037, stop),
     }
     for label, steps in runs.items():
-        t, out = _plant_alone(plant_fmu, steps, f"grid-{label[:6]}", stop)
+        t, out = _alone(path, steps, f"grid-{label[:6]}", stop)
         assert t == pytest.approx(stop, abs=1e-9)
         assert out.tobytes() == reference.tobytes(), f"{label}: ends in another state than multiplied time"
 
