@@ -11,7 +11,8 @@ fn main() {
     let db = Database::hexapod();
     for layout in [Layout::Classic, Layout::Fd] {
         let msgs: Vec<_> = db.layout(layout).into_iter().map(|m| &db.messages[m]).collect();
-        let values: Vec<Vec<f64>> = msgs.iter().map(|m| m.signals.iter().map(|s| 0.3 * s.max + 0.1 * s.min).collect()).collect();
+        let values: Vec<Vec<f64>> =
+            msgs.iter().map(|m| m.signals.iter().map(|s| 0.3 * s.max + 0.1 * s.min).collect()).collect();
         let frames: Vec<Vec<u8>> = msgs.iter().zip(&values).map(|(m, v)| encode_message(m, v, 5).unwrap()).collect();
         let rounds = if layout == Layout::Classic { 20_000 } else { 5_000 };
         let t0 = Instant::now();

@@ -156,7 +156,14 @@ fn read_loop(socket: &socketcan::CanFdSocket, tx: &Sender<io::Result<Received>>,
                 };
                 Ok(Received { frame: Frame { id, extended, fd, data }, at })
             }
-            Err(e) if matches!(e.kind(), io::ErrorKind::WouldBlock | io::ErrorKind::TimedOut | io::ErrorKind::Interrupted) => continue,
+            Err(e)
+                if matches!(
+                    e.kind(),
+                    io::ErrorKind::WouldBlock | io::ErrorKind::TimedOut | io::ErrorKind::Interrupted
+                ) =>
+            {
+                continue;
+            }
             Err(e) => Err(e),
         };
         let failed = item.is_err();
@@ -174,8 +181,12 @@ impl Bus for SocketCanBus {
         } else {
             StandardId::new(frame.id as u16).map(Id::Standard)
         }
-        .ok_or_else(|| io::Error::new(io::ErrorKind::InvalidInput, format!("invalid CAN identifier {:#x}", frame.id)))?;
-        let bad = || io::Error::new(io::ErrorKind::InvalidInput, format!("cannot make a frame of {} bytes", frame.data.len()));
+        .ok_or_else(|| {
+            io::Error::new(io::ErrorKind::InvalidInput, format!("invalid CAN identifier {:#x}", frame.id))
+        })?;
+        let bad = || {
+            io::Error::new(io::ErrorKind::InvalidInput, format!("cannot make a frame of {} bytes", frame.data.len()))
+        };
         // a full transmit queue (ENOBUFS on real controllers) is retried for up to 1 s
         let deadline = Instant::now() + Duration::from_secs(1);
         loop {

@@ -102,7 +102,11 @@ impl BusLoad {
         for f in &self.frames {
             s.push_str(&format!(
                 "| {} | 0x{:03X} | {} | {} | {:.1} |\n",
-                f.name, f.id, f.bytes, f.bits, f.time_s * 1e6
+                f.name,
+                f.id,
+                f.bytes,
+                f.bits,
+                f.time_s * 1e6
             ));
         }
         let rates = if fd {
@@ -132,7 +136,9 @@ impl BusLoad {
                 self.period_s * 1e3
             ))
         } else if self.load > 0.5 {
-            Ok(Some(format!("worst-case bus load {pct:.1} % is above 50 %: little margin for other traffic and retransmissions")))
+            Ok(Some(format!(
+                "worst-case bus load {pct:.1} % is above 50 %: little margin for other traffic and retransmissions"
+            )))
         } else {
             Ok(None)
         }

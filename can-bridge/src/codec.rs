@@ -24,7 +24,8 @@ pub enum Reject {
 }
 
 impl Reject {
-    pub const ALL: [Reject; 4] = [Reject::WrongLength, Reject::BadChecksum, Reject::RepeatedCounter, Reject::StaleCounter];
+    pub const ALL: [Reject; 4] =
+        [Reject::WrongLength, Reject::BadChecksum, Reject::RepeatedCounter, Reject::StaleCounter];
 
     pub fn name(self) -> &'static str {
         match self {
@@ -83,11 +84,7 @@ pub fn insert_bits(data: &mut [u8], sig: &SignalDef, raw: u64) {
 /// Raw bits as a signed/unsigned integer.
 pub fn raw_value(sig: &SignalDef, bits: u64) -> i128 {
     let n = u32::from(sig.size);
-    if sig.signed && n < 128 && (bits >> (n - 1)) & 1 == 1 {
-        i128::from(bits) - (1i128 << n)
-    } else {
-        i128::from(bits)
-    }
+    if sig.signed && n < 128 && (bits >> (n - 1)) & 1 == 1 { i128::from(bits) - (1i128 << n) } else { i128::from(bits) }
 }
 
 /// Physical value of raw bits: `clamp(offset + factor * raw, min, max)`.
@@ -174,10 +171,7 @@ pub fn decode_message(msg: &MessageDef, data: &[u8]) -> Result<Decoded, Reject> 
         return Err(Reject::BadChecksum);
     }
     let values = msg.signals.iter().map(|s| decode_signal(s, extract_bits(data, s))).collect();
-    Ok(Decoded {
-        values,
-        counter: extract_bits(data, &msg.signals[msg.counter]) as u8,
-    })
+    Ok(Decoded { values, counter: extract_bits(data, &msg.signals[msg.counter]) as u8 })
 }
 
 #[cfg(test)]
@@ -208,7 +202,9 @@ mod tests {
     fn little_endian_signed_round_trip_and_rounding() {
         let s = sig(3, 13, false, true, 0.001, 0.0);
         let mut data = [0u8; 8];
-        for (x, expected_raw) in [(1.2344, 1234i128), (-1.2345, -1235), (0.0005, 1), (-0.0005, -1), (100.0, 4095), (-100.0, -4096)] {
+        for (x, expected_raw) in
+            [(1.2344, 1234i128), (-1.2345, -1235), (0.0005, 1), (-0.0005, -1), (100.0, 4095), (-100.0, -4096)]
+        {
             let bits = encode_signal(&s, x).unwrap();
             assert_eq!(raw_value(&s, bits), expected_raw, "{x}");
             insert_bits(&mut data, &s, bits);

@@ -59,11 +59,7 @@ impl SignalDef {
     /// Smallest and largest raw value of the field.
     pub fn raw_range(&self) -> (i128, i128) {
         let n = u32::from(self.size);
-        if self.signed {
-            (-(1i128 << (n - 1)), (1i128 << (n - 1)) - 1)
-        } else {
-            (0, (1i128 << n) - 1)
-        }
+        if self.signed { (-(1i128 << (n - 1)), (1i128 << (n - 1)) - 1) } else { (0, (1i128 << n) - 1) }
     }
 
     /// Physical resolution (the factor's magnitude).
@@ -186,7 +182,9 @@ impl Database {
         let fd_choice = fd_frame_format_choices(&dbc);
         let mut messages = Vec::new();
         for m in &dbc.messages {
-            let ctx = |what: String| DbcError(format!("{source}: message {} ({:#x}): {what}", m.name, m.id.raw() & 0x1FFF_FFFF));
+            let ctx = |what: String| {
+                DbcError(format!("{source}: message {} ({:#x}): {what}", m.name, m.id.raw() & 0x1FFF_FFFF))
+            };
             let (id, extended) = match m.id {
                 MessageId::Standard(id) => (u32::from(id), false),
                 MessageId::Extended(id) => (id, true),
@@ -205,12 +203,11 @@ impl Database {
                 return Err(ctx(format!("{len} bytes is not a CAN FD frame length {FD_LENGTHS:?}")));
             }
             if !fd && len > 8 {
-                return Err(ctx(format!("{len} bytes does not fit a classic CAN frame (8 at most; mark it VFrameFormat StandardCAN_FD)")));
+                return Err(ctx(format!(
+                    "{len} bytes does not fit a classic CAN frame (8 at most; mark it VFrameFormat StandardCAN_FD)"
+                )));
             }
-            let transmitter = m
-                .transmitter
-                .clone()
-                .ok_or_else(|| ctx("has no transmitter node".into()))?;
+            let transmitter = m.transmitter.clone().ok_or_else(|| ctx("has no transmitter node".into()))?;
             let mut signals = Vec::new();
             let mut used = vec![None::<String>; len * 8];
             for s in &m.signals {
@@ -270,14 +267,13 @@ impl Database {
                             break;
                         }
                         list.push(pos);
-                        pos = if def.big_endian {
-                            if pos % 8 == 0 { pos + 15 } else { pos - 1 }
-                        } else {
-                            pos + 1
-                        };
+                        pos = if def.big_endian { if pos % 8 == 0 { pos + 15 } else { pos - 1 } } else { pos + 1 };
                     }
                     if !ok {
-                        return Err(sctx(format!("{} bits from bit {start} run outside the {len}-byte frame", def.size)));
+                        return Err(sctx(format!(
+                            "{} bits from bit {start} run outside the {len}-byte frame",
+                            def.size
+                        )));
                     }
                     list
                 };
@@ -290,7 +286,8 @@ impl Database {
                 signals.push(def);
             }
             let find = |name: &str, bits: u16| -> Result<usize, DbcError> {
-                let hits: Vec<usize> = signals.iter().enumerate().filter(|(_, s)| s.name == name).map(|(i, _)| i).collect();
+                let hits: Vec<usize> =
+                    signals.iter().enumerate().filter(|(_, s)| s.name == name).map(|(i, _)| i).collect();
                 match hits.as_slice() {
                     [i] => {
                         let s = &signals[*i];
@@ -300,7 +297,9 @@ impl Database {
                             Ok(*i)
                         }
                     }
-                    [] => Err(ctx(format!("has no E2E signal {name} (every message needs {COUNTER_SIGNAL} and {CRC_SIGNAL})"))),
+                    [] => Err(ctx(format!(
+                        "has no E2E signal {name} (every message needs {COUNTER_SIGNAL} and {CRC_SIGNAL})"
+                    ))),
                     _ => Err(ctx(format!("has signal {name} twice"))),
                 }
             };
@@ -360,9 +359,7 @@ impl Database {
 
     /// Indices of the messages of a layout.
     pub fn layout(&self, layout: Layout) -> Vec<usize> {
-        (0..self.messages.len())
-            .filter(|&i| self.messages[i].fd == (layout == Layout::Fd))
-            .collect()
+        (0..self.messages.len()).filter(|&i| self.messages[i].fd == (layout == Layout::Fd)).collect()
     }
 
     /// Find a signal among `messages`: `"Message.signal"` or a bare signal name that only one of
@@ -458,8 +455,14 @@ mod tests {
     fn bad_layouts_are_refused_with_the_object_named() {
         let base = "VERSION \"\"\nNS_ :\nBS_:\nBU_: A B\n";
         let cases = [
-            ("BO_ 1 M: 8 A\n SG_ x : 0|16@1+ (1,0) [0|0] \"\" B\n SG_ Counter : 52|4@1+ (1,0) [0|15] \"\" B\n", "no E2E signal CRC"),
-            ("BO_ 1 M: 8 A\n SG_ x : 0|16@1+ (1,0) [0|0] \"\" B\n SG_ y : 8|16@1+ (1,0) [0|0] \"\" B\n", "overlaps signal x"),
+            (
+                "BO_ 1 M: 8 A\n SG_ x : 0|16@1+ (1,0) [0|0] \"\" B\n SG_ Counter : 52|4@1+ (1,0) [0|15] \"\" B\n",
+                "no E2E signal CRC",
+            ),
+            (
+                "BO_ 1 M: 8 A\n SG_ x : 0|16@1+ (1,0) [0|0] \"\" B\n SG_ y : 8|16@1+ (1,0) [0|0] \"\" B\n",
+                "overlaps signal x",
+            ),
             ("BO_ 1 M: 8 A\n SG_ x : 60|16@1+ (1,0) [0|0] \"\" B\n", "outside the 8-byte frame"),
             ("BO_ 1 M: 8 A\n SG_ x : 0|8@1+ (1,0) [0|300] \"\" B\n", "not inside what the raw field represents"),
             ("BO_ 1 M: 12 A\n SG_ x : 0|8@1+ (1,0) [0|0] \"\" B\n", "does not fit a classic CAN frame"),

@@ -56,8 +56,8 @@ impl Fmu {
         if !path.is_file() {
             return Err(format!("cannot read FMU {shown}: no such file"));
         }
-        let builder = fmi_rs::fmi2::builder::FMU2Builder::new(&path)
-            .map_err(|e| format!("cannot read FMU {shown}: {e}"))?;
+        let builder =
+            fmi_rs::fmi2::builder::FMU2Builder::new(&path).map_err(|e| format!("cannot read FMU {shown}: {e}"))?;
         let md_path = builder.unzipdir.path().join("modelDescription.xml");
         let model_description = ModelDescription::from_path(&md_path).map_err(|e| format!("FMU {shown}: {e}"))?;
         // fmi-rs checks variable names with a flex/bison parser that keeps global state: two
@@ -123,7 +123,10 @@ impl Fmu {
             .iter()
             .find(|v| v.name == name)
             .ok_or_else(|| format!("the FMU has no variable '{name}'"))?;
-        Ok((Variable { name: name.to_owned(), vr: v.valueReference, kind: kind_of(&v.variableType, name)? }, v.causality))
+        Ok((
+            Variable { name: name.to_owned(), vr: v.valueReference, kind: kind_of(&v.variableType, name)? },
+            v.causality,
+        ))
     }
 
     /// All Real/Integer/Boolean outputs, in model-description order.
@@ -132,7 +135,13 @@ impl Fmu {
             .modelVariables
             .iter()
             .filter(|v| matches!(v.causality, Causality::Output))
-            .filter_map(|v| kind_of(&v.variableType, &v.name).ok().map(|kind| Variable { name: v.name.clone(), vr: v.valueReference, kind }))
+            .filter_map(|v| {
+                kind_of(&v.variableType, &v.name).ok().map(|kind| Variable {
+                    name: v.name.clone(),
+                    vr: v.valueReference,
+                    kind,
+                })
+            })
             .collect()
     }
 
@@ -220,7 +229,11 @@ impl Fmu {
 
     /// The `DefaultExperiment` stop time, if the FMU gives one (s).
     pub fn default_stop_time(&self) -> Option<f64> {
-        self.model_description.defaultExperiment.as_ref().and_then(|d| d.stopTime.as_deref()).and_then(|s| s.trim().parse().ok())
+        self.model_description
+            .defaultExperiment
+            .as_ref()
+            .and_then(|d| d.stopTime.as_deref())
+            .and_then(|s| s.trim().parse().ok())
     }
 }
 

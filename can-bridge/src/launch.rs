@@ -70,7 +70,9 @@ pub fn prepare(
         if let Some((_, v)) = given.iter().find(|(n, _)| n == p)
             && v.parse::<f64>().ok() != Some(period)
         {
-            return Err(format!("--set {p}={v} contradicts the bridge period {period} s (the mapping ties {p} to the period)"));
+            return Err(format!(
+                "--set {p}={v} contradicts the bridge period {period} s (the mapping ties {p} to the period)"
+            ));
         }
         fmu.set_start(p, &format!("{period:?}"))?;
     }

@@ -17,7 +17,11 @@ use can_bridge::mapping::{self, Mapping};
 use can_bridge::node::{Mode, Node, RunConfig};
 
 #[derive(Parser)]
-#[command(name = "can-bridge", version, about = "FMI 2.0 Co-Simulation FMU <-> SocketCAN gateway (hexapod controller and robot stand-in)")]
+#[command(
+    name = "can-bridge",
+    version,
+    about = "FMI 2.0 Co-Simulation FMU <-> SocketCAN gateway (hexapod controller and robot stand-in)"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -171,7 +175,10 @@ fn run(kind: &str, a: RunArgs) -> Result<(), String> {
     if let Some(r) = expected_role
         && mapping.role != r
     {
-        return Err(format!("{}: role is {:?}, but `can-bridge {kind}` needs role \"{kind}\"", mapping.source, mapping.role));
+        return Err(format!(
+            "{}: role is {:?}, but `can-bridge {kind}` needs role \"{kind}\"",
+            mapping.source, mapping.role
+        ));
     }
     if a.fd && mapping.layout != Layout::Fd {
         return Err(format!("--fd given but {} uses the {} layout", mapping.source, mapping.layout));
@@ -252,7 +259,11 @@ fn busload(a: BusloadArgs) -> Result<(), String> {
         None => launch::layout_period(&db, layout, None)?,
     };
     let msgs: Vec<_> = db.layout(layout).into_iter().map(|m| &db.messages[m]).collect();
-    let load = BusLoad::of(&msgs, period, Bitrates { nominal: positive("bitrate", a.bitrate)?, data: positive("data-bitrate", a.data_bitrate)? });
+    let load = BusLoad::of(
+        &msgs,
+        period,
+        Bitrates { nominal: positive("bitrate", a.bitrate)?, data: positive("data-bitrate", a.data_bitrate)? },
+    );
     if a.json {
         println!("{}", serde_json::to_string_pretty(&load).map_err(|e| e.to_string())?);
     } else {
@@ -301,13 +312,19 @@ fn decode(a: DecodeArgs) -> Result<(), String> {
                 match codec::decode_message(msg, &f.data) {
                     Ok(d) => {
                         if a.json {
-                            let sigs: serde_json::Map<String, serde_json::Value> =
-                                msg.signals.iter().zip(&d.values).map(|(s, v)| (s.name.clone(), serde_json::json!(v))).collect();
+                            let sigs: serde_json::Map<String, serde_json::Value> = msg
+                                .signals
+                                .iter()
+                                .zip(&d.values)
+                                .map(|(s, v)| (s.name.clone(), serde_json::json!(v)))
+                                .collect();
                             serde_json::json!({"t": t, "id": f.id, "message": msg.name, "signals": sigs}).to_string()
                         } else {
                             let sigs: Vec<String> = msg
                                 .data_signals()
-                                .map(|i| format!("{}={}{}", msg.signals[i].name, d.values[i], unit(&msg.signals[i].unit)))
+                                .map(|i| {
+                                    format!("{}={}{}", msg.signals[i].name, d.values[i], unit(&msg.signals[i].unit))
+                                })
                                 .collect();
                             format!("{t:10.6} {:03X} {} #{} {}", f.id, msg.name, d.counter, sigs.join(" "))
                         }
@@ -317,7 +334,14 @@ fn decode(a: DecodeArgs) -> Result<(), String> {
                         if a.json {
                             serde_json::json!({"t": t, "id": f.id, "message": msg.name, "rejected": reason.name(), "crc_ok": crc, "data": hex(&f.data)}).to_string()
                         } else {
-                            format!("{t:10.6} {:03X} {} REJECTED {} [{}] {}", f.id, msg.name, reason.name(), f.data.len(), hex(&f.data))
+                            format!(
+                                "{t:10.6} {:03X} {} REJECTED {} [{}] {}",
+                                f.id,
+                                msg.name,
+                                reason.name(),
+                                f.data.len(),
+                                hex(&f.data)
+                            )
                         }
                     }
                 }
@@ -346,7 +370,14 @@ fn frames(a: FramesArgs) -> Result<(), String> {
             .data_signals()
             .map(|i| {
                 let s = &m.signals[i];
-                format!("{} ({} {}, [{}, {}])", s.name, s.factor, if s.unit.is_empty() { "1" } else { &s.unit }, s.min, s.max)
+                format!(
+                    "{} ({} {}, [{}, {}])",
+                    s.name,
+                    s.factor,
+                    if s.unit.is_empty() { "1" } else { &s.unit },
+                    s.min,
+                    s.max
+                )
             })
             .collect();
         println!(

@@ -214,7 +214,8 @@ impl Mapping {
     }
 
     pub fn load(path: &Path) -> Result<Mapping, String> {
-        let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read mapping file {}: {e}", path.display()))?;
+        let text =
+            std::fs::read_to_string(path).map_err(|e| format!("cannot read mapping file {}: {e}", path.display()))?;
         Mapping::parse(&text, &path.display().to_string())
     }
 }
@@ -275,11 +276,18 @@ impl Resolved {
     ) -> Result<Resolved, String> {
         let src = &mapping.source;
         if !db.nodes.contains(&mapping.node) {
-            return Err(format!("{src}: node '{}' is not in {} (nodes: {})", mapping.node, db.source, db.nodes.join(", ")));
+            return Err(format!(
+                "{src}: node '{}' is not in {} (nodes: {})",
+                mapping.node,
+                db.source,
+                db.nodes.join(", ")
+            ));
         }
         let layout = db.layout(mapping.layout);
-        let tx_messages: Vec<usize> = layout.iter().copied().filter(|&m| db.messages[m].transmitter == mapping.node).collect();
-        let rx_messages: Vec<usize> = layout.iter().copied().filter(|&m| db.messages[m].transmitter != mapping.node).collect();
+        let tx_messages: Vec<usize> =
+            layout.iter().copied().filter(|&m| db.messages[m].transmitter == mapping.node).collect();
+        let rx_messages: Vec<usize> =
+            layout.iter().copied().filter(|&m| db.messages[m].transmitter != mapping.node).collect();
         if tx_messages.is_empty() {
             return Err(format!("{src}: node {} sends no message of the {} layout", mapping.node, mapping.layout));
         }
@@ -350,17 +358,32 @@ impl Resolved {
             for s in msg.data_signals() {
                 let fed = tx.iter().any(|l| l.message == m && l.signal == s) || role_tx.values().any(|&v| v == (m, s));
                 if !fed {
-                    errors.push(format!("signal {}.{} is sent but nothing fills it (map an FMU output to it)", msg.name, msg.signals[s].name));
+                    errors.push(format!(
+                        "signal {}.{} is sent but nothing fills it (map an FMU output to it)",
+                        msg.name, msg.signals[s].name
+                    ));
                 }
                 if role_tx.values().any(|&v| v == (m, s)) && tx.iter().any(|l| l.message == m && l.signal == s) {
-                    errors.push(format!("signal {}.{} is filled by the role and mapped too", msg.name, msg.signals[s].name));
+                    errors.push(format!(
+                        "signal {}.{} is filled by the role and mapped too",
+                        msg.name, msg.signals[s].name
+                    ));
                 }
             }
         }
         if !errors.is_empty() {
             return Err(format!("{src} does not fit {} and the FMU: {}", db.source, errors.join("; ")));
         }
-        Ok(Resolved { node: mapping.node.clone(), role: mapping.role, rx_messages, tx_messages, rx, tx, role_tx, role_rx })
+        Ok(Resolved {
+            node: mapping.node.clone(),
+            role: mapping.role,
+            rx_messages,
+            tx_messages,
+            rx,
+            tx,
+            role_tx,
+            role_rx,
+        })
     }
 }
 

@@ -21,9 +21,9 @@
 //! frames and frames of unknown identifiers are counted, never used.
 
 use std::collections::{HashMap, VecDeque};
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::io::Write;
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use crate::bus::{Bus, Frame, Received};
@@ -164,11 +164,8 @@ impl<'a> Inbox<'a> {
                 stats: MessageStats::default(),
             })
             .collect();
-        let slot_of = slots
-            .iter()
-            .enumerate()
-            .map(|(i, s)| ((db.messages[s.msg].id, db.messages[s.msg].extended), i))
-            .collect();
+        let slot_of =
+            slots.iter().enumerate().map(|(i, s)| ((db.messages[s.msg].id, db.messages[s.msg].extended), i)).collect();
         Inbox { db, slots, slot_of, unknown_id: 0 }
     }
 
@@ -242,7 +239,8 @@ impl<'a> Node<'a> {
     ) -> Result<Node<'a>, String> {
         let inbox = Inbox::new(db, &res.rx_messages, cfg.mode == Mode::Lockstep, cfg.max_counter_step);
         // the receive slots are in rx_messages order, the tx values in tx_messages order
-        let index_in = |list: &[usize], m: usize| list.iter().position(|&x| x == m).expect("a link's message is in its list");
+        let index_in =
+            |list: &[usize], m: usize| list.iter().position(|&x| x == m).expect("a link's message is in its list");
         let rx_slot = res.rx.iter().map(|l| index_in(&res.rx_messages, l.message)).collect();
         let tx_index = res.tx.iter().map(|l| index_in(&res.tx_messages, l.message)).collect();
         let tx_values = res.tx_messages.iter().map(|&m| vec![0.0; db.messages[m].signals.len()]).collect();
@@ -537,7 +535,10 @@ impl<'a> Node<'a> {
         cols.extend(self.out_vars.iter().map(|v| v.name.clone()));
         cols.extend(self.record_vars.iter().map(|v| v.name.clone()));
         if self.drivers.is_some() {
-            cols.extend(["driver.watchdog_fault", "driver.disabled", "driver.current_limited", "driver.missed_periods"].map(String::from));
+            cols.extend(
+                ["driver.watchdog_fault", "driver.disabled", "driver.current_limited", "driver.missed_periods"]
+                    .map(String::from),
+            );
         }
         writeln!(w, "{}", cols.join(",")).map_err(|e| e.to_string())?;
         Ok(Some(w))
@@ -629,7 +630,15 @@ impl<'a> Node<'a> {
                 self.feed(&gathered, &mut inputs)?;
             }
             if let Some(w) = log.as_mut() {
-                write_row(w, t, &inputs, &outputs, &recorded, driver_status(status, has_drivers), !lockstep || k % 100 == 0)?;
+                write_row(
+                    w,
+                    t,
+                    &inputs,
+                    &outputs,
+                    &recorded,
+                    driver_status(status, has_drivers),
+                    !lockstep || k % 100 == 0,
+                )?;
             }
             let t_next = (k + 1) as f64 * h;
             self.fmu.do_step(t, t_next - t)?;
@@ -709,7 +718,12 @@ fn write_row(
     put(t);
     inputs.iter().chain(outputs).chain(recorded).for_each(|&x| put(x));
     if let Some(s) = status {
-        for x in [s.watchdog_fault as u8 as f64, s.disabled as u8 as f64, s.current_limited as u8 as f64, f64::from(s.missed_periods)] {
+        for x in [
+            s.watchdog_fault as u8 as f64,
+            s.disabled as u8 as f64,
+            s.current_limited as u8 as f64,
+            f64::from(s.missed_periods),
+        ] {
             put(x);
         }
     }

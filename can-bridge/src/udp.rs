@@ -189,7 +189,10 @@ impl UdpMulticastBus {
         let name = format!("udp_multicast:{group}:{port}");
         let ctx = |e: io::Error| io::Error::new(e.kind(), format!("cannot open {name}: {e}"));
         if !group.is_multicast() {
-            return Err(io::Error::new(io::ErrorKind::InvalidInput, format!("{group} is not a multicast group address")));
+            return Err(io::Error::new(
+                io::ErrorKind::InvalidInput,
+                format!("{group} is not a multicast group address"),
+            ));
         }
         let recv = Socket::new(Domain::IPV4, Type::DGRAM, Some(Protocol::UDP)).map_err(ctx)?;
         recv.set_reuse_address(true).map_err(ctx)?;
@@ -203,8 +206,9 @@ impl UdpMulticastBus {
         send.set_multicast_loop_v4(true).map_err(ctx)?;
         send.set_multicast_ttl_v4(1).map_err(ctx)?;
         let own_port = send.local_addr().map_err(ctx)?.port();
-        let reader = ReaderThread::spawn("can-rx-udp".into(), move |tx, stop| udp_read_loop(&recv, own_port, &tx, stop))
-            .map_err(ctx)?;
+        let reader =
+            ReaderThread::spawn("can-rx-udp".into(), move |tx, stop| udp_read_loop(&recv, own_port, &tx, stop))
+                .map_err(ctx)?;
         Ok(UdpMulticastBus { send, dest: SocketAddrV4::new(group, port), reader, name })
     }
 }
@@ -223,7 +227,11 @@ fn udp_read_loop(sock: &UdpSocket, own_port: u16, tx: &Sender<Received>, stop: &
                     return;
                 }
             }
-            Err(e) if matches!(e.kind(), io::ErrorKind::WouldBlock | io::ErrorKind::TimedOut | io::ErrorKind::Interrupted) => {}
+            Err(e)
+                if matches!(
+                    e.kind(),
+                    io::ErrorKind::WouldBlock | io::ErrorKind::TimedOut | io::ErrorKind::Interrupted
+                ) => {}
             Err(_) => return,
         }
     }

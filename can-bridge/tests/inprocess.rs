@@ -66,7 +66,9 @@ fn flood_frames(db: &Database, bus: &mut InProcessBus, done: &AtomicBool) -> u64
             2 => Frame { id: m.id, extended: false, fd: false, data: vec![0; (next() % 8) as usize] },
             _ => match seen.get(&m.id) {
                 // a replay of one of the last 8 frames of that ID: repeated or stale counter
-                Some(l) => Frame { id: m.id, extended: false, fd: false, data: l[(next() % l.len() as u64) as usize].clone() },
+                Some(l) => {
+                    Frame { id: m.id, extended: false, fd: false, data: l[(next() % l.len() as u64) as usize].clone() }
+                }
                 None => continue,
             },
         };
@@ -103,7 +105,11 @@ fn lockstep_exchanges_exactly_the_dbc_quantised_values() {
         for i in 1..=6 {
             for j in ["rotating", "thigh", "shank"] {
                 let name = format!("leg[{i}].{j}.current");
-                assert_eq!(r.log.col(&name)[k], q(&format!("leg{i}_{j}_current"), c.log.col(&name)[k]), "{name} row {k}");
+                assert_eq!(
+                    r.log.col(&name)[k],
+                    q(&format!("leg{i}_{j}_current"), c.log.col(&name)[k]),
+                    "{name} row {k}"
+                );
                 let name = format!("leg[{i}].{j}.angle");
                 assert_eq!(c.log.col(&name)[k], q(&format!("leg{i}_{j}_angle"), r.log.col(&name)[k]), "{name} row {k}");
             }
@@ -140,4 +146,3 @@ fn a_flood_of_corrupted_and_unrelated_frames_changes_nothing_and_is_counted() {
         assert!(bad > 0 && len > 0 && ctr > 0 && s.unknown_id > 0, "{s:?}");
     }
 }
-

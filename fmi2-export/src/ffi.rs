@@ -392,7 +392,11 @@ pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstat
     }
 }
 
-pub unsafe fn serialized_fmu_state_size<M: Model>(c: fmi2Component, state: fmi2FMUstate, size: *mut usize) -> fmi2Status {
+pub unsafe fn serialized_fmu_state_size<M: Model>(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    size: *mut usize,
+) -> fmi2Status {
     const F: &str = "fmi2SerializedFMUstateSize";
     unsafe {
         with::<M>(c, F, |i| match size.as_mut() {
@@ -445,7 +449,9 @@ pub unsafe fn get_directional_derivative<M: Model>(
     _dv_unknown: *mut fmi2Real,
 ) -> fmi2Status {
     const F: &str = "fmi2GetDirectionalDerivative";
-    unsafe { with::<M>(c, F, |i| i.not_supported(F, "directional derivatives (providesDirectionalDerivative=\"false\")")) }
+    unsafe {
+        with::<M>(c, F, |i| i.not_supported(F, "directional derivatives (providesDirectionalDerivative=\"false\")"))
+    }
 }
 
 // --------------------------------------------------------------------- Co-Simulation
@@ -514,11 +520,7 @@ pub unsafe fn get_real_status<M: Model>(c: fmi2Component, s: fmi2StatusKind, val
     }
 }
 
-pub unsafe fn get_integer_status<M: Model>(
-    c: fmi2Component,
-    s: fmi2StatusKind,
-    value: *mut fmi2Integer,
-) -> fmi2Status {
+pub unsafe fn get_integer_status<M: Model>(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Integer) -> fmi2Status {
     const F: &str = "fmi2GetIntegerStatus";
     unsafe {
         with::<M>(c, F, |i| match value.as_mut() {
@@ -528,11 +530,7 @@ pub unsafe fn get_integer_status<M: Model>(
     }
 }
 
-pub unsafe fn get_boolean_status<M: Model>(
-    c: fmi2Component,
-    s: fmi2StatusKind,
-    value: *mut fmi2Boolean,
-) -> fmi2Status {
+pub unsafe fn get_boolean_status<M: Model>(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Boolean) -> fmi2Status {
     const F: &str = "fmi2GetBooleanStatus";
     unsafe {
         with::<M>(c, F, |i| {
@@ -547,11 +545,7 @@ pub unsafe fn get_boolean_status<M: Model>(
     }
 }
 
-pub unsafe fn get_string_status<M: Model>(
-    c: fmi2Component,
-    s: fmi2StatusKind,
-    value: *mut fmi2String,
-) -> fmi2Status {
+pub unsafe fn get_string_status<M: Model>(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2String) -> fmi2Status {
     const F: &str = "fmi2GetStringStatus";
     unsafe {
         with::<M>(c, F, |i| match value.as_mut() {

@@ -27,8 +27,7 @@ use std::fmt::{self, Debug};
 use std::path::PathBuf;
 
 use fmi_rs::fmi2::types::{
-    fmi2CallbackFunctions, fmi2ComponentEnvironment, fmi2FMUstate, fmi2Status, fmi2StatusKind, fmi2String,
-    fmi2Type,
+    fmi2CallbackFunctions, fmi2ComponentEnvironment, fmi2FMUstate, fmi2Status, fmi2StatusKind, fmi2String, fmi2Type,
 };
 
 use crate::model::{Environment, Log, LogLevel, Model, ModelError, Severity};
@@ -191,7 +190,13 @@ impl Logger {
                 // SAFETY: the importer guarantees that its logger may be called with its
                 // environment and NUL-terminated strings until fmi2FreeInstance.
                 unsafe {
-                    logger(*environment, self.instance_name.as_ptr(), status, category.c_name().as_ptr(), text.as_ptr());
+                    logger(
+                        *environment,
+                        self.instance_name.as_ptr(),
+                        status,
+                        category.c_name().as_ptr(),
+                        text.as_ptr(),
+                    );
                 }
             }
         }
@@ -291,7 +296,8 @@ pub fn decode_file_uri(uri: &str) -> Result<Option<PathBuf>, String> {
         return Err(format!("fmuResourceLocation '{uri}' is not a file: URI"));
     };
     let path = if let Some(authority_and_path) = rest.strip_prefix("//") {
-        let (host, path) = authority_and_path.split_at(authority_and_path.find('/').unwrap_or(authority_and_path.len()));
+        let (host, path) =
+            authority_and_path.split_at(authority_and_path.find('/').unwrap_or(authority_and_path.len()));
         if host.is_empty() || host.eq_ignore_ascii_case("localhost") {
             path.to_owned()
         } else if cfg!(windows) {
@@ -305,7 +311,8 @@ pub fn decode_file_uri(uri: &str) -> Result<Option<PathBuf>, String> {
     if !path.starts_with('/') {
         return Err(format!("fmuResourceLocation '{uri}' has no absolute path"));
     }
-    let bytes = percent_decode(&path).ok_or_else(|| format!("fmuResourceLocation '{uri}' has an invalid percent escape"))?;
+    let bytes =
+        percent_decode(&path).ok_or_else(|| format!("fmuResourceLocation '{uri}' has an invalid percent escape"))?;
     let mut decoded = bytes_to_path(bytes).ok_or_else(|| format!("fmuResourceLocation '{uri}' is not valid UTF-8"))?;
     if cfg!(windows) {
         // file:///C:/dir -> C:/dir
@@ -464,7 +471,11 @@ impl<M> Scalar<M> for bool {
 /// Looks `vr` up as a variable of type `T`.
 fn lookup<M, T: Scalar<M>>(table: &VariableTable<M>, vr: u32) -> Result<&Variable<M>, String> {
     let var = table.get(vr).ok_or_else(|| {
-        format!("unknown value reference {vr} (the model has {} variables, value references 0 to {})", table.len(), table.len().saturating_sub(1))
+        format!(
+            "unknown value reference {vr} (the model has {} variables, value references 0 to {})",
+            table.len(),
+            table.len().saturating_sub(1)
+        )
     })?;
     if var.access.var_type() != T::TYPE {
         return Err(format!(
@@ -675,7 +686,11 @@ impl<M: Model> Instance<M> {
     /// `fmi2Fatal` after a panic inside the model, with the panic message.
     pub fn panicked(&mut self, function: &str, payload: &(dyn Any + Send)) -> fmi2Status {
         let message = panic_message(payload);
-        self.report(function, fmi2Status::Fatal, format!("the model panicked: {message}; the instance is unusable (state Fatal)"))
+        self.report(
+            function,
+            fmi2Status::Fatal,
+            format!("the model panicked: {message}; the instance is unusable (state Fatal)"),
+        )
     }
 
     /// A function the layer does not implement; logs and returns `fmi2Error`.
@@ -766,7 +781,8 @@ impl<M: Model> Instance<M> {
         if let Some(stop) = stop_time
             && !(stop.is_finite() && stop >= start_time)
         {
-            return self.fail(F, format!("stopTime = {stop:?} must be finite and not before startTime = {start_time:?}"));
+            return self
+                .fail(F, format!("stopTime = {stop:?} must be finite and not before startTime = {start_time:?}"));
         }
         if let Some(tol) = tolerance
             && !(tol.is_finite() && tol > 0.0)
@@ -903,7 +919,13 @@ impl<M: Model> Instance<M> {
             }
             Err(e) => {
                 let warned = self.forward(function, &mut log);
-                let e = ModelError { message: format!("the values at the start time cannot be computed from the values set so far: {}", e.message), ..e };
+                let e = ModelError {
+                    message: format!(
+                        "the values at the start time cannot be computed from the values set so far: {}",
+                        e.message
+                    ),
+                    ..e
+                };
                 Err(self.model_result(function, Err(e), warned))
             }
         }
@@ -956,7 +978,10 @@ impl<M: Model> Instance<M> {
             let Some(Some(set)) = T::setter(&var.access) else { unreachable!("checked above") };
             if let Err(e) = set(&mut self.model, value) {
                 let name = var.name.clone();
-                let e = ModelError { message: format!("setting '{name}' (vr {vr}) to {value:?} failed: {}", e.message), ..e };
+                let e = ModelError {
+                    message: format!("setting '{name}' (vr {vr}) to {value:?} failed: {}", e.message),
+                    ..e
+                };
                 return self.model_result(function, Err(e), false);
             }
         }
@@ -1101,14 +1126,25 @@ impl<M: Model> Instance<M> {
             Err(e) => return Err(self.fail(function, format!("cannot derive the model description: {e}"))),
         };
         let Some(snapshot) = self.snapshots.get(&(state as usize)) else {
-            let why = if state.is_null() { "FMUstate is NULL".to_owned() } else { format!("FMUstate {state:p} was not created by this instance or has been freed") };
+            let why = if state.is_null() {
+                "FMUstate is NULL".to_owned()
+            } else {
+                format!("FMUstate {state:p} was not created by this instance or has been freed")
+            };
             return Err(self.fail(function, why));
         };
         if snapshot.bytes.is_none() {
             let model = match snapshot.model.serialize() {
                 Some(Ok(bytes)) => bytes,
-                Some(Err(e)) => return Err(self.fail(function, format!("this FMU state cannot be serialized: {}", e.message))),
-                None => return Err(self.fail(function, "not supported: serialization of FMU states (canSerializeFMUstate=\"false\")")),
+                Some(Err(e)) => {
+                    return Err(self.fail(function, format!("this FMU state cannot be serialized: {}", e.message)));
+                }
+                None => {
+                    return Err(self.fail(
+                        function,
+                        "not supported: serialization of FMU states (canSerializeFMUstate=\"false\")",
+                    ));
+                }
             };
             let layer = state::LayerState {
                 state: snapshot.state.code(),
@@ -1155,7 +1191,10 @@ impl<M: Model> Instance<M> {
             }
             Ok(bytes) => {
                 let len = bytes.len();
-                self.fail(F, format!("size = {n}, but the serialized FMU state has {len} bytes (fmi2SerializedFMUstateSize)"))
+                self.fail(
+                    F,
+                    format!("size = {n}, but the serialized FMU state has {len} bytes (fmi2SerializedFMUstateSize)"),
+                )
             }
             Err(s) => s,
         }
@@ -1247,7 +1286,8 @@ impl<M: Model> Instance<M> {
             return self.fail(F, format!("the step would end at {end:?} s, after the stop time {stop:?} s"));
         }
         let mut log = Log::default();
-        let result = self.model.do_step(current, step, &mut log).and_then(|()| finite_outputs(&self.table, &self.model));
+        let result =
+            self.model.do_step(current, step, &mut log).and_then(|()| finite_outputs(&self.table, &self.model));
         let warned = self.forward(F, &mut log);
         match result {
             Ok(()) => {
@@ -1256,7 +1296,11 @@ impl<M: Model> Instance<M> {
             }
             Err(e) if e.severity == Severity::Discard => {
                 self.state = StepFailed;
-                self.report(F, fmi2Status::Discard, format!("step from {current:?} s by {step:?} s discarded: {}", e.message))
+                self.report(
+                    F,
+                    fmi2Status::Discard,
+                    format!("step from {current:?} s by {step:?} s discarded: {}", e.message),
+                )
             }
             Err(e) => self.fail(F, format!("step from {current:?} s by {step:?} s failed: {}", e.message)),
         }

@@ -27,6 +27,8 @@ pub use fmi_rs;
 
 pub use grid::Grid;
 pub use instance::{Instance, Logger, State};
-pub use model::{DefaultExperiment, Dependencies, Environment, Log, LogLevel, Model, ModelError, ModelInfo, ModelResult, Severity};
-pub use variables::{Access, Lens, Causality, Initial, VarBuilder, VarType, Variability, Variable, VariableTable};
+pub use model::{
+    DefaultExperiment, Dependencies, Environment, Log, LogLevel, Model, ModelError, ModelInfo, ModelResult, Severity,
+};
+pub use variables::{Access, Causality, Initial, Lens, VarBuilder, VarType, Variability, Variable, VariableTable};
 pub use xml::{guid, model_description};

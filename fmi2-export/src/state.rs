@@ -91,10 +91,7 @@ pub(crate) fn read<'a>(blob: &'a [u8], guid: &str) -> Result<(LayerState, &'a [u
     let n = u32::from_le_bytes(r.array().ok_or_else(|| what("truncated"))?) as usize;
     let theirs = r.take(n).ok_or_else(|| what("truncated"))?;
     if theirs != guid.as_bytes() {
-        return Err(what(&format!(
-            "of another model (GUID {}, this FMU is {guid})",
-            String::from_utf8_lossy(theirs)
-        )));
+        return Err(what(&format!("of another model (GUID {}, this FMU is {guid})", String::from_utf8_lossy(theirs))));
     }
     let state = r.array::<1>().ok_or_else(|| what("truncated"))?[0];
     let time = f64::from_le_bytes(r.array().ok_or_else(|| what("truncated"))?);

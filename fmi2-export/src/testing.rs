@@ -1,7 +1,9 @@
 //! The toy model of `tests/common/toy.rs`, for the unit tests.
 #![allow(dead_code)]
 
-use crate::{DefaultExperiment, Dependencies, Environment, Log, Model, ModelError, ModelInfo, ModelResult, VariableTable, state};
+use crate::{
+    DefaultExperiment, Dependencies, Environment, Log, Model, ModelError, ModelInfo, ModelResult, VariableTable, state,
+};
 
 include!("../tests/common/toy.rs");
 
@@ -63,7 +65,15 @@ mod xml_tests {
         let names: Vec<_> = md.logCategories.iter().map(|c| c.name.as_str()).collect();
         assert_eq!(
             names,
-            ["logEvents", "logStatusWarning", "logStatusDiscard", "logStatusError", "logStatusFatal", "logCalls", "logAll"]
+            [
+                "logEvents",
+                "logStatusWarning",
+                "logStatusDiscard",
+                "logStatusError",
+                "logStatusFatal",
+                "logCalls",
+                "logAll"
+            ]
         );
         let de = md.defaultExperiment.as_ref().unwrap();
         assert_eq!(de.stopTime.as_deref(), Some("10.0"));

@@ -123,8 +123,30 @@ mod tests {
     #[test]
     fn required_units_are_present() {
         for name in [
-            "m", "s", "rad", "rad/s", "rad/s2", "m/s", "m/s2", "N", "N.m", "A", "kg", "kg.m2", "N/m",
-            "N.s/m", "N.m/A", "N.m.s/rad", "A/rad", "A.s/rad", "1/s", "Hz", "W", "V", "1", "s-1",
+            "m",
+            "s",
+            "rad",
+            "rad/s",
+            "rad/s2",
+            "m/s",
+            "m/s2",
+            "N",
+            "N.m",
+            "A",
+            "kg",
+            "kg.m2",
+            "N/m",
+            "N.s/m",
+            "N.m/A",
+            "N.m.s/rad",
+            "A/rad",
+            "A.s/rad",
+            "1/s",
+            "Hz",
+            "W",
+            "V",
+            "1",
+            "s-1",
         ] {
             assert!(lookup(name).is_some(), "unit {name} missing");
         }

@@ -289,20 +289,14 @@ impl<M> VarBuilder<'_, M> {
     }
     /// Input: continuous for Reals, discrete otherwise. Needs a setter.
     pub fn input(self) -> Self {
-        let variability = if self.var.access.var_type() == VarType::Real {
-            Variability::Continuous
-        } else {
-            Variability::Discrete
-        };
+        let variability =
+            if self.var.access.var_type() == VarType::Real { Variability::Continuous } else { Variability::Discrete };
         self.causality(Causality::Input).variability(variability)
     }
     /// Output: continuous for Reals, discrete otherwise; `initial` calculated.
     pub fn output(self) -> Self {
-        let variability = if self.var.access.var_type() == VarType::Real {
-            Variability::Continuous
-        } else {
-            Variability::Discrete
-        };
+        let variability =
+            if self.var.access.var_type() == VarType::Real { Variability::Continuous } else { Variability::Discrete };
         self.causality(Causality::Output).variability(variability)
     }
     /// Fixed parameter (settable before `fmi2ExitInitializationMode`). Needs a setter.
@@ -325,20 +319,14 @@ impl<M> VarBuilder<'_, M> {
         }
         self
     }
-    pub fn set_integer(
-        self,
-        set: impl Fn(&mut M, i32) -> ModelResult + Send + Sync + 'static,
-    ) -> Self {
+    pub fn set_integer(self, set: impl Fn(&mut M, i32) -> ModelResult + Send + Sync + 'static) -> Self {
         match &mut self.var.access {
             Access::Integer { set: s, .. } => *s = Some(Box::new(set)),
             _ => panic!("set_integer on non-Integer variable {}", self.var.name),
         }
         self
     }
-    pub fn set_boolean(
-        self,
-        set: impl Fn(&mut M, bool) -> ModelResult + Send + Sync + 'static,
-    ) -> Self {
+    pub fn set_boolean(self, set: impl Fn(&mut M, bool) -> ModelResult + Send + Sync + 'static) -> Self {
         match &mut self.var.access {
             Access::Boolean { set: s, .. } => *s = Some(Box::new(set)),
             _ => panic!("set_boolean on non-Boolean variable {}", self.var.name),

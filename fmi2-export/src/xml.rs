@@ -21,7 +21,7 @@ use std::sync::{Arc, Mutex, OnceLock};
 use crate::instance::LOG_CATEGORIES;
 use crate::model::{Environment, Model, ModelInfo};
 use crate::units;
-use crate::variables::{Access, Causality, Initial, Variability, VarType, Variable, VariableTable};
+use crate::variables::{Access, Causality, Initial, VarType, Variability, Variable, VariableTable};
 
 /// The GUID written while hashing the content.
 pub const GUID_PLACEHOLDER: &str = "{00000000-0000-0000-0000-000000000000}";
@@ -373,11 +373,21 @@ impl Description {
 
         x.push_str("  <ModelVariables>\n");
         for (vr, r) in self.rows.iter().enumerate() {
-            let _ = write!(x, "    <!-- index {} -->\n    <ScalarVariable\n      name=\"{}\"\n      valueReference=\"{vr}\"", vr + 1, escape(&r.name));
+            let _ = write!(
+                x,
+                "    <!-- index {} -->\n    <ScalarVariable\n      name=\"{}\"\n      valueReference=\"{vr}\"",
+                vr + 1,
+                escape(&r.name)
+            );
             if !r.description.is_empty() {
                 let _ = write!(x, "\n      description=\"{}\"", escape(&r.description));
             }
-            let _ = write!(x, "\n      causality=\"{}\"\n      variability=\"{}\"", r.causality.as_str(), r.variability.as_str());
+            let _ = write!(
+                x,
+                "\n      causality=\"{}\"\n      variability=\"{}\"",
+                r.causality.as_str(),
+                r.variability.as_str()
+            );
             if let Some(i) = r.initial {
                 let _ = write!(x, "\n      initial=\"{}\"", i.as_str());
             }
@@ -426,7 +436,8 @@ impl Description {
     /// exact: the knowns of Initialization Mode other than the inputs.
     fn initial_knowns_without_inputs(&self) -> String {
         let known = |r: &Row| r.causality != Causality::Input && r.effective_initial == Some(Initial::Exact);
-        let indices: Vec<String> = (0..self.rows.len()).filter(|&i| known(&self.rows[i])).map(|i| (i + 1).to_string()).collect();
+        let indices: Vec<String> =
+            (0..self.rows.len()).filter(|&i| known(&self.rows[i])).map(|i| (i + 1).to_string()).collect();
         indices.join(" ")
     }
 
@@ -470,11 +481,7 @@ fn check_variable<M>(var: &Variable<M>, p: &mut impl FnMut(String)) {
         p(format!("a {} cannot be continuous (use discrete)", ty.as_str()));
     }
     match default_initial(c, v) {
-        Err(()) => p(format!(
-            "causality {} with variability {} is not allowed by FMI 2.0",
-            c.as_str(),
-            v.as_str()
-        )),
+        Err(()) => p(format!("causality {} with variability {} is not allowed by FMI 2.0", c.as_str(), v.as_str())),
         Ok(_) => {
             if let Some(i) = var.initial
                 && !allowed_initials(c, v).contains(&i)

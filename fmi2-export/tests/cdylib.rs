@@ -9,10 +9,10 @@ use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
 
 use common::{Toy, WARN_INPUT, vr};
-use fmi2_export::fmi_rs;
 use fmi_rs::fmi2::types::{fmi2Status, fmi2StatusKind};
 use fmi_rs::fmi2::{CS, FMU2, PLATFORM, log::Logger};
 use fmi_rs::model_description::fmi2::ModelDescription;
+use fmi2_export::fmi_rs;
 
 /// The shared library of `examples/toy_fmu.rs`, next to this test's executable.
 fn library() -> PathBuf {

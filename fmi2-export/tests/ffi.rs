@@ -74,7 +74,8 @@ impl Fmu {
     fn assert_logged(&self, status: fmi2Status, needle: &str) {
         let log = self.take_log();
         assert!(
-            log.iter().any(|(s, cat, m)| *s == status && m.contains(needle) && category_of(status).is_none_or(|c| c == cat)),
+            log.iter()
+                .any(|(s, cat, m)| *s == status && m.contains(needle) && category_of(status).is_none_or(|c| c == cat)),
             "no {status:?} message containing {needle:?} in {log:#?}"
         );
     }
@@ -294,7 +295,6 @@ fn initial_unknowns_are_valid_in_initialization_mode() {
     assert_eq!(f.real(vr::Y).to_bits(), 0.75f64.to_bits());
     let log = f.take_log();
     assert_eq!(log.iter().filter(|(_, _, m)| m.contains("initialized at t = 2 s")).count(), 1, "{log:?}");
-
 }
 
 /// The last line of defence: a step that would leave a non-finite output is an error naming it.
@@ -309,12 +309,17 @@ fn a_non_finite_output_is_never_returned_with_ok() {
 
 #[test]
 fn resource_location_that_is_not_a_file_uri_is_a_warning() {
-    let (c, log) = instantiate(Some("toy1"), fmi2Type::CoSimulation, Some(&guid()), Some("http://example.com/r"), false);
+    let (c, log) =
+        instantiate(Some("toy1"), fmi2Type::CoSimulation, Some(&guid()), Some("http://example.com/r"), false);
     assert!(!c.is_null());
     let records = log.lock().unwrap().clone();
-    assert!(records.iter().any(|r| r.0 == Warning && r.1 == "logStatusWarning" && r.2.contains("not a file: URI")), "{records:?}");
+    assert!(
+        records.iter().any(|r| r.0 == Warning && r.1 == "logStatusWarning" && r.2.contains("not a file: URI")),
+        "{records:?}"
+    );
     unsafe { fmi2FreeInstance(c) };
-    let (c, log) = instantiate(Some("toy1"), fmi2Type::CoSimulation, Some(&guid()), Some("file:///tmp/a%20b/resources/"), false);
+    let (c, log) =
+        instantiate(Some("toy1"), fmi2Type::CoSimulation, Some(&guid()), Some("file:///tmp/a%20b/resources/"), false);
     assert!(!c.is_null());
     assert!(log.lock().unwrap().is_empty());
     unsafe { fmi2FreeInstance(c) };
@@ -666,7 +671,11 @@ fn debug_logging_filters_categories() {
     assert_eq!(log.len(), 1, "{log:?}");
     assert_eq!(log[0].0, OK);
     assert_eq!(log[0].1, "logCalls");
-    assert!(log[0].2.starts_with("fmi2DoStep(currentCommunicationPoint = 0.0, communicationStepSize = 0.1"), "{}", log[0].2);
+    assert!(
+        log[0].2.starts_with("fmi2DoStep(currentCommunicationPoint = 0.0, communicationStepSize = 0.1"),
+        "{}",
+        log[0].2
+    );
 
     // logEvents is still off: the model's info message of initialize is not sent.
     unsafe {
@@ -718,7 +727,10 @@ fn logging_on_at_instantiation_traces_every_call() {
     let f = Fmu::new(true);
     let log = f.take_log();
     assert_eq!(log.len(), 1);
-    assert!(log[0].2.starts_with("fmi2Instantiate(instanceName = Some(\"toy1\"), fmuType = fmi2CoSimulation"), "{log:?}");
+    assert!(
+        log[0].2.starts_with("fmi2Instantiate(instanceName = Some(\"toy1\"), fmuType = fmi2CoSimulation"),
+        "{log:?}"
+    );
     let (s, _) = f.get_real(vr::U);
     assert_eq!(s, Error);
     let log = f.take_log();
@@ -748,7 +760,12 @@ fn serialized_fmu_states_resume_bit_exactly_in_another_instance() {
 
     let b = Fmu::new(false);
     let mut restored: fmi2FMUstate = null_mut();
-    assert_eq!(unsafe { fmi2DeSerializeFMUstate(b.c, blob.as_ptr().cast(), size, &mut restored) }, OK, "{:?}", b.take_log());
+    assert_eq!(
+        unsafe { fmi2DeSerializeFMUstate(b.c, blob.as_ptr().cast(), size, &mut restored) },
+        OK,
+        "{:?}",
+        b.take_log()
+    );
     assert_eq!(unsafe { fmi2SetFMUstate(b.c, restored) }, OK);
     assert_eq!(b.integer(vr::STEPS), 5);
     run(&b, 5, 10);
@@ -781,8 +798,14 @@ fn unsupported_functions_are_errors() {
             |c| unsafe { fmi2GetDirectionalDerivative(c, null(), 0, null(), 0, null(), null_mut()) },
             "fmi2GetDirectionalDerivative: not supported",
         ),
-        (|c| unsafe { fmi2SetRealInputDerivatives(c, null(), 0, null(), null()) }, "fmi2SetRealInputDerivatives: not supported"),
-        (|c| unsafe { fmi2GetRealOutputDerivatives(c, null(), 0, null(), null_mut()) }, "fmi2GetRealOutputDerivatives: not supported"),
+        (
+            |c| unsafe { fmi2SetRealInputDerivatives(c, null(), 0, null(), null()) },
+            "fmi2SetRealInputDerivatives: not supported",
+        ),
+        (
+            |c| unsafe { fmi2GetRealOutputDerivatives(c, null(), 0, null(), null_mut()) },
+            "fmi2GetRealOutputDerivatives: not supported",
+        ),
         (|c| unsafe { fmi2CancelStep(c) }, "fmi2CancelStep: not supported"),
     ];
     for (call, needle) in calls {

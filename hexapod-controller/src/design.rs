@@ -18,8 +18,21 @@ use crate::lqr;
 
 /// Names of the posture states, in order.
 pub const POSTURE_STATES: [&str; 15] = [
-    "e_z", "e_pitch", "e_roll", "thigh_rate[a]", "thigh[a]", "thigh_rate[b]", "thigh[b]", "thigh_rate[c]", "thigh[c]",
-    "z", "pitch", "roll", "z_rate", "pitch_rate", "roll_rate",
+    "e_z",
+    "e_pitch",
+    "e_roll",
+    "thigh_rate[a]",
+    "thigh[a]",
+    "thigh_rate[b]",
+    "thigh[b]",
+    "thigh_rate[c]",
+    "thigh[c]",
+    "z",
+    "pitch",
+    "roll",
+    "z_rate",
+    "pitch_rate",
+    "roll_rate",
 ];
 /// Names of the walking states, in order.
 pub const WALKING_STATES: [&str; 9] = ["e_x", "e_y", "e_yaw", "x", "y", "yaw", "x_rate", "y_rate", "yaw_rate"];

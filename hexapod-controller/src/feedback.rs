@@ -60,7 +60,13 @@ pub struct Feedback {
 
 /// Scales the integrated error `e` back so that no component of `gain · e` exceeds `bound`:
 /// a clamping anti-windup that keeps the direction of the integral action.
-fn clamp_integral(e: &mut [f64; 3], gain: &nalgebra::DMatrix<f64>, rows: std::ops::Range<usize>, scale: f64, bound: f64) {
+fn clamp_integral(
+    e: &mut [f64; 3],
+    gain: &nalgebra::DMatrix<f64>,
+    rows: std::ops::Range<usize>,
+    scale: f64,
+    bound: f64,
+) {
     let action = gain * nalgebra::DVector::from_row_slice(e);
     let worst = rows.map(|r| (action[r] * scale).abs()).fold(0.0, f64::max);
     if worst > bound {
@@ -101,7 +107,8 @@ impl Feedback {
     /// The walking design for a support set (0-based): by the sign of its middle leg's
     /// rotating angle (Sec. 4.2: ±5°).
     fn walking_design(&self, set: usize, angles: &[[f64; JOINTS]; LEGS]) -> &Lqi {
-        let middle = SUPPORT_SETS[set].iter().copied().find(|&l| l == 2 || l == 3).expect("each tripod has a middle leg");
+        let middle =
+            SUPPORT_SETS[set].iter().copied().find(|&l| l == 2 || l == 3).expect("each tripod has a middle leg");
         &self.designs.walking[set][if angles[middle][0] >= 0.0 { 0 } else { 1 }]
     }
 

@@ -19,7 +19,10 @@ pub mod lqr;
 pub mod pd;
 pub mod rate;
 
-use fmi2_export::{DefaultExperiment, Dependencies, Grid, Lens, lens, Environment, Log, Model, ModelError, ModelInfo, ModelResult, VariableTable};
+use fmi2_export::{
+    DefaultExperiment, Dependencies, Environment, Grid, Lens, Log, Model, ModelError, ModelInfo, ModelResult,
+    VariableTable, lens,
+};
 use hexapod_model::gait::{Gait, GaitParams, neutral_angles};
 use hexapod_model::params::{Geometry, JOINT_NAMES, JOINTS, KP, KV, LEGS};
 
@@ -298,7 +301,8 @@ impl Controller {
                 // measured body pose. A contact within the dead band of the planned ground
                 // counts as the ground.
                 let i = &self.inputs;
-                let measured = hexapod_model::BodyPose { x: i.x, y: i.y, z: i.height, yaw: i.yaw, pitch: i.pitch, roll: i.roll };
+                let measured =
+                    hexapod_model::BodyPose { x: i.x, y: i.y, z: i.height, yaw: i.yaw, pitch: i.pitch, roll: i.roll };
                 let sole = hexapod_model::kinematics::foot_position(leg, &p.geometry, &i.angle[leg]);
                 let z = (measured.position() + measured.rotation() * sole).z;
                 let z = if z > TOUCHDOWN_DEAD_BAND { z } else { 0.0 };
@@ -367,7 +371,8 @@ impl Controller {
         for leg in 0..LEGS {
             for j in 0..JOINTS {
                 let rate_ref = if span > 0.0 { (q_ahead[leg][j] - q_behind[leg][j]) / span } else { 0.0 };
-                let mut u = p.pd.current(leg, j, q_ref[leg][j] - self.inputs.angle[leg][j], rate_ref - rate_est[leg][j]);
+                let mut u =
+                    p.pd.current(leg, j, q_ref[leg][j] - self.inputs.angle[leg][j], rate_ref - rate_est[leg][j]);
                 if j == 1 {
                     u += cmd.posture_current[leg] + cmd.interference_current[leg];
                 }
@@ -421,7 +426,14 @@ const ANGLE: Range = within(-std::f64::consts::PI, std::f64::consts::PI);
 const FRACTION: Range = within(0.0, 1.0);
 
 /// Declares a Real parameter stored in a field of [`ControllerParams`].
-fn real_param(t: &mut VariableTable<Controller>, name: &str, unit: &'static str, description: &str, (get, field): Field, range: Range) {
+fn real_param(
+    t: &mut VariableTable<Controller>,
+    name: &str,
+    unit: &'static str,
+    description: &str,
+    (get, field): Field,
+    range: Range,
+) {
     let owned = name.to_string();
     t.real(name, move |m: &Controller| get(&m.params))
         .parameter()
@@ -460,22 +472,30 @@ impl Model for Controller {
         // Inputs: the sensors.
         for leg in 0..LEGS {
             for j in 0..JOINTS {
-                t.real(format!("leg[{}].{}.angle", leg + 1, JOINT_NAMES[j]), move |m: &Controller| m.inputs.angle[leg][j])
-                    .input()
-                    .unit("rad")
-                    .min(ANGLE.min)
-                    .max(ANGLE.max)
-                    .description("encoder: joint angle")
-                    .set_real(move |m, v| {
-                        m.inputs.angle[leg][j] = v;
-                        Ok(())
-                    });
+                t.real(format!("leg[{}].{}.angle", leg + 1, JOINT_NAMES[j]), move |m: &Controller| {
+                    m.inputs.angle[leg][j]
+                })
+                .input()
+                .unit("rad")
+                .min(ANGLE.min)
+                .max(ANGLE.max)
+                .description("encoder: joint angle")
+                .set_real(move |m, v| {
+                    m.inputs.angle[leg][j] = v;
+                    Ok(())
+                });
             }
         }
         let sensors: [(&str, &str, &str, Lens<Inputs>, Range); 6] = [
             ("body.pitch", "rad", "posture sensor: pitch (front up positive)", lens!(Inputs: pitch), ANGLE),
             ("body.roll", "rad", "posture sensor: roll (right side up positive)", lens!(Inputs: roll), ANGLE),
-            ("body.height", "m", "body-height sensor: CoG height above the starting ground level", lens!(Inputs: height), within(-1.0, 2.0)),
+            (
+                "body.height",
+                "m",
+                "body-height sensor: CoG height above the starting ground level",
+                lens!(Inputs: height),
+                within(-1.0, 2.0),
+            ),
             ("body.x", "m", "laser range finder: CoG x", lens!(Inputs: x), within(-1e3, 1e3)),
             ("body.y", "m", "laser range finder: CoG y (travel direction)", lens!(Inputs: y), within(-1e3, 1e3)),
             ("body.yaw", "rad", "laser range finder: yaw", lens!(Inputs: yaw), ANGLE),
@@ -558,7 +578,14 @@ impl Model for Controller {
         }
 
         // Parameters.
-        real_param(&mut t, "control.period", "s", "sample period (10 ms fits the CAN layout into 26 % of 1 Mbit/s; docs/decisions.md)", lens!(ControllerParams: period), above(0.0, 1.0));
+        real_param(
+            &mut t,
+            "control.period",
+            "s",
+            "sample period (10 ms fits the CAN layout into 26 % of 1 Mbit/s; docs/decisions.md)",
+            lens!(ControllerParams: period),
+            above(0.0, 1.0),
+        );
         t.integer("control.mode", |m: &Controller| m.params.mode)
             .parameter()
             .min(1.0)
@@ -568,22 +595,86 @@ impl Model for Controller {
                 m.params.mode = v;
                 Ok(())
             });
-        real_param(&mut t, "control.rate_filter", "s", "time constant of the low-pass filter on the joint-rate estimate", lens!(ControllerParams: rate_filter), within(0.0, 10.0));
-        real_param(&mut t, "control.current_limit", "A", "motor-driver current limit", lens!(ControllerParams: current_limit), above(0.0, 100.0));
-        real_param(&mut t, "gait.period", "s", "walking cycle period T", lens!(ControllerParams: gait.period), above(0.0, 600.0));
-        real_param(&mut t, "gait.stride", "m", "body travel per walking cycle (the paper's '10 cm per step'; docs/decisions.md)", lens!(ControllerParams: gait.stride), within(0.0, 1.0));
-        real_param(&mut t, "gait.swing_height", "m", "height the sole rises in swing", lens!(ControllerParams: gait.swing_height), within(0.0, 0.3));
-        real_param(&mut t, "gait.switch_time", "s", "support-switching interval with all six feet down", lens!(ControllerParams: gait.switch_time), within(0.0, 300.0));
-        real_param(&mut t, "gait.start_time", "s", "time walking starts", lens!(ControllerParams: gait.start_time), within(0.0, 1e6));
-        real_param(&mut t, "gait.neutral_front_angle", "rad", "neutral rotating angle of the front legs (rear: its negative)", lens!(ControllerParams: gait.neutral_front_angle), within(-1.5707963267948966, 1.5707963267948966));
-        real_param(&mut t, "gait.height_offset", "m", "body-height reference minus the nominal height l_is + l_3 + l_4", lens!(ControllerParams: height_offset), within(-0.3, 0.3));
+        real_param(
+            &mut t,
+            "control.rate_filter",
+            "s",
+            "time constant of the low-pass filter on the joint-rate estimate",
+            lens!(ControllerParams: rate_filter),
+            within(0.0, 10.0),
+        );
+        real_param(
+            &mut t,
+            "control.current_limit",
+            "A",
+            "motor-driver current limit",
+            lens!(ControllerParams: current_limit),
+            above(0.0, 100.0),
+        );
+        real_param(
+            &mut t,
+            "gait.period",
+            "s",
+            "walking cycle period T",
+            lens!(ControllerParams: gait.period),
+            above(0.0, 600.0),
+        );
+        real_param(
+            &mut t,
+            "gait.stride",
+            "m",
+            "body travel per walking cycle (the paper's '10 cm per step'; docs/decisions.md)",
+            lens!(ControllerParams: gait.stride),
+            within(0.0, 1.0),
+        );
+        real_param(
+            &mut t,
+            "gait.swing_height",
+            "m",
+            "height the sole rises in swing",
+            lens!(ControllerParams: gait.swing_height),
+            within(0.0, 0.3),
+        );
+        real_param(
+            &mut t,
+            "gait.switch_time",
+            "s",
+            "support-switching interval with all six feet down",
+            lens!(ControllerParams: gait.switch_time),
+            within(0.0, 300.0),
+        );
+        real_param(
+            &mut t,
+            "gait.start_time",
+            "s",
+            "time walking starts",
+            lens!(ControllerParams: gait.start_time),
+            within(0.0, 1e6),
+        );
+        real_param(
+            &mut t,
+            "gait.neutral_front_angle",
+            "rad",
+            "neutral rotating angle of the front legs (rear: its negative)",
+            lens!(ControllerParams: gait.neutral_front_angle),
+            within(-1.5707963267948966, 1.5707963267948966),
+        );
+        real_param(
+            &mut t,
+            "gait.height_offset",
+            "m",
+            "body-height reference minus the nominal height l_is + l_3 + l_4",
+            lens!(ControllerParams: height_offset),
+            within(-0.3, 0.3),
+        );
         t.integer("gait.cycles", |m: &Controller| m.params.gait.cycles as i32)
             .parameter()
             .min(0.0)
             .max(1e6)
             .description("number of walking cycles (0: stand still)")
             .set_integer(|m, v| {
-                m.params.gait.cycles = u32::try_from(v).map_err(|_| ModelError::error(format!("gait.cycles must be ≥ 0, got {v}")))?;
+                m.params.gait.cycles =
+                    u32::try_from(v).map_err(|_| ModelError::error(format!("gait.cycles must be ≥ 0, got {v}")))?;
                 Ok(())
             });
         t.boolean("terrain.bump.enabled", |m: &Controller| m.params.bump.enabled)
@@ -593,12 +684,54 @@ impl Model for Controller {
                 m.params.bump.enabled = v;
                 Ok(())
             });
-        real_param(&mut t, "terrain.bump.start_y", "m", "y of the bump's leading edge (as on the plant)", lens!(ControllerParams: bump.start_y), within(-100.0, 100.0));
-        real_param(&mut t, "terrain.bump.length", "m", "bump extent along y (as on the plant)", lens!(ControllerParams: bump.length), within(0.0, 100.0));
-        real_param(&mut t, "gait.bump_height_offset", "m", "added to the height reference while the CoG is over the bump (Sec. 5.2: 0.04)", lens!(ControllerParams: bump_height_offset), within(-0.3, 0.3));
-        real_param(&mut t, "gait.touchdown_force", "N", "foot force above which a swing leg stops moving down", lens!(ControllerParams: touchdown_force), above(0.0, 1e3));
-        real_param(&mut t, "geometry.l1", "m", "rotating-link length l_1 (blank in Table 1)", lens!(ControllerParams: geometry.l1), within(0.0, 1.0));
-        real_param(&mut t, "geometry.lis", "m", "knee offset l_is (blank in Table 1)", lens!(ControllerParams: geometry.lis), within(0.0, 1.0));
+        real_param(
+            &mut t,
+            "terrain.bump.start_y",
+            "m",
+            "y of the bump's leading edge (as on the plant)",
+            lens!(ControllerParams: bump.start_y),
+            within(-100.0, 100.0),
+        );
+        real_param(
+            &mut t,
+            "terrain.bump.length",
+            "m",
+            "bump extent along y (as on the plant)",
+            lens!(ControllerParams: bump.length),
+            within(0.0, 100.0),
+        );
+        real_param(
+            &mut t,
+            "gait.bump_height_offset",
+            "m",
+            "added to the height reference while the CoG is over the bump (Sec. 5.2: 0.04)",
+            lens!(ControllerParams: bump_height_offset),
+            within(-0.3, 0.3),
+        );
+        real_param(
+            &mut t,
+            "gait.touchdown_force",
+            "N",
+            "foot force above which a swing leg stops moving down",
+            lens!(ControllerParams: touchdown_force),
+            above(0.0, 1e3),
+        );
+        real_param(
+            &mut t,
+            "geometry.l1",
+            "m",
+            "rotating-link length l_1 (blank in Table 1)",
+            lens!(ControllerParams: geometry.l1),
+            within(0.0, 1.0),
+        );
+        real_param(
+            &mut t,
+            "geometry.lis",
+            "m",
+            "knee offset l_is (blank in Table 1)",
+            lens!(ControllerParams: geometry.lis),
+            within(0.0, 1.0),
+        );
         let gains: [(&str, &str, &str, Field); 6] = [
             ("pd.kp[1]", "A/rad", "proportional gain K_p1, rotating link (Table 2)", lens!(ControllerParams: pd.kp[0])),
             ("pd.kp[2]", "A/rad", "proportional gain K_p2, thigh (Table 2)", lens!(ControllerParams: pd.kp[1])),
@@ -611,29 +744,118 @@ impl Model for Controller {
             let range = if name.starts_with("pd.kp") { within(0.0, 1e4) } else { within(0.0, 1e3) };
             real_param(&mut t, name, unit, desc, field, range);
         }
-        real_param(&mut t, "pd.case_a_scale", "1", "factor on K_p1, K_v1 of legs II, IV, VI (Case A: 0.5)", lens!(ControllerParams: pd.case_a_scale), within(0.0, 10.0));
+        real_param(
+            &mut t,
+            "pd.case_a_scale",
+            "1",
+            "factor on K_p1, K_v1 of legs II, IV, VI (Case A: 0.5)",
+            lens!(ControllerParams: pd.case_a_scale),
+            within(0.0, 10.0),
+        );
         let design: [(&str, &str, &str, Field, Range); 11] = [
-            ("posture.Ke", "N/m", "imaginary spring K_e of Eq. (3) (Table 2)", lens!(ControllerParams: design.ke), above(0.0, 1e9)),
-            ("posture.Ce", "N.s/m", "imaginary damper C_e of Eq. (3) (Table 2)", lens!(ControllerParams: design.ce), above(0.0, 1e9)),
-            ("posture.J", "kg.m2", "thigh drive inertia J of Eq. (5) (Table 2)", lens!(ControllerParams: design.j), above(0.0, 100.0)),
-            ("posture.c", "N.m.s/rad", "thigh drive damping c of Eq. (5) (Table 2)", lens!(ControllerParams: design.c), above(0.0, 1e4)),
-            ("posture.Kt", "N.m/A", "torque constant K_t of Eq. (5) (Table 2: 6.92; Sec. 5 also uses 1)", lens!(ControllerParams: design.kt), above(0.0, 100.0)),
-            ("posture.q", "1", "posture LQI weight on the integrated errors, Eq. (14) (Table 2: 1e3)", lens!(ControllerParams: design.posture_q), above(0.0, 1e12)),
-            ("posture.r", "1", "posture LQI weight on the inputs, Eq. (14) (Table 2: 1)", lens!(ControllerParams: design.posture_r), above(0.0, 1e12)),
-            ("walking.q", "1", "walking LQI weight on the integrated errors, Eq. (14) (Table 2: 1e2)", lens!(ControllerParams: design.walking_q), above(0.0, 1e12)),
-            ("walking.r", "1", "walking LQI weight on the inputs, Eq. (14) (Table 2: 1)", lens!(ControllerParams: design.walking_r), above(0.0, 1e12)),
-            ("correction.Kc1", "1", "reference-correction gain K_c1 of Fig. 13 (Table 2)", lens!(ControllerParams: design.kc1), above(0.0, 1e3)),
-            ("correction.Kc3", "1", "reference-correction gain K_c3 of Fig. 13 (Table 2)", lens!(ControllerParams: design.kc3), above(0.0, 1e3)),
+            (
+                "posture.Ke",
+                "N/m",
+                "imaginary spring K_e of Eq. (3) (Table 2)",
+                lens!(ControllerParams: design.ke),
+                above(0.0, 1e9),
+            ),
+            (
+                "posture.Ce",
+                "N.s/m",
+                "imaginary damper C_e of Eq. (3) (Table 2)",
+                lens!(ControllerParams: design.ce),
+                above(0.0, 1e9),
+            ),
+            (
+                "posture.J",
+                "kg.m2",
+                "thigh drive inertia J of Eq. (5) (Table 2)",
+                lens!(ControllerParams: design.j),
+                above(0.0, 100.0),
+            ),
+            (
+                "posture.c",
+                "N.m.s/rad",
+                "thigh drive damping c of Eq. (5) (Table 2)",
+                lens!(ControllerParams: design.c),
+                above(0.0, 1e4),
+            ),
+            (
+                "posture.Kt",
+                "N.m/A",
+                "torque constant K_t of Eq. (5) (Table 2: 6.92; Sec. 5 also uses 1)",
+                lens!(ControllerParams: design.kt),
+                above(0.0, 100.0),
+            ),
+            (
+                "posture.q",
+                "1",
+                "posture LQI weight on the integrated errors, Eq. (14) (Table 2: 1e3)",
+                lens!(ControllerParams: design.posture_q),
+                above(0.0, 1e12),
+            ),
+            (
+                "posture.r",
+                "1",
+                "posture LQI weight on the inputs, Eq. (14) (Table 2: 1)",
+                lens!(ControllerParams: design.posture_r),
+                above(0.0, 1e12),
+            ),
+            (
+                "walking.q",
+                "1",
+                "walking LQI weight on the integrated errors, Eq. (14) (Table 2: 1e2)",
+                lens!(ControllerParams: design.walking_q),
+                above(0.0, 1e12),
+            ),
+            (
+                "walking.r",
+                "1",
+                "walking LQI weight on the inputs, Eq. (14) (Table 2: 1)",
+                lens!(ControllerParams: design.walking_r),
+                above(0.0, 1e12),
+            ),
+            (
+                "correction.Kc1",
+                "1",
+                "reference-correction gain K_c1 of Fig. 13 (Table 2)",
+                lens!(ControllerParams: design.kc1),
+                above(0.0, 1e3),
+            ),
+            (
+                "correction.Kc3",
+                "1",
+                "reference-correction gain K_c3 of Fig. 13 (Table 2)",
+                lens!(ControllerParams: design.kc3),
+                above(0.0, 1e3),
+            ),
         ];
         for (name, unit, desc, field, range) in design {
             real_param(&mut t, name, unit, desc, field, range);
         }
         // Appended at the end, so the value references of the earlier variables stay as they were.
         let swing: [(&str, &str, Field); 4] = [
-            ("gait.swing_rise", "fraction of the swing in which the sole rises", lens!(ControllerParams: gait.swing.rise)),
-            ("gait.swing_descent", "fraction of the swing in which the sole comes down (at its end)", lens!(ControllerParams: gait.swing.descent)),
-            ("gait.swing_travel_start", "fraction of the swing at which the sole starts to move forward", lens!(ControllerParams: gait.swing.travel_start)),
-            ("gait.swing_travel_end", "fraction of the swing at which the sole stops moving forward (docs/decisions.md, Swing profile)", lens!(ControllerParams: gait.swing.travel_end)),
+            (
+                "gait.swing_rise",
+                "fraction of the swing in which the sole rises",
+                lens!(ControllerParams: gait.swing.rise),
+            ),
+            (
+                "gait.swing_descent",
+                "fraction of the swing in which the sole comes down (at its end)",
+                lens!(ControllerParams: gait.swing.descent),
+            ),
+            (
+                "gait.swing_travel_start",
+                "fraction of the swing at which the sole starts to move forward",
+                lens!(ControllerParams: gait.swing.travel_start),
+            ),
+            (
+                "gait.swing_travel_end",
+                "fraction of the swing at which the sole stops moving forward (docs/decisions.md, Swing profile)",
+                lens!(ControllerParams: gait.swing.travel_end),
+            ),
         ];
         for (name, desc, field) in swing {
             real_param(&mut t, name, "1", desc, field, FRACTION);
@@ -669,7 +891,10 @@ impl Model for Controller {
         self.rates = RateEstimator::default();
         self.feedback = match mode {
             Mode::Pd => None,
-            _ => Some(Feedback::new(self.params.design, self.params.geometry, self.params.current_limit).map_err(ModelError::error)?),
+            _ => Some(
+                Feedback::new(self.params.design, self.params.geometry, self.params.current_limit)
+                    .map_err(ModelError::error)?,
+            ),
         };
         // The first sample is taken by the first step, from the inputs set for it.
         self.samples = Some(Grid::new(start_time, self.params.period)?);

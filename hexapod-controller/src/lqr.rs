@@ -86,7 +86,9 @@ fn sign_function_solution(a: &DMatrix<f64>, g: &DMatrix<f64>, q: &DMatrix<f64>) 
         let lu = z.clone().lu();
         // Determinant scaling speeds up convergence; |det|^(1/2n) computed in logs.
         let log_det: f64 = lu.u().diagonal().iter().map(|d| d.abs().ln()).sum();
-        let inv = lu.try_inverse().ok_or("the Hamiltonian has eigenvalues on the imaginary axis (not stabilisable/detectable)")?;
+        let inv = lu
+            .try_inverse()
+            .ok_or("the Hamiltonian has eigenvalues on the imaginary axis (not stabilisable/detectable)")?;
         let c = (log_det / (2 * n) as f64).exp();
         let next = 0.5 * (&z / c + &inv * c);
         let change = (&next - &z).norm() / next.norm();

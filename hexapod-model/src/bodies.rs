@@ -116,7 +116,8 @@ impl LegMotion {
         let mut axis = [Vector3::zeros(); JOINTS];
         for j in 0..JOINTS {
             // The axis of joint j turns with its parent link.
-            let parent = if j == 0 { Matrix3::identity() } else { *poses[j - 1].rotation.to_rotation_matrix().matrix() };
+            let parent =
+                if j == 0 { Matrix3::identity() } else { *poses[j - 1].rotation.to_rotation_matrix().matrix() };
             axis[j] = parent * zero_axes[j].into_inner();
         }
         Self {

@@ -185,7 +185,8 @@ impl Gait {
         let walking = p.cycles > 0 && since_start >= 0.0 && t < self.walk_end();
         let phase = if walking { (since_start / p.period).fract() } else { 0.0 };
         let first_support = 1 - p.first_swing;
-        let support_set = if walking { ((since_start / self.half()) as usize + first_support) % 2 } else { first_support };
+        let support_set =
+            if walking { ((since_start / self.half()) as usize + first_support) % 2 } else { first_support };
         let mut swinging = [false; LEGS];
         let mut swing_progress = [0.0; LEGS];
         let feet_world = std::array::from_fn(|leg| {
@@ -412,7 +413,12 @@ mod tests {
             if height * sw.lift(s) < 0.05 {
                 let progress = sw.travel(s);
                 let off = 0.15 * progress.min(1.0 - progress);
-                assert!(off < 0.002, "s = {s}: {:.1} mm high, {:.2} mm from both ends", 1e3 * height * sw.lift(s), 1e3 * off);
+                assert!(
+                    off < 0.002,
+                    "s = {s}: {:.1} mm high, {:.2} mm from both ends",
+                    1e3 * height * sw.lift(s),
+                    1e3 * off
+                );
             }
         }
         assert_eq!(sw.travel(1.0), 1.0);

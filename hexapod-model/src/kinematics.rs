@@ -55,11 +55,8 @@ pub fn link_poses(leg: usize, g: &Geometry, q: &LegAngles) -> [Isometry3<f64>; 3
     let mut parent_origin = Vector3::zeros();
     for j in 0..3 {
         let offset = points[j] - parent_origin;
-        let pose = parent
-            * Isometry3::from_parts(
-                Translation3::from(offset),
-                UnitQuaternion::from_axis_angle(&axes[j], q[j]),
-            );
+        let pose =
+            parent * Isometry3::from_parts(Translation3::from(offset), UnitQuaternion::from_axis_angle(&axes[j], q[j]));
         poses[j] = pose;
         parent = pose;
         parent_origin = points[j];

@@ -72,11 +72,8 @@ pub struct Actuator {
 }
 
 /// Table 1: rotating, thigh, shank.
-pub const ACTUATORS: [Actuator; JOINTS] = [
-    Actuator { a: 4.60, b: 0.490 },
-    Actuator { a: 10.4, b: 0.661 },
-    Actuator { a: 7.16, b: 0.310 },
-];
+pub const ACTUATORS: [Actuator; JOINTS] =
+    [Actuator { a: 4.60, b: 0.490 }, Actuator { a: 10.4, b: 0.661 }, Actuator { a: 7.16, b: 0.310 }];
 
 /// Table 1: total mass of the robot, kg.
 pub const TOTAL_MASS: f64 = 24.9;
@@ -95,11 +92,8 @@ pub fn body_link_mass() -> f64 {
 
 /// Joint ranges, rad: rotating and thigh ±30° (Sec. 4.1.2, 4.2); the shank's range is not
 /// given, ±60° is assumed.
-pub const JOINT_LIMITS: [f64; JOINTS] = [
-    30.0 * std::f64::consts::PI / 180.0,
-    30.0 * std::f64::consts::PI / 180.0,
-    60.0 * std::f64::consts::PI / 180.0,
-];
+pub const JOINT_LIMITS: [f64; JOINTS] =
+    [30.0 * std::f64::consts::PI / 180.0, 30.0 * std::f64::consts::PI / 180.0, 60.0 * std::f64::consts::PI / 180.0];
 
 /// Table 2: PD gains, A/rad and A s/rad, per joint (rotating, thigh, shank).
 pub const KP: [f64; JOINTS] = [26.7, 33.3, 42.5];

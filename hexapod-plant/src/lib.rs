@@ -13,7 +13,10 @@ pub mod rapier;
 pub mod reduced;
 pub mod terrain;
 
-use fmi2_export::{DefaultExperiment, Dependencies, Grid, Lens, lens, Environment, Log, Model, ModelError, ModelInfo, ModelResult, VariableTable};
+use fmi2_export::{
+    DefaultExperiment, Dependencies, Environment, Grid, Lens, Log, Model, ModelError, ModelInfo, ModelResult,
+    VariableTable, lens,
+};
 use hexapod_model::gait::{BodyPose, GaitParams, neutral_angles};
 use hexapod_model::params::{ACTUATORS, Geometry, JOINT_LIMITS, JOINT_NAMES, JOINTS, LEGS};
 use nalgebra::Vector3;
@@ -145,14 +148,23 @@ impl Plant {
     }
 
     fn with_params(params: PlantParams) -> Self {
-        Self { params, current: [[0.0; JOINTS]; LEGS], actuators: Default::default(), world: None, grid: None, out: PlantOutputs::default() }
+        Self {
+            params,
+            current: [[0.0; JOINTS]; LEGS],
+            actuators: Default::default(),
+            world: None,
+            grid: None,
+            out: PlantOutputs::default(),
+        }
     }
 
     fn build(&mut self) {
         let p = &self.params;
         let terrain = Terrain { bump: p.bump_enabled.then_some(p.bump) };
         self.world = Some(match p.engine {
-            EngineKind::Reduced => Physics::Reduced(reduced::Reduced::new(&p.geometry, &p.initial, p.contact, terrain, p.step)),
+            EngineKind::Reduced => {
+                Physics::Reduced(reduced::Reduced::new(&p.geometry, &p.initial, p.contact, terrain, p.step))
+            }
             EngineKind::Rapier => {
                 Physics::Rapier(Box::new(rapier::World::new(&p.geometry, &p.initial, p.contact, terrain, p.step)))
             }
@@ -240,9 +252,6 @@ impl Plant {
     }
 }
 
-
-
-
 /// A setter of a fixed parameter with a positivity check.
 fn positive(name: &'static str, v: f64) -> ModelResult<f64> {
     if v > 0.0 { Ok(v) } else { Err(ModelError::error(format!("{name} must be > 0, got {v}"))) }
@@ -308,7 +317,12 @@ impl Model for Plant {
             ("body.roll_rate", "rad/s", "roll rate", |o| o.roll_rate),
             ("body.pitch_rate", "rad/s", "pitch rate", |o| o.pitch_rate),
             ("body.yaw_rate", "rad/s", "yaw rate", |o| o.yaw_rate),
-            ("body.height", "m", "body-height sensor: CoG height above the starting ground level z = 0 (see docs/decisions.md)", |o| o.position.z),
+            (
+                "body.height",
+                "m",
+                "body-height sensor: CoG height above the starting ground level z = 0 (see docs/decisions.md)",
+                |o| o.position.z,
+            ),
         ];
         for (name, unit, desc, f) in body {
             t.real(name, move |m: &Plant| f(&m.out)).output().unit(unit).description(desc);
@@ -482,7 +496,9 @@ impl Model for Plant {
             .parameter()
             .min(1.0)
             .max(2.0)
-            .description("physics engine: 1 = reduced floating-base engine (default), 2 = rapier3d multibody (the reference)")
+            .description(
+                "physics engine: 1 = reduced floating-base engine (default), 2 = rapier3d multibody (the reference)",
+            )
             .set_integer(|m, v| {
                 m.params.engine = EngineKind::from_code(v).ok_or_else(|| {
                     ModelError::error(format!("physics.engine must be 1 (reduced) or 2 (rapier), got {v}"))

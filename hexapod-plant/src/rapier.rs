@@ -114,7 +114,6 @@ impl Clone for World {
     }
 }
 
-
 /// Solver substeps per physics step and PGS sweeps per substep.
 pub const SUBSTEPS: usize = 1;
 pub const PGS_ITERATIONS: usize = 16;
@@ -122,13 +121,7 @@ pub const PGS_ITERATIONS: usize = 16;
 impl World {
     /// Builds the robot standing on the terrain at `pose`, its body lowered so that the
     /// contact springs carry the weight (static sinking weight / Σk).
-    pub fn new(
-        g: &Geometry,
-        pose: &InitialPose,
-        contact: ContactParams,
-        terrain: Terrain,
-        step: f64,
-    ) -> Self {
+    pub fn new(g: &Geometry, pose: &InitialPose, contact: ContactParams, terrain: Terrain, step: f64) -> Self {
         let mut integration = IntegrationParameters::default();
         integration.dt = step;
         // The 24 soft contacts are coupled through the robot; too few PGS sweeps leave them
@@ -193,7 +186,14 @@ impl World {
                 let mut joint = GenericJointBuilder::new(JointAxesMask::empty()).contacts_enabled(false).build();
                 joint.set_enabled(false);
                 let handle = joints.insert(ground, shank, joint, true);
-                ContactPoint { joint: handle, local, force: 0.0, depth: 0.0, friction_dir: [0.0; 2], push: Vector3::zeros() }
+                ContactPoint {
+                    joint: handle,
+                    local,
+                    force: 0.0,
+                    depth: 0.0,
+                    friction_dir: [0.0; 2],
+                    push: Vector3::zeros(),
+                }
             }));
         }
         let multibody_handle = joint_handles[0][0].expect("the leg joints form one multibody");
@@ -397,7 +397,6 @@ impl World {
             }
         }
     }
-
 }
 
 impl Engine for World {
@@ -468,7 +467,8 @@ impl Engine for World {
                 let com = nv(rb.position().transform_point(mp.local_com));
                 let frame = nq(rb.rotation()) * nq(&mp.principal_inertia_local_frame);
                 let r = frame.to_rotation_matrix();
-                let own = r.matrix() * nalgebra::Matrix3::from_diagonal(&nv(mp.principal_inertia())) * r.matrix().transpose();
+                let own =
+                    r.matrix() * nalgebra::Matrix3::from_diagonal(&nv(mp.principal_inertia())) * r.matrix().transpose();
                 (mp.mass(), com, own)
             })
             .collect();

@@ -78,8 +78,15 @@ impl Robot {
 
     fn configuration(&self, q: &[LegAngles; LEGS], qd: &[LegAngles; LEGS]) -> Configuration {
         // (mass, CoM, CoM velocity, inertia about its CoM, angular velocity), body frame
-        let mut parts = [(0.0, Vector3::zeros(), Vector3::zeros(), Matrix3::zeros(), Vector3::zeros()); 1 + LEGS * JOINTS];
-        parts[0] = (self.body.mass, self.body.com, Vector3::zeros(), Matrix3::from_diagonal(&self.body.inertia), Vector3::zeros());
+        let mut parts =
+            [(0.0, Vector3::zeros(), Vector3::zeros(), Matrix3::zeros(), Vector3::zeros()); 1 + LEGS * JOINTS];
+        parts[0] = (
+            self.body.mass,
+            self.body.com,
+            Vector3::zeros(),
+            Matrix3::from_diagonal(&self.body.inertia),
+            Vector3::zeros(),
+        );
         let mut points = [[(Vector3::zeros(), Vector3::zeros()); POINTS]; LEGS];
         let mut rotating_axis = [(Vector3::zeros(), Vector3::zeros()); LEGS];
         for leg in 0..LEGS {

@@ -20,7 +20,8 @@ fn standing_sinks_by_weight_over_total_stiffness_without_bounce() {
     eprintln!("pitch {} roll {} yaw {}", plant.out.pitch, plant.out.roll, plant.out.yaw);
     assert!((mean_pen - expected).abs() < 0.1 * expected, "sinking {mean_pen} m, expected {expected} m");
     assert!((force - TOTAL_MASS * GRAVITY).abs() < 0.01 * TOTAL_MASS * GRAVITY, "total force {force} N");
-    let span = zs[50..].iter().cloned().fold(f64::NEG_INFINITY, f64::max) - zs[50..].iter().cloned().fold(f64::INFINITY, f64::min);
+    let span = zs[50..].iter().cloned().fold(f64::NEG_INFINITY, f64::max)
+        - zs[50..].iter().cloned().fold(f64::INFINITY, f64::min);
     assert!(span < 1e-5, "height moves by {span} m while standing");
 }
 

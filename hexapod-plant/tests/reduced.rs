@@ -103,4 +103,3 @@ fn standing_carries_the_weight_on_the_papers_springs() {
     eprintln!("mean sinking {mean:.9e} m, weight / Σk {expected:.9e} m");
     assert!((mean - expected).abs() < 1e-6 * expected, "mean sinking {mean} m vs {expected} m");
 }
-

@@ -20,12 +20,15 @@ pub fn controller_with(file: Option<&Path>) -> Result<Controller, String> {
     let table: toml::Table = text.parse().map_err(|e| format!("{}: {e}", file.display()))?;
     let vars = Controller::variables();
     for (name, value) in table {
-        let (_, var) = vars.by_name(&name).ok_or_else(|| format!("{}: unknown controller variable {name}", file.display()))?;
+        let (_, var) =
+            vars.by_name(&name).ok_or_else(|| format!("{}: unknown controller variable {name}", file.display()))?;
         let bad = || format!("{}: {name} cannot take {value}", file.display());
         let result = match (&var.access, &value) {
             (Access::Real { set: Some(set), .. }, toml::Value::Float(v)) => set(&mut c, *v),
             (Access::Real { set: Some(set), .. }, toml::Value::Integer(v)) => set(&mut c, *v as f64),
-            (Access::Integer { set: Some(set), .. }, toml::Value::Integer(v)) => set(&mut c, i32::try_from(*v).map_err(|_| bad())?),
+            (Access::Integer { set: Some(set), .. }, toml::Value::Integer(v)) => {
+                set(&mut c, i32::try_from(*v).map_err(|_| bad())?)
+            }
             (Access::Boolean { set: Some(set), .. }, toml::Value::Boolean(v)) => set(&mut c, *v),
             _ => return Err(bad()),
         };

@@ -34,7 +34,14 @@ pub struct Run {
     pub log: Table,
 }
 
-pub fn run_node(db: &Database, role: &str, bus: InProcessBus, mode: Mode, duration: f64, dir: &Path) -> Result<Run, String> {
+pub fn run_node(
+    db: &Database,
+    role: &str,
+    bus: InProcessBus,
+    mode: Mode,
+    duration: f64,
+    dir: &Path,
+) -> Result<Run, String> {
     let (text, file) = match role {
         "controller" => (mapping::CONTROLLER_MAPPING, "HexapodController.fmu"),
         _ => (mapping::ROBOT_MAPPING, "HexapodPlant.fmu"),
@@ -82,4 +89,3 @@ impl Table {
         self.cols.get(n).unwrap_or_else(|| panic!("no column {n}"))
     }
 }
-
