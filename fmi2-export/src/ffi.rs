@@ -101,6 +101,8 @@ fn null(instance: &mut Instance<impl Model>, function: &str, what: &str) -> fmi2
 
 // --------------------------------------------------------------------- common functions
 
+/// # Safety
+/// As the FMI 2.0 standard requires of the importer (see the [module](self) documentation).
 pub unsafe fn set_debug_logging<M: Model>(
     c: fmi2Component,
     logging_on: fmi2Boolean,
@@ -127,6 +129,9 @@ pub unsafe fn set_debug_logging<M: Model>(
 /// `fmi2Instantiate`. Returns NULL (after logging why, if a logger was given) for a NULL
 /// instance name, a Model Exchange request, a GUID that is not [`crate::xml::guid`] of `M`,
 /// a failing `M::new` or a panic.
+///
+/// # Safety
+/// As the FMI 2.0 standard requires of the importer (see the [module](self) documentation).
 pub unsafe fn instantiate<M: Model>(
     instance_name: fmi2String,
     fmu_type: fmi2Type,
@@ -171,6 +176,9 @@ pub unsafe fn instantiate<M: Model>(
 }
 
 /// `fmi2FreeInstance`: NULL (or a pointer not made by this layer) is ignored.
+///
+/// # Safety
+/// As the FMI 2.0 standard requires of the importer (see the [module](self) documentation).
 pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
     const F: &str = "fmi2FreeInstance";
     let Some(instance) = (unsafe { instance::<M>(c) }) else { return };
@@ -189,6 +197,8 @@ pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
     }
 }
 
+/// # Safety
+/// As the FMI 2.0 standard requires of the importer (see the [module](self) documentation).
 pub unsafe fn setup_experiment<M: Model>(
     c: fmi2Component,
     tolerance_defined: fmi2Boolean,
@@ -208,24 +218,34 @@ pub unsafe fn setup_experiment<M: Model>(
     }
 }
 
+/// # Safety
+/// As the FMI 2.0 standard requires of the importer (see the [module](self) documentation).
 pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
     unsafe { with::<M>(c, "fmi2EnterInitializationMode", |i| i.enter_initialization_mode()) }
 }
 
+/// # Safety
+/// As the FMI 2.0 standard requires of the importer (see the [module](self) documentation).
 pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
     unsafe { with::<M>(c, "fmi2ExitInitializationMode", |i| i.exit_initialization_mode()) }
 }
 
+/// # Safety
+/// As the FMI 2.0 standard requires of the importer (see the [module](self) documentation).
 pub unsafe fn terminate<M: Model>(c: fmi2Component) -> fmi2Status {
     unsafe { with::<M>(c, "fmi2Terminate", |i| i.terminate()) }
 }
 
+/// # Safety
+/// As the FMI 2.0 standard requires of the importer (see the [module](self) documentation).
 pub unsafe fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
     unsafe { with::<M>(c, "fmi2Reset", |i| i.reset()) }
 }
 
 // --------------------------------------------------------------------- get / set
 
+/// # Safety
+/// As the FMI 2.0 standard requires of the importer (see the [module](self) documentation).
 pub unsafe fn get_real<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
@@ -242,6 +262,8 @@ pub unsafe fn get_real<M: Model>(
     }
 }
 
+/// # Safety
+/// As the FMI 2.0 standard requires of the importer (see the [module](self) documentation).
 pub unsafe fn get_integer<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
@@ -258,6 +280,8 @@ pub unsafe fn get_integer<M: Model>(
     }
 }
 
+/// # Safety
+/// As the FMI 2.0 standard requires of the importer (see the [module](self) documentation).
 pub unsafe fn get_boolean<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
@@ -281,6 +305,8 @@ pub unsafe fn get_boolean<M: Model>(
     }
 }
 
+/// # Safety
+/// As the FMI 2.0 standard requires of the importer (see the [module](self) documentation).
 pub unsafe fn get_string<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
@@ -299,6 +325,8 @@ pub unsafe fn get_string<M: Model>(
     }
 }
 
+/// # Safety
+/// As the FMI 2.0 standard requires of the importer (see the [module](self) documentation).
 pub unsafe fn set_real<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
@@ -315,6 +343,8 @@ pub unsafe fn set_real<M: Model>(
     }
 }
 
+/// # Safety
+/// As the FMI 2.0 standard requires of the importer (see the [module](self) documentation).
 pub unsafe fn set_integer<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
@@ -331,6 +361,8 @@ pub unsafe fn set_integer<M: Model>(
     }
 }
 
+/// # Safety
+/// As the FMI 2.0 standard requires of the importer (see the [module](self) documentation).
 pub unsafe fn set_boolean<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
@@ -348,6 +380,8 @@ pub unsafe fn set_boolean<M: Model>(
     }
 }
 
+/// # Safety
+/// As the FMI 2.0 standard requires of the importer (see the [module](self) documentation).
 pub unsafe fn set_string<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
@@ -368,6 +402,8 @@ pub unsafe fn set_string<M: Model>(
 
 // --------------------------------------------------------------------- FMU state
 
+/// # Safety
+/// As the FMI 2.0 standard requires of the importer (see the [module](self) documentation).
 pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
     const F: &str = "fmi2GetFMUstate";
     unsafe {
@@ -378,10 +414,14 @@ pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate
     }
 }
 
+/// # Safety
+/// As the FMI 2.0 standard requires of the importer (see the [module](self) documentation).
 pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
     unsafe { with::<M>(c, "fmi2SetFMUstate", |i| i.set_fmu_state(state)) }
 }
 
+/// # Safety
+/// As the FMI 2.0 standard requires of the importer (see the [module](self) documentation).
 pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
     const F: &str = "fmi2FreeFMUstate";
     unsafe {
@@ -392,6 +432,8 @@ pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstat
     }
 }
 
+/// # Safety
+/// As the FMI 2.0 standard requires of the importer (see the [module](self) documentation).
 pub unsafe fn serialized_fmu_state_size<M: Model>(
     c: fmi2Component,
     state: fmi2FMUstate,
@@ -406,6 +448,8 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
     }
 }
 
+/// # Safety
+/// As the FMI 2.0 standard requires of the importer (see the [module](self) documentation).
 pub unsafe fn serialize_fmu_state<M: Model>(
     c: fmi2Component,
     state: fmi2FMUstate,
@@ -421,6 +465,8 @@ pub unsafe fn serialize_fmu_state<M: Model>(
     }
 }
 
+/// # Safety
+/// As the FMI 2.0 standard requires of the importer (see the [module](self) documentation).
 pub unsafe fn de_serialize_fmu_state<M: Model>(
     c: fmi2Component,
     bytes: *const fmi2Byte,
@@ -439,6 +485,8 @@ pub unsafe fn de_serialize_fmu_state<M: Model>(
     }
 }
 
+/// # Safety
+/// As the FMI 2.0 standard requires of the importer (see the [module](self) documentation).
 pub unsafe fn get_directional_derivative<M: Model>(
     c: fmi2Component,
     _unknown: *const fmi2ValueReference,
@@ -456,6 +504,8 @@ pub unsafe fn get_directional_derivative<M: Model>(
 
 // --------------------------------------------------------------------- Co-Simulation
 
+/// # Safety
+/// As the FMI 2.0 standard requires of the importer (see the [module](self) documentation).
 pub unsafe fn set_real_input_derivatives<M: Model>(
     c: fmi2Component,
     _vr: *const fmi2ValueReference,
@@ -467,6 +517,8 @@ pub unsafe fn set_real_input_derivatives<M: Model>(
     unsafe { with::<M>(c, F, |i| i.not_supported(F, "input derivatives (canInterpolateInputs=\"false\")")) }
 }
 
+/// # Safety
+/// As the FMI 2.0 standard requires of the importer (see the [module](self) documentation).
 pub unsafe fn get_real_output_derivatives<M: Model>(
     c: fmi2Component,
     _vr: *const fmi2ValueReference,
@@ -478,6 +530,8 @@ pub unsafe fn get_real_output_derivatives<M: Model>(
     unsafe { with::<M>(c, F, |i| i.not_supported(F, "output derivatives (maxOutputDerivativeOrder=\"0\")")) }
 }
 
+/// # Safety
+/// As the FMI 2.0 standard requires of the importer (see the [module](self) documentation).
 pub unsafe fn do_step<M: Model>(
     c: fmi2Component,
     current_communication_point: fmi2Real,
@@ -495,11 +549,15 @@ pub unsafe fn do_step<M: Model>(
     }
 }
 
+/// # Safety
+/// As the FMI 2.0 standard requires of the importer (see the [module](self) documentation).
 pub unsafe fn cancel_step<M: Model>(c: fmi2Component) -> fmi2Status {
     const F: &str = "fmi2CancelStep";
     unsafe { with::<M>(c, F, |i| i.not_supported(F, "cancelling steps (steps are never asynchronous)")) }
 }
 
+/// # Safety
+/// As the FMI 2.0 standard requires of the importer (see the [module](self) documentation).
 pub unsafe fn get_status<M: Model>(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Status) -> fmi2Status {
     const F: &str = "fmi2GetStatus";
     unsafe {
@@ -510,6 +568,8 @@ pub unsafe fn get_status<M: Model>(c: fmi2Component, s: fmi2StatusKind, value: *
     }
 }
 
+/// # Safety
+/// As the FMI 2.0 standard requires of the importer (see the [module](self) documentation).
 pub unsafe fn get_real_status<M: Model>(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status {
     const F: &str = "fmi2GetRealStatus";
     unsafe {
@@ -520,6 +580,8 @@ pub unsafe fn get_real_status<M: Model>(c: fmi2Component, s: fmi2StatusKind, val
     }
 }
 
+/// # Safety
+/// As the FMI 2.0 standard requires of the importer (see the [module](self) documentation).
 pub unsafe fn get_integer_status<M: Model>(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Integer) -> fmi2Status {
     const F: &str = "fmi2GetIntegerStatus";
     unsafe {
@@ -530,6 +592,8 @@ pub unsafe fn get_integer_status<M: Model>(c: fmi2Component, s: fmi2StatusKind, 
     }
 }
 
+/// # Safety
+/// As the FMI 2.0 standard requires of the importer (see the [module](self) documentation).
 pub unsafe fn get_boolean_status<M: Model>(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Boolean) -> fmi2Status {
     const F: &str = "fmi2GetBooleanStatus";
     unsafe {
@@ -545,6 +609,8 @@ pub unsafe fn get_boolean_status<M: Model>(c: fmi2Component, s: fmi2StatusKind, 
     }
 }
 
+/// # Safety
+/// As the FMI 2.0 standard requires of the importer (see the [module](self) documentation).
 pub unsafe fn get_string_status<M: Model>(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2String) -> fmi2Status {
     const F: &str = "fmi2GetStringStatus";
     unsafe {

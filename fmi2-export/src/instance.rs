@@ -129,10 +129,13 @@ enum Sink {
     /// The importer's callback and its `componentEnvironment`.
     C { logger: CLogger, environment: fmi2ComponentEnvironment },
     /// A Rust closure (status, category, message); used by tests and Rust importers.
-    Rust(Box<dyn Fn(fmi2Status, &str, &str)>),
+    Rust(RustSink),
     /// Nowhere (the importer passed a NULL logger).
     None,
 }
+
+/// A Rust closure that receives (status, category, message).
+type RustSink = Box<dyn Fn(fmi2Status, &str, &str)>;
 
 /// The logger of an instance: the callback plus the per-category debug-logging switches.
 pub struct Logger {

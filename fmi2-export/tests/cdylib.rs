@@ -119,6 +119,7 @@ fn fmi_rs_simulation_loop() {
     let dir = unzipdir("sim");
     let md = Arc::new(ModelDescription::from_path(&dir.join("modelDescription.xml")).unwrap());
     let y_index = md.variable_index_by_name("y").unwrap();
+    #[allow(clippy::arc_with_non_send_sync)] // fmi-rs's simulate takes an Arc<Recorder>; one thread here
     let recorder = Arc::new(Recorder::new(Trajectories::new(md.clone(), vec![y_index])));
     let log_file = dir.join("log.txt");
     let settings = SimulationSettings {

@@ -114,6 +114,7 @@ impl Feedback {
 
     /// One sample: integrates the errors and returns the feedback for the support set `set`
     /// (0-based). `walking` switches the walking-directional control on (mode 3).
+    #[allow(clippy::too_many_arguments)] // one argument per signal of Fig. 12; issue 11 §3 splits the stages
     pub fn update(
         &mut self,
         set: usize,
@@ -211,8 +212,7 @@ mod tests {
     #[test]
     fn posture_feedback_lifts_a_low_body() {
         let mut fb = Feedback::new(DesignParams::default(), Geometry::default(), 10.0).unwrap();
-        let mut inputs = Inputs::default();
-        inputs.height = Geometry::default().nominal_height() - 0.01;
+        let inputs = Inputs { height: Geometry::default().nominal_height() - 0.01, ..Default::default() };
         let mut cmd = Command::default();
         for _ in 0..100 {
             cmd = fb.update(0, false, &inputs, &[[0.0; 3]; 6], &References::default(), 0.01, 0.02);

@@ -399,6 +399,9 @@ impl Controller {
 /// A touchdown less than this above the planned ground (m) is taken to be on the ground.
 const TOUCHDOWN_DEAD_BAND: f64 = 0.01;
 
+/// A row of the reference outputs' table: name, unit, description and the getter.
+type OutputRow = (&'static str, &'static str, &'static str, fn(&Outputs) -> f64);
+
 type Field = Lens<ControllerParams>;
 
 /// The physical range of a parameter, declared as its min/max in the model description and
@@ -543,7 +546,7 @@ impl Model for Controller {
                     .description("joint rate estimated from the encoder angles");
             }
         }
-        let refs: [(&str, &str, &str, fn(&Outputs) -> f64); 7] = [
+        let refs: [OutputRow; 7] = [
             ("ref.x", "m", "body x reference", |o| o.ref_x),
             ("ref.y", "m", "body y reference", |o| o.ref_y),
             ("ref.yaw", "rad", "yaw reference", |o| o.ref_yaw),
@@ -657,7 +660,7 @@ impl Model for Controller {
             "rad",
             "neutral rotating angle of the front legs (rear: its negative)",
             lens!(ControllerParams: gait.neutral_front_angle),
-            within(-1.5707963267948966, 1.5707963267948966),
+            within(-std::f64::consts::FRAC_PI_2, std::f64::consts::FRAC_PI_2),
         );
         real_param(
             &mut t,

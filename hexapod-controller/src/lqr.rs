@@ -50,7 +50,7 @@ pub fn solve(a: &DMatrix<f64>, b: &DMatrix<f64>, q: &DMatrix<f64>, r: &DMatrix<f
         p = next;
     }
     let res = residual(a, &g, q, &p);
-    if !(res <= MAX_RESIDUAL) {
+    if res.is_nan() || res > MAX_RESIDUAL {
         return Err(format!("Riccati residual {res:e} exceeds {MAX_RESIDUAL:e}"));
     }
     let f = &r_inv * b.transpose() * &p;

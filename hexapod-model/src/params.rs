@@ -18,7 +18,7 @@ pub const LEG_NUMERALS: [&str; LEGS] = ["I", "II", "III", "IV", "V", "VI"];
 
 /// Side of a leg: −1 for legs I, III, V (left, x < 0), +1 for II, IV, VI (right).
 pub fn side(leg: usize) -> f64 {
-    if leg % 2 == 0 { -1.0 } else { 1.0 }
+    if leg.is_multiple_of(2) { -1.0 } else { 1.0 }
 }
 
 /// Table 1: the shoulder (rotating-axis) coordinates in the body frame, m.

@@ -47,21 +47,21 @@ impl EngineKind {
 /// The engine of a built plant.
 #[derive(Clone, serde::Serialize, serde::Deserialize)]
 pub enum Physics {
-    Reduced(reduced::Reduced),
+    Reduced(Box<reduced::Reduced>),
     Rapier(Box<rapier::World>),
 }
 
 impl Physics {
     pub fn engine(&self) -> &dyn Engine {
         match self {
-            Physics::Reduced(w) => w,
+            Physics::Reduced(w) => w.as_ref(),
             Physics::Rapier(w) => w.as_ref(),
         }
     }
 
     fn engine_mut(&mut self) -> &mut dyn Engine {
         match self {
-            Physics::Reduced(w) => w,
+            Physics::Reduced(w) => w.as_mut(),
             Physics::Rapier(w) => w.as_mut(),
         }
     }
@@ -125,6 +125,11 @@ pub struct PlantOutputs {
     pub penetration: [f64; LEGS],
 }
 
+/// A row of an output table: name, unit, description and the getter.
+type OutputRow<T> = (&'static str, &'static str, &'static str, fn(&T) -> f64);
+/// (min, max) of a parameter.
+type Bounds = (f64, f64);
+
 /// The plant model.
 #[derive(Clone, serde::Serialize, serde::Deserialize)]
 pub struct Plant {
@@ -163,7 +168,7 @@ impl Plant {
         let terrain = Terrain { bump: p.bump_enabled.then_some(p.bump) };
         self.world = Some(match p.engine {
             EngineKind::Reduced => {
-                Physics::Reduced(reduced::Reduced::new(&p.geometry, &p.initial, p.contact, terrain, p.step))
+                Physics::Reduced(Box::new(reduced::Reduced::new(&p.geometry, &p.initial, p.contact, terrain, p.step)))
             }
             EngineKind::Rapier => {
                 Physics::Rapier(Box::new(rapier::World::new(&p.geometry, &p.initial, p.contact, terrain, p.step)))
@@ -304,7 +309,7 @@ impl Model for Plant {
                     .description("joint rate");
             }
         }
-        let body: [(&str, &str, &str, fn(&PlantOutputs) -> f64); 13] = [
+        let body: [OutputRow<PlantOutputs>; 13] = [
             ("body.x", "m", "CoG x (world; right of the travel direction)", |o| o.position.x),
             ("body.y", "m", "CoG y (world; travel direction)", |o| o.position.y),
             ("body.z", "m", "CoG z (world)", |o| o.position.z),
@@ -407,7 +412,7 @@ impl Model for Plant {
                 Ok(())
             });
         // Ranges: docs/decisions.md, "Parameter ranges".
-        let bump: [(&str, &str, Lens<Bump>, (f64, f64)); 4] = [
+        let bump: [(&str, &str, Lens<Bump>, Bounds); 4] = [
             ("terrain.bump.height", "bump height (paper: 0.05)", lens!(Bump: height), (0.0, 0.5)),
             ("terrain.bump.start_y", "y of the bump's leading edge", lens!(Bump: start_y), (-100.0, 100.0)),
             ("terrain.bump.length", "bump extent along y", lens!(Bump: length), (0.0, 100.0)),

@@ -122,8 +122,7 @@ impl World {
     /// Builds the robot standing on the terrain at `pose`, its body lowered so that the
     /// contact springs carry the weight (static sinking weight / Σk).
     pub fn new(g: &Geometry, pose: &InitialPose, contact: ContactParams, terrain: Terrain, step: f64) -> Self {
-        let mut integration = IntegrationParameters::default();
-        integration.dt = step;
+        let mut integration = IntegrationParameters { dt: step, ..Default::default() };
         // The 24 soft contacts are coupled through the robot; too few PGS sweeps leave them
         // too soft (4 sweeps: static sinking 45 % off). One substep with 16 sweeps carries the
         // weight with the paper's static sinking within 2 %; a second substep doubles the cost

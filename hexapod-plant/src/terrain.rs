@@ -41,26 +41,27 @@ impl Terrain {
 
     /// The penetration of point `p` into the ground, or `None` when it is above it.
     pub fn penetration(&self, p: &Vector3<f64>) -> Option<Penetration> {
-        if let Some(b) = self.bump {
-            if b.contains_xy(p.x, p.y) && p.z < b.height {
-                // Inside the box: leave through the nearest face, the top or a side face. A
-                // point below the plane too (a foot standing next to the bump that slides under
-                // its footprint) also leaves sideways when a side is nearer: through the top it
-                // would be pushed up by the whole bump height at once.
-                let mut best = (b.height - p.z, Vector3::z());
-                let faces = [
-                    (p.y - b.start_y, -Vector3::y()),
-                    (b.start_y + b.length - p.y, Vector3::y()),
-                    (p.x + 0.5 * b.width, -Vector3::x()),
-                    (0.5 * b.width - p.x, Vector3::x()),
-                ];
-                for f in faces {
-                    if f.0 < best.0 {
-                        best = f;
-                    }
+        if let Some(b) = self.bump
+            && b.contains_xy(p.x, p.y)
+            && p.z < b.height
+        {
+            // Inside the box: leave through the nearest face, the top or a side face. A
+            // point below the plane too (a foot standing next to the bump that slides under
+            // its footprint) also leaves sideways when a side is nearer: through the top it
+            // would be pushed up by the whole bump height at once.
+            let mut best = (b.height - p.z, Vector3::z());
+            let faces = [
+                (p.y - b.start_y, -Vector3::y()),
+                (b.start_y + b.length - p.y, Vector3::y()),
+                (p.x + 0.5 * b.width, -Vector3::x()),
+                (0.5 * b.width - p.x, Vector3::x()),
+            ];
+            for f in faces {
+                if f.0 < best.0 {
+                    best = f;
                 }
-                return Some(Penetration { depth: best.0, normal: best.1 });
             }
+            return Some(Penetration { depth: best.0, normal: best.1 });
         }
         (p.z < 0.0).then(|| Penetration { depth: -p.z, normal: Vector3::z() })
     }
