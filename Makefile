@@ -7,7 +7,7 @@
 
 PY := .venv/bin/python
 
-.PHONY: demo report report-all test test-vcan bridge fmus ssp venv bench clean
+.PHONY: demo report report-all test check test-vcan bridge fmus ssp venv bench clean
 
 venv:
 	scripts/bootstrap.sh
@@ -44,7 +44,14 @@ bridge:
 test-vcan: venv fmus bridge
 	scripts/vcan-vm/run.sh --timeout 1500 -- $(PY) -m pytest tests/vcan -q -p no:cacheprovider
 
-test: venv fmus ssp
+# The gates: format and lint of the Rust and Python code (fast; part of make test).
+check: venv
+	cargo fmt --all --check
+	cargo clippy --workspace --all-targets --release -- -D warnings
+	.venv/bin/ruff check python tests scripts
+	.venv/bin/ruff format --check python tests scripts
+
+test: venv check fmus ssp
 	cargo test --workspace --release --no-fail-fast
 	cargo xtask check-model-descriptions
 	$(MAKE) test-vcan

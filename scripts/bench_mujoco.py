@@ -82,6 +82,7 @@ def machine() -> str:
 
 # --- 1. the trajectories -------------------------------------------------------------------
 
+
 def record_walk(plant: Path, controller: Path, legs: int, physics_step: float) -> dict:
     """One co-simulation: currents[k] (the plant's inputs over [t_k, t_k+1]) and angles[k]
     (its outputs at t_k), k = 0..N (angles) / 0..N-1 (currents), plus the body's trajectory."""
@@ -91,8 +92,7 @@ def record_walk(plant: Path, controller: Path, legs: int, physics_step: float) -
         {"plant": plant, "controller": controller},
         stop_time=WALK_S,
         step=STEP,
-        parameters={"controller": {"gait.cycles": 4, "control.mode": 1},
-                    "plant": {"physics.step": physics_step}},
+        parameters={"controller": {"gait.cycles": 4, "control.mode": 1}, "plant": {"physics.step": physics_step}},
         progress=False,
     )
     names = [(i, j) for i in range(1, legs + 1) for j in JOINTS]
@@ -104,6 +104,7 @@ def record_walk(plant: Path, controller: Path, legs: int, physics_step: float) -
 
 
 # --- 2. the plant through fmpy's low-level API ---------------------------------------------
+
 
 class Plant:
     """HexapodPlant.fmu, extracted once; `run` instantiates a fresh slave per run."""
@@ -119,30 +120,29 @@ class Plant:
         try:
             self.vr_engine = vr["physics.engine"].valueReference
             self.vr_step = vr["physics.step"].valueReference
-            self.vr_current = [vr[f"leg[{i}].{j}.current"].valueReference
-                               for i in range(1, legs + 1) for j in JOINTS]
-            self.vr_angle = [vr[f"leg[{i}].{j}.angle"].valueReference
-                             for i in range(1, legs + 1) for j in JOINTS]
+            self.vr_current = [vr[f"leg[{i}].{j}.current"].valueReference for i in range(1, legs + 1) for j in JOINTS]
+            self.vr_angle = [vr[f"leg[{i}].{j}.angle"].valueReference for i in range(1, legs + 1) for j in JOINTS]
             self.physics_step = float(vr["physics.step"].start)
             self.vr_force = [vr[f"leg[{i}].foot.force"].valueReference for i in range(1, legs + 1)]
-            self.vr_pen = [vr[f"leg[{i}].foot.penetration"].valueReference
-                           for i in range(1, legs + 1)]
+            self.vr_pen = [vr[f"leg[{i}].foot.penetration"].valueReference for i in range(1, legs + 1)]
         except KeyError as exc:
             raise RuntimeError(f"{path} has no variable {exc} (an older plant FMU?)") from None
 
     def close(self) -> None:
         shutil.rmtree(self.unzipdir, ignore_errors=True)
 
-    def run(self, engine: int, physics_step: float, currents: np.ndarray,
-            probe_step: int | None = None) -> dict:
+    def run(self, engine: int, physics_step: float, currents: np.ndarray, probe_step: int | None = None) -> dict:
         """Step through `currents` (one row per 10 ms step) with the engine `engine` at the
         physics step `physics_step`; returns the doStep time, the joint
         angles at every step (N+1 rows) and, at `probe_step`, the feet's forces and sinkings."""
         from fmpy.fmi2 import FMU2Slave
 
-        slave = FMU2Slave(guid=self.md.guid, unzipDirectory=self.unzipdir,
-                          modelIdentifier=self.md.coSimulation.modelIdentifier,
-                          instanceName=f"plant_engine{engine}")
+        slave = FMU2Slave(
+            guid=self.md.guid,
+            unzipDirectory=self.unzipdir,
+            modelIdentifier=self.md.coSimulation.modelIdentifier,
+            instanceName=f"plant_engine{engine}",
+        )
         n = len(currents)
         angles = np.empty((n + 1, currents.shape[1]))
         probe = None
@@ -165,8 +165,7 @@ class Plant:
                 spent += clock() - t0
                 angles[k + 1] = slave.getReal(vr_ang)
                 if k + 1 == probe_step:
-                    probe = {"force": slave.getReal(self.vr_force),
-                             "penetration": slave.getReal(self.vr_pen)}
+                    probe = {"force": slave.getReal(self.vr_force), "penetration": slave.getReal(self.vr_pen)}
             slave.terminate()
         finally:
             slave.freeInstance()
@@ -174,6 +173,7 @@ class Plant:
 
 
 # --- 3. MuJoCo --------------------------------------------------------------------------
+
 
 class MuJoCo:
     """The MuJoCo model of scripts/mujoco_model.py; `variants`: label -> MjModel (the same model
@@ -187,12 +187,11 @@ class MuJoCo:
         self.model, self.xml, self.contacts = mujoco_model.build_model(robot, gains=self.gains)
         self.variants = {
             "sparse Jacobian": self.model,
-            "dense Jacobian": mujoco.MjModel.from_xml_string(
-                self.xml.replace('jacobian="sparse"', 'jacobian="dense"')),
+            "dense Jacobian": mujoco.MjModel.from_xml_string(self.xml.replace('jacobian="sparse"', 'jacobian="dense"')),
             # a reference only (not a benchmark of the robot): the cost without any contact
             NO_CONTACT: mujoco.MjModel.from_xml_string(
-                self.xml.replace('jacobian="sparse"/>',
-                                 'jacobian="sparse"><flag contact="disable"/></option>')),
+                self.xml.replace('jacobian="sparse"/>', 'jacobian="sparse"><flag contact="disable"/></option>')
+            ),
         }
         self.data = {label: mujoco.MjData(m) for label, m in self.variants.items()}
         self.substeps = int(round(STEP / self.model.opt.timestep))
@@ -200,8 +199,7 @@ class MuJoCo:
 
     def reset(self, label: str) -> None:
         m = self.variants[label]
-        self.mj.mj_resetDataKeyframe(m, self.data[label],
-                                     self.mj.mj_name2id(m, self.mj.mjtObj.mjOBJ_KEY, "initial"))
+        self.mj.mj_resetDataKeyframe(m, self.data[label], self.mj.mj_name2id(m, self.mj.mjtObj.mjOBJ_KEY, "initial"))
 
     def contacts_now(self, label: str) -> tuple[int, float, float]:
         """(number of contacts, mean penetration -dist, sum of the normal forces)."""
@@ -244,8 +242,7 @@ class MuJoCo:
             rot[k + 1] = 2.0 * qpos[4:7] * np.sign(qpos[3])
             if k + 1 == probe_chunk:
                 probe = self.contacts_now(label)
-        return {"time": spent, "error": err, "probe": probe, "qpos": qpos.copy(), "z": z,
-                "rot": rot}
+        return {"time": spent, "error": err, "probe": probe, "qpos": qpos.copy(), "z": z, "rot": rot}
 
     def tracking_error(self, angles: np.ndarray) -> tuple[float, float]:
         """Untimed: one physics step at a time; (max, rms) of q - target over all steps and
@@ -283,8 +280,7 @@ def main() -> int:
     try:
         import mujoco
     except ImportError:
-        print("error: mujoco is not installed (.venv/bin/pip install -r requirements-bench.txt)",
-              file=sys.stderr)
+        print("error: mujoco is not installed (.venv/bin/pip install -r requirements-bench.txt)", file=sys.stderr)
         return 1
     import fmpy
 
@@ -296,8 +292,10 @@ def main() -> int:
     expected_sinking = weight / (points * k_point)
 
     print(f"bench_mujoco, {datetime.datetime.now().astimezone():%Y-%m-%d %H:%M:%S %z}")
-    print(f"machine: {machine()}; Python {platform.python_version()}, fmpy {fmpy.__version__}, "
-          f"mujoco {mujoco.__version__}")
+    print(
+        f"machine: {machine()}; Python {platform.python_version()}, fmpy {fmpy.__version__}, "
+        f"mujoco {mujoco.__version__}"
+    )
 
     # 1. trajectories
     t0 = time.perf_counter()
@@ -310,52 +308,65 @@ def main() -> int:
     stand_angles = np.tile(np.array(mujoco_model.initial_angles(robot)), (stand_steps + 1, 1))
     wc, wa = walk["currents"], walk["angles"]
     rates = np.diff(wa, axis=0) / STEP
-    print(f"\ntrajectories (10 ms steps, plant physics.step {physics_step * 1e3:g} ms): standing "
-          f"{STAND_S:g} s = {stand_steps} steps, joints at their initial angles (zero currents); "
-          f"walking {WALK_S:g} s = {len(wc)} steps, recorded from one PD co-simulation "
-          f"(gait.cycles 4, control.mode 1) in {time.perf_counter() - t0:.1f} s wall")
+    print(
+        f"\ntrajectories (10 ms steps, plant physics.step {physics_step * 1e3:g} ms): standing "
+        f"{STAND_S:g} s = {stand_steps} steps, joints at their initial angles (zero currents); "
+        f"walking {WALK_S:g} s = {len(wc)} steps, recorded from one PD co-simulation "
+        f"(gait.cycles 4, control.mode 1) in {time.perf_counter() - t0:.1f} s wall"
+    )
     for j, joint in enumerate(JOINTS):
         sel = slice(j, None, len(JOINTS))
-        print(f"  walking {joint:8}: angle {wa[:, sel].min():+.3f} .. {wa[:, sel].max():+.3f} rad, "
-              f"|rate| <= {np.abs(rates[:, sel]).max():.3f} rad/s, current "
-              f"{wc[:, sel].min():+.2f} .. {wc[:, sel].max():+.2f} A")
+        print(
+            f"  walking {joint:8}: angle {wa[:, sel].min():+.3f} .. {wa[:, sel].max():+.3f} rad, "
+            f"|rate| <= {np.abs(rates[:, sel]).max():.3f} rad/s, current "
+            f"{wc[:, sel].min():+.2f} .. {wc[:, sel].max():+.2f} A"
+        )
     b = walk["body"]
-    print(f"  walking body (plant, recorded): advance y {b['y'][-1] - b['y'][0]:+.4f} m, "
-          f"x {b['x'][-1] - b['x'][0]:+.4f} m, yaw {b['yaw'][-1]:+.5f} rad, "
-          f"z {b['z'].min():.4f} .. {b['z'].max():.4f} m")
+    print(
+        f"  walking body (plant, recorded): advance y {b['y'][-1] - b['y'][0]:+.4f} m, "
+        f"x {b['x'][-1] - b['x'][0]:+.4f} m, yaw {b['yaw'][-1]:+.5f} rad, "
+        f"z {b['z'].min():.4f} .. {b['z'].max():.4f} m"
+    )
 
     # 2. the plant
     plant = Plant(args.plant, legs)
     probe_step = int(round(SETTLE_S / STEP))
     plant_rtf: dict[tuple[int, str], float] = {}
     plant_probe: dict[int, dict] = {}
-    print(f"\nplant {args.plant} through fmpy FMU2Slave, physics.step "
-          f"{physics_step * 1e3:g} ms (the JSON's physics_step, MuJoCo's timestep), 10 ms "
-          f"doStep; doStep time only")
+    print(
+        f"\nplant {args.plant} through fmpy FMU2Slave, physics.step "
+        f"{physics_step * 1e3:g} ms (the JSON's physics_step, MuJoCo's timestep), 10 ms "
+        f"doStep; doStep time only"
+    )
     if abs(plant.physics_step - physics_step) > 1e-12:
-        print(f"  NOTE: the plant's default physics.step is {plant.physics_step * 1e3:g} ms, "
-              f"{args.robot} says {physics_step * 1e3:g} ms: is it stale? (cargo xtask robot > "
-              f"{args.robot}); all runs here use {physics_step * 1e3:g} ms")
+        print(
+            f"  NOTE: the plant's default physics.step is {plant.physics_step * 1e3:g} ms, "
+            f"{args.robot} says {physics_step * 1e3:g} ms: is it stale? (cargo xtask robot > "
+            f"{args.robot}); all runs here use {physics_step * 1e3:g} ms"
+        )
     try:
         for engine, ename in ENGINES.items():
             runs = args.runs if engine == 1 else 1
-            for label, cur, ang, secs in (("standing", stand_currents, stand_angles, STAND_S),
-                                          ("walking", wc, wa, WALK_S)):
+            for label, cur, ang, secs in (
+                ("standing", stand_currents, stand_angles, STAND_S),
+                ("walking", wc, wa, WALK_S),
+            ):
                 times = []
                 replay = 0.0
-                for r in range(runs):
-                    out = plant.run(engine, physics_step, cur,
-                                    probe_step if label == "standing" else None)
+                for _ in range(runs):
+                    out = plant.run(engine, physics_step, cur, probe_step if label == "standing" else None)
                     times.append(out["time"])
                     replay = max(replay, float(np.abs(out["angles"] - ang).max()))
                     if out["probe"] is not None:
                         plant_probe[engine] = out["probe"]
                 rtf = secs / best(times)
                 plant_rtf[(engine, label)] = rtf
-                print(f"  engine {engine} ({ename:8}) {label:8} {secs:4.0f} s: "
-                      f"{rtf:7.1f}x real time ({best(times) / (secs / STEP) * 1e6:7.1f} us per "
-                      f"10 ms step, best of {runs}); joint angles vs the recording: max "
-                      f"|diff| {replay:.1e} rad")
+                print(
+                    f"  engine {engine} ({ename:8}) {label:8} {secs:4.0f} s: "
+                    f"{rtf:7.1f}x real time ({best(times) / (secs / STEP) * 1e6:7.1f} us per "
+                    f"10 ms step, best of {runs}); joint angles vs the recording: max "
+                    f"|diff| {replay:.1e} rad"
+                )
     finally:
         plant.close()
 
@@ -365,24 +376,32 @@ def main() -> int:
     g = sim.gains
     sole = next(iter(sim.contacts.values()))
     stiff = [c.stiffness for c in sim.contacts.values()]
-    print(f"\nMuJoCo {mujoco.__version__} (scripts/mujoco_model.py from {args.robot}): "
-          f"{m.nbody - 1} bodies, nv {m.nv}, {m.ngeom - 1} sole spheres "
-          f"(r {mujoco_model.SOLE_RADIUS * 1e3:g} mm), integrator implicitfast, timestep "
-          f"{m.opt.timestep * 1e3:g} ms, solver Newton, cone elliptic, impratio {m.opt.impratio:g}")
-    print(f"  contact, direct form (leg 1; the shanks' A_hat differ by up to "
-          f"{max(stiff) / min(stiff) - 1:.1e}): solref "
-          f"\"{-sole.stiffness:.6g} {-sole.damping:.6g}\" = (-k, -c) (1-d) A_hat, solimp "
-          f"\"{sole.impedance:.4f} {sole.impedance:.4f} {mujoco_model.SOLIMP_WIDTH:g}\" "
-          f"(d from the deformation inertia m_d = c dt = {sole.deformation_mass:g} kg), for "
-          f"k {k_point:g} N/m, c {robot['contact']['damping_per_point']:g} N s/m; condim 3, "
-          f"friction {robot['contact']['friction']:g}")
-    print(f"  servos: kp {g.kp:g} N m/rad, kv {g.kv:g} N m s/rad, armature {g.armature:g} kg m^2; "
-          f"per 10 ms chunk the target ramps linearly inside MuJoCo (integrator actuator, act = "
-          f"angle at the chunk start, ctrl = slope, also the velocity feed-forward), one "
-          f"mj_step(m, d, nstep={sim.substeps}) per chunk")
+    print(
+        f"\nMuJoCo {mujoco.__version__} (scripts/mujoco_model.py from {args.robot}): "
+        f"{m.nbody - 1} bodies, nv {m.nv}, {m.ngeom - 1} sole spheres "
+        f"(r {mujoco_model.SOLE_RADIUS * 1e3:g} mm), integrator implicitfast, timestep "
+        f"{m.opt.timestep * 1e3:g} ms, solver Newton, cone elliptic, impratio {m.opt.impratio:g}"
+    )
+    print(
+        f"  contact, direct form (leg 1; the shanks' A_hat differ by up to "
+        f"{max(stiff) / min(stiff) - 1:.1e}): solref "
+        f'"{-sole.stiffness:.6g} {-sole.damping:.6g}" = (-k, -c) (1-d) A_hat, solimp '
+        f'"{sole.impedance:.4f} {sole.impedance:.4f} {mujoco_model.SOLIMP_WIDTH:g}" '
+        f"(d from the deformation inertia m_d = c dt = {sole.deformation_mass:g} kg), for "
+        f"k {k_point:g} N/m, c {robot['contact']['damping_per_point']:g} N s/m; condim 3, "
+        f"friction {robot['contact']['friction']:g}"
+    )
+    print(
+        f"  servos: kp {g.kp:g} N m/rad, kv {g.kv:g} N m s/rad, armature {g.armature:g} kg m^2; "
+        f"per 10 ms chunk the target ramps linearly inside MuJoCo (integrator actuator, act = "
+        f"angle at the chunk start, ctrl = slope, also the velocity feed-forward), one "
+        f"mj_step(m, d, nstep={sim.substeps}) per chunk"
+    )
     worst, rms = sim.tracking_error(wa)
-    print(f"  servo tracking error, walking, every {m.opt.timestep * 1e3:g} ms step (untimed "
-          f"pass): max {worst:.2e} rad, rms {rms:.2e} rad")
+    print(
+        f"  servo tracking error, walking, every {m.opt.timestep * 1e3:g} ms step (untimed "
+        f"pass): max {worst:.2e} rad, rms {rms:.2e} rad"
+    )
     mj_rtf: dict[tuple[str, str], float] = {}
     mj_probe = None
     walk_out = None
@@ -392,7 +411,7 @@ def main() -> int:
                 continue
             times = []
             err = 0.0
-            for r in range(args.runs if variant != NO_CONTACT else 1):
+            for _ in range(args.runs if variant != NO_CONTACT else 1):
                 out = sim.run(variant, ang, probe_step if label == "standing" else None)
                 times.append(out["time"])
                 err = max(err, out["error"])
@@ -401,9 +420,11 @@ def main() -> int:
             if label == "walking" and walk_out is None:
                 walk_out = out
             rtf = secs / best(times)
-            line = (f"  MuJoCo {variant:15} {label:8} {secs:4.0f} s: {rtf:7.1f}x real time "
-                    f"({best(times) / (secs / STEP) * 1e6:7.1f} us per 10 ms chunk, best of "
-                    f"{len(times)})")
+            line = (
+                f"  MuJoCo {variant:15} {label:8} {secs:4.0f} s: {rtf:7.1f}x real time "
+                f"({best(times) / (secs / STEP) * 1e6:7.1f} us per 10 ms chunk, best of "
+                f"{len(times)})"
+            )
             if variant == NO_CONTACT:
                 print(line + "; reference only: the robot falls freely, no contact is computed")
                 continue
@@ -413,42 +434,50 @@ def main() -> int:
     dz = walk_out["z"] - b["z"]
     rot = walk_out["rot"]
     rms = lambda x: float(np.sqrt(np.mean(np.square(x))))  # noqa: E731
-    print(f"  same robot? MuJoCo's walk vs the plant's (reduced, recorded): body y at the end "
-          f"{q[1]:+.4f} m vs {b['y'][-1]:+.4f} m; height {dz.mean() * 1e3:+.4f} mm mean, "
-          f"{rms(dz) * 1e3:.4f} mm RMS apart (plant's height varies by {b['z'].std() * 1e3:.3f} "
-          f"mm RMS); pitch {rms(rot[:, 0] - b['pitch']):.1e} rad, roll "
-          f"{rms(-rot[:, 1] - b['roll']):.1e} rad RMS apart (plant's vary by "
-          f"{b['pitch'].std():.1e}, {b['roll'].std():.1e} rad RMS)")
+    print(
+        f"  same robot? MuJoCo's walk vs the plant's (reduced, recorded): body y at the end "
+        f"{q[1]:+.4f} m vs {b['y'][-1]:+.4f} m; height {dz.mean() * 1e3:+.4f} mm mean, "
+        f"{rms(dz) * 1e3:.4f} mm RMS apart (plant's height varies by {b['z'].std() * 1e3:.3f} "
+        f"mm RMS); pitch {rms(rot[:, 0] - b['pitch']):.1e} rad, roll "
+        f"{rms(-rot[:, 1] - b['roll']):.1e} rad RMS apart (plant's vary by "
+        f"{b['pitch'].std():.1e}, {b['roll'].std():.1e} rad RMS)"
+    )
 
     # 4. ratio and sanity
     compared = [v for v in sim.variants if v != NO_CONTACT]
-    fastest = {label: max(compared, key=lambda v: mj_rtf[(v, label)])
-               for label in ("standing", "walking")}
+    fastest = {label: max(compared, key=lambda v: mj_rtf[(v, label)]) for label in ("standing", "walking")}
     print("\nratio plant RTF / MuJoCo RTF (MuJoCo's faster variant; goal: reduced >= 1):")
     for engine, ename in ENGINES.items():
         cells = ", ".join(
             f"{label} {plant_rtf[(engine, label)] / mj_rtf[(fastest[label], label)]:.2f}"
             f" ({plant_rtf[(engine, label)]:.1f}x / {mj_rtf[(fastest[label], label)]:.1f}x, "
             f"{fastest[label]})"
-            for label in ("standing", "walking"))
+            for label in ("standing", "walking")
+        )
         print(f"  engine {engine} ({ename:8}): {cells}")
 
-    print(f"\nsanity after {SETTLE_S:g} s standing: weight {robot['total_mass']:g} kg x "
-          f"{robot['gravity']:g} = {weight:.3f} N, expected sinking weight / ({points} x "
-          f"{k_point:g}) = {expected_sinking * 1e3:.4f} mm")
+    print(
+        f"\nsanity after {SETTLE_S:g} s standing: weight {robot['total_mass']:g} kg x "
+        f"{robot['gravity']:g} = {weight:.3f} N, expected sinking weight / ({points} x "
+        f"{k_point:g}) = {expected_sinking * 1e3:.4f} mm"
+    )
     for engine, ename in ENGINES.items():
         p = plant_probe.get(engine)
         if p is None:
             print(f"  engine {engine} ({ename}): no probe")
             continue
-        print(f"  {ename:9}: sinking {np.mean(p['penetration']) * 1e3:.4f} mm (mean of the 6 "
-              f"foot.penetration, the deepest point per foot), sum of foot.force "
-              f"{sum(p['force']):.3f} N ({sum(p['force']) / weight - 1:+.1e} of the weight)")
+        print(
+            f"  {ename:9}: sinking {np.mean(p['penetration']) * 1e3:.4f} mm (mean of the 6 "
+            f"foot.penetration, the deepest point per foot), sum of foot.force "
+            f"{sum(p['force']):.3f} N ({sum(p['force']) / weight - 1:+.1e} of the weight)"
+        )
     if mj_probe is not None:
         ncon, pen, force = mj_probe
-        print(f"  MuJoCo   : sinking {pen * 1e3:.4f} mm (mean -dist over {ncon} contacts), sum of "
-              f"normal forces (mj_contactForce) {force:.3f} N ({force / weight - 1:+.1e} of the "
-              f"weight)")
+        print(
+            f"  MuJoCo   : sinking {pen * 1e3:.4f} mm (mean -dist over {ncon} contacts), sum of "
+            f"normal forces (mj_contactForce) {force:.3f} N ({force / weight - 1:+.1e} of the "
+            f"weight)"
+        )
     return 0
 
 

@@ -18,7 +18,6 @@ import sys
 import time
 
 import numpy as np
-
 from hexapod_cosim import ensemble as ens
 from hexapod_cosim import metrics as m
 from hexapod_cosim.runner import run_jobs
@@ -59,14 +58,19 @@ def main() -> int:
     jobs = []
     for engine in a.engines.split(","):
         for ms in a.steps.split(","):
-            for job in ens.jobs(a.scenarios.split(","), members,
-                                [("plant.physics.engine", ENGINES[engine]), ("plant.physics.step", float(ms) * 1e-3)]):
+            for job in ens.jobs(
+                a.scenarios.split(","),
+                members,
+                [("plant.physics.engine", ENGINES[engine]), ("plant.physics.step", float(ms) * 1e-3)],
+            ):
                 job.name = f"{engine}|{ms}|{job.name}"
                 jobs.append(job)
     t0 = time.perf_counter()
     outcomes = run_jobs(jobs, workers=a.workers)
-    print(f"{len(jobs)} runs in {time.perf_counter() - t0:.0f} s; median [min, max] over {len(members)} members",
-          file=sys.stderr)
+    print(
+        f"{len(jobs)} runs in {time.perf_counter() - t0:.0f} s; median [min, max] over {len(members)} members",
+        file=sys.stderr,
+    )
     table: dict[tuple[str, str, str], dict[str, list[float]]] = {}
     for name, o in outcomes.items():
         engine, ms, job = name.split("|")
@@ -80,7 +84,10 @@ def main() -> int:
             table.setdefault(key, {}).setdefault(k, []).append(v)
     for scenario in a.scenarios.split(","):
         keys = [k for k in table if k[0] == scenario]
-        cols = sorted({c for k in keys for c in table[k]}, key=lambda c: list(table[keys[0]]).index(c) if c in table[keys[0]] else 99)
+        cols = sorted(
+            {c for k in keys for c in table[k]},
+            key=lambda c: list(table[keys[0]]).index(c) if c in table[keys[0]] else 99,
+        )
         print(f"\n### {scenario}\n")
         print("| engine | step [ms] | " + " | ".join(cols) + " |")
         print("|---|---:|" + "---:|" * len(cols))

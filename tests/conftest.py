@@ -26,8 +26,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 def _require(path: Path) -> Path:
     if not path.is_file():
         pytest.fail(
-            f"{path} is missing: build the FMUs first with the packaging command "
-            f"`cargo xtask fmus` (or `make fmus`)",
+            f"{path} is missing: build the FMUs first with the packaging command `cargo xtask fmus` (or `make fmus`)",
             pytrace=False,
         )
     return path
@@ -64,10 +63,12 @@ def pytest_terminal_summary(terminalreporter):
     missing = [p for p in (PLANT_FMU, CONTROLLER_FMU) if not p.is_file()]
     if missing:
         terminalreporter.write_line(
-            "FMUs missing: " + ", ".join(str(p) for p in missing)
+            "FMUs missing: "
+            + ", ".join(str(p) for p in missing)
             + " -- run `cargo xtask fmus` (or `make fmus`), then rerun the tests.",
             red=True,
         )
+
 
 # The vcan suite needs a kernel with SocketCAN: it runs on its own, inside the QEMU guest
 # (`make test-vcan`, part of `make test`) or as `pytest tests/vcan` where vcan0 exists.

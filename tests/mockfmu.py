@@ -319,7 +319,7 @@ def build_hexapod_mocks(folder: Path) -> dict[str, Path]:
     ]
     step = [
         "{ double n = h / ${physics.step};",
-        '  if (fabs(n - round(n)) > 1e-6 * fmax(1.0, n))',
+        "  if (fabs(n - round(n)) > 1e-6 * fmax(1.0, n))",
         '    return err(m, "%s: the step is not a multiple of physics.step", "fmi2DoStep"); }',
     ]
     for i in LEGS:
@@ -329,8 +329,15 @@ def build_hexapod_mocks(folder: Path) -> dict[str, Path]:
             plant.append(Var(f"leg[{i}].{j}.rate", "output"))
             step.append(f"${{leg[{i}].{j}.angle}} += h * ${{leg[{i}].{j}.current}};")
             step.append(f"${{leg[{i}].{j}.rate}} = ${{leg[{i}].{j}.current}};")
-    for name, start in [("body.x", 0.0), ("body.y", 0.0), ("body.z", 0.3), ("body.pitch", 0.0),
-                        ("body.roll", 0.0), ("body.yaw", 0.0), ("body.height", 0.3)]:
+    for name, start in [
+        ("body.x", 0.0),
+        ("body.y", 0.0),
+        ("body.z", 0.3),
+        ("body.pitch", 0.0),
+        ("body.roll", 0.0),
+        ("body.yaw", 0.0),
+        ("body.height", 0.3),
+    ]:
         plant.append(Var(name, "output", start=start))
     step.append("${body.y} += h * 0.01;")
     for i in LEGS:
@@ -361,7 +368,5 @@ def build_hexapod_mocks(folder: Path) -> dict[str, Path]:
 
     return {
         "plant": build_mock_fmu(folder / "MockPlant.fmu", "MockPlant", plant, "\n    ".join(step)),
-        "controller": build_mock_fmu(
-            folder / "MockController.fmu", "MockController", controller, "\n    ".join(cstep)
-        ),
+        "controller": build_mock_fmu(folder / "MockController.fmu", "MockController", controller, "\n    ".join(cstep)),
     }

@@ -55,8 +55,14 @@ def test_bad_input_gives_one_line_and_a_non_zero_exit(bridge, tmp_path, controll
     cases = [
         (["robot", "--fmu", str(tmp_path / "nope.fmu"), "--bus", "vcan0"], "cannot read FMU"),
         (["controller", "--fmu", str(controller_fmu), "--bus", "vcan0", "--period", "0.001"], "refusing to start"),
-        (["controller", "--fmu", str(controller_fmu), "--bus", "vcan0", "--set", "control.bogus=1"], "no variable 'control.bogus'"),
-        (["controller", "--fmu", str(controller_fmu), "--bus", "vcan0", "--set", "control.period=0.02"], "contradicts the bridge period"),
+        (
+            ["controller", "--fmu", str(controller_fmu), "--bus", "vcan0", "--set", "control.bogus=1"],
+            "no variable 'control.bogus'",
+        ),
+        (
+            ["controller", "--fmu", str(controller_fmu), "--bus", "vcan0", "--set", "control.period=0.02"],
+            "contradicts the bridge period",
+        ),
         (["gateway", "--fmu", str(controller_fmu), "--bus", "vcan0"], "needs --mapping"),
         (["decode", "--bus", "vcan0"], "vcan0"),  # no CAN in this kernel (or no vcan0)
     ]
@@ -66,7 +72,8 @@ def test_bad_input_gives_one_line_and_a_non_zero_exit(bridge, tmp_path, controll
         assert expected in r.stderr and r.stderr.count("\n") == 1, (args, r.stderr)
     (tmp_path / "m.toml").write_text(
         'node = "Controller"\nrole = "controller"\n[[rx]]\nsignal = "pitchh"\nvariable = "body.pitch"\n'
-        '[[rx]]\nsignal = "roll"\nvariable = "body.rolll"\n')
+        '[[rx]]\nsignal = "roll"\nvariable = "body.rolll"\n'
+    )
     r = run(bridge, "gateway", "--fmu", str(controller_fmu), "--bus", "vcan0", "--mapping", str(tmp_path / "m.toml"))
     assert r.returncode == 1 and "unknown signal 'pitchh'" in r.stderr and "no variable 'body.rolll'" in r.stderr
     assert r.stderr.count("\n") == 1, r.stderr

@@ -7,7 +7,6 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
-
 from hexapod_cosim import ConfigError, load_table, parse_table, validate
 from hexapod_cosim.connections import HEXAPOD_TABLE, Connection
 from hexapod_cosim.quantize import Quantization, Quantizer, resolve
@@ -109,12 +108,18 @@ def test_bad_toml_file(tmp_path):
 @pytest.mark.parametrize(
     "entry, message",
     [
-        ({"from": "plant.leg[7].thigh.angle", "to": "controller.leg[1].thigh.angle"},
-         r"unknown variable 'leg\[7\].thigh.angle' in the plant \(P\) FMU"),
-        ({"from": "plant.body.pitch", "to": "controller.body.pich"},
-         r"unknown variable 'body.pich' in the controller \(C\) FMU.*did you mean 'body.pitch'"),
-        ({"from": "plant.leg[1].thigh.current", "to": "controller.leg[1].thigh.angle"},
-         "is a input of the plant .* not an output"),
+        (
+            {"from": "plant.leg[7].thigh.angle", "to": "controller.leg[1].thigh.angle"},
+            r"unknown variable 'leg\[7\].thigh.angle' in the plant \(P\) FMU",
+        ),
+        (
+            {"from": "plant.body.pitch", "to": "controller.body.pich"},
+            r"unknown variable 'body.pich' in the controller \(C\) FMU.*did you mean 'body.pitch'",
+        ),
+        (
+            {"from": "plant.leg[1].thigh.current", "to": "controller.leg[1].thigh.angle"},
+            "is a input of the plant .* not an output",
+        ),
         ({"from": "plant.body.x", "to": "controller.control.period"}, "is a parameter .* not an input"),
         ({"from": "robot.body.x", "to": "controller.body.x"}, "unknown FMU role 'robot'"),
     ],
@@ -127,9 +132,7 @@ def test_validation_names_the_bad_variable(entry, message):
 
 def test_validation_rejects_double_feed_and_type_mismatch():
     fakes = _hexapod_fakes()
-    table = parse_table(
-        {"connection": [{"from": "plant", "to": "controller", "names": ["body.x", "body.x"]}]}, "t"
-    )
+    table = parse_table({"connection": [{"from": "plant", "to": "controller", "names": ["body.x", "body.x"]}]}, "t")
     with pytest.raises(ConfigError, match="already fed"):
         validate(table, fakes)
     fakes["plant"].variables["body.x"].type = "Integer"

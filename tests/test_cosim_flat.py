@@ -7,7 +7,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from hexapod_cosim import run_cosimulation
 
 SETTLE_S = 2.0  # s, the standing robot may settle this long before it must be still
@@ -21,8 +20,7 @@ def stand(fmus):
         fmus,
         stop_time=10.0,
         step=STEP_S,
-        parameters={"controller": {"control.mode": 1, "gait.cycles": 0},
-                    "plant": {"terrain.bump.enabled": False}},
+        parameters={"controller": {"control.mode": 1, "gait.cycles": 0}, "plant": {"terrain.bump.enabled": False}},
         progress=False,
     )
 
@@ -33,8 +31,10 @@ def walk(fmus):
         fmus,
         stop_time=40.0,
         step=STEP_S,
-        parameters={"controller": {"control.mode": 1, "gait.cycles": WALK_CYCLES},
-                    "plant": {"terrain.bump.enabled": False}},
+        parameters={
+            "controller": {"control.mode": 1, "gait.cycles": WALK_CYCLES},
+            "plant": {"terrain.bump.enabled": False},
+        },
         progress=False,
     )
 

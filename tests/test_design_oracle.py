@@ -20,10 +20,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import REPO
 from scipy.linalg import solve_continuous_are
 from scipy.optimize import linear_sum_assignment
-
-from conftest import REPO
 
 TOL = 1e-6  # relative Frobenius error of P and F, relative error of each eigenvalue
 DESIGN_CMD = ["cargo", "xtask", "design"]  # the alias of .cargo/config.toml (release build)
@@ -100,8 +99,17 @@ def test_dimensions_follow_the_state_order(design):
         m = B.shape[1]
         # C: of the augmented system, [0 C_pd] (n_e x n), or C_pd itself (n_e x (n - n_e))
         c_shape = C.shape if C.shape in ((n_e, n), (n_e, n - n_e)) else (n_e, n)
-        shapes = {"A": (n, n), "B": (n, m), "C": c_shape, "Q": (n, n), "R": (m, m), "P": (n, n),
-                  "F": (m, n), "F_e": (m, n_e), "F_x": (m, n - n_e)}
+        shapes = {
+            "A": (n, n),
+            "B": (n, m),
+            "C": c_shape,
+            "Q": (n, n),
+            "R": (m, m),
+            "P": (n, n),
+            "F": (m, n),
+            "F_e": (m, n_e),
+            "F_x": (m, n - n_e),
+        }
         wrong = [f"{k} is {mats[k].shape}, expected {s}" for k, s in shapes.items() if mats[k].shape != s]
         return "; ".join(wrong) or None
 

@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from hexapod_cosim import ensemble as ens
 from hexapod_cosim import metrics as m
 from hexapod_cosim.runner import run_jobs
@@ -65,7 +64,9 @@ def _stand_metrics(d: np.ndarray) -> dict[str, tuple[float, float]]:
 def ensembles(fmus):
     jobs = []
     for engine, code in ENGINES.items():
-        for job in ens.jobs(SCENARIOS, MEMBERS, [("plant.physics.engine", code), ("plant.physics.step", 1e-3)], fmus=fmus):
+        for job in ens.jobs(
+            SCENARIOS, MEMBERS, [("plant.physics.engine", code), ("plant.physics.step", 1e-3)], fmus=fmus
+        ):
             job.name = f"{engine}:{job.name}"
             jobs.append(job)
     outcomes = run_jobs(jobs, workers=2)
@@ -107,5 +108,7 @@ def test_the_engines_ensembles_overlap(ensembles, scenario):
         a, b = np.array(reduced[k]), np.array(rapier[k])
         gap = max(a.min(), b.min()) - min(a.max(), b.max())  # > 0: the ranges do not overlap
         if gap > tol[k]:
-            apart.append(f"{k}: reduced [{a.min():.4g}, {a.max():.4g}], rapier [{b.min():.4g}, {b.max():.4g}] (tolerance {tol[k]:g})")
+            apart.append(
+                f"{k}: reduced [{a.min():.4g}, {a.max():.4g}], rapier [{b.min():.4g}, {b.max():.4g}] (tolerance {tol[k]:g})"
+            )
     assert not apart, f"{scenario}: the engines' ensembles do not overlap in " + "; ".join(apart)

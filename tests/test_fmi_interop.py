@@ -32,7 +32,6 @@ import pytest
 from fmiharness import LoggedSlave
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import fmi2Discard, fmi2DoStepStatus, fmi2LastSuccessfulTime, fmi2PendingStatus
-
 from hexapod_cosim import connections as conn
 from hexapod_cosim.master import run_cosimulation
 
@@ -41,15 +40,40 @@ ROLES = ["plant_fmu", "controller_fmu"]
 #: The 34 functions a Co-Simulation FMU's binary defines (FMI 2.0.4, fmi2Functions.h: the
 #: common functions and the Co-Simulation functions).
 FMI2_CS_FUNCTIONS = {
-    "fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2SetDebugLogging", "fmi2Instantiate",
-    "fmi2FreeInstance", "fmi2SetupExperiment", "fmi2EnterInitializationMode",
-    "fmi2ExitInitializationMode", "fmi2Terminate", "fmi2Reset", "fmi2GetReal", "fmi2GetInteger",
-    "fmi2GetBoolean", "fmi2GetString", "fmi2SetReal", "fmi2SetInteger", "fmi2SetBoolean",
-    "fmi2SetString", "fmi2GetFMUstate", "fmi2SetFMUstate", "fmi2FreeFMUstate",
-    "fmi2SerializedFMUstateSize", "fmi2SerializeFMUstate", "fmi2DeSerializeFMUstate",
-    "fmi2GetDirectionalDerivative", "fmi2SetRealInputDerivatives",
-    "fmi2GetRealOutputDerivatives", "fmi2DoStep", "fmi2CancelStep", "fmi2GetStatus",
-    "fmi2GetRealStatus", "fmi2GetIntegerStatus", "fmi2GetBooleanStatus", "fmi2GetStringStatus",
+    "fmi2GetTypesPlatform",
+    "fmi2GetVersion",
+    "fmi2SetDebugLogging",
+    "fmi2Instantiate",
+    "fmi2FreeInstance",
+    "fmi2SetupExperiment",
+    "fmi2EnterInitializationMode",
+    "fmi2ExitInitializationMode",
+    "fmi2Terminate",
+    "fmi2Reset",
+    "fmi2GetReal",
+    "fmi2GetInteger",
+    "fmi2GetBoolean",
+    "fmi2GetString",
+    "fmi2SetReal",
+    "fmi2SetInteger",
+    "fmi2SetBoolean",
+    "fmi2SetString",
+    "fmi2GetFMUstate",
+    "fmi2SetFMUstate",
+    "fmi2FreeFMUstate",
+    "fmi2SerializedFMUstateSize",
+    "fmi2SerializeFMUstate",
+    "fmi2DeSerializeFMUstate",
+    "fmi2GetDirectionalDerivative",
+    "fmi2SetRealInputDerivatives",
+    "fmi2GetRealOutputDerivatives",
+    "fmi2DoStep",
+    "fmi2CancelStep",
+    "fmi2GetStatus",
+    "fmi2GetRealStatus",
+    "fmi2GetIntegerStatus",
+    "fmi2GetBooleanStatus",
+    "fmi2GetStringStatus",
 }
 
 
@@ -87,9 +111,11 @@ def _slave(path, instance):
 
 
 def test_initial_unknowns_are_valid_in_initialization_mode(fmu):
-    params = {"initial.y": 0.125, "initial.yaw": 0.01} if "initial.y" in {v.name for v in fmu.md.modelVariables} else {
-        "gait.height_offset": 0.01
-    }
+    params = (
+        {"initial.y": 0.125, "initial.yaw": 0.01}
+        if "initial.y" in {v.name for v in fmu.md.modelVariables}
+        else {"gait.height_offset": 0.01}
+    )
     fmu.setup(parameters=params)
     unknowns = fmu.names("output") + fmu.names("calculatedParameter")
     during = fmu.reals(unknowns)
@@ -131,11 +157,11 @@ def _alone(path, steps, instance, stop=10.0):
         # the controller's), so a lost or extra internal step shows.
         inputs = [v.valueReference for v in s.names("input")]
         s.slave.setReal(inputs, [0.05 * (k % 3 - 1) for k in range(len(inputs))])
-        t = 0.0
-        for h in steps(lambda: t):
-            s.slave.doStep(t, h)
-            t += h
-        return t, s.reals(s.names("output"))
+        clock = [0.0]  # the time so far, read by the step generator
+        for h in steps(lambda: clock[0]):
+            s.slave.doStep(clock[0], h)
+            clock[0] += h
+        return clock[0], s.reals(s.names("output"))
     finally:
         s.close()
 
@@ -269,7 +295,7 @@ def test_a_blank_instance_name_is_refused(plant_fmu, name):
     s = Slave(plant_fmu, instance="blank")
     s.slave.instanceName = name
     try:
-        with pytest.raises(Exception):
+        with pytest.raises(Exception, match="Failed to instantiate"):
             s.instantiate()
     finally:
         s.close()
@@ -298,7 +324,9 @@ def test_only_fmi2_functions_are_exported(fmu, tmp_path):
     so = next((Path(fmu.unzipdir) / "binaries" / "linux64").glob("*.so"))
     out = subprocess.run(["nm", "-D", "--defined-only", str(so)], capture_output=True, text=True, check=True).stdout
     exported = {line.split()[-1] for line in out.splitlines() if line.strip()}
-    assert exported == FMI2_CS_FUNCTIONS, f"extra: {sorted(exported - FMI2_CS_FUNCTIONS)}, missing: {sorted(FMI2_CS_FUNCTIONS - exported)}"
+    assert exported == FMI2_CS_FUNCTIONS, (
+        f"extra: {sorted(exported - FMI2_CS_FUNCTIONS)}, missing: {sorted(FMI2_CS_FUNCTIONS - exported)}"
+    )
 
 
 # -- 6. No silent NaN ---------------------------------------------------------------------------
@@ -370,15 +398,23 @@ def _summing_master(fmus, stop, h, order=None):
         for s in slaves.values():
             s.slave.exitInitializationMode()
         links = [
-            (slaves[c.src_role], slaves[c.src_role].vr(c.src_name), c.dst_role, slaves[c.dst_role].vr(c.dst_name),
-             slaves[c.src_role].var(c.src_name).type)
+            (
+                slaves[c.src_role],
+                slaves[c.src_role].vr(c.src_name),
+                c.dst_role,
+                slaves[c.dst_role].vr(c.dst_name),
+                slaves[c.src_role].var(c.src_name).type,
+            )
             for c in table
         ]
 
         def feed(role=None):
             """Set the inputs (of ``role`` only, when given) from the sources' current outputs."""
-            values = [(dst_role, dvr, kind, getter(src, kind)([svr])[0]) for src, svr, dst_role, dvr, kind in links
-                      if role is None or dst_role == role]
+            values = [
+                (dst_role, dvr, kind, getter(src, kind)([svr])[0])
+                for src, svr, dst_role, dvr, kind in links
+                if role is None or dst_role == role
+            ]
             for dst_role, dvr, kind, v in values:
                 setter(slaves[dst_role], kind)([dvr], [v])
 
@@ -394,7 +430,10 @@ def _summing_master(fmus, stop, h, order=None):
                     feed(role)
                     slaves[role].slave.doStep(t, step)
             t += step
-        return {role: dict(zip((v.name for v in s.names("output")), s.reals(s.names("output")))) for role, s in slaves.items()}
+        return {
+            role: dict(zip((v.name for v in s.names("output")), s.reals(s.names("output"))))
+            for role, s in slaves.items()
+        }
     finally:
         for s in slaves.values():
             s.close()
@@ -416,7 +455,9 @@ def test_summed_time_master_equals_the_project_master_bit_for_bit(fmus):
     assert not differ, f"{len(differ)} outputs differ, e.g. {differ[:6]}"
 
 
-@pytest.mark.parametrize("order", [("plant", "controller"), ("controller", "plant")], ids=["plant-first", "controller-first"])
+@pytest.mark.parametrize(
+    "order", [("plant", "controller"), ("controller", "plant")], ids=["plant-first", "controller-first"]
+)
 def test_an_independent_gauss_seidel_master_equals_the_project_one(fmus, order):
     stop, h = 3.0, 0.01
     ours = run_cosimulation(fmus, stop_time=stop, step=h, progress=False, scheme="gauss-seidel", order=order)
@@ -490,9 +531,20 @@ def test_a_serialized_state_resumes_in_another_process_bit_for_bit(request, tmp_
     import sys
 
     done = subprocess.run(
-        [sys.executable, "-c", _RESUME, str(Path(__file__).parent), str(path), str(tmp_path / "state.bin"),
-         str(tmp_path / "out.npy"), "5.0", "10.0"],
-        capture_output=True, text=True, timeout=600,
+        [
+            sys.executable,
+            "-c",
+            _RESUME,
+            str(Path(__file__).parent),
+            str(path),
+            str(tmp_path / "state.bin"),
+            str(tmp_path / "out.npy"),
+            "5.0",
+            "10.0",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=600,
     )
     assert done.returncode == 0, done.stderr
     resumed = np.load(tmp_path / "out.npy")

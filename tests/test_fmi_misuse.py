@@ -134,12 +134,16 @@ def test_wrong_guid_at_instantiate(role, request):
 
 def test_reset_returns_to_start_values(fmu):
     md = fmu.md
-    tunable = [v for v in md.modelVariables
-               if v.type == "Real" and v.causality == "parameter" and v.variability == "tunable"]
+    tunable = [
+        v for v in md.modelVariables if v.type == "Real" and v.causality == "parameter" and v.variability == "tunable"
+    ]
     inputs = [v for v in md.modelVariables if v.type == "Real" and v.causality == "input"]
     outputs = [v.valueReference for v in md.modelVariables if v.type == "Real" and v.causality == "output"]
-    with_start = [v for v in md.modelVariables if v.type == "Real" and v.start is not None
-                  and v.causality in ("parameter", "input")]
+    with_start = [
+        v
+        for v in md.modelVariables
+        if v.type == "Real" and v.start is not None and v.causality in ("parameter", "input")
+    ]
 
     # a reference: the outputs right after initialisation with the start values
     reference = LoggedSlave(fmu.path, instance="reference")

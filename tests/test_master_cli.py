@@ -7,9 +7,8 @@ import subprocess
 import sys
 
 import pytest
-from fmpy import read_model_description
-
 from conftest import REPO
+from fmpy import read_model_description
 from hexapod_cosim import read_csv
 
 
@@ -57,16 +56,30 @@ def test_bad_scenario_file(tmp_path, fmus):
 
 def test_unknown_variable_in_set(fmus):
     done = cli(
-        "run", "--plant", fmus["plant"], "--controller", fmus["controller"], "--stop", "0.1",
-        "--set", "plant.contact.no_such_parameter=1",
+        "run",
+        "--plant",
+        fmus["plant"],
+        "--controller",
+        fmus["controller"],
+        "--stop",
+        "0.1",
+        "--set",
+        "plant.contact.no_such_parameter=1",
     )
     assert_one_line_error(done, "contact.no_such_parameter")
 
 
 def test_parameter_out_of_its_range(fmus):
     done = cli(
-        "run", "--plant", fmus["plant"], "--controller", fmus["controller"], "--stop", "0.1",
-        "--set", "plant.contact.friction=-0.5",
+        "run",
+        "--plant",
+        fmus["plant"],
+        "--controller",
+        fmus["controller"],
+        "--stop",
+        "0.1",
+        "--set",
+        "plant.contact.friction=-0.5",
     )
     assert_one_line_error(done, "contact.friction", "outside its range")
     assert done.returncode == 2
@@ -76,8 +89,17 @@ def test_unknown_variable_in_connection_table(fmus, tmp_path):
     table = tmp_path / "table.toml"
     table.write_text('[[connection]]\nfrom = "plant.leg[7].thigh.angle"\nto = "controller.leg[1].thigh.angle"\n')
     done = cli(
-        "run", "--plant", fmus["plant"], "--controller", fmus["controller"], "--stop", "0.1",
-        "--step", "0.01", "--connections", table,
+        "run",
+        "--plant",
+        fmus["plant"],
+        "--controller",
+        fmus["controller"],
+        "--stop",
+        "0.1",
+        "--step",
+        "0.01",
+        "--connections",
+        table,
     )
     assert_one_line_error(done, "leg[7].thigh.angle")
 
@@ -85,8 +107,15 @@ def test_unknown_variable_in_connection_table(fmus, tmp_path):
 def test_step_the_plant_refuses(fmus):
     # 2e8 physics steps in one communication step: the plant refuses it (fmi2Error).
     done = cli(
-        "run", "--plant", fmus["plant"], "--controller", fmus["controller"], "--stop", "1e5",
-        "--step", "1e5",
+        "run",
+        "--plant",
+        fmus["plant"],
+        "--controller",
+        fmus["controller"],
+        "--stop",
+        "1e5",
+        "--step",
+        "1e5",
     )
     assert_one_line_error(done, "fmi2DoStep")
 
@@ -95,8 +124,20 @@ def test_step_the_plant_refuses(fmus):
 def csv_run(fmus, tmp_path_factory):
     out = tmp_path_factory.mktemp("cli") / "run.csv"
     done = cli(
-        "run", "--plant", fmus["plant"], "--controller", fmus["controller"], "--stop", "0.5",
-        "--step", "0.01", "--set", "controller.control.mode=1", "--out", out, "--no-progress",
+        "run",
+        "--plant",
+        fmus["plant"],
+        "--controller",
+        fmus["controller"],
+        "--stop",
+        "0.5",
+        "--step",
+        "0.01",
+        "--set",
+        "controller.control.mode=1",
+        "--out",
+        out,
+        "--no-progress",
     )
     assert done.returncode == 0, done.stderr
     return out
@@ -109,8 +150,15 @@ def test_csv_has_the_expected_columns(csv_run, fmus):
         md = read_model_description(str(fmus[role]))
         expected += [f"{role}.{v.name}" for v in md.modelVariables if v.causality == "output" and v.type != "String"]
     assert header == expected
-    for name in ("plant.body.x", "plant.body.height", "plant.leg[1].thigh.angle", "plant.leg[6].foot.force",
-                 "controller.leg[1].thigh.current", "controller.ref.height", "controller.gait.phase"):
+    for name in (
+        "plant.body.x",
+        "plant.body.height",
+        "plant.leg[1].thigh.angle",
+        "plant.leg[6].foot.force",
+        "controller.leg[1].thigh.current",
+        "controller.ref.height",
+        "controller.gait.phase",
+    ):
         assert name in header
     data = read_csv(csv_run)
     assert len(data) == 51

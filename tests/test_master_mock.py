@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from hexapod_cosim import ConfigError, CosimError, Master, read_csv, run_cosimulation
 from hexapod_cosim.cli import main
 from hexapod_cosim.fmu import Fmu, ValueBuffer
@@ -94,9 +93,7 @@ def test_csv_round_trip(mock_run):
 
 def test_quantized_exchange(mock_pair):
     res = 0.004
-    result = run_cosimulation(
-        mock_pair, stop_time=0.2, quantize={"plant.leg[*].*.angle": res}, progress=False
-    )
+    result = run_cosimulation(mock_pair, stop_time=0.2, quantize={"plant.leg[*].*.angle": res}, progress=False)
     assert len(result.quantize) == 18
     angle = result["plant.leg[2].thigh.angle"]
     current = result["controller.leg[2].thigh.current"]
@@ -109,8 +106,7 @@ def test_parameters_are_typed_and_applied(mock_pair):
     result = run_cosimulation(
         mock_pair,
         stop_time=0.1,
-        parameters={"controller": {"control.mode": "2", "control.period": 0.02},
-                    "plant.terrain.bump.enabled": "true"},
+        parameters={"controller": {"control.mode": "2", "control.period": 0.02}, "plant.terrain.bump.enabled": "true"},
         progress=False,
     )
     assert result.step == pytest.approx(0.02)  # the default step follows control.period

@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from hexapod_cosim import claims, load_scenario
 from hexapod_cosim import ensemble as ens
 from hexapod_cosim import metrics as m
@@ -33,8 +32,10 @@ from hexapod_cosim.runner import run_jobs
 #: controller's samples moved onto the absolute grid: 29 met, 5 fragile, 26 not met). The
 #: tests stay and are expected to fail (strict: one that starts passing fails the suite, so this
 #: table and the docs get updated).
-_LAG = "the joints lag their ramp references by a/(b K_p) = 0.35-0.54 s (Eq. 22 on Table 1's G(s)), " \
+_LAG = (
+    "the joints lag their ramp references by a/(b K_p) = 0.35-0.54 s (Eq. 22 on Table 1's G(s)), "
     "and the swing reference reaches the ground as the swing phase ends (docs/decisions.md)"
+)
 NOT_REPRODUCED: dict[str, str] = {
     "C.turns_right": "fragile, 4 of 6 members: mean yaw over the last cycle -4.8 to -5.7 mrad against -5 mrad",
     "C.turn_from_gains": "0 of 6: posture-only walking turns right with the nominal gains too (-2.4 mrad); the "
@@ -53,7 +54,8 @@ NOT_REPRODUCED: dict[str, str] = {
     "A.fig17.leg5": "0 of 6: tau_51 is -0.009 to -0.014 N m below Case B's, not above",
     "gait.lands_firmly.even_b": "0 of 6: soles land 1.15 s (median) after the swing phase, latest 1.29 s: " + _LAG,
     "gait.lands_firmly.bump_6dof": "0 of 6: median landing 0.19 s before the phase ends, latest 1.32 s after: " + _LAG,
-    "gait.lands_firmly.bump_posture": "0 of 6: median landing 0.19 s before the phase ends, latest 1.31 s after: " + _LAG,
+    "gait.lands_firmly.bump_posture": "0 of 6: median landing 0.19 s before the phase ends, latest 1.31 s after: "
+    + _LAG,
     "gait.six_loaded.even_b": "0 of 6: the six soles are never loaded together; stiff contacts (4e5 N/m per sole) "
     "and mm-level leg-length differences let the landing tripod lift the other",
     "gait.six_loaded.bump_6dof": "0 of 6: the six soles are loaded together for less than 1 % of the intervals",
@@ -79,7 +81,14 @@ NOT_REPRODUCED: dict[str, str] = {
 }
 
 RUNS = (  # longest first
-    "bump_6dof", "bump_posture", "even_c_loaded", "even_c_equal_loaded", "even_a", "even_b", "even_c", "even_c_equal",
+    "bump_6dof",
+    "bump_posture",
+    "even_c_loaded",
+    "even_c_equal_loaded",
+    "even_a",
+    "even_b",
+    "even_c",
+    "even_c_equal",
 )
 T_SETTLE = m.SETTLE_TIME  # s, after the first support switch
 HEIGHT_BOUND = claims.HEIGHT_BOUND  # m, Sec. 5.1: "the body height amplitude remains within ±0.01 m"

@@ -20,8 +20,12 @@ def test_a_restored_state_replays_the_same_trajectory(plant_fmu, engine):
     outputs = [v.valueReference for v in md.modelVariables if v.causality == "output"]
     currents = [vr[f"leg[{leg}].{j}.current"] for leg in range(1, 7) for j in ("rotating", "thigh", "shank")]
     unzip = extract(str(plant_fmu))
-    slave = FMU2Slave(guid=md.guid, unzipDirectory=unzip, modelIdentifier=md.coSimulation.modelIdentifier,
-                      instanceName=f"state-{engine}")
+    slave = FMU2Slave(
+        guid=md.guid,
+        unzipDirectory=unzip,
+        modelIdentifier=md.coSimulation.modelIdentifier,
+        instanceName=f"state-{engine}",
+    )
     try:
         slave.instantiate()
         slave.setInteger([vr["physics.engine"]], [ENGINES[engine]])

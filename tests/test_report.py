@@ -15,7 +15,6 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
-
 from conftest import REPO
 from hexapod_cosim import ConfigError, load_scenario
 from hexapod_cosim import claims as cl
@@ -44,10 +43,13 @@ def test_scenario_parses_and_says_what_it_is(name):
 
 
 def test_scenario_with_two_different_bumps_is_refused():
-    data = {"stop": 1.0, "parameters": {
-        "plant": {"terrain.bump.enabled": True, "terrain.bump.start_y": 0.4},
-        "controller": {"terrain.bump.enabled": True, "terrain.bump.start_y": 0.5},
-    }}
+    data = {
+        "stop": 1.0,
+        "parameters": {
+            "plant": {"terrain.bump.enabled": True, "terrain.bump.start_y": 0.4},
+            "controller": {"terrain.bump.enabled": True, "terrain.bump.start_y": 0.5},
+        },
+    }
     with pytest.raises(ConfigError, match="terrain.bump.start_y"):
         parse_scenario(data, "two_bumps")
 
@@ -64,8 +66,13 @@ class _FakeFmu:
         return self._starts[name]
 
 
-PLANT_STARTS = {"terrain.bump.enabled": False, "terrain.bump.height": 0.05, "terrain.bump.start_y": 0.425,
-                "terrain.bump.length": 0.7, "terrain.bump.width": 2.0}
+PLANT_STARTS = {
+    "terrain.bump.enabled": False,
+    "terrain.bump.height": 0.05,
+    "terrain.bump.start_y": 0.425,
+    "terrain.bump.length": 0.7,
+    "terrain.bump.width": 2.0,
+}
 CONTROLLER_STARTS = {"terrain.bump.enabled": False, "terrain.bump.start_y": 0.425, "terrain.bump.length": 0.7}
 
 
@@ -77,8 +84,9 @@ def _master(plant: dict, controller: dict, controller_starts=CONTROLLER_STARTS):
 
 
 def test_bump_check_accepts_the_same_bump_on_both():
-    check_bump_in_run(_master({"terrain.bump.enabled": True, "terrain.bump.height": 0.05},
-                              {"terrain.bump.enabled": True}))
+    check_bump_in_run(
+        _master({"terrain.bump.enabled": True, "terrain.bump.height": 0.05}, {"terrain.bump.enabled": True})
+    )
     check_bump_in_run(_master({}, {}))  # no bump at all
 
 
@@ -89,8 +97,9 @@ def test_bump_check_refuses_a_bump_the_controller_does_not_know():
 
 def test_bump_check_compares_start_values_too():
     with pytest.raises(ConfigError, match="terrain.bump.start_y"):
-        check_bump_in_run(_master({"terrain.bump.enabled": True, "terrain.bump.start_y": 0.5},
-                                  {"terrain.bump.enabled": True}))
+        check_bump_in_run(
+            _master({"terrain.bump.enabled": True, "terrain.bump.start_y": 0.5}, {"terrain.bump.enabled": True})
+        )
 
 
 def test_bump_check_refuses_a_controller_without_bump_parameters():
@@ -106,8 +115,14 @@ T_END = 40.0
 DT = 0.1
 
 
-def synthetic(errors: dict | None = None, t_end: float = T_END, y_speed: float = 0.01, bump: bool = False,
-              right_range: float = 1.0, fb_offset: dict | None = None) -> np.ndarray:
+def synthetic(
+    errors: dict | None = None,
+    t_end: float = T_END,
+    y_speed: float = 0.01,
+    bump: bool = False,
+    right_range: float = 1.0,
+    fb_offset: dict | None = None,
+) -> np.ndarray:
     """A result table with the columns the report reads; body = reference + errors[dof](t). The
     soles carry 60 N while not swinging and land as their swing ends, slipping at 1.5 mm/s;
     ``bump``: the height reference steps by 0.04 m while the measured CoG is over the bump;
@@ -150,18 +165,35 @@ def noise(amplitude):
 
 
 GOOD = {  # data sets that meet every claim
-    "even_a": synthetic({d: noise(0.001) for d in m.DOF_NAMES}, right_range=0.85,
-                        fb_offset={2: -0.01, 4: -0.01, 6: -0.01, 1: 0.01, 5: 0.01}),
+    "even_a": synthetic(
+        {d: noise(0.001) for d in m.DOF_NAMES},
+        right_range=0.85,
+        fb_offset={2: -0.01, 4: -0.01, 6: -0.01, 1: 0.01, 5: 0.01},
+    ),
     "even_b": synthetic({d: noise(0.001) for d in m.DOF_NAMES}),
-    "even_c": synthetic({"y": lambda t: -0.0005 * t - 0.001, "yaw": lambda t: -0.0005 * t,
-                         "x": lambda t: 0.0001 * t, "height": noise(0.0008)}),
+    "even_c": synthetic(
+        {
+            "y": lambda t: -0.0005 * t - 0.001,
+            "yaw": lambda t: -0.0005 * t,
+            "x": lambda t: 0.0001 * t,
+            "height": noise(0.0008),
+        }
+    ),
     "even_c_equal": synthetic({"y": lambda t: -0.0005 * t - 0.001, "height": noise(0.001)}),
     "even_c_loaded": synthetic({"yaw": lambda t: -0.0005 * t}),
     "even_c_equal_loaded": synthetic({"height": noise(0.001)}),
     "bump_6dof": synthetic({"height": noise(0.01), "pitch": noise(0.02), "x": noise(0.005)}, 150.0, bump=True),
-    "bump_posture": synthetic({"height": noise(0.012), "pitch": noise(0.018),
-                               "x": lambda t: np.where(t < 50.0, 0.01, 0.03) * np.sin(3.1 * t),
-                               "y": lambda t: -0.001 * t, "yaw": lambda t: -0.002 * t}, 150.0, bump=True),
+    "bump_posture": synthetic(
+        {
+            "height": noise(0.012),
+            "pitch": noise(0.018),
+            "x": lambda t: np.where(t < 50.0, 0.01, 0.03) * np.sin(3.1 * t),
+            "y": lambda t: -0.001 * t,
+            "yaw": lambda t: -0.002 * t,
+        },
+        150.0,
+        bump=True,
+    ),
 }
 
 
@@ -220,7 +252,7 @@ def test_the_walks_conditions_fail_on_a_walk_that_breaks_them():
         after = np.concatenate(([False], swing[:-1])) | swing
         landing = np.zeros(len(t), dtype=bool)
         for k in np.flatnonzero(swing[:-1] & ~swing[1:]):  # 1.5 s with no load after each swing
-            landing[k + 1:k + 16] = True
+            landing[k + 1 : k + 16] = True
         late[f"plant.leg[{i}].foot.force"] = np.where(after | landing, 0.0, 60.0)
         late[f"plant.leg[{i}].foot.slip_speed"] = np.where(swing, 0.0, 0.003)
     assert m.touchdown_delays(late).min() == pytest.approx(1.5)
@@ -272,10 +304,19 @@ def _outcomes(names, failed=()):
             continue
         mode = rp.EXPECTED_MODE[name]
         scale = 0.5 if name in ("even_a", "even_c", "even_c_loaded") else 1.0
-        out[name] = Outcome(name, name, ok=True, data=GOOD[name], wall_time=1.0, stop_time=float(GOOD[name]["time"][-1]),
-                            parameters={"controller": {"control.mode": mode, "pd.case_a_scale": scale, "posture.Kt": 1.0},
-                                        "plant": {"terrain.bump.enabled": name.startswith("bump")}},
-                            start_values={"plant": {"terrain.bump.start_y": 0.425, "terrain.bump.length": 0.7}})
+        out[name] = Outcome(
+            name,
+            name,
+            ok=True,
+            data=GOOD[name],
+            wall_time=1.0,
+            stop_time=float(GOOD[name]["time"][-1]),
+            parameters={
+                "controller": {"control.mode": mode, "pd.case_a_scale": scale, "posture.Kt": 1.0},
+                "plant": {"terrain.bump.enabled": name.startswith("bump")},
+            },
+            start_values={"plant": {"terrain.bump.start_y": 0.425, "terrain.bump.length": 0.7}},
+        )
     return out
 
 
@@ -288,8 +329,17 @@ def _design_json(path: Path) -> Path:
     P = solve_continuous_are(A, B, Q, R)
     F = np.linalg.solve(R, B.T @ P)
     ev = np.linalg.eigvals(A - B @ F)
-    entry = {"name": "toy", "support_set": 1, "legs": [1, 4, 5], "A": A.tolist(), "B": B.tolist(), "F": F.tolist(),
-             "eigenvalues": [[z.real, z.imag] for z in ev], "riccati_residual": 1e-13, "Kt": 1.0}
+    entry = {
+        "name": "toy",
+        "support_set": 1,
+        "legs": [1, 4, 5],
+        "A": A.tolist(),
+        "B": B.tolist(),
+        "F": F.tolist(),
+        "eigenvalues": [[z.real, z.imag] for z in ev],
+        "riccati_residual": 1e-13,
+        "Kt": 1.0,
+    }
     path.write_text(json.dumps({"posture": [entry], "walking": []}))
     return path
 
@@ -323,8 +373,9 @@ def test_fig14_height_is_zero_referenced_and_overlapping_cases_get_a_difference_
         fg.Run(name, synthetic({"height": noise(0.001 + 1e-6 * k), "x": lambda t, k=k: 0.01 * k * np.sin(t)}), name)
         for k, name in enumerate(rp.EVEN)
     ]
-    fig, panels, strips = fg.draw_body_dofs(runs, "Fig. 14", zero_referenced=("height",), differences=True,
-                                            baseline="even_b")
+    fig, panels, strips = fg.draw_body_dofs(
+        runs, "Fig. 14", zero_referenced=("height",), differences=True, baseline="even_b"
+    )
     try:
         dofs = list(m.DOF_NAMES)
         height, x = dofs.index("height"), dofs.index("x")
@@ -351,8 +402,11 @@ def test_fig22_draws_each_runs_own_height_reference():
     fig, panels, _ = fg.draw_body_dofs(runs, "Fig. 22", own_references=("height",))
     try:
         height = panels[list(m.DOF_NAMES).index("height")]
-        refs = {line.get_label(): line.get_ydata() for line in height.get_lines()
-                if line.get_label().startswith("reference")}
+        refs = {
+            line.get_label(): line.get_ydata()
+            for line in height.get_lines()
+            if line.get_label().startswith("reference")
+        }
         assert np.array_equal(refs["reference (6-DoF)"], six["controller.ref.height"])
         assert np.array_equal(refs["reference (posture only)"], posture["controller.ref.height"])
         assert len(refs) == 2 and not any("coincide" in t.get_text() for t in height.texts)
@@ -415,10 +469,28 @@ def test_report_command_end_to_end(fmus, tmp_path):
     """Both bump runs, cut to 6 s, on two dask workers, through the real FMUs."""
     out = tmp_path / "report"
     done = subprocess.run(
-        [sys.executable, "-m", "hexapod_cosim", "report", "--out", out, "--stop", "6", "--workers", "2",
-         "--plant", fmus["plant"], "--controller", fmus["controller"],
-         "--design", _design_json(tmp_path / "design.json")],
-        capture_output=True, text=True, cwd=REPO, timeout=300,
+        [
+            sys.executable,
+            "-m",
+            "hexapod_cosim",
+            "report",
+            "--out",
+            out,
+            "--stop",
+            "6",
+            "--workers",
+            "2",
+            "--plant",
+            fmus["plant"],
+            "--controller",
+            fmus["controller"],
+            "--design",
+            _design_json(tmp_path / "design.json"),
+        ],
+        capture_output=True,
+        text=True,
+        cwd=REPO,
+        timeout=300,
     )
     assert done.returncode == 0, done.stderr
     for name in rp.BUMP:
@@ -433,6 +505,11 @@ def test_report_command_end_to_end(fmus, tmp_path):
 
 
 def test_report_command_bad_workers():
-    done = subprocess.run([sys.executable, "-m", "hexapod_cosim", "report", "--workers", "0"],
-                          capture_output=True, text=True, cwd=REPO, timeout=60)
+    done = subprocess.run(
+        [sys.executable, "-m", "hexapod_cosim", "report", "--workers", "0"],
+        capture_output=True,
+        text=True,
+        cwd=REPO,
+        timeout=60,
+    )
     assert done.returncode == 2 and done.stderr.startswith("error: --workers")

@@ -59,10 +59,30 @@ def pair(tmp_path_factory, fmus):
     out = tmp_path_factory.mktemp("udp")
     (out / "listen.py").write_text(LISTENER)
     common = ["--bus", "udp_multicast", "--mode", "lockstep", "--duration", str(DURATION)]
-    robot = [str(BRIDGE), "robot", "--fmu", str(fmus["plant"]), *common, "--log", str(out / "robot.csv"),
-             "--summary", str(out / "robot.json"), *sets(PLANT)]
-    ctrl = [str(BRIDGE), "controller", "--fmu", str(fmus["controller"]), *common, "--log", str(out / "controller.csv"),
-            "--summary", str(out / "controller.json"), *sets(CTRL)]
+    robot = [
+        str(BRIDGE),
+        "robot",
+        "--fmu",
+        str(fmus["plant"]),
+        *common,
+        "--log",
+        str(out / "robot.csv"),
+        "--summary",
+        str(out / "robot.json"),
+        *sets(PLANT),
+    ]
+    ctrl = [
+        str(BRIDGE),
+        "controller",
+        "--fmu",
+        str(fmus["controller"]),
+        *common,
+        "--log",
+        str(out / "controller.csv"),
+        "--summary",
+        str(out / "controller.json"),
+        *sets(CTRL),
+    ]
     q = lambda args: " ".join(f"'{a}'" for a in args)  # noqa: E731
     script = (
         "set -e; ip link set lo up; ip route add 224.0.0.0/4 dev lo; "
@@ -90,8 +110,13 @@ def test_the_pair_over_udp_multicast_equals_the_quantised_direct_cosimulation(pa
     from hexapod_cosim.master import run_cosimulation
 
     assert pair["rs"]["cycles"] == pair["cs"]["cycles"] == round(DURATION / 0.01)
-    ref = run_cosimulation(fmus, stop_time=DURATION, parameters={"controller": CTRL, "plant": PLANT},
-                           quantize=bus_quantization(), progress=False).data
+    ref = run_cosimulation(
+        fmus,
+        stop_time=DURATION,
+        parameters={"controller": CTRL, "plant": PLANT},
+        quantize=bus_quantization(),
+        progress=False,
+    ).data
     worst, compared = 0.0, 0
     for role, log in (("plant", pair["robot"]), ("controller", pair["controller"])):
         for name, values in log.items():

@@ -45,8 +45,9 @@ def test_the_walk_over_vcan_stays_within_the_stated_tolerance_of_the_unquantised
     from hexapod_cosim.master import run_cosimulation
 
     m, robot = walk
-    ref = run_cosimulation(fmus, stop_time=m["duration_s"], parameters={"controller": m["controller"], "plant": m["plant"]},
-                           progress=False).data
+    ref = run_cosimulation(
+        fmus, stop_time=m["duration_s"], parameters={"controller": m["controller"], "plant": m["plant"]}, progress=False
+    ).data
     assert ref.shape[0] == robot["time"].shape[0]
     for name, tol in TOLERANCE.items():
         dev = float(np.max(np.abs(robot[f"body.{name}"] - ref[f"plant.body.{name}"])))

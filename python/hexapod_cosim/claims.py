@@ -341,7 +341,11 @@ def _six_loaded(run: str) -> Callable:
     def measure(data):
         f = m.six_feet_loaded_fraction(data[run])
         mean = float(f.mean()) if f.size else float("nan")
-        return f"{f.size} intervals: six soles loaded {mean:.0%} of the time (mean)", bool(f.size) and mean > SIX_LOADED, mean
+        return (
+            f"{f.size} intervals: six soles loaded {mean:.0%} of the time (mean)",
+            bool(f.size) and mean > SIX_LOADED,
+            mean,
+        )
 
     return measure
 
@@ -363,7 +367,11 @@ def _slip_speed(run: str) -> Callable:
     def measure(data):
         v = m.loaded_slip_speeds(data[run])
         peak = float(v.max())
-        return f"max {fmt(peak, 'm/s')}, 99th percentile {fmt(float(np.percentile(v, 99)), 'm/s')}", peak <= SLIP_SPEED, peak
+        return (
+            f"max {fmt(peak, 'm/s')}, 99th percentile {fmt(float(np.percentile(v, 99)), 'm/s')}",
+            peak <= SLIP_SPEED,
+            peak,
+        )
 
     return measure
 
@@ -383,8 +391,11 @@ def _rms_larger(run: str, other: str, dof: str, factor: float) -> Callable:
 
     def measure(data):
         a, b = m.dof_stats(data[run], dof).rms, m.dof_stats(data[other], dof).rms
-        return (f"RMS {RUN_LABELS[run]} {fmt(a, unit)}, {RUN_LABELS[other]} {fmt(b, unit)}", a > factor * b,
-                a / b if b > 0 else float("inf"))
+        return (
+            f"RMS {RUN_LABELS[run]} {fmt(a, unit)}, {RUN_LABELS[other]} {fmt(b, unit)}",
+            a > factor * b,
+            a / b if b > 0 else float("inf"),
+        )
 
     return measure
 
@@ -414,7 +425,11 @@ def _range_ratio(run: str) -> Callable:
 def _shank_force(run: str) -> Callable:
     def measure(data):
         f3, f4 = (m.support_rms(data[run], f"controller.leg[{leg}].fb_force_xy", leg) for leg in (3, 4))
-        return f"RMS over the support phases: leg III {fmt(f3, 'N')}, leg IV {fmt(f4, 'N')}", f3 > f4, f3 / f4 if f4 else float("inf")
+        return (
+            f"RMS over the support phases: leg III {fmt(f3, 'N')}, leg IV {fmt(f4, 'N')}",
+            f3 > f4,
+            f3 / f4 if f4 else float("inf"),
+        )
 
     return measure
 
@@ -422,7 +437,8 @@ def _shank_force(run: str) -> Callable:
 def _fb_torque_sign(run: str, base: str, leg: int, sign: float) -> Callable:
     def measure(data):
         diff = m.support_mean(data[run], f"controller.leg[{leg}].rotating.fb_torque", leg) - m.support_mean(
-            data[base], f"controller.leg[{leg}].rotating.fb_torque", leg)
+            data[base], f"controller.leg[{leg}].rotating.fb_torque", leg
+        )
         return f"mean tau_{leg}1 in support, Case A - Case B = {fmt(diff, 'N m')}", sign * diff > 0, diff
 
     return measure
@@ -454,7 +470,11 @@ def _height_switch(run: str) -> Callable:
         lags = m.height_switch_lags(data[run], *_bump_edges())
         worst = max((abs(x) for x in lags), default=float("nan"))
         text = ", ".join(f"{k} {x:+.2f} s" for k, x in zip(("up", "down"), lags))
-        return f"reference step after the CoG crossed the edge: {text}", bool(np.isfinite(worst)) and worst <= SWITCH_LAG, worst
+        return (
+            f"reference step after the CoG crossed the edge: {text}",
+            bool(np.isfinite(worst)) and worst <= SWITCH_LAG,
+            worst,
+        )
 
     return measure
 
@@ -472,146 +492,256 @@ def _claims() -> list[Claim]:
     for prefix, quote, run, dofs, note in bounded:
         case = run[-1].upper()
         for dof, bound in dofs:
-            claims.append(Claim(
-                f"{prefix}.{dof}", "5.1", quote,
-                f"Case {case}, t >= 5 s: max |{dof} - reference| <= {bound:g} {m.DOF_UNITS[dof]}{note}",
-                (run,), _bound(run, dof, bound),
-            ))
-    claims.append(Claim(
-        "C.turns_right", "5.1", QUOTE_C_TURNS,
-        f"Case C: mean yaw over the last cycle < -{TURN:g} rad (our threshold; yaw is positive counter-clockwise)",
-        ("even_c",), _yaw_right("even_c"),
-    ))
-    claims.append(Claim(
-        "C.turn_from_gains", "5.1", QUOTE_C_TURNS,
-        f"Case C's mean yaw over the last cycle < the control run's (posture only, nominal gains) "
-        f"- {TURN:g} rad: the halved gains of the right legs cause the turn (our threshold)",
-        ("even_c", "even_c_equal"), _turns_further("even_c", "even_c_equal"),
-    ))
-    claims.append(Claim(
-        "C.turn_from_gains.loaded", "5.1", QUOTE_C_TURNS,
-        f"The same on a plant whose load slows the rotating links (actuator.rotating_load, "
-        f"actuator.Kt = 1 N m/A; not the default plant): Case C's mean yaw over the last cycle < "
-        f"its control run's - {TURN:g} rad",
-        ("even_c_loaded", "even_c_equal_loaded"), _turns_further("even_c_loaded", "even_c_equal_loaded"),
-    ))
-    claims.append(Claim(
-        "C.y_grows", "5.1", QUOTE_C_Y_GROWS,
-        f"Case C: mean |y error| over the last cycle > {Y_GROWTH:g} x over the first cycle after the switch (5-15 s; our factor)",
-        ("even_c",), _y_grows("even_c"),
-    ))
-    claims.append(Claim(
-        "B.y_improved", "5.1", QUOTE_B_Y_IMPROVED,
-        f"RMS y error, t >= 5 s: Case B < {Y_IMPROVEMENT:g} x Case C (our factor)",
-        ("even_b", "even_c"), _ratio_below("even_b", "even_c", "y", Y_IMPROVEMENT),
-    ))
+            claims.append(
+                Claim(
+                    f"{prefix}.{dof}",
+                    "5.1",
+                    quote,
+                    f"Case {case}, t >= 5 s: max |{dof} - reference| <= {bound:g} {m.DOF_UNITS[dof]}{note}",
+                    (run,),
+                    _bound(run, dof, bound),
+                )
+            )
+    claims.append(
+        Claim(
+            "C.turns_right",
+            "5.1",
+            QUOTE_C_TURNS,
+            f"Case C: mean yaw over the last cycle < -{TURN:g} rad (our threshold; yaw is positive counter-clockwise)",
+            ("even_c",),
+            _yaw_right("even_c"),
+        )
+    )
+    claims.append(
+        Claim(
+            "C.turn_from_gains",
+            "5.1",
+            QUOTE_C_TURNS,
+            f"Case C's mean yaw over the last cycle < the control run's (posture only, nominal gains) "
+            f"- {TURN:g} rad: the halved gains of the right legs cause the turn (our threshold)",
+            ("even_c", "even_c_equal"),
+            _turns_further("even_c", "even_c_equal"),
+        )
+    )
+    claims.append(
+        Claim(
+            "C.turn_from_gains.loaded",
+            "5.1",
+            QUOTE_C_TURNS,
+            f"The same on a plant whose load slows the rotating links (actuator.rotating_load, "
+            f"actuator.Kt = 1 N m/A; not the default plant): Case C's mean yaw over the last cycle < "
+            f"its control run's - {TURN:g} rad",
+            ("even_c_loaded", "even_c_equal_loaded"),
+            _turns_further("even_c_loaded", "even_c_equal_loaded"),
+        )
+    )
+    claims.append(
+        Claim(
+            "C.y_grows",
+            "5.1",
+            QUOTE_C_Y_GROWS,
+            f"Case C: mean |y error| over the last cycle > {Y_GROWTH:g} x over the first cycle after the switch (5-15 s; our factor)",
+            ("even_c",),
+            _y_grows("even_c"),
+        )
+    )
+    claims.append(
+        Claim(
+            "B.y_improved",
+            "5.1",
+            QUOTE_B_Y_IMPROVED,
+            f"RMS y error, t >= 5 s: Case B < {Y_IMPROVEMENT:g} x Case C (our factor)",
+            ("even_b", "even_c"),
+            _ratio_below("even_b", "even_c", "y", Y_IMPROVEMENT),
+        )
+    )
     for run in ("even_b", "bump_6dof", "bump_posture"):
         section = "5.1" if run.startswith("even") else "5.2"
-        claims.append(Claim(
-            f"gait.lands_firmly.{run}", section, QUOTE_LAND_FIRMLY,
-            f"{RUN_LABELS[run]}, swings ending at t >= 5 s: every sole carries >= {m.LANDED_FORCE:g} N (our "
-            f"'firmly': the touchdown force) less than {m.SWITCH_INTERVAL:g} s after its swing phase ends (the "
-            "paper's switching interval)",
-            (run,), _touchdown(run),
-        ))
-        claims.append(Claim(
-            f"gait.six_loaded.{run}", section, QUOTE_LAND_FIRMLY,
-            f"{RUN_LABELS[run]}: all six soles carry >= {m.LANDED_FORCE:g} N for more than {SIX_LOADED:.0%} of the "
-            "switching intervals, on average (ours: the interval is a six-leg stance)",
-            (run,), _six_loaded(run),
-        ))
-        claims.append(Claim(
-            f"gait.static_stability.{run}", section, QUOTE_STATIC_STABILITY,
-            f"{RUN_LABELS[run]}, t >= 5 s: the body CoG's ground projection never leaves the convex polygon of the "
-            f"soles carrying >= {m.LOADED_FORCE:.3g} N (1 % of the weight; the paper: 'certain to remain within')",
-            (run,), _stable(run),
-        ))
-    claims.append(Claim(
-        "slip.speed", "2", QUOTE_SLIP,
-        f"Case B, t >= 5 s: slip speed of the soles carrying >= {m.LOADED_FORCE:.3g} N <= {SLIP_SPEED:g} m/s "
-        "(the paper's maximum)",
-        ("even_b",), _slip_speed("even_b"),
-    ))
-    claims.append(Claim(
-        "slip.per_phase", "2", QUOTE_SLIP,
-        f"Case B: the median support phase (from the contact, >= 2 s) slips within a factor {SLIP_FACTOR:g} of "
-        f"{SLIP_PER_PHASE:g} m (ours: 'approximately')",
-        ("even_b",), _slip_per_phase("even_b"),
-    ))
+        claims.append(
+            Claim(
+                f"gait.lands_firmly.{run}",
+                section,
+                QUOTE_LAND_FIRMLY,
+                f"{RUN_LABELS[run]}, swings ending at t >= 5 s: every sole carries >= {m.LANDED_FORCE:g} N (our "
+                f"'firmly': the touchdown force) less than {m.SWITCH_INTERVAL:g} s after its swing phase ends (the "
+                "paper's switching interval)",
+                (run,),
+                _touchdown(run),
+            )
+        )
+        claims.append(
+            Claim(
+                f"gait.six_loaded.{run}",
+                section,
+                QUOTE_LAND_FIRMLY,
+                f"{RUN_LABELS[run]}: all six soles carry >= {m.LANDED_FORCE:g} N for more than {SIX_LOADED:.0%} of the "
+                "switching intervals, on average (ours: the interval is a six-leg stance)",
+                (run,),
+                _six_loaded(run),
+            )
+        )
+        claims.append(
+            Claim(
+                f"gait.static_stability.{run}",
+                section,
+                QUOTE_STATIC_STABILITY,
+                f"{RUN_LABELS[run]}, t >= 5 s: the body CoG's ground projection never leaves the convex polygon of the "
+                f"soles carrying >= {m.LOADED_FORCE:.3g} N (1 % of the weight; the paper: 'certain to remain within')",
+                (run,),
+                _stable(run),
+            )
+        )
+    claims.append(
+        Claim(
+            "slip.speed",
+            "2",
+            QUOTE_SLIP,
+            f"Case B, t >= 5 s: slip speed of the soles carrying >= {m.LOADED_FORCE:.3g} N <= {SLIP_SPEED:g} m/s "
+            "(the paper's maximum)",
+            ("even_b",),
+            _slip_speed("even_b"),
+        )
+    )
+    claims.append(
+        Claim(
+            "slip.per_phase",
+            "2",
+            QUOTE_SLIP,
+            f"Case B: the median support phase (from the contact, >= 2 s) slips within a factor {SLIP_FACTOR:g} of "
+            f"{SLIP_PER_PHASE:g} m (ours: 'approximately')",
+            ("even_b",),
+            _slip_per_phase("even_b"),
+        )
+    )
     for run in ("bump_6dof", "bump_posture"):
-        claims.append(Claim(
-            f"bump.height_switch.{run}", "5.2", QUOTE_HEIGHT_SWITCH,
-            f"{RUN_LABELS[run]}: each 0.04 m step of the height reference comes within {SWITCH_LAG:g} s of the "
-            "measured CoG crossing the bump's edge (ours)",
-            (run,), _height_switch(run),
-        ))
+        claims.append(
+            Claim(
+                f"bump.height_switch.{run}",
+                "5.2",
+                QUOTE_HEIGHT_SWITCH,
+                f"{RUN_LABELS[run]}: each 0.04 m step of the height reference comes within {SWITCH_LAG:g} s of the "
+                "measured CoG crossing the bump's edge (ours)",
+                (run,),
+                _height_switch(run),
+            )
+        )
     for dof in ("height", "pitch", "roll"):
-        claims.append(Claim(
-            f"B.oscillates_more.{dof}", "5.1", QUOTE_B_OSCILLATES,
-            f"RMS {dof} error, t >= 5 s: Case B > {OSCILLATION_FACTOR:g} x Case C (our factor)",
-            ("even_b", "even_c"), _rms_larger("even_b", "even_c", dof, OSCILLATION_FACTOR),
-        ))
+        claims.append(
+            Claim(
+                f"B.oscillates_more.{dof}",
+                "5.1",
+                QUOTE_B_OSCILLATES,
+                f"RMS {dof} error, t >= 5 s: Case B > {OSCILLATION_FACTOR:g} x Case C (our factor)",
+                ("even_b", "even_c"),
+                _rms_larger("even_b", "even_c", dof, OSCILLATION_FACTOR),
+            )
+        )
     for dof in ("x", "yaw"):
-        claims.append(Claim(
-            f"C.{dof}_grows", "5.1", QUOTE_C_ERRORS_GROW,
-            f"Case C: mean |{dof} error| over the last cycle > {GROWTH:g} x over the first cycle after the switch "
-            "(5-15 s; ours: any growth)",
-            ("even_c",), _grows("even_c", dof, GROWTH),
-        ))
-    claims.append(Claim(
-        "A.range", "5.1", QUOTE_A_RANGE,
-        f"Case A, t >= 5 s: the mean range of the rotating angles of legs II, IV, VI over that of legs I, III, V "
-        f"within {RANGE_TOLERANCE:.0%} of {RANGE_RATIO:.1%} (ours: the tolerance)",
-        ("even_a",), _range_ratio("even_a"),
-    ))
-    claims.append(Claim(
-        "B.fig19", "5.1", QUOTE_FIG19,
-        "Case B: RMS of F_ixy over the support phases (t >= 5 s), leg III > leg IV",
-        ("even_b",), _shank_force("even_b"),
-    ))
+        claims.append(
+            Claim(
+                f"C.{dof}_grows",
+                "5.1",
+                QUOTE_C_ERRORS_GROW,
+                f"Case C: mean |{dof} error| over the last cycle > {GROWTH:g} x over the first cycle after the switch "
+                "(5-15 s; ours: any growth)",
+                ("even_c",),
+                _grows("even_c", dof, GROWTH),
+            )
+        )
+    claims.append(
+        Claim(
+            "A.range",
+            "5.1",
+            QUOTE_A_RANGE,
+            f"Case A, t >= 5 s: the mean range of the rotating angles of legs II, IV, VI over that of legs I, III, V "
+            f"within {RANGE_TOLERANCE:.0%} of {RANGE_RATIO:.1%} (ours: the tolerance)",
+            ("even_a",),
+            _range_ratio("even_a"),
+        )
+    )
+    claims.append(
+        Claim(
+            "B.fig19",
+            "5.1",
+            QUOTE_FIG19,
+            "Case B: RMS of F_ixy over the support phases (t >= 5 s), leg III > leg IV",
+            ("even_b",),
+            _shank_force("even_b"),
+        )
+    )
     for leg, sign in ((2, -1.0), (4, -1.0), (6, -1.0), (1, 1.0), (5, 1.0)):
-        claims.append(Claim(
-            f"A.fig17.leg{leg}", "5.1", QUOTE_FIG17,
-            f"mean tau_{leg}1 over leg {leg}'s support phases (t >= 5 s): Case A {'<' if sign < 0 else '>'} Case B",
-            ("even_a", "even_b"), _fb_torque_sign("even_a", "even_b", leg, sign),
-        ))
+        claims.append(
+            Claim(
+                f"A.fig17.leg{leg}",
+                "5.1",
+                QUOTE_FIG17,
+                f"mean tau_{leg}1 over leg {leg}'s support phases (t >= 5 s): Case A {'<' if sign < 0 else '>'} Case B",
+                ("even_a", "even_b"),
+                _fb_torque_sign("even_a", "even_b", leg, sign),
+            )
+        )
     for dof in m.DOF_NAMES:
         unit = m.DOF_UNITS[dof]
-        claims.append(Claim(
-            f"A.same.{dof}", "5.1", QUOTE_A_SAME,
-            f"RMS {dof} error, t >= 5 s: Case A <= {SAME_FACTOR:g} x Case B, or <= "
-            f"{SAME_FLOOR[unit]:g} {unit} (our factor and floor)",
-            ("even_a", "even_b"), _same("even_a", "even_b", dof),
-        ))
+        claims.append(
+            Claim(
+                f"A.same.{dof}",
+                "5.1",
+                QUOTE_A_SAME,
+                f"RMS {dof} error, t >= 5 s: Case A <= {SAME_FACTOR:g} x Case B, or <= "
+                f"{SAME_FLOOR[unit]:g} {unit} (our factor and floor)",
+                ("even_a", "even_b"),
+                _same("even_a", "even_b", dof),
+            )
+        )
     for dof in ("height", "pitch", "roll"):
         unit = m.DOF_UNITS[dof]
-        claims.append(Claim(
-            f"bump.alike.{dof}", "5.2", QUOTE_BUMP_ALIKE,
-            f"RMS {dof} error, t >= 5 s: 6-DoF and posture only within a factor {ALIKE_FACTOR:g} "
-            f"of each other, or within {ALIKE_FLOOR[unit]:g} {unit} (our factor and floor)",
-            ("bump_6dof", "bump_posture"), _alike("bump_6dof", "bump_posture", dof),
-        ))
+        claims.append(
+            Claim(
+                f"bump.alike.{dof}",
+                "5.2",
+                QUOTE_BUMP_ALIKE,
+                f"RMS {dof} error, t >= 5 s: 6-DoF and posture only within a factor {ALIKE_FACTOR:g} "
+                f"of each other, or within {ALIKE_FLOOR[unit]:g} {unit} (our factor and floor)",
+                ("bump_6dof", "bump_posture"),
+                _alike("bump_6dof", "bump_posture", dof),
+            )
+        )
     for dof in ("x", "y", "yaw"):
-        claims.append(Claim(
-            f"bump.deviation.{dof}", "5.2", QUOTE_BUMP_DEVIATION,
-            f"max |{dof} error|, t >= 5 s: posture only > 6-DoF",
-            ("bump_6dof", "bump_posture"), _larger("bump_posture", "bump_6dof", dof),
-        ))
+        claims.append(
+            Claim(
+                f"bump.deviation.{dof}",
+                "5.2",
+                QUOTE_BUMP_DEVIATION,
+                f"max |{dof} error|, t >= 5 s: posture only > 6-DoF",
+                ("bump_6dof", "bump_posture"),
+                _larger("bump_posture", "bump_6dof", dof),
+            )
+        )
     for dof in ("x", "y", "yaw"):
         for run, grows in (("bump_posture", True), ("bump_6dof", False)):
-            claims.append(Claim(
-                f"bump.{'grows' if grows else 'steady'}.{run}.{dof}", "5.2", QUOTE_BUMP_DEVIATION,
-                f"{RUN_LABELS[run]}: max |{dof} error| from the bump's leading edge on "
-                f"{'>' if grows else '<='} {BUMP_GROWTH:g} x its max before the bump (t >= 5 s; ours)",
-                (run,), _bump_growth(run, dof, grows),
-            ))
+            claims.append(
+                Claim(
+                    f"bump.{'grows' if grows else 'steady'}.{run}.{dof}",
+                    "5.2",
+                    QUOTE_BUMP_DEVIATION,
+                    f"{RUN_LABELS[run]}: max |{dof} error| from the bump's leading edge on "
+                    f"{'>' if grows else '<='} {BUMP_GROWTH:g} x its max before the bump (t >= 5 s; ours)",
+                    (run,),
+                    _bump_growth(run, dof, grows),
+                )
+            )
     for dof, bound in (("x", POSITION_BOUND), ("y", POSITION_BOUND), ("yaw", YAW_BOUND)):
         unit = m.DOF_UNITS[dof]
-        claims.append(Claim(
-            f"bump.6dof_tracks.{dof}", "5.2", QUOTE_BUMP_6DOF_TRACKS,
-            f"bump, 6-DoF, t >= 5 s: max |{dof} - reference| <= {bound:g} {unit} (Case B's threshold)",
-            ("bump_6dof",), _bound("bump_6dof", dof, bound),
-        ))
+        claims.append(
+            Claim(
+                f"bump.6dof_tracks.{dof}",
+                "5.2",
+                QUOTE_BUMP_6DOF_TRACKS,
+                f"bump, 6-DoF, t >= 5 s: max |{dof} - reference| <= {bound:g} {unit} (Case B's threshold)",
+                ("bump_6dof",),
+                _bound("bump_6dof", dof, bound),
+            )
+        )
     return claims
 
 

@@ -22,8 +22,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from .errors import ConfigError, CosimError, HexapodCosimError
-
+from .errors import ConfigError, HexapodCosimError
 from .scenario import DEFAULT_FMUS
 
 DEFAULT_PLANT = DEFAULT_FMUS["plant"]
@@ -61,25 +60,41 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--stop", type=float, help="stop time [s] (required without a scenario)")
     run.add_argument("--step", type=float, help="communication step [s] (default: controller control.period)")
     run.add_argument(
-        "--set", dest="sets", action="append", default=[], type=_assignment, metavar="ROLE.NAME=VALUE",
+        "--set",
+        dest="sets",
+        action="append",
+        default=[],
+        type=_assignment,
+        metavar="ROLE.NAME=VALUE",
         help="set a parameter, e.g. plant.contact.friction=0.35 (repeatable; overrides the scenario)",
     )
     run.add_argument(
-        "--quantize", action="append", default=[], type=_assignment, metavar="SELECTOR=RESOLUTION",
+        "--quantize",
+        action="append",
+        default=[],
+        type=_assignment,
+        metavar="SELECTOR=RESOLUTION",
         help="quantise an exchanged value, e.g. plant.body.pitch=0.001 (repeatable)",
     )
     run.add_argument(
-        "--bus-quantization", action="store_true",
+        "--bus-quantization",
+        action="store_true",
         help="quantise every exchanged value as can-bridge's DBC and motor drivers do "
         "(the direct counterpart of a lockstep run over the CAN bus)",
     )
-    run.add_argument("--scheme", choices=["jacobi", "gauss-seidel"], default="jacobi",
-                     help="coupling scheme (default jacobi)")
-    run.add_argument("--order", type=lambda s: [r.strip() for r in s.split(",")],
-                     help="Gauss-Seidel order of the roles, e.g. plant,controller (default: plant,controller)")
+    run.add_argument(
+        "--scheme", choices=["jacobi", "gauss-seidel"], default="jacobi", help="coupling scheme (default jacobi)"
+    )
+    run.add_argument(
+        "--order",
+        type=lambda s: [r.strip() for r in s.split(",")],
+        help="Gauss-Seidel order of the roles, e.g. plant,controller (default: plant,controller)",
+    )
     run.add_argument("--out", type=Path, help="write the result as CSV to this file")
     bar = run.add_mutually_exclusive_group()
-    bar.add_argument("--progress", dest="progress", action="store_true", default=None, help="always show a progress bar")
+    bar.add_argument(
+        "--progress", dest="progress", action="store_true", default=None, help="always show a progress bar"
+    )
     bar.add_argument("--no-progress", dest="progress", action="store_false", help="never show a progress bar")
     run.add_argument("--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS)
 
@@ -91,28 +106,44 @@ def build_parser() -> argparse.ArgumentParser:
     plot.add_argument("--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS)
 
     report = sub.add_parser(
-        "report", help="run the Sec. 5 scenarios, write CSVs, the figures and metrics.md",
+        "report",
+        help="run the Sec. 5 scenarios, write CSVs, the figures and metrics.md",
         description="Run the bump pair of Sec. 5.2 (and with --all Cases A, B, C of Sec. 5.1) in "
         "parallel, then write each run's CSV, the figures fig14..fig22 and metrics.md.",
     )
-    report.add_argument("--all", dest="include_even", action="store_true",
-                        help="also run the even-terrain Cases A, B, C (Figs. 14-19) and Case C's control runs")
+    report.add_argument(
+        "--all",
+        dest="include_even",
+        action="store_true",
+        help="also run the even-terrain Cases A, B, C (Figs. 14-19) and Case C's control runs",
+    )
     report.add_argument("--out", type=Path, default=Path("report"), help="output folder (default report/)")
-    report.add_argument("--design", type=Path,
-                        help="design JSON of `cargo xtask design` (default report/design.json, if present)")
+    report.add_argument(
+        "--design", type=Path, help="design JSON of `cargo xtask design` (default report/design.json, if present)"
+    )
     report.add_argument("--workers", type=int, help="worker processes (default 2; 1 runs serially)")
     report.add_argument("--plant", type=Path, help=f"plant FMU (default {DEFAULT_PLANT})")
     report.add_argument("--controller", type=Path, help=f"controller FMU (default {DEFAULT_CONTROLLER})")
     report.add_argument(
-        "--set", dest="sets", action="append", default=[], type=_assignment, metavar="ROLE.NAME=VALUE",
+        "--set",
+        dest="sets",
+        action="append",
+        default=[],
+        type=_assignment,
+        metavar="ROLE.NAME=VALUE",
         help="set a parameter in every run (repeatable; overrides the scenarios)",
     )
     report.add_argument("--stop", type=float, help="stop every run at this time [s] (for a quick look)")
-    report.add_argument("--replicates", type=int,
-                        help="replicates per coupling scheme of the ensemble the claims are judged over "
-                             "(default 2; 8 with --all)")
-    report.add_argument("--reuse", action="store_true",
-                        help="reuse the CSVs of earlier successful runs in the output folder (runs.json)")
+    report.add_argument(
+        "--replicates",
+        type=int,
+        help="replicates per coupling scheme of the ensemble the claims are judged over (default 2; 8 with --all)",
+    )
+    report.add_argument(
+        "--reuse",
+        action="store_true",
+        help="reuse the CSVs of earlier successful runs in the output folder (runs.json)",
+    )
     report.add_argument("--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS)
 
     ssp = sub.add_parser("ssp", help="write the coupled system as an SSP 1.0 file (both FMUs, the connections)")
@@ -182,9 +213,8 @@ def _cmd_plot(args) -> int:
 
 
 def _cmd_report(args) -> int:
-    from .report import make_report
-
     from .ensemble import FULL, SMALL
+    from .report import make_report
 
     if args.workers is not None and args.workers < 1:
         raise ConfigError(f"--workers must be at least 1, got {args.workers}")
@@ -206,8 +236,9 @@ def _cmd_report(args) -> int:
         print(path)
     failed = [name for name, o in outcomes.items() if not o.ok]
     if failed:
-        print(f"error: {len(failed)} run(s) failed: {', '.join(failed)} (see {args.out / 'metrics.md'})",
-              file=sys.stderr)
+        print(
+            f"error: {len(failed)} run(s) failed: {', '.join(failed)} (see {args.out / 'metrics.md'})", file=sys.stderr
+        )
         return EXIT_FAILED
     return 0
 
@@ -241,7 +272,9 @@ def _cmd_info(args) -> int:
         for v in md.modelVariables:
             unit = v.unit or (v.declaredType.unit if v.declaredType is not None else None) or ""
             start = "" if v.start is None else f"start={v.start}"
-            print(f"  {v.valueReference:4d}  {v.causality:<12} {v.variability:<10} {v.type:<8} {v.name:<32} {unit:<8} {start}")
+            print(
+                f"  {v.valueReference:4d}  {v.causality:<12} {v.variability:<10} {v.type:<8} {v.name:<32} {unit:<8} {start}"
+            )
     return 0
 
 

@@ -102,14 +102,20 @@ def jobs(runs: Sequence[str], ensemble: Sequence[Member], overrides: Sequence[tu
             scheme, order = member.coupling
             out.append(
                 Job(
-                    job_name(run, member), run, [*overrides, *member.overrides(base)],
-                    scheme=scheme, order=order, **job_args,
+                    job_name(run, member),
+                    run,
+                    [*overrides, *member.overrides(base)],
+                    scheme=scheme,
+                    order=order,
+                    **job_args,
                 )
             )
     return out
 
 
-def by_member(outcomes: Mapping[str, Any], runs: Sequence[str], ensemble: Sequence[Member]) -> dict[Member, dict[str, Any]]:
+def by_member(
+    outcomes: Mapping[str, Any], runs: Sequence[str], ensemble: Sequence[Member]
+) -> dict[Member, dict[str, Any]]:
     """job name -> outcome, regrouped as member -> run -> outcome."""
     return {m: {r: outcomes[job_name(r, m)] for r in runs if job_name(r, m) in outcomes} for m in ensemble}
 

@@ -209,8 +209,7 @@ def _six_panels(plt, strips: Sequence[bool]):
     return fig, panels, below, bottom
 
 
-def _difference_strip(ax, runs: Sequence[Run], curves: Sequence[np.ndarray], dof: str, unit: str,
-                      base: int) -> None:
+def _difference_strip(ax, runs: Sequence[Run], curves: Sequence[np.ndarray], dof: str, unit: str, base: int) -> None:
     """Each run's curve minus the baseline run's (the baseline is the zero line)."""
     ref = runs[base]
     ax.axhline(0.0, **{**ref.style, "linewidth": 1.0})
@@ -219,8 +218,17 @@ def _difference_strip(ax, runs: Sequence[Run], curves: Sequence[np.ndarray], dof
             diff = _difference(dof, curve, _on(run, ref, curves[base]))
             ax.plot(run.time, diff, linewidth=1.0, label="_difference", **run.style)
     ax.set_ylabel(f"Δ [{unit}]", fontsize=9)
-    ax.text(0.995, 0.93, f"each run − {_short(ref.label)}", transform=ax.transAxes, ha="right", va="top",
-            fontsize=8, color="0.25", bbox={"facecolor": "white", "edgecolor": "none", "alpha": 0.7, "pad": 1})
+    ax.text(
+        0.995,
+        0.93,
+        f"each run − {_short(ref.label)}",
+        transform=ax.transAxes,
+        ha="right",
+        va="top",
+        fontsize=8,
+        color="0.25",
+        bbox={"facecolor": "white", "edgecolor": "none", "alpha": 0.7, "pad": 1},
+    )
     ax.tick_params(labelsize=8)
     ax.grid(True, alpha=0.3)
 
@@ -292,12 +300,26 @@ def _references(ax, runs: Sequence[Run], dof: str, own: bool) -> None:
     if own:
         for k, (run, ref) in enumerate(zip(runs, refs)):
             width = 1.4 + 0.8 * (len(runs) - 1 - k)
-            ax.plot(run.time, ref, color=run.style.get("color", "black"), linestyle=":",
-                    linewidth=width, label=f"reference ({run.label})")
+            ax.plot(
+                run.time,
+                ref,
+                color=run.style.get("color", "black"),
+                linestyle=":",
+                linewidth=width,
+                label=f"reference ({run.label})",
+            )
         if len(runs) > 1 and all(_same(ref, refs[0]) for ref in refs[1:]):
             both = "both runs'" if len(runs) == 2 else f"the {len(runs)} runs'"
-            ax.text(0.01, 0.97, f"{both} references coincide", transform=ax.transAxes,
-                    ha="left", va="top", fontsize=9, bbox={"facecolor": "white", "edgecolor": "0.7", "alpha": 0.9})
+            ax.text(
+                0.01,
+                0.97,
+                f"{both} references coincide",
+                transform=ax.transAxes,
+                ha="left",
+                va="top",
+                fontsize=9,
+                bbox={"facecolor": "white", "edgecolor": "0.7", "alpha": 0.9},
+            )
         return
     first_ref = None
     for run, ref in zip(runs, refs):
@@ -305,8 +327,14 @@ def _references(ax, runs: Sequence[Run], dof: str, own: bool) -> None:
             ax.plot(run.time, ref, label="reference", **REFERENCE_STYLE)
             first_ref = ref
         elif not _same(ref, first_ref):
-            ax.plot(run.time, ref, color=run.style.get("color", "black"), linestyle=":",
-                    linewidth=1.4, label=f"reference ({run.label})")
+            ax.plot(
+                run.time,
+                ref,
+                color=run.style.get("color", "black"),
+                linestyle=":",
+                linewidth=1.4,
+                label=f"reference ({run.label})",
+            )
 
 
 def body_errors(runs: Sequence[Run], path: Path, title: str, **options) -> Path:
@@ -339,8 +367,13 @@ def draw_body_errors(
             ax.plot(run.time, curve, label=run.label, linewidth=1.1, **run.style)
         if dof in bounds:
             for sign in (1, -1):
-                ax.axhline(sign * bounds[dof], color="0.3", linestyle="--", linewidth=0.9,
-                           label="paper's bound (Sec. 5.1, Case B)")
+                ax.axhline(
+                    sign * bounds[dof],
+                    color="0.3",
+                    linestyle="--",
+                    linewidth=0.9,
+                    label="paper's bound (Sec. 5.1, Case B)",
+                )
         ax.axhline(0.0, color="black", linestyle=":", linewidth=1.0)
         ax.axvline(m.SETTLE_TIME, color="0.5", linestyle="-.", linewidth=0.8, label="t = 5 s: statistics start")
         ax.set_title(f"({'abcdef'[k]}) {label} error")
@@ -389,8 +422,12 @@ def support_legs(runs: Sequence[Run], path: Path, title: str, note: str | None =
                 y = _support_only(run, leg, f"plant.leg[{leg}].foot.y")
             ax.plot(np.asarray(x) * 1e3, y, label=run.label, linewidth=1.3, **run.style)
         if leg is None and runs:
-            ax.plot(np.asarray(runs[0].data["controller.ref.x"]) * 1e3, runs[0].data["controller.ref.y"],
-                    label="reference", **REFERENCE_STYLE)
+            ax.plot(
+                np.asarray(runs[0].data["controller.ref.x"]) * 1e3,
+                runs[0].data["controller.ref.y"],
+                label="reference",
+                **REFERENCE_STYLE,
+            )
         ax.set_title(panel_title)
         ax.set_xlabel("x [mm] (lateral, + to the right)")
         ax.set_ylabel("y [m] (travel direction)")
@@ -419,8 +456,12 @@ def leg_panels(
         for run in runs:
             ax.plot(run.time, run.data[column.format(i=leg)], label=run.label, linewidth=1.1, **run.style)
         if reference is not None and ref_run is not None and ref_run.has(reference.format(i=leg)):
-            ax.plot(ref_run.time, ref_run.data[reference.format(i=leg)],
-                    label=f"reference ({ref_run.label})", **REFERENCE_STYLE)
+            ax.plot(
+                ref_run.time,
+                ref_run.data[reference.format(i=leg)],
+                label=f"reference ({ref_run.label})",
+                **REFERENCE_STYLE,
+            )
         ax.set_title(f"({'abcdef'[k]}) leg {LEG_NAMES[leg - 1]}")
         ax.set_ylabel(ylabel)
         ax.grid(True, alpha=0.3)

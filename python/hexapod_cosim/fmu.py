@@ -34,13 +34,12 @@ from __future__ import annotations
 
 import ctypes
 import itertools
-from collections.abc import Callable
 import math
 import re
 import shutil
 import sys
 import tempfile
-from collections.abc import Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -53,8 +52,8 @@ from fmpy.fmi2 import (
     fmi2Boolean,
     fmi2CallbackFunctions,
     fmi2CallbackLoggerTYPE,
-    fmi2CoSimulation,
     fmi2Component,
+    fmi2CoSimulation,
     fmi2False,
     fmi2Integer,
     fmi2Real,
@@ -202,11 +201,7 @@ class ValueBuffer:
         self.vr = (fmi2ValueReference * self.n)(*vrs)
         if storage is None:
             storage = (_CTYPES[kind] * self.n)()
-        elif not (
-            isinstance(storage, ctypes.Array)
-            and storage._type_ is _CTYPES[kind]
-            and len(storage) == self.n
-        ):
+        elif not (isinstance(storage, ctypes.Array) and storage._type_ is _CTYPES[kind] and len(storage) == self.n):
             raise TypeError(
                 f"storage of a {kind} buffer of {self.n} values must be a ctypes array of "
                 f"{self.n} {_CTYPES[kind].__name__}, got {storage!r}"
@@ -297,7 +292,7 @@ class Fmu:
 
     # -- context manager -----------------------------------------------------------------------
 
-    def __enter__(self) -> "Fmu":
+    def __enter__(self) -> Fmu:
         return self
 
     def __exit__(self, *exc) -> None:
@@ -315,9 +310,7 @@ class Fmu:
         except KeyError:
             hint = _close_names(name, self.variables)
             where = f" ({context})" if context else ""
-            raise ConfigError(
-                f"unknown variable '{name}' in the {self.label} FMU{where}" + hint
-            ) from None
+            raise ConfigError(f"unknown variable '{name}' in the {self.label} FMU{where}" + hint) from None
 
     def names(self, causality: str) -> list[str]:
         """Names of the variables of one causality (``"output"``, ``"input"``, ``"parameter"``)
@@ -369,9 +362,7 @@ class Fmu:
         if status != 0:
             raise self._error(name, status, detail=detail, time=time)
 
-    def _error(
-        self, name: str, status: int, detail: str | None = None, time: float | None = None
-    ) -> CosimError:
+    def _error(self, name: str, status: int, detail: str | None = None, time: float | None = None) -> CosimError:
         """The report of the call ``name`` that returned ``status``, with the messages the FMU
         logged during it and the time (default: :attr:`time`)."""
         return CosimError(
@@ -475,9 +466,7 @@ class Fmu:
     def set_debug_logging(self, logging_on: bool, categories: Iterable[str] = ()) -> None:
         categories = list(categories)
         array = (fmi2String * len(categories))(*[c.encode("utf-8") for c in categories])
-        self._call(
-            "fmi2SetDebugLogging", fmi2True if logging_on else fmi2False, len(categories), array
-        )
+        self._call("fmi2SetDebugLogging", fmi2True if logging_on else fmi2False, len(categories), array)
 
     def setup_experiment(
         self, start_time: float = 0.0, stop_time: float | None = None, tolerance: float | None = None
@@ -500,9 +489,7 @@ class Fmu:
 
     def do_step(self, time: float, step: float) -> None:
         """``fmi2DoStep(time, step)``; afterwards :attr:`time` is ``time + step``."""
-        self._call(
-            "fmi2DoStep", float(time), float(step), fmi2True, detail=f"step {step:.6g} s", time=time
-        )
+        self._call("fmi2DoStep", float(time), float(step), fmi2True, detail=f"step {step:.6g} s", time=time)
         self.time = time + step
 
     def terminate(self) -> None:
@@ -513,9 +500,7 @@ class Fmu:
 
     # -- values ----------------------------------------------------------------------------------
 
-    def buffer(
-        self, names: Iterable[str], kind: str | None = None, storage: ctypes.Array | None = None
-    ) -> ValueBuffer:
+    def buffer(self, names: Iterable[str], kind: str | None = None, storage: ctypes.Array | None = None) -> ValueBuffer:
         """A :class:`ValueBuffer` for ``names`` (all of one type, ``kind`` if given; values in
         ``storage`` if given, see :class:`ValueBuffer`)."""
         variables = [self.variable(n) for n in names]
@@ -545,9 +530,7 @@ class Fmu:
                 raise ConfigError(f"{self.label}: variable '{name}' has unsupported type {var.type}")
             buf = ValueBuffer(var.type, [var.valueReference])
             value = self.read(buf)[0]
-            result[name] = (
-                float(value) if var.type == "Real" else bool(value) if var.type == "Boolean" else int(value)
-            )
+            result[name] = float(value) if var.type == "Real" else bool(value) if var.type == "Boolean" else int(value)
         return result
 
     def set(self, values: Mapping[str, Any], allow_inputs: bool = True) -> None:

@@ -179,11 +179,7 @@ class Master:
     ):
         if not fmus:
             raise ConfigError("no FMU given")
-        self.table = (
-            connections
-            if isinstance(connections, _conn.ConnectionTable)
-            else _conn.load_table(connections)
-        )
+        self.table = connections if isinstance(connections, _conn.ConnectionTable) else _conn.load_table(connections)
         self.fmus: dict[str, Fmu] = {}
         try:
             for role, path in fmus.items():
@@ -279,9 +275,7 @@ class Master:
         ``controller.control.period``, as set or as its start value)."""
         ref = self.table.default_step
         if ref is None:
-            raise ConfigError(
-                f"no communication step given and the connection table {self.table.source} names none"
-            )
+            raise ConfigError(f"no communication step given and the connection table {self.table.source} names none")
         if isinstance(ref, (int, float)):
             return float(ref)
         role, name = _conn.split_qualified(ref, self.fmus, context=f"{self.table.source}, master.step")
@@ -295,10 +289,7 @@ class Master:
 
     def start_values(self) -> dict[str, dict[str, Any]]:
         """role -> parameter name -> start value (typed) from the model descriptions."""
-        return {
-            role: {n: fmu.start_value(n) for n in fmu.names("parameter")}
-            for role, fmu in self.fmus.items()
-        }
+        return {role: {n: fmu.start_value(n) for n in fmu.names("parameter")} for role, fmu in self.fmus.items()}
 
     # -- running ---------------------------------------------------------------------------------
 
@@ -380,9 +371,7 @@ class Master:
         sequence = self._order(order) if scheme == "gauss-seidel" else None
         n_steps = round(span / h)
         if n_steps < 1 or abs(n_steps * h - span) > 1e-9 * max(1.0, abs(span)):
-            raise ConfigError(
-                f"the simulated time {span:g} s is not a whole number of communication steps of {h:g} s"
-            )
+            raise ConfigError(f"the simulated time {span:g} s is not a whole number of communication steps of {h:g} s")
 
         claim_logger()
         wall0 = _time.perf_counter()
@@ -483,7 +472,7 @@ class Master:
         for fmu in self.fmus.values():
             fmu.close()
 
-    def __enter__(self) -> "Master":
+    def __enter__(self) -> Master:
         return self
 
     def __exit__(self, *exc) -> None:

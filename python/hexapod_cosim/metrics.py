@@ -242,26 +242,35 @@ def stability_margins(data: np.ndarray, t0: float = SETTLE_TIME, force: float = 
     ``force`` (positive inside)."""
     mask = window(data, t0)
     cog = np.stack([np.asarray(data["plant.body.x"])[mask], np.asarray(data["plant.body.y"])[mask]], axis=1)
-    feet = np.stack([
-        np.stack([np.asarray(data[f"plant.leg[{leg}].foot.{a}"])[mask] for a in ("x", "y")], axis=1)
-        for leg in range(1, LEGS + 1)
-    ], axis=1)
-    loaded = np.stack([np.asarray(data[f"plant.leg[{leg}].foot.force"])[mask] >= force for leg in range(1, LEGS + 1)], axis=1)
+    feet = np.stack(
+        [
+            np.stack([np.asarray(data[f"plant.leg[{leg}].foot.{a}"])[mask] for a in ("x", "y")], axis=1)
+            for leg in range(1, LEGS + 1)
+        ],
+        axis=1,
+    )
+    loaded = np.stack(
+        [np.asarray(data[f"plant.leg[{leg}].foot.force"])[mask] >= force for leg in range(1, LEGS + 1)], axis=1
+    )
     return np.asarray([support_margin(cog[k], feet[k][loaded[k]]) for k in range(len(cog))], dtype=float)
 
 
 def loaded_slip_speeds(data: np.ndarray, t0: float = SETTLE_TIME, force: float = LOADED_FORCE) -> np.ndarray:
     """Slip speeds (m/s) of the soles that carry ``force``, t >= t0, all legs pooled."""
     mask = window(data, t0)
-    return np.concatenate([
-        np.asarray(data[f"plant.leg[{leg}].foot.slip_speed"], dtype=float)[mask]
-        [np.asarray(data[f"plant.leg[{leg}].foot.force"], dtype=float)[mask] >= force]
-        for leg in range(1, LEGS + 1)
-    ])
+    return np.concatenate(
+        [
+            np.asarray(data[f"plant.leg[{leg}].foot.slip_speed"], dtype=float)[mask][
+                np.asarray(data[f"plant.leg[{leg}].foot.force"], dtype=float)[mask] >= force
+            ]
+            for leg in range(1, LEGS + 1)
+        ]
+    )
 
 
-def slip_per_support_phase(data: np.ndarray, t0: float = SETTLE_TIME, force: float = LOADED_FORCE,
-                           min_duration: float = 2.0) -> np.ndarray:
+def slip_per_support_phase(
+    data: np.ndarray, t0: float = SETTLE_TIME, force: float = LOADED_FORCE, min_duration: float = 2.0
+) -> np.ndarray:
     """For every support phase taken from the contact (a sole carrying ``force`` for at least
     ``min_duration`` s, starting at t >= t0 and ended before the run ends): the distance (m) its
     sole slipped, the integral of its slip speed."""
@@ -304,7 +313,9 @@ def rotating_range_ratio(data: np.ndarray, t0: float = SETTLE_TIME) -> float:
     return float(np.mean([span[k] for k in (2, 4, 6)]) / np.mean([span[k] for k in (1, 3, 5)]))
 
 
-def bump_deviation(data: np.ndarray, dof: str, start_y: float, length: float, t0: float = SETTLE_TIME) -> tuple[float, float]:
+def bump_deviation(
+    data: np.ndarray, dof: str, start_y: float, length: float, t0: float = SETTLE_TIME
+) -> tuple[float, float]:
     """max |error| of ``dof`` from t0 until the measured CoG reaches the bump's leading edge, and
     from then on (m or rad)."""
     t = np.asarray(data["time"], dtype=float)

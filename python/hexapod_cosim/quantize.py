@@ -59,7 +59,7 @@ class Quantization:
         return float(q) if np.ndim(q) == 0 else q
 
     @classmethod
-    def parse(cls, spec: Any, selector: str = "") -> "Quantization":
+    def parse(cls, spec: Any, selector: str = "") -> Quantization:
         """A number (the resolution) or a mapping with resolution/offset/min/max."""
         where = f"quantisation of '{selector}'" if selector else "quantisation"
         if isinstance(spec, Quantization):
@@ -123,16 +123,11 @@ class Quantizer:
             (False, True): (np.minimum, lambda q: (q.max,)),
         }
         for has, (ufunc, bounds_of) in groups.items():
-            members = [
-                j for j, q in enumerate(quantizations) if (q.min is not None, q.max is not None) == has
-            ]
+            members = [j for j, q in enumerate(quantizations) if (q.min is not None, q.max is not None) == has]
             if not members:
                 continue
             index = None if len(members) == pos.size else np.array(members, dtype=np.intp)
-            bounds = tuple(
-                np.array(b, dtype=np.float64)
-                for b in zip(*(bounds_of(quantizations[j]) for j in members))
-            )
+            bounds = tuple(np.array(b, dtype=np.float64) for b in zip(*(bounds_of(quantizations[j]) for j in members)))
             self._clips.append((ufunc, index, bounds))
 
     def __call__(self, values: np.ndarray) -> None:
@@ -192,13 +187,9 @@ def resolve(spec: Mapping[str, Any] | None, connections: Sequence, types: Sequen
             raise ConfigError(f"quantisation selector '{selector}' matches no exchanged variable")
         for k in hits:
             if k in result:
-                raise ConfigError(
-                    f"{connections[k]} is quantised by both '{chosen_by[k]}' and '{selector}'"
-                )
+                raise ConfigError(f"{connections[k]} is quantised by both '{chosen_by[k]}' and '{selector}'")
             if types is not None and types[k] != "Real":
-                raise ConfigError(
-                    f"quantisation selector '{selector}' matches {connections[k]}, a {types[k]} signal"
-                )
+                raise ConfigError(f"quantisation selector '{selector}' matches {connections[k]}, a {types[k]} signal")
             result[k] = q
             chosen_by[k] = selector
     return result

@@ -52,7 +52,16 @@ EVEN = ("even_a", "even_b", "even_c")
 CONTROL = ("even_c_equal", "even_c_loaded", "even_c_equal_loaded")
 BUMP = ("bump_6dof", "bump_posture")
 #: the control.mode each run is meant to have
-EXPECTED_MODE = {"even_a": 3, "even_b": 3, "even_c": 2, "even_c_equal": 2, "even_c_loaded": 2, "even_c_equal_loaded": 2, "bump_6dof": 3, "bump_posture": 2}
+EXPECTED_MODE = {
+    "even_a": 3,
+    "even_b": 3,
+    "even_c": 2,
+    "even_c_equal": 2,
+    "even_c_loaded": 2,
+    "even_c_equal_loaded": 2,
+    "bump_6dof": 3,
+    "bump_posture": 2,
+}
 MODE_NAMES = {1: "PD only", 2: "posture only", 3: "6-DoF"}
 NICE = {
     "even_a": "Case A (6-DoF, K_p1, K_v1 × {scale:g} on legs II, IV, VI)",
@@ -65,8 +74,12 @@ NICE = {
     "bump_posture": "posture control only",
 }
 EVEN_FIGURES = (
-    "fig14_even_6dof.png", "fig14_even_errors.png", "fig15_support_legs.png",
-    "fig16_rotating_angles.png", "fig17_fb_torques.png", "fig18_thigh_fb_currents.png",
+    "fig14_even_6dof.png",
+    "fig14_even_errors.png",
+    "fig15_support_legs.png",
+    "fig16_rotating_angles.png",
+    "fig17_fb_torques.png",
+    "fig18_thigh_fb_currents.png",
     "fig19_fb_forces.png",
 )
 BUMP_FIGURES = ("fig22_bump_6dof.png", "fig22_bump_errors.png")
@@ -112,10 +125,16 @@ def _outcome_record(o: Outcome) -> dict:
 
 def _outcome_from_record(name: str, rec: Mapping, data: np.ndarray | None) -> Outcome:
     return Outcome(
-        name=name, scenario=rec.get("scenario", name), description=rec.get("description", ""),
-        ok=bool(rec.get("ok")) and data is not None, error=rec.get("error"), data=data,
-        csv=Path(rec["csv"]) if rec.get("csv") else None, parameters=rec.get("parameters", {}),
-        start_values=rec.get("start_values", {}), wall_time=float(rec.get("wall_time", 0.0)),
+        name=name,
+        scenario=rec.get("scenario", name),
+        description=rec.get("description", ""),
+        ok=bool(rec.get("ok")) and data is not None,
+        error=rec.get("error"),
+        data=data,
+        csv=Path(rec["csv"]) if rec.get("csv") else None,
+        parameters=rec.get("parameters", {}),
+        start_values=rec.get("start_values", {}),
+        wall_time=float(rec.get("wall_time", 0.0)),
         stop_time=rec.get("stop_time"),
     )
 
@@ -206,8 +225,12 @@ def even_figures(out_dir: Path, outcomes: Mapping[str, Outcome] | None) -> list[
     all failed."""
     if outcomes is None:
         return [
-            _fig.placeholder(out_dir / f, f, "Even-terrain Cases A, B, C (Sec. 5.1) were not run:\n"
-                             "python -m hexapod_cosim report --all (make report-all)")
+            _fig.placeholder(
+                out_dir / f,
+                f,
+                "Even-terrain Cases A, B, C (Sec. 5.1) were not run:\n"
+                "python -m hexapod_cosim report --all (make report-all)",
+            )
             for f in EVEN_FIGURES
         ]
     runs, note = _runs(EVEN, outcomes)
@@ -216,27 +239,63 @@ def even_figures(out_dir: Path, outcomes: Mapping[str, Outcome] | None) -> list[
         return [_fig.placeholder(out_dir / f, f, "No even-terrain run succeeded.\n" + _wrap(why)) for f in EVEN_FIGURES]
     reference_run = next((r for r in runs if r.name == "even_c"), runs[0])
     written = [
-        _fig.body_dofs(runs, out_dir / "fig14_even_6dof.png",
-                       "Fig. 14: body 6-DoF walking on even terrain (4 cycles)",
-                       zero_referenced=("height",), differences=True, baseline="even_b", note=note),
-        _fig.body_errors(runs, out_dir / "fig14_even_errors.png",
-                         "Fig. 14, as errors: body 6-DoF minus reference on even terrain",
-                         differences=True, baseline="even_b", note=note),
-        _fig.support_legs(runs, out_dir / "fig15_support_legs.png",
-                          "Fig. 15: soles of legs III and IV in support phase, and the CoG", note=note),
-        _fig.leg_panels(runs, out_dir / "fig16_rotating_angles.png",
-                        "Fig. 16: rotating angles θ_i1 on even terrain",
-                        "plant.leg[{i}].rotating.angle", "θ_i1 [rad]",
-                        reference="controller.leg[{i}].rotating.angle_ref", reference_run=reference_run, note=note),
-        _fig.leg_panels(runs, out_dir / "fig17_fb_torques.png",
-                        "Fig. 17: FB torques τ_i1 of the rotating links (walking-directional control)",
-                        "controller.leg[{i}].rotating.fb_torque", "τ_i1 [N m]", note=note),
-        _fig.leg_panels(runs, out_dir / "fig18_thigh_fb_currents.png",
-                        "Fig. 18: FB inputs i_ai2 of the thigh links (posture control)",
-                        "controller.leg[{i}].thigh.fb_current", "i_ai2 [A]", note=note),
-        _fig.leg_panels(runs, out_dir / "fig19_fb_forces.png",
-                        "Fig. 19: FB forces F_ixy (walking-directional control)",
-                        "controller.leg[{i}].fb_force_xy", "F_ixy [N]", note=note),
+        _fig.body_dofs(
+            runs,
+            out_dir / "fig14_even_6dof.png",
+            "Fig. 14: body 6-DoF walking on even terrain (4 cycles)",
+            zero_referenced=("height",),
+            differences=True,
+            baseline="even_b",
+            note=note,
+        ),
+        _fig.body_errors(
+            runs,
+            out_dir / "fig14_even_errors.png",
+            "Fig. 14, as errors: body 6-DoF minus reference on even terrain",
+            differences=True,
+            baseline="even_b",
+            note=note,
+        ),
+        _fig.support_legs(
+            runs,
+            out_dir / "fig15_support_legs.png",
+            "Fig. 15: soles of legs III and IV in support phase, and the CoG",
+            note=note,
+        ),
+        _fig.leg_panels(
+            runs,
+            out_dir / "fig16_rotating_angles.png",
+            "Fig. 16: rotating angles θ_i1 on even terrain",
+            "plant.leg[{i}].rotating.angle",
+            "θ_i1 [rad]",
+            reference="controller.leg[{i}].rotating.angle_ref",
+            reference_run=reference_run,
+            note=note,
+        ),
+        _fig.leg_panels(
+            runs,
+            out_dir / "fig17_fb_torques.png",
+            "Fig. 17: FB torques τ_i1 of the rotating links (walking-directional control)",
+            "controller.leg[{i}].rotating.fb_torque",
+            "τ_i1 [N m]",
+            note=note,
+        ),
+        _fig.leg_panels(
+            runs,
+            out_dir / "fig18_thigh_fb_currents.png",
+            "Fig. 18: FB inputs i_ai2 of the thigh links (posture control)",
+            "controller.leg[{i}].thigh.fb_current",
+            "i_ai2 [A]",
+            note=note,
+        ),
+        _fig.leg_panels(
+            runs,
+            out_dir / "fig19_fb_forces.png",
+            "Fig. 19: FB forces F_ixy (walking-directional control)",
+            "controller.leg[{i}].fb_force_xy",
+            "F_ixy [N]",
+            note=note,
+        ),
     ]
     return written
 
@@ -249,11 +308,21 @@ def bump_figures(out_dir: Path, outcomes: Mapping[str, Outcome]) -> list[Path]:
         return [_fig.placeholder(out_dir / f, f, "No bump run succeeded.\n" + _wrap(why)) for f in BUMP_FIGURES]
     span = _bump_span(outcomes)
     return [
-        _fig.body_dofs(runs, out_dir / "fig22_bump_6dof.png",
-                       "Fig. 22: body 6-DoF walking over a 50 mm bump (15 cycles)",
-                       own_references=("height",), shade=span, note=note),
-        _fig.body_errors(runs, out_dir / "fig22_bump_errors.png",
-                         "Fig. 22, as errors: body 6-DoF minus reference over the bump", shade=span, note=note),
+        _fig.body_dofs(
+            runs,
+            out_dir / "fig22_bump_6dof.png",
+            "Fig. 22: body 6-DoF walking over a 50 mm bump (15 cycles)",
+            own_references=("height",),
+            shade=span,
+            note=note,
+        ),
+        _fig.body_errors(
+            runs,
+            out_dir / "fig22_bump_errors.png",
+            "Fig. 22, as errors: body 6-DoF minus reference over the bump",
+            shade=span,
+            note=note,
+        ),
     ]
 
 
@@ -282,11 +351,15 @@ def design_section(path: Path | None) -> list[str]:
     """The closed-loop eigenvalues of every LQI design of the design JSON (`cargo xtask design`)."""
     lines = ["## LQI designs (`cargo xtask design`)", ""]
     if path is None or not path.is_file():
-        lines.append(f"No design JSON at `{path}`: `make demo` writes it with `cargo xtask design > report/design.json`.")
+        lines.append(
+            f"No design JSON at `{path}`: `make demo` writes it with `cargo xtask design > report/design.json`."
+        )
         return lines
     try:
         design = json.loads(path.read_text(encoding="utf-8"))
-        entries = [("posture", e) for e in design.get("posture", [])] + [("walking", e) for e in design.get("walking", [])]
+        entries = [("posture", e) for e in design.get("posture", [])] + [
+            ("walking", e) for e in design.get("walking", [])
+        ]
     except (OSError, ValueError, AttributeError) as exc:
         lines.append(f"The design JSON `{path}` is unreadable: {exc}")
         return lines
@@ -297,25 +370,54 @@ def design_section(path: Path | None) -> list[str]:
             max_json = float(eig[:, 0].max())
             A, B, F = (np.array(e[k], dtype=float) for k in ("A", "B", "F"))
             max_ours = float(np.linalg.eigvals(A - B @ F).real.max())
-            detail = f"Kt {e['Kt']:g} N m/A" if "Kt" in e else (
-                f"middle legs {np.degrees(e['middle_angle']):+.1f} deg" if "middle_angle" in e else "")
-            rows.append([kind, e.get("name", "?"), e.get("support_set", "?"), detail, f"{max_json:.4g}",
-                         f"{max_ours:.4g}", f"{e.get('riccati_residual', float('nan')):.2g}",
-                         "yes" if max_json < 0 and max_ours < 0 else "NO"])
+            detail = (
+                f"Kt {e['Kt']:g} N m/A"
+                if "Kt" in e
+                else (f"middle legs {np.degrees(e['middle_angle']):+.1f} deg" if "middle_angle" in e else "")
+            )
+            rows.append(
+                [
+                    kind,
+                    e.get("name", "?"),
+                    e.get("support_set", "?"),
+                    detail,
+                    f"{max_json:.4g}",
+                    f"{max_ours:.4g}",
+                    f"{e.get('riccati_residual', float('nan')):.2g}",
+                    "yes" if max_json < 0 and max_ours < 0 else "NO",
+                ]
+            )
         except (KeyError, ValueError, IndexError, TypeError) as exc:
-            rows.append([kind, e.get("name", "?") if isinstance(e, dict) else "?", "", "", "-", "-", "-", f"bad entry: {exc}"])
-    lines.append(f"From `{path}`. max Re(λ): the largest real part of the closed-loop eigenvalues of "
-                 "A − B F, as the JSON lists them and as recomputed here from its A, B, F.")
+            rows.append(
+                [kind, e.get("name", "?") if isinstance(e, dict) else "?", "", "", "-", "-", "-", f"bad entry: {exc}"]
+            )
+    lines.append(
+        f"From `{path}`. max Re(λ): the largest real part of the closed-loop eigenvalues of "
+        "A − B F, as the JSON lists them and as recomputed here from its A, B, F."
+    )
     lines.append("")
-    lines += _table(["loop", "design", "support set", "variant", "max Re(λ), JSON [1/s]", "max Re(λ), recomputed [1/s]",
-                     "Riccati residual", "stable"], rows)
+    lines += _table(
+        [
+            "loop",
+            "design",
+            "support set",
+            "variant",
+            "max Re(λ), JSON [1/s]",
+            "max Re(λ), recomputed [1/s]",
+            "Riccati residual",
+            "stable",
+        ],
+        rows,
+    )
     return lines
 
 
 def _extras(data: np.ndarray) -> list[tuple[str, str]]:
     names = data.dtype.names
-    out = [("yaw at the end (mean of the last 1 s)", _claims.fmt(m.final_mean(data, "plant.body.yaw"), "rad")),
-           ("y advanced", _claims.fmt(float(data["plant.body.y"][-1] - data["plant.body.y"][0]), "m"))]
+    out = [
+        ("yaw at the end (mean of the last 1 s)", _claims.fmt(m.final_mean(data, "plant.body.yaw"), "rad")),
+        ("y advanced", _claims.fmt(float(data["plant.body.y"][-1] - data["plant.body.y"][0]), "m")),
+    ]
 
     def peak(template: str, unit: str, label: str) -> None:
         cols = [template.format(i=i) for i in range(1, 7) if template.format(i=i) in names]
@@ -358,8 +460,10 @@ def run_ensemble(
     jobs = _ens.jobs(names, others, list(overrides), fmus=fmus, stop=stop)
     t0 = time.perf_counter()
     if jobs:
-        log(f"report: ensemble of {len(members)} members ({len(_ens.SCHEMES)} coupling schemes x {replicates} "
-            f"replicate(s)): {len(jobs)} more runs")
+        log(
+            f"report: ensemble of {len(members)} members ({len(_ens.SCHEMES)} coupling schemes x {replicates} "
+            f"replicate(s)): {len(jobs)} more runs"
+        )
     outcomes = run_jobs(jobs, workers=workers) if jobs else {}
     for name, o in outcomes.items():
         if not o.ok:
@@ -375,37 +479,56 @@ def run_ensemble(
 def claims_section(outcomes: Mapping[str, Outcome], members: Sequence[Mapping[str, np.ndarray]]) -> list[str]:
     """The claims over the ensemble ``members`` (see :func:`run_ensemble`)."""
     n = len(members)
-    L = ["## The paper's claims", "",
-         "Each row quotes the paper and states the criterion (the paper gives numbers only for Case B's posture; "
-         "the other thresholds are ours and say so). The closed loop is chaotic at the millimetre level, so each "
-         f"claim is judged over an ensemble of {n} member(s): the coupling schemes Jacobi, Gauss-Seidel plant "
-         "first and controller first, each unperturbed and with the initial yaw moved by ±1, ±2, … nrad "
-         f"(`hexapod_cosim.ensemble`). **met**: it holds in at least {_ens.MET_FRACTION:.0%} of the members, "
-         f"**fragile**: in {_ens.FRAGILE_FRACTION:.0%} or more, **not met**: fewer (our fractions). *measured* is "
-         "the nominal run (Jacobi, unperturbed); *value* is the compared quantity's median and 5-95 % range over "
-         "the ensemble.", ""]
+    L = [
+        "## The paper's claims",
+        "",
+        "Each row quotes the paper and states the criterion (the paper gives numbers only for Case B's posture; "
+        "the other thresholds are ours and say so). The closed loop is chaotic at the millimetre level, so each "
+        f"claim is judged over an ensemble of {n} member(s): the coupling schemes Jacobi, Gauss-Seidel plant "
+        "first and controller first, each unperturbed and with the initial yaw moved by ±1, ±2, … nrad "
+        f"(`hexapod_cosim.ensemble`). **met**: it holds in at least {_ens.MET_FRACTION:.0%} of the members, "
+        f"**fragile**: in {_ens.FRAGILE_FRACTION:.0%} or more, **not met**: fewer (our fractions). *measured* is "
+        "the nominal run (Jacobi, unperturbed); *value* is the compared quantity's median and 5-95 % range over "
+        "the ensemble.",
+        "",
+    ]
     missing = {n: (f"failed ({o.error})" if not o.ok else "") for n, o in outcomes.items()}
     verdicts = [v for v in _claims.evaluate_ensemble(members, missing) if all(r in outcomes for r in v.claim.runs)]
     skipped = [c for c in _claims.CLAIMS if not all(r in outcomes for r in c.runs)]
     if skipped:
-        L.append(f"The {len(skipped)} checks on the even-terrain Cases A, B, C (Sec. 5.1) are skipped: they need `--all`.")
+        L.append(
+            f"The {len(skipped)} checks on the even-terrain Cases A, B, C (Sec. 5.1) are skipped: they need `--all`."
+        )
         L.append("")
     counts = {s: sum(v.status == s for v in verdicts) for s in ("met", "fragile", "not met")}
-    L.append(f"**{counts['met']} met, {counts['fragile']} fragile, {counts['not met']} not met, "
-             f"{len(verdicts) - sum(counts.values())} not evaluated** (ensemble of {n}).")
+    L.append(
+        f"**{counts['met']} met, {counts['fragile']} fragile, {counts['not met']} not met, "
+        f"{len(verdicts) - sum(counts.values())} not evaluated** (ensemble of {n})."
+    )
     L.append("")
     groups: dict[str, list] = {}
     for v in verdicts:
         groups.setdefault(v.claim.quote, []).append(v)
     for quote, group in groups.items():
-        L.append(f"### Sec. {group[0].claim.section}: {' vs '.join(_claims.RUN_LABELS[r] for r in group[0].claim.runs)}")
+        L.append(
+            f"### Sec. {group[0].claim.section}: {' vs '.join(_claims.RUN_LABELS[r] for r in group[0].claim.runs)}"
+        )
         L.append("")
         L.append(f"> “{quote}”")
         L.append("")
-        L += _table(["criterion", "measured (nominal run)", "holds in", "value: median [5 %, 95 %]", "verdict"],
-                    [[v.claim.criterion, v.nominal.measured, f"{v.n_met} of {v.n}", v.spread.text(),
-                      f"**{v.status}**" if v.n else v.nominal.status]
-                     for v in group])
+        L += _table(
+            ["criterion", "measured (nominal run)", "holds in", "value: median [5 %, 95 %]", "verdict"],
+            [
+                [
+                    v.claim.criterion,
+                    v.nominal.measured,
+                    f"{v.n_met} of {v.n}",
+                    v.spread.text(),
+                    f"**{v.status}**" if v.n else v.nominal.status,
+                ]
+                for v in group
+            ],
+        )
         L.append("")
     return L
 
@@ -420,30 +543,56 @@ def metrics_markdown(
     members: Sequence[Mapping[str, np.ndarray]] | None = None,
 ) -> str:
     L: list[str] = ["# Sec. 5 report: 6-DoF control of the hexapod, co-simulated", ""]
-    L.append(f"Generated {_dt.datetime.now().isoformat(timespec='seconds')} by `python -m hexapod_cosim report"
-             f"{' --all' if include_even else ''}` in {total_wall:.0f} s wall time ({workers} worker process(es)).")
+    L.append(
+        f"Generated {_dt.datetime.now().isoformat(timespec='seconds')} by `python -m hexapod_cosim report"
+        f"{' --all' if include_even else ''}` in {total_wall:.0f} s wall time ({workers} worker process(es))."
+    )
     L.append("")
     if not include_even:
-        L.append("**Even terrain (Sec. 5.1, Cases A, B, C) skipped**: run `python -m hexapod_cosim report --all` "
-                 "(`make report-all`); figures 14-19 say so.")
+        L.append(
+            "**Even terrain (Sec. 5.1, Cases A, B, C) skipped**: run `python -m hexapod_cosim report --all` "
+            "(`make report-all`); figures 14-19 say so."
+        )
         L.append("")
     L += ["## Runs", ""]
     rows = []
     for name, o in outcomes.items():
-        rows.append([
-            name, _claims.RUN_LABELS[name], o.parameter("controller.control.mode", "?"),
-            o.parameter("controller.pd.case_a_scale", "?"), o.parameter("controller.posture.Kt", "?"),
-            f"{o.stop_time:g} s" if o.stop_time else "-", f"{o.wall_time:.1f} s",
-            f"{o.stop_time / o.wall_time:.1f}x" if o.ok and o.wall_time > 0 else "-",
-            _status(name, o),
-        ])
-    L += _table(["run", "case", "control.mode", "pd.case_a_scale", "posture.Kt [N m/A]", "simulated",
-                 "wall time", "real-time factor", "status"], rows)
+        rows.append(
+            [
+                name,
+                _claims.RUN_LABELS[name],
+                o.parameter("controller.control.mode", "?"),
+                o.parameter("controller.pd.case_a_scale", "?"),
+                o.parameter("controller.posture.Kt", "?"),
+                f"{o.stop_time:g} s" if o.stop_time else "-",
+                f"{o.wall_time:.1f} s",
+                f"{o.stop_time / o.wall_time:.1f}x" if o.ok and o.wall_time > 0 else "-",
+                _status(name, o),
+            ]
+        )
+    L += _table(
+        [
+            "run",
+            "case",
+            "control.mode",
+            "pd.case_a_scale",
+            "posture.Kt [N m/A]",
+            "simulated",
+            "wall time",
+            "real-time factor",
+            "status",
+        ],
+        rows,
+    )
     L.append("")
 
-    L += ["## Tracking errors", "",
-          f"Error = measured − reference (plant `body.*` − controller `ref.*`), over t ≥ {m.SETTLE_TIME:g} s "
-          "(after the first support switch). Height is the ideal height sensor, referenced to z = 0.", ""]
+    L += [
+        "## Tracking errors",
+        "",
+        f"Error = measured − reference (plant `body.*` − controller `ref.*`), over t ≥ {m.SETTLE_TIME:g} s "
+        "(after the first support switch). Height is the ideal height sensor, referenced to z = 0.",
+        "",
+    ]
     for name, o in outcomes.items():
         L.append(f"### {name}: {run_label(name, o)}")
         L.append("")
@@ -457,9 +606,13 @@ def metrics_markdown(
             L.append(f"No statistics: {exc}.")
             L.append("")
             continue
-        L += _table(["DoF", "unit", "max \\|e\\|", "RMS e", "mean e", "final e"],
-                    [[d, s.unit, f"{s.max_abs:.4g}", f"{s.rms:.4g}", f"{s.mean:+.4g}", f"{s.final:+.4g}"]
-                     for d, s in stats.items()])
+        L += _table(
+            ["DoF", "unit", "max \\|e\\|", "RMS e", "mean e", "final e"],
+            [
+                [d, s.unit, f"{s.max_abs:.4g}", f"{s.rms:.4g}", f"{s.mean:+.4g}", f"{s.final:+.4g}"]
+                for d, s in stats.items()
+            ],
+        )
         L.append("")
         L += _table(["quantity", "value"], _extras(o.data))
         L.append("")
@@ -471,8 +624,10 @@ def metrics_markdown(
     L += design_section(design)
     L.append("")
     L += ["## Files", ""]
-    L += [f"- `{p.name}`" + ("" if include_even or p.name not in EVEN_FIGURES else " (placeholder: needs --all)")
-          for p in figures]
+    L += [
+        f"- `{p.name}`" + ("" if include_even or p.name not in EVEN_FIGURES else " (placeholder: needs --all)")
+        for p in figures
+    ]
     L += [f"- `{name}.csv`" for name, o in outcomes.items() if o.ok]
     L.append("- `runs.json`: every run's scenario, parameters, start values and wall time")
     return "\n".join(L) + "\n"

@@ -115,8 +115,14 @@ def run_job(job: Job) -> Outcome:
         outcome.description = scenario.description
         outcome.stop_time = scenario.stop if job.stop is None else job.stop
         result = run_scenario(
-            scenario, fmus=job.fmus, overrides=list(job.overrides), output=job.csv, progress=False,
-            stop=job.stop, scheme=job.scheme, order=job.order,
+            scenario,
+            fmus=job.fmus,
+            overrides=list(job.overrides),
+            output=job.csv,
+            progress=False,
+            stop=job.stop,
+            scheme=job.scheme,
+            order=job.order,
         )
     except Exception as exc:  # noqa: BLE001 - reported in the outcome, the other jobs go on
         outcome.error = _one_line(exc)
@@ -178,14 +184,17 @@ def run_jobs(
     else:
         from dask.distributed import Client, LocalCluster, as_completed
 
-        with LocalCluster(
-            n_workers=workers,
-            threads_per_worker=1,
-            processes=True,
-            dashboard_address=None,
-            silence_logs=logging.ERROR,
-            memory_limit=0,  # a 150 s result is ~40 MB; no spilling or pausing of workers
-        ) as cluster, Client(cluster) as client:
+        with (
+            LocalCluster(
+                n_workers=workers,
+                threads_per_worker=1,
+                processes=True,
+                dashboard_address=None,
+                silence_logs=logging.ERROR,
+                memory_limit=0,  # a 150 s result is ~40 MB; no spilling or pausing of workers
+            ) as cluster,
+            Client(cluster) as client,
+        ):
             # one task per job; retries=0: a crashed worker is reported, not rerun
             futures = [client.submit(run_job, job, key=f"run-{job.name}", pure=False, retries=0) for job in jobs]
             by_key = {f.key: job for f, job in zip(futures, jobs)}

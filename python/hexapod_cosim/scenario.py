@@ -224,7 +224,11 @@ def check_bump_in_run(master) -> None:
         a, b = value("plant", name), value("controller", name)
         if a is None or b is None:
             continue
-        same = a == b if isinstance(a, (bool, str)) or isinstance(b, (bool, str)) else abs(a - b) <= 1e-12 * max(1.0, abs(a))
+        same = (
+            a == b
+            if isinstance(a, (bool, str)) or isinstance(b, (bool, str))
+            else abs(a - b) <= 1e-12 * max(1.0, abs(a))
+        )
         if not same:
             raise ConfigError(
                 f"'{name}' is {a!r} on the plant but {b!r} on the controller: the bump must be the "
@@ -301,9 +305,7 @@ def scenario_parameters(
     return flat
 
 
-def resolve_fmus(
-    scenario: Scenario | None, fmus: Mapping[str, str | Path | None] | None = None
-) -> dict[str, Path]:
+def resolve_fmus(scenario: Scenario | None, fmus: Mapping[str, str | Path | None] | None = None) -> dict[str, Path]:
     """role -> FMU path: ``fmus`` (entries that are not None), else the scenario's ``[fmus]``,
     else :data:`DEFAULT_FMUS`. Raises :class:`ConfigError` for an unknown role or a missing file."""
     given = {role: Path(p) for role, p in (fmus or {}).items() if p is not None}

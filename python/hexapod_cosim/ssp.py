@@ -68,7 +68,7 @@ def system_structure(
             for var_name in fmu.names(causality):
                 var = fmu.variables[var_name]
                 lines.append(
-                    f"          <ssd:Connector name={quoteattr(var_name)} kind=\"{causality}\">"
+                    f'          <ssd:Connector name={quoteattr(var_name)} kind="{causality}">'
                     f"<ssc:{_SSC_TYPE[var.type]}/></ssd:Connector>"
                 )
         lines.append("        </ssd:Connectors>")

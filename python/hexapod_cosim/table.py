@@ -23,7 +23,11 @@ def write_csv(data: np.ndarray, path: str | Path) -> Path:
     for name in names:
         if "," in name or '"' in name:
             raise ValueError(f"column name {name!r} cannot be written to CSV")
-    matrix = np.column_stack([np.asarray(data[n], dtype=np.float64) for n in names]) if len(data) else np.zeros((0, len(names)))
+    matrix = (
+        np.column_stack([np.asarray(data[n], dtype=np.float64) for n in names])
+        if len(data)
+        else np.zeros((0, len(names)))
+    )
     with open(path, "w", encoding="utf-8", newline="\n") as f:
         f.write(",".join(names) + "\n")
         np.savetxt(f, matrix, delimiter=",", fmt="%.12g")

@@ -83,8 +83,7 @@ def main() -> int:
     for name, magic in MAGICS:
         if name in ("zstd", "lz4") and shutil.which(name) is None:
             if magic in image:
-                print(f"extract-vmlinux: {name} magic found but no '{name}' tool installed",
-                      file=sys.stderr)
+                print(f"extract-vmlinux: {name} magic found but no '{name}' tool installed", file=sys.stderr)
             continue
         pos = image.find(magic)
         while pos != -1:
@@ -97,8 +96,10 @@ def main() -> int:
                 with open(tmp, "wb") as f:
                     f.write(data)
                 os.replace(tmp, out)
-                print(f"extract-vmlinux: {name} payload at offset {pos}: "
-                      f"{len(data)} bytes of x86-64 ELF -> {out}", file=sys.stderr)
+                print(
+                    f"extract-vmlinux: {name} payload at offset {pos}: {len(data)} bytes of x86-64 ELF -> {out}",
+                    file=sys.stderr,
+                )
                 return 0
             pos = image.find(magic, pos + 1)
 

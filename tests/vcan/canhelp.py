@@ -38,7 +38,9 @@ def message_crc(msg, data: bytes) -> int:
 
 
 def crc_ok(msg, data: bytes) -> bool:
-    return len(data) == msg.length and msg.decode(data, decode_choices=False, scaling=False)["CRC"] == message_crc(msg, data)
+    return len(data) == msg.length and msg.decode(data, decode_choices=False, scaling=False)["CRC"] == message_crc(
+        msg, data
+    )
 
 
 class Listener:
@@ -77,8 +79,19 @@ class Listener:
 
 
 def start(bridge: Path, role: str, fmu: Path, out: Path, *args: str, bus: str = "vcan0") -> subprocess.Popen:
-    cmd = [str(bridge), role, "--fmu", str(fmu), "--bus", bus, "--log", str(out / f"{role}.csv"),
-           "--summary", str(out / f"{role}.json"), *args]
+    cmd = [
+        str(bridge),
+        role,
+        "--fmu",
+        str(fmu),
+        "--bus",
+        bus,
+        "--log",
+        str(out / f"{role}.csv"),
+        "--summary",
+        str(out / f"{role}.json"),
+        *args,
+    ]
     err = open(out / f"{role}.stderr", "w")
     return subprocess.Popen(cmd, stdout=err, stderr=subprocess.STDOUT)
 

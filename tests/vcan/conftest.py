@@ -46,8 +46,10 @@ def bridge() -> Path:
 @pytest.fixture(scope="session")
 def real_fmus() -> dict[str, Path]:
     how = "build the FMUs with `cargo xtask fmus` (make test does)"
-    return {"plant": _require(FMU_DIR / "HexapodPlant.fmu", how),
-            "controller": _require(FMU_DIR / "HexapodController.fmu", how)}
+    return {
+        "plant": _require(FMU_DIR / "HexapodPlant.fmu", how),
+        "controller": _require(FMU_DIR / "HexapodController.fmu", how),
+    }
 
 
 @pytest.fixture(scope="session")

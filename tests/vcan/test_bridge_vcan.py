@@ -23,7 +23,6 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
-
 from canhelp import DBC, Listener, crc_ok, finish, message_crc, read_log, start, unique_frames
 from conftest import BUS, REPO
 
@@ -34,6 +33,7 @@ PERIOD = 0.01  # s, the controller's default sample period
 CYCLES = round(DURATION / PERIOD)
 CTRL_SETS = {"control.mode": 3, "posture.Kt": 1.0, "gait.cycles": 4}
 PLANT_SETS = {"terrain.bump.enabled": False}
+
 
 def sets(values: dict) -> list[str]:
     out = []
@@ -58,8 +58,15 @@ def run_pair(bridge, fmus, out, duration, *extra, flood=None, ctrl_extra=(), rob
     time.sleep(0.5)
     dump.send_signal(signal.SIGINT)
     dump.wait(30)
-    return SimpleNamespace(out=out, robot=read_log(out / "robot.csv"), ctrl=read_log(out / "controller.csv"),
-                           rs=rs, cs=cs, frames=frames, flood_sent=sent)
+    return SimpleNamespace(
+        out=out,
+        robot=read_log(out / "robot.csv"),
+        ctrl=read_log(out / "controller.csv"),
+        rs=rs,
+        cs=cs,
+        frames=frames,
+        flood_sent=sent,
+    )
 
 
 @pytest.fixture(scope="module")
@@ -72,7 +79,9 @@ def walk(bridge, real_fmus):
     out.mkdir(parents=True)
     run = run_pair(bridge, real_fmus, out, DURATION)
     manifest = {
-        "duration_s": DURATION, "controller": CTRL_SETS, "plant": PLANT_SETS,
+        "duration_s": DURATION,
+        "controller": CTRL_SETS,
+        "plant": PLANT_SETS,
         "sha256": {role: hashlib.sha256(p.read_bytes()).hexdigest() for role, p in real_fmus.items()},
     }
     (out / "manifest.json").write_text(json.dumps(manifest, indent=1))
@@ -90,8 +99,11 @@ def master(real_fmus, quantize):
     from hexapod_cosim.master import run_cosimulation
 
     return run_cosimulation(
-        real_fmus, stop_time=DURATION, parameters={"controller": CTRL_SETS, "plant": PLANT_SETS},
-        quantize=quantize, progress=False,
+        real_fmus,
+        stop_time=DURATION,
+        parameters={"controller": CTRL_SETS, "plant": PLANT_SETS},
+        quantize=quantize,
+        progress=False,
     ).data
 
 
@@ -154,7 +166,11 @@ def test_python_can_and_cantools_decode_the_live_frames_to_the_exchanged_values(
                 for sig in msg.signal_tree:
                     if sig in ("Counter", "CRC"):
                         continue
-                    assert d[sig] == pytest.approx(expected_value(walk, msg.name, sig, k), abs=1e-12), (msg.name, sig, k)
+                    assert d[sig] == pytest.approx(expected_value(walk, msg.name, sig, k), abs=1e-12), (
+                        msg.name,
+                        sig,
+                        k,
+                    )
                     checked += 1
     assert checked > 5000
 
@@ -176,7 +192,9 @@ def test_a_candump_log_of_the_run_decodes_with_cantools(walk, db):
 
     frames = [can.Message(arbitration_id=i, data=d) for i, d in parse_candump(walk.out / "candump.log")]
     by_id = {m.frame_id: [bytes(f.data) for f in unique_frames(frames, m.frame_id)] for m in db.messages if not m.is_fd}
-    live = {m.frame_id: [bytes(f.data) for f in unique_frames(walk.frames, m.frame_id)] for m in db.messages if not m.is_fd}
+    live = {
+        m.frame_id: [bytes(f.data) for f in unique_frames(walk.frames, m.frame_id)] for m in db.messages if not m.is_fd
+    }
     for msg in [m for m in db.messages if not m.is_fd]:
         assert by_id.get(msg.frame_id) == live[msg.frame_id], msg.name
         last = msg.decode(by_id[msg.frame_id][-1])
@@ -214,7 +232,9 @@ def flood_with(kinds_sent: dict):
                         data[7] ^= 1
                     frame = can.Message(arbitration_id=msg.frame_id, data=bytes(data), is_extended_id=False)
                 elif kind == "length":
-                    frame = can.Message(arbitration_id=msg.frame_id, data=rng.randbytes(rng.randrange(0, 8)), is_extended_id=False)
+                    frame = can.Message(
+                        arbitration_id=msg.frame_id, data=rng.randbytes(rng.randrange(0, 8)), is_extended_id=False
+                    )
                 else:
                     old = recent.get(msg.frame_id)
                     if not old:
@@ -244,16 +264,22 @@ def flood_with(kinds_sent: dict):
 def test_a_flood_of_corrupted_and_unrelated_frames_changes_nothing_and_is_counted(walk, bridge, real_fmus, tmp_path):
     kinds: dict[str, int] = {}
     dur = 3.0
-    decoder = subprocess.Popen([str(bridge), "decode", "--bus", BUS, "--json", "--duration", "60"],
-                               stdout=open(tmp_path / "decode.jsonl", "w"), stderr=subprocess.PIPE, text=True)
+    decoder = subprocess.Popen(
+        [str(bridge), "decode", "--bus", BUS, "--json", "--duration", "60"],
+        stdout=open(tmp_path / "decode.jsonl", "w"),
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     run = run_pair(bridge, real_fmus, tmp_path, dur, flood=flood_with(kinds), listen=False)
     decoder.send_signal(signal.SIGTERM)
     decoder.wait(30)
-    assert run.flood_sent > 2000 and all(kinds.get(k, 0) > 200 for k in ("unknown", "checksum", "length", "replay")), kinds
+    assert run.flood_sent > 2000 and all(kinds.get(k, 0) > 200 for k in ("unknown", "checksum", "length", "replay")), (
+        kinds
+    )
     n = round(dur / PERIOD) + 1
     for a, b in ((run.robot, walk.robot), (run.ctrl, walk.ctrl)):
         for name in a:
-            assert np.array_equal(a[name][:n - 1], b[name][:n - 1], equal_nan=True), f"{name} changed under the flood"
+            assert np.array_equal(a[name][: n - 1], b[name][: n - 1], equal_nan=True), f"{name} changed under the flood"
     for s in (run.rs, run.cs):
         m = s["messages"].values()
         assert sum(x["bad_checksum"] for x in m) > 0 and sum(x["wrong_length"] for x in m) > 0
@@ -264,7 +290,9 @@ def test_a_flood_of_corrupted_and_unrelated_frames_changes_nothing_and_is_counte
     assert sum("signals" in x for x in lines) >= 19 * round(dur / PERIOD)
 
 
-def test_the_drivers_fault_and_zero_the_currents_within_two_periods_of_a_stopped_controller(bridge, mock_fmus, tmp_path):
+def test_the_drivers_fault_and_zero_the_currents_within_two_periods_of_a_stopped_controller(
+    bridge, mock_fmus, tmp_path
+):
     # 50 ms: an emulated guest on a busy host can stall for tens of ms, and a stall of 1.5
     # periods would be a (correctly detected) missed period long before the controller stops
     period = 0.05
@@ -322,8 +350,16 @@ def test_the_fd_layout_runs_at_1_khz(bridge, real_fmus, tmp_path, db):
 
 
 def test_cli_errors_are_one_line_and_non_zero(bridge, real_fmus, tmp_path):
-    r = subprocess.run([str(bridge), "robot", "--fmu", str(real_fmus["plant"]), "--bus", "nosuchcan9"], capture_output=True, text=True)
+    r = subprocess.run(
+        [str(bridge), "robot", "--fmu", str(real_fmus["plant"]), "--bus", "nosuchcan9"], capture_output=True, text=True
+    )
     assert r.returncode != 0 and "nosuchcan9" in r.stderr and r.stderr.count("\n") == 1, r.stderr
-    (tmp_path / "m.toml").write_text('node = "Robot"\nrole = "plain"\n[[rx]]\nsignal = "leg9_thigh_current"\nvariable = "leg[1].thigh.current"\n')
-    r = subprocess.run([str(bridge), "gateway", "--fmu", str(real_fmus["plant"]), "--bus", BUS, "--mapping", str(tmp_path / "m.toml")], capture_output=True, text=True)
+    (tmp_path / "m.toml").write_text(
+        'node = "Robot"\nrole = "plain"\n[[rx]]\nsignal = "leg9_thigh_current"\nvariable = "leg[1].thigh.current"\n'
+    )
+    r = subprocess.run(
+        [str(bridge), "gateway", "--fmu", str(real_fmus["plant"]), "--bus", BUS, "--mapping", str(tmp_path / "m.toml")],
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode != 0 and "unknown signal 'leg9_thigh_current'" in r.stderr, r.stderr

@@ -93,9 +93,7 @@ def split_qualified(name: str, roles=None, context: str = "") -> tuple[str, str]
     if not dot or not role or not rest:
         raise ConfigError(f"'{name}' is not of the form <fmu role>.<variable name>{where}")
     if roles is not None and role not in roles:
-        raise ConfigError(
-            f"unknown FMU role '{role}' in '{name}'{where}; known roles: {', '.join(sorted(roles))}"
-        )
+        raise ConfigError(f"unknown FMU role '{role}' in '{name}'{where}; known roles: {', '.join(sorted(roles))}")
     return role, rest
 
 
@@ -163,9 +161,7 @@ def parse_table(data: Mapping[str, Any], source: str = "<memory>") -> Connection
             sources = _expand(entry["from"], foreach, ctx)
             destinations = _expand(entry["to"], foreach, ctx)
             for src, dst in zip(sources, destinations):
-                connections.append(
-                    Connection(*split_qualified(src, context=ctx), *split_qualified(dst, context=ctx))
-                )
+                connections.append(Connection(*split_qualified(src, context=ctx), *split_qualified(dst, context=ctx)))
     roles = {c.src_role for c in connections} | {c.dst_role for c in connections}
     return ConnectionTable(connections, step, source, roles)
 
@@ -197,9 +193,7 @@ def validate(table: ConnectionTable, fmus: Mapping[str, Any]) -> None:
         ctx = f"connection table {table.source}: {conn}"
         for role in (conn.src_role, conn.dst_role):
             if role not in fmus:
-                raise ConfigError(
-                    f"{ctx}: unknown FMU role '{role}'; the FMUs given are {', '.join(sorted(fmus))}"
-                )
+                raise ConfigError(f"{ctx}: unknown FMU role '{role}'; the FMUs given are {', '.join(sorted(fmus))}")
         src_fmu, dst_fmu = fmus[conn.src_role], fmus[conn.dst_role]
         src = _lookup(src_fmu, conn.src_name, ctx)
         dst = _lookup(dst_fmu, conn.dst_name, ctx)
@@ -208,9 +202,7 @@ def validate(table: ConnectionTable, fmus: Mapping[str, Any]) -> None:
                 f"{ctx}: '{conn.src_name}' is a {src.causality} of the {src_fmu.label} FMU, not an output"
             )
         if dst.causality != "input":
-            raise ConfigError(
-                f"{ctx}: '{conn.dst_name}' is a {dst.causality} of the {dst_fmu.label} FMU, not an input"
-            )
+            raise ConfigError(f"{ctx}: '{conn.dst_name}' is a {dst.causality} of the {dst_fmu.label} FMU, not an input")
         if src.type != dst.type:
             raise ConfigError(f"{ctx}: type mismatch, {src.type} output feeds {dst.type} input")
         if conn.destination in fed:
