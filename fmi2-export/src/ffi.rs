@@ -16,16 +16,17 @@
 //! must pass pointers that are valid as the FMI 2.0 standard requires.
 
 use std::borrow::Cow;
-use std::ffi::{CStr, c_char};
+use std::ffi::{CStr, CString, c_char, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::ptr;
 
 use fmi_rs::fmi2::types::{
-    fmi2Boolean, fmi2Byte, fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2False, fmi2Integer, fmi2Real,
-    fmi2Status, fmi2StatusKind, fmi2String, fmi2True, fmi2Type, fmi2ValueReference,
+    fmi2Boolean, fmi2Byte, fmi2CallbackFunctions, fmi2Component, fmi2ComponentEnvironment, fmi2FMUstate, fmi2False,
+    fmi2Integer, fmi2Real, fmi2Status, fmi2StatusKind, fmi2String, fmi2True, fmi2Type, fmi2ValueReference,
 };
 
-use crate::instance::{CallbackFunctions, Category, Instance, Logger, panic_message};
+use crate::instance::{Instance, panic_message};
+use crate::logger::{Category, Logger, escape_message};
 use crate::model::Model;
 
 /// `fmi2GetTypesPlatform`: `"default"`.
@@ -36,6 +37,51 @@ pub fn get_types_platform() -> fmi2String {
 /// `fmi2GetVersion`: `"2.0"`.
 pub fn get_version() -> fmi2String {
     c"2.0".as_ptr()
+}
+
+/// The logger callback of the C API as C declares it (variadic: `message` is a printf
+/// format). `fmi_rs` declares it without the `...`; calling with the fixed arguments only
+/// is ABI-compatible with both.
+pub type CLogger = unsafe extern "C" fn(
+    component_environment: fmi2ComponentEnvironment,
+    instance_name: fmi2String,
+    status: fmi2Status,
+    category: fmi2String,
+    message: fmi2String,
+    ...
+);
+
+/// `fmi2CallbackFunctions` with a nullable logger (an importer may pass NULL, which a Rust
+/// function pointer cannot hold) and opaque memory callbacks (the layer never uses them:
+/// `canNotUseMemoryManagementFunctions="true"`).
+#[repr(C)]
+#[derive(Clone, Copy)]
+pub struct CallbackFunctions {
+    pub logger: Option<CLogger>,
+    pub allocate_memory: *const c_void,
+    pub free_memory: *const c_void,
+    pub step_finished: *const c_void,
+    pub component_environment: fmi2ComponentEnvironment,
+}
+
+const _: () = {
+    assert!(size_of::<CallbackFunctions>() == size_of::<fmi2CallbackFunctions>());
+    assert!(align_of::<CallbackFunctions>() == align_of::<fmi2CallbackFunctions>());
+};
+
+/// The logger of an instance that calls the importer's callback (`functions` copied by the
+/// caller): messages escaped for the printf format and the `#r12#` references, as C strings.
+fn c_logger(functions: &CallbackFunctions, instance_name: &str) -> Logger {
+    let Some(logger) = functions.logger else { return Logger::silent(instance_name) };
+    let environment = functions.component_environment;
+    let name = CString::new(instance_name.replace('\0', "\\0")).unwrap_or_default();
+    Logger::from_fn(instance_name, move |status, category, message| {
+        let text = CString::new(escape_message(message)).unwrap_or_default();
+        let category = Category::by_name(category).map_or(c"logEvents", Category::c_name);
+        // SAFETY: the importer guarantees that its logger may be called with its environment
+        // and NUL-terminated strings until fmi2FreeInstance.
+        unsafe { logger(environment, name.as_ptr(), status, category.as_ptr(), text.as_ptr()) }
+    })
 }
 
 /// A C string argument; `None` for NULL. Invalid UTF-8 is replaced (U+FFFD).
@@ -158,7 +204,7 @@ pub unsafe fn instantiate<M: Model>(
             fmu_type,
             guid.as_deref(),
             resources.as_deref(),
-            Logger::from_callbacks(&callbacks, shown_name),
+            c_logger(&callbacks, shown_name),
             logging_on != fmi2False,
         )
     }));
@@ -168,7 +214,7 @@ pub unsafe fn instantiate<M: Model>(
         Err(payload) => {
             let _ = catch_unwind(AssertUnwindSafe(|| {
                 let message = format!("{F}: the model panicked: {}", panic_message(&*payload));
-                Logger::from_callbacks(&callbacks, shown_name).log(fmi2Status::Fatal, Category::StatusFatal, &message);
+                c_logger(&callbacks, shown_name).log(fmi2Status::Fatal, Category::StatusFatal, &message);
             }));
             ptr::null_mut()
         }

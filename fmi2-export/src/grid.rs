@@ -19,7 +19,7 @@
 
 use std::ops::Range;
 
-use crate::model::{ModelError, ModelResult};
+use crate::error::{ModelError, ModelResult};
 
 /// Relative tolerance (in periods) within which a communication point is a grid point.
 pub const SNAP: f64 = 1e-9;

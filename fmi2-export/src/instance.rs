@@ -4,7 +4,8 @@
 //! calls the methods below, one per FMI function. Each method
 //!
 //! 1. traces the call (category `logCalls`, only when debug logging is on for it),
-//! 2. checks that the call is allowed in the current [`State`] (FMI 2.0, section 4.2.4),
+//! 2. checks that the call is allowed in the current [`State`] (FMI 2.0, section 4.2.4; the
+//!    one table of [`crate::rules`]),
 //! 3. checks its arguments (value references, types, finite values, min/max, ...),
 //! 4. calls the model and forwards the model's [`Log`] entries.
 //!
@@ -22,252 +23,21 @@
 
 use std::any::Any;
 use std::collections::HashMap;
-use std::ffi::{CString, c_char, c_void};
+use std::ffi::c_char;
 use std::fmt::{self, Debug};
 use std::path::PathBuf;
 
-use fmi_rs::fmi2::types::{
-    fmi2CallbackFunctions, fmi2ComponentEnvironment, fmi2FMUstate, fmi2Status, fmi2StatusKind, fmi2String, fmi2Type,
-};
+use fmi_rs::fmi2::types::{fmi2FMUstate, fmi2Status, fmi2StatusKind, fmi2Type};
+
+use crate::logger::{Category, LOG_CATEGORIES, Logger};
 
 use crate::model::{Environment, Log, LogLevel, Model, ModelError, Severity};
+use crate::rules::Function;
+pub use crate::rules::State;
 use crate::state;
 use crate::variables::{Access, Causality, Getter, Initial, Setter, VarType, Variability, Variable, VariableTable};
 
-/// The log categories of `modelDescription.xml` (name, description), all accepted by
-/// `fmi2SetDebugLogging`.
-pub const LOG_CATEGORIES: [(&str, &str); 7] = [
-    ("logEvents", "Information messages of the model"),
-    ("logStatusWarning", "Warnings (fmi2Warning); always logged"),
-    ("logStatusDiscard", "Discarded steps and calls (fmi2Discard); always logged"),
-    ("logStatusError", "Errors (fmi2Error), e.g. a call in the wrong state or an invalid value; always logged"),
-    ("logStatusFatal", "Fatal errors (fmi2Fatal), e.g. a panic in the model; always logged"),
-    ("logCalls", "Trace of every FMI function call with its arguments"),
-    ("logAll", "All categories"),
-];
-
-/// A log category, by its position in [`LOG_CATEGORIES`].
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Category {
-    Events = 0,
-    StatusWarning = 1,
-    StatusDiscard = 2,
-    StatusError = 3,
-    StatusFatal = 4,
-    Calls = 5,
-    All = 6,
-}
-
-impl Category {
-    pub fn name(self) -> &'static str {
-        LOG_CATEGORIES[self as usize].0
-    }
-
-    fn c_name(self) -> &'static std::ffi::CStr {
-        match self {
-            Category::Events => c"logEvents",
-            Category::StatusWarning => c"logStatusWarning",
-            Category::StatusDiscard => c"logStatusDiscard",
-            Category::StatusError => c"logStatusError",
-            Category::StatusFatal => c"logStatusFatal",
-            Category::Calls => c"logCalls",
-            Category::All => c"logAll",
-        }
-    }
-
-    /// The category of a message sent with `status`; `None` for `fmi2OK` / `fmi2Pending`.
-    fn of_status(status: fmi2Status) -> Option<Self> {
-        match status {
-            fmi2Status::Warning => Some(Category::StatusWarning),
-            fmi2Status::Discard => Some(Category::StatusDiscard),
-            fmi2Status::Error => Some(Category::StatusError),
-            fmi2Status::Fatal => Some(Category::StatusFatal),
-            fmi2Status::Ok | fmi2Status::Pending => None,
-        }
-    }
-
-    fn by_name(name: &str) -> Option<Self> {
-        use Category::*;
-        [Events, StatusWarning, StatusDiscard, StatusError, StatusFatal, Calls, All]
-            .into_iter()
-            .find(|c| c.name() == name)
-    }
-}
-
-/// The logger callback of the C API as C declares it (variadic: `message` is a printf
-/// format). `fmi_rs` declares it without the `...`; calling with the fixed arguments only
-/// is ABI-compatible with both.
-pub type CLogger = unsafe extern "C" fn(
-    component_environment: fmi2ComponentEnvironment,
-    instance_name: fmi2String,
-    status: fmi2Status,
-    category: fmi2String,
-    message: fmi2String,
-    ...
-);
-
-/// `fmi2CallbackFunctions` with a nullable logger (an importer may pass NULL, which a Rust
-/// function pointer cannot hold) and opaque memory callbacks (the layer never uses them:
-/// `canNotUseMemoryManagementFunctions="true"`).
-#[repr(C)]
-#[derive(Clone, Copy)]
-pub struct CallbackFunctions {
-    pub logger: Option<CLogger>,
-    pub allocate_memory: *const c_void,
-    pub free_memory: *const c_void,
-    pub step_finished: *const c_void,
-    pub component_environment: fmi2ComponentEnvironment,
-}
-
-const _: () = {
-    assert!(size_of::<CallbackFunctions>() == size_of::<fmi2CallbackFunctions>());
-    assert!(align_of::<CallbackFunctions>() == align_of::<fmi2CallbackFunctions>());
-};
-
-/// Where log messages go.
-enum Sink {
-    /// The importer's callback and its `componentEnvironment`.
-    C { logger: CLogger, environment: fmi2ComponentEnvironment },
-    /// A Rust closure (status, category, message); used by tests and Rust importers.
-    Rust(RustSink),
-    /// Nowhere (the importer passed a NULL logger).
-    None,
-}
-
-/// A Rust closure that receives (status, category, message).
-type RustSink = Box<dyn Fn(fmi2Status, &str, &str)>;
-
-/// The logger of an instance: the callback plus the per-category debug-logging switches.
-pub struct Logger {
-    sink: Sink,
-    instance_name: CString,
-    enabled: [bool; LOG_CATEGORIES.len()],
-}
-
-impl Logger {
-    /// A logger calling the importer's callback (`functions` copied by the caller).
-    pub fn from_callbacks(functions: &CallbackFunctions, instance_name: &str) -> Self {
-        let sink = match functions.logger {
-            Some(logger) => Sink::C { logger, environment: functions.component_environment },
-            None => Sink::None,
-        };
-        Self::with_sink(sink, instance_name)
-    }
-
-    /// A logger calling a Rust closure with (status, category, message); messages are not
-    /// escaped for it.
-    pub fn from_fn(instance_name: &str, f: impl Fn(fmi2Status, &str, &str) + 'static) -> Self {
-        Self::with_sink(Sink::Rust(Box::new(f)), instance_name)
-    }
-
-    /// A logger that drops every message.
-    pub fn silent(instance_name: &str) -> Self {
-        Self::with_sink(Sink::None, instance_name)
-    }
-
-    fn with_sink(sink: Sink, instance_name: &str) -> Self {
-        let instance_name = CString::new(instance_name.replace('\0', "\\0")).unwrap_or_default();
-        Self { sink, instance_name, enabled: [false; LOG_CATEGORIES.len()] }
-    }
-
-    /// Whether `fmi2OK` messages of `category` are sent. (`logAll` is no switch of its own:
-    /// `fmi2SetDebugLogging` with it switches every category.)
-    pub fn enabled(&self, category: Category) -> bool {
-        self.enabled[category as usize]
-    }
-
-    fn set_all(&mut self, on: bool) {
-        self.enabled = [on; LOG_CATEGORIES.len()];
-    }
-
-    /// Sends `message`; `fmi2OK` messages only if `category` is enabled, all others always.
-    pub fn log(&self, status: fmi2Status, category: Category, message: &str) {
-        if matches!(status, fmi2Status::Ok | fmi2Status::Pending) && !self.enabled(category) {
-            return;
-        }
-        match &self.sink {
-            Sink::None => {}
-            Sink::Rust(f) => f(status, category.name(), message),
-            Sink::C { logger, environment } => {
-                let text = CString::new(escape_message(message)).unwrap_or_default();
-                // SAFETY: the importer guarantees that its logger may be called with its
-                // environment and NUL-terminated strings until fmi2FreeInstance.
-                unsafe {
-                    logger(
-                        *environment,
-                        self.instance_name.as_ptr(),
-                        status,
-                        category.c_name().as_ptr(),
-                        text.as_ptr(),
-                    );
-                }
-            }
-        }
-    }
-}
-
-/// A message as the FMI logger expects it: `#` is the start of a value-reference escape
-/// (`#r12#`), so a literal one is written `##`; the message is a printf format, so `%` is
-/// written `%%`; NUL characters cannot be passed at all.
-pub fn escape_message(message: &str) -> String {
-    let mut out = String::with_capacity(message.len() + 8);
-    for c in message.chars() {
-        match c {
-            '#' => out.push_str("##"),
-            '%' => out.push_str("%%"),
-            '\0' => out.push_str("\\0"),
-            c => out.push(c),
-        }
-    }
-    out
-}
-
-/// States of the FMI 2.0 Co-Simulation state machine (section 4.2.4). `stepInProgress` and
-/// `stepCanceled` do not exist: steps are never asynchronous.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum State {
-    Instantiated,
-    InitializationMode,
-    StepComplete,
-    /// `fmi2DoStep` returned `fmi2Discard`; the status functions tell the last good time.
-    StepFailed,
-    Terminated,
-    Error,
-    Fatal,
-}
-
-impl State {
-    const ALL: [State; 7] = [Instantiated, InitializationMode, StepComplete, StepFailed, Terminated, Error, Fatal];
-
-    /// The state's code in a serialized FMU state.
-    fn code(self) -> u8 {
-        Self::ALL.iter().position(|&s| s == self).expect("listed") as u8
-    }
-
-    fn from_code(code: u8) -> Option<Self> {
-        Self::ALL.get(usize::from(code)).copied()
-    }
-}
-
-impl fmt::Display for State {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        Debug::fmt(self, f)
-    }
-}
-
 use State::*;
-
-/// States in which `fmi2GetReal` & co. may be called (in `StepFailed` and `Error` the values
-/// are for debugging only).
-const GET_STATES: &[State] = &[InitializationMode, StepComplete, StepFailed, Terminated, Error];
-/// States in which some variables may be set; which ones: [`settable_in`].
-const SET_STATES: &[State] = &[Instantiated, InitializationMode, StepComplete];
-/// States of `fmi2GetFMUstate` / `fmi2SetFMUstate`.
-const FMU_STATE_STATES: &[State] = &[Instantiated, InitializationMode, StepComplete, StepFailed, Terminated, Error];
-/// States of `fmi2GetXxxStatus`.
-const STATUS_STATES: &[State] = &[StepComplete, StepFailed, Terminated];
-/// Every state but `Fatal`.
-const ALIVE_STATES: &[State] = &[Instantiated, InitializationMode, StepComplete, StepFailed, Terminated, Error];
 
 /// Whether `var` may be set in `state` (FMI 2.0, table of section 4.2.4, notes 1, 3, 6):
 /// * Instantiated: inputs and every non-constant variable with initial exact or approx;
@@ -383,6 +153,9 @@ struct Snapshot<M> {
 /// Accessors of one scalar type, so that get/set are written once for Real/Integer/Boolean.
 trait Scalar<M>: Copy + Debug + Sized {
     const TYPE: VarType;
+    /// fmi2Get<Type> and fmi2Set<Type>.
+    const GET: Function;
+    const SET: Function;
     fn getter(access: &Access<M>) -> Option<&Getter<M, Self>>;
     /// `None`: another type; `Some(None)`: no setter.
     fn setter(access: &Access<M>) -> Option<Option<&Setter<M, Self>>>;
@@ -406,6 +179,8 @@ fn in_range<M>(var: &Variable<M>, v: f64) -> bool {
 
 impl<M> Scalar<M> for f64 {
     const TYPE: VarType = VarType::Real;
+    const GET: Function = Function::GetReal;
+    const SET: Function = Function::SetReal;
     fn getter(access: &Access<M>) -> Option<&Getter<M, Self>> {
         match access {
             Access::Real { get, .. } => Some(get),
@@ -431,6 +206,8 @@ impl<M> Scalar<M> for f64 {
 
 impl<M> Scalar<M> for i32 {
     const TYPE: VarType = VarType::Integer;
+    const GET: Function = Function::GetInteger;
+    const SET: Function = Function::SetInteger;
     fn getter(access: &Access<M>) -> Option<&Getter<M, Self>> {
         match access {
             Access::Integer { get, .. } => Some(get),
@@ -454,6 +231,8 @@ impl<M> Scalar<M> for i32 {
 
 impl<M> Scalar<M> for bool {
     const TYPE: VarType = VarType::Boolean;
+    const GET: Function = Function::GetBoolean;
+    const SET: Function = Function::SetBoolean;
     fn getter(access: &Access<M>) -> Option<&Getter<M, Self>> {
         match access {
             Access::Boolean { get, .. } => Some(get),
@@ -655,7 +434,7 @@ impl<M: Model> Instance<M> {
     /// Takes the logger out (leaving a silent one), for `fmi2FreeInstance` to report a
     /// panic while the model is dropped.
     pub(crate) fn take_logger(&mut self) -> Logger {
-        let name = self.logger.instance_name.to_string_lossy().into_owned();
+        let name = self.logger.instance_name().to_owned();
         std::mem::replace(&mut self.logger, Logger::silent(&name))
     }
 
@@ -702,11 +481,14 @@ impl<M: Model> Instance<M> {
         self.fail(function, format!("not supported: {what}"))
     }
 
-    fn require(&mut self, function: &str, allowed: &[State]) -> Result<(), fmi2Status> {
-        if allowed.contains(&self.state) {
+    /// Traces the call (category `logCalls`; `args` only evaluated when enabled) and checks
+    /// it against the call rules of [`crate::rules`].
+    fn begin(&mut self, function: Function, args: impl FnOnce() -> String) -> Result<(), fmi2Status> {
+        self.trace(function.name(), args);
+        if function.allowed().contains(self.state) {
             Ok(())
         } else {
-            Err(self.fail(function, format!("not allowed in state {}", self.state)))
+            Err(self.fail(function.name(), format!("not allowed in state {}", self.state)))
         }
     }
 
@@ -743,8 +525,9 @@ impl<M: Model> Instance<M> {
     /// empty; `logAll` switches all). Unknown names are an error, and nothing is changed.
     pub fn set_debug_logging(&mut self, logging_on: bool, categories: &[&str]) -> fmi2Status {
         const F: &str = "fmi2SetDebugLogging";
-        self.trace(F, || format!("loggingOn = {logging_on}, categories = {categories:?}"));
-        if let Err(s) = self.require(F, ALIVE_STATES) {
+        if let Err(s) =
+            self.begin(Function::SetDebugLogging, || format!("loggingOn = {logging_on}, categories = {categories:?}"))
+        {
             return s;
         }
         let mut parsed = Vec::with_capacity(categories.len());
@@ -764,7 +547,7 @@ impl<M: Model> Instance<M> {
             if c == Category::All {
                 self.logger.set_all(logging_on);
             } else {
-                self.logger.enabled[c as usize] = logging_on;
+                self.logger.set(c, logging_on);
             }
         }
         fmi2Status::Ok
@@ -774,8 +557,9 @@ impl<M: Model> Instance<M> {
     /// accepted and ignored (the model integrates with its own fixed scheme).
     pub fn setup_experiment(&mut self, tolerance: Option<f64>, start_time: f64, stop_time: Option<f64>) -> fmi2Status {
         const F: &str = "fmi2SetupExperiment";
-        self.trace(F, || format!("tolerance = {tolerance:?}, startTime = {start_time:?}, stopTime = {stop_time:?}"));
-        if let Err(s) = self.require(F, &[Instantiated]) {
+        if let Err(s) = self.begin(Function::SetupExperiment, || {
+            format!("tolerance = {tolerance:?}, startTime = {start_time:?}, stopTime = {stop_time:?}")
+        }) {
             return s;
         }
         if !start_time.is_finite() {
@@ -799,9 +583,7 @@ impl<M: Model> Instance<M> {
     }
 
     pub fn enter_initialization_mode(&mut self) -> fmi2Status {
-        const F: &str = "fmi2EnterInitializationMode";
-        self.trace(F, String::new);
-        if let Err(s) = self.require(F, &[Instantiated]) {
+        if let Err(s) = self.begin(Function::EnterInitializationMode, String::new) {
             return s;
         }
         self.time = self.start_time;
@@ -815,8 +597,7 @@ impl<M: Model> Instance<M> {
     /// model keeps InitializationMode.
     pub fn exit_initialization_mode(&mut self) -> fmi2Status {
         const F: &str = "fmi2ExitInitializationMode";
-        self.trace(F, String::new);
-        if let Err(s) = self.require(F, &[InitializationMode]) {
+        if let Err(s) = self.begin(Function::ExitInitializationMode, String::new) {
             return s;
         }
         let (result, mut log) = match self.preview.take() {
@@ -843,9 +624,7 @@ impl<M: Model> Instance<M> {
     }
 
     pub fn terminate(&mut self) -> fmi2Status {
-        const F: &str = "fmi2Terminate";
-        self.trace(F, String::new);
-        if let Err(s) = self.require(F, &[StepComplete, StepFailed]) {
+        if let Err(s) = self.begin(Function::Terminate, String::new) {
             return s;
         }
         self.state = Terminated;
@@ -856,8 +635,7 @@ impl<M: Model> Instance<M> {
     /// Debug-logging switches and FMU states are kept.
     pub fn reset(&mut self) -> fmi2Status {
         const F: &str = "fmi2Reset";
-        self.trace(F, String::new);
-        if let Err(s) = self.require(F, ALIVE_STATES) {
+        if let Err(s) = self.begin(Function::Reset, String::new) {
             return s;
         }
         match M::new(&self.env) {
@@ -877,8 +655,7 @@ impl<M: Model> Instance<M> {
     // ----------------------------------------------------------------- get / set
 
     fn get_values<T: Scalar<M>>(&mut self, function: &str, vrs: &[u32], values: &mut [T]) -> fmi2Status {
-        self.trace(function, || format!("vr = {}", list(vrs)));
-        if let Err(s) = self.require(function, GET_STATES) {
+        if let Err(s) = self.begin(T::GET, || format!("vr = {}", list(vrs))) {
             return s;
         }
         if vrs.len() != values.len() {
@@ -935,8 +712,7 @@ impl<M: Model> Instance<M> {
     }
 
     fn set_values<T: Scalar<M>>(&mut self, function: &str, vrs: &[u32], values: &[T]) -> fmi2Status {
-        self.trace(function, || format!("vr = {}, value = {}", list(vrs), list(values)));
-        if let Err(s) = self.require(function, SET_STATES) {
+        if let Err(s) = self.begin(T::SET, || format!("vr = {}, value = {}", list(vrs), list(values))) {
             return s;
         }
         if vrs.len() != values.len() {
@@ -1012,8 +788,7 @@ impl<M: Model> Instance<M> {
     /// The layer has no String variables: every value reference is unknown.
     pub fn get_string(&mut self, vr: &[u32]) -> fmi2Status {
         const F: &str = "fmi2GetString";
-        self.trace(F, || format!("vr = {}", list(vr)));
-        if let Err(s) = self.require(F, GET_STATES) {
+        if let Err(s) = self.begin(Function::GetString, || format!("vr = {}", list(vr))) {
             return s;
         }
         match vr.first() {
@@ -1037,8 +812,7 @@ impl<M: Model> Instance<M> {
     /// The layer has no String variables: every value reference is unknown.
     pub fn set_string(&mut self, vr: &[u32]) -> fmi2Status {
         const F: &str = "fmi2SetString";
-        self.trace(F, || format!("vr = {}", list(vr)));
-        if let Err(s) = self.require(F, SET_STATES) {
+        if let Err(s) = self.begin(Function::SetString, || format!("vr = {}", list(vr))) {
             return s;
         }
         match vr.first() {
@@ -1064,8 +838,7 @@ impl<M: Model> Instance<M> {
     /// state; otherwise it must be one of this instance's, and is overwritten.
     pub fn get_fmu_state(&mut self, state: &mut fmi2FMUstate) -> fmi2Status {
         const F: &str = "fmi2GetFMUstate";
-        self.trace(F, || format!("FMUstate = {:p}", *state));
-        if let Err(s) = self.require(F, FMU_STATE_STATES) {
+        if let Err(s) = self.begin(Function::GetFmuState, || format!("FMUstate = {:p}", *state)) {
             return s;
         }
         let snapshot = self.snapshot();
@@ -1086,8 +859,7 @@ impl<M: Model> Instance<M> {
     /// `fmi2SetFMUstate`: restores model, time and state machine state of the snapshot.
     pub fn set_fmu_state(&mut self, state: fmi2FMUstate) -> fmi2Status {
         const F: &str = "fmi2SetFMUstate";
-        self.trace(F, || format!("FMUstate = {state:p}"));
-        if let Err(s) = self.require(F, FMU_STATE_STATES) {
+        if let Err(s) = self.begin(Function::SetFmuState, || format!("FMUstate = {state:p}")) {
             return s;
         }
         match self.snapshots.get(&(state as usize)) {
@@ -1109,7 +881,9 @@ impl<M: Model> Instance<M> {
     /// `fmi2FreeFMUstate`: NULL is ignored; `*state` is set to NULL.
     pub fn free_fmu_state(&mut self, state: &mut fmi2FMUstate) -> fmi2Status {
         const F: &str = "fmi2FreeFMUstate";
-        self.trace(F, || format!("FMUstate = {:p}", *state));
+        if let Err(s) = self.begin(Function::FreeFmuState, || format!("FMUstate = {:p}", *state)) {
+            return s;
+        }
         if state.is_null() {
             return fmi2Status::Ok;
         }
@@ -1166,8 +940,7 @@ impl<M: Model> Instance<M> {
     /// `fmi2SerializedFMUstateSize`.
     pub fn serialized_fmu_state_size(&mut self, state: fmi2FMUstate, size: &mut usize) -> fmi2Status {
         const F: &str = "fmi2SerializedFMUstateSize";
-        self.trace(F, || format!("FMUstate = {state:p}"));
-        if let Err(s) = self.require(F, FMU_STATE_STATES) {
+        if let Err(s) = self.begin(Function::SerializedFmuStateSize, || format!("FMUstate = {state:p}")) {
             return s;
         }
         match self.serialized(F, state) {
@@ -1182,8 +955,9 @@ impl<M: Model> Instance<M> {
     /// `fmi2SerializeFMUstate`: `out` must have the size fmi2SerializedFMUstateSize gave.
     pub fn serialize_fmu_state(&mut self, state: fmi2FMUstate, out: &mut [u8]) -> fmi2Status {
         const F: &str = "fmi2SerializeFMUstate";
-        self.trace(F, || format!("FMUstate = {state:p}, size = {}", out.len()));
-        if let Err(s) = self.require(F, FMU_STATE_STATES) {
+        if let Err(s) =
+            self.begin(Function::SerializeFmuState, || format!("FMUstate = {state:p}, size = {}", out.len()))
+        {
             return s;
         }
         let n = out.len();
@@ -1207,8 +981,7 @@ impl<M: Model> Instance<M> {
     /// `*state` is NULL, else `*state`, which must be one of this instance's, overwritten).
     pub fn deserialize_fmu_state(&mut self, bytes: &[u8], state: &mut fmi2FMUstate) -> fmi2Status {
         const F: &str = "fmi2DeSerializeFMUstate";
-        self.trace(F, || format!("size = {}", bytes.len()));
-        if let Err(s) = self.require(F, FMU_STATE_STATES) {
+        if let Err(s) = self.begin(Function::DeSerializeFmuState, || format!("size = {}", bytes.len())) {
             return s;
         }
         let guid = match crate::xml::guid::<M>() {
@@ -1261,12 +1034,11 @@ impl<M: Model> Instance<M> {
     /// time. A model `Discard` leaves the time unchanged and the state StepFailed.
     pub fn do_step(&mut self, current: f64, step: f64, no_set_fmu_state_prior: bool) -> fmi2Status {
         const F: &str = "fmi2DoStep";
-        self.trace(F, || {
+        if let Err(s) = self.begin(Function::DoStep, || {
             format!(
                 "currentCommunicationPoint = {current:?}, communicationStepSize = {step:?}, noSetFMUStatePriorToCurrentPoint = {no_set_fmu_state_prior}"
             )
-        });
-        if let Err(s) = self.require(F, &[StepComplete]) {
+        }) {
             return s;
         }
         let tolerance = |t: f64| 1e-9 * t.abs().max(1.0);
@@ -1309,9 +1081,8 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    fn status_call(&mut self, function: &str, kind: fmi2StatusKind) -> Result<(), fmi2Status> {
-        self.trace(function, || format!("s = {kind:?}"));
-        self.require(function, STATUS_STATES)
+    fn status_call(&mut self, function: Function, kind: fmi2StatusKind) -> Result<(), fmi2Status> {
+        self.begin(function, || format!("s = {kind:?}"))
     }
 
     /// The answer for a status kind this function does not provide: fmi2Discard, as FMI
@@ -1328,7 +1099,7 @@ impl<M: Model> Instance<M> {
 
     pub fn get_status(&mut self, kind: fmi2StatusKind, _value: &mut fmi2Status) -> fmi2Status {
         const F: &str = "fmi2GetStatus";
-        if let Err(s) = self.status_call(F, kind) {
+        if let Err(s) = self.status_call(Function::GetStatus, kind) {
             return s;
         }
         self.no_status(F, kind)
@@ -1337,7 +1108,7 @@ impl<M: Model> Instance<M> {
     /// `fmi2LastSuccessfulTime`: end of the last successful step, s.
     pub fn get_real_status(&mut self, kind: fmi2StatusKind, value: &mut f64) -> fmi2Status {
         const F: &str = "fmi2GetRealStatus";
-        if let Err(s) = self.status_call(F, kind) {
+        if let Err(s) = self.status_call(Function::GetRealStatus, kind) {
             return s;
         }
         if kind == fmi2StatusKind::LastSuccessfulTime {
@@ -1349,7 +1120,7 @@ impl<M: Model> Instance<M> {
 
     pub fn get_integer_status(&mut self, kind: fmi2StatusKind, _value: &mut i32) -> fmi2Status {
         const F: &str = "fmi2GetIntegerStatus";
-        if let Err(s) = self.status_call(F, kind) {
+        if let Err(s) = self.status_call(Function::GetIntegerStatus, kind) {
             return s;
         }
         self.no_status(F, kind)
@@ -1358,7 +1129,7 @@ impl<M: Model> Instance<M> {
     /// `fmi2Terminated`: always false (the model never asks to end the simulation).
     pub fn get_boolean_status(&mut self, kind: fmi2StatusKind, value: &mut bool) -> fmi2Status {
         const F: &str = "fmi2GetBooleanStatus";
-        if let Err(s) = self.status_call(F, kind) {
+        if let Err(s) = self.status_call(Function::GetBooleanStatus, kind) {
             return s;
         }
         if kind == fmi2StatusKind::Terminated {
@@ -1370,7 +1141,7 @@ impl<M: Model> Instance<M> {
 
     pub fn get_string_status(&mut self, kind: fmi2StatusKind, _value: &mut *const c_char) -> fmi2Status {
         const F: &str = "fmi2GetStringStatus";
-        if let Err(s) = self.status_call(F, kind) {
+        if let Err(s) = self.status_call(Function::GetStringStatus, kind) {
             return s;
         }
         self.no_status(F, kind)
@@ -1399,13 +1170,6 @@ mod tests {
         if !cfg!(windows) {
             assert!(dir("file://server/share").unwrap_err().contains("remote host"));
         }
-    }
-
-    #[test]
-    fn message_escaping() {
-        assert_eq!(escape_message("50% of #r1# and 100%"), "50%% of ##r1## and 100%%");
-        assert_eq!(escape_message("nul\0here"), "nul\\0here");
-        assert_eq!(escape_message("plain"), "plain");
     }
 
     #[test]

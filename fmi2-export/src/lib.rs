@@ -7,13 +7,18 @@
 //! * [`state`]: serialized FMU states;
 //! * [`xml`]: `modelDescription.xml` and its content-derived GUID;
 //! * [`grid`]: a model's fixed internal time grid, anchored to absolute time;
+//! * [`logger`]: log categories and the logger of an instance;
+//! * [`rules`]: the FMI call rules as one table (function → allowed states);
 //! * [`instance`]: the FMI 2.0 Co-Simulation state machine (safe Rust);
 //! * [`ffi`]: the C functions behind the symbols that [`export_fmi2!`] generates.
 
+pub mod error;
 pub mod ffi;
 pub mod grid;
 pub mod instance;
+pub mod logger;
 pub mod model;
+pub mod rules;
 pub mod state;
 pub mod units;
 pub mod variables;
@@ -26,7 +31,8 @@ mod testing;
 pub use fmi_rs;
 
 pub use grid::Grid;
-pub use instance::{Instance, Logger, State};
+pub use instance::{Instance, State};
+pub use logger::Logger;
 pub use model::{
     DefaultExperiment, Dependencies, Environment, Log, LogLevel, Model, ModelError, ModelInfo, ModelResult, Severity,
 };

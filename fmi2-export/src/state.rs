@@ -18,7 +18,7 @@
 use serde::Serialize;
 use serde::de::DeserializeOwned;
 
-use crate::model::{ModelError, ModelResult};
+use crate::error::{ModelError, ModelResult};
 
 /// The magic at the start of every serialized state.
 pub const MAGIC: &[u8; 8] = b"FMI2STAT";

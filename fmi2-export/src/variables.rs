@@ -13,7 +13,7 @@
 //! legal causality/variability/initial combinations, a setter for every parameter and
 //! input, units from [`crate::units`], structured names, start values within min/max.
 
-use crate::model::ModelResult;
+use crate::error::ModelResult;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Causality {
@@ -161,18 +161,24 @@ impl<M> Variable<M> {
 
     /// `initial` as the standard defines it when the attribute is left out.
     pub fn effective_initial(&self) -> Option<Initial> {
-        if let Some(i) = self.initial {
-            return Some(i);
-        }
-        match (self.causality, self.variability) {
-            (Causality::Parameter, _) => Some(Initial::Exact),
-            (Causality::CalculatedParameter, _) => Some(Initial::Calculated),
-            (Causality::Output, Variability::Constant) => Some(Initial::Exact),
-            (Causality::Output, _) => Some(Initial::Calculated),
-            (Causality::Local, Variability::Constant) => Some(Initial::Exact),
-            (Causality::Local, _) => Some(Initial::Calculated),
-            (Causality::Input, _) | (Causality::Independent, _) => None,
-        }
+        self.initial.or_else(|| default_initial(self.causality, self.variability).ok().flatten())
+    }
+}
+
+/// `initial` as the standard defines it when the attribute is absent; `None` for
+/// combinations that are illegal in FMI 2.0 (and for input/independent, which have none).
+pub(crate) fn default_initial(c: Causality, v: Variability) -> Result<Option<Initial>, ()> {
+    use Causality as C;
+    use Variability as V;
+    match (c, v) {
+        (C::Output | C::Local, V::Constant) => Ok(Some(Initial::Exact)),
+        (C::Parameter, V::Fixed | V::Tunable) => Ok(Some(Initial::Exact)),
+        (C::CalculatedParameter, V::Fixed | V::Tunable) => Ok(Some(Initial::Calculated)),
+        (C::Local, V::Fixed | V::Tunable) => Ok(Some(Initial::Calculated)),
+        (C::Input, V::Discrete | V::Continuous) => Ok(None),
+        (C::Output | C::Local, V::Discrete | V::Continuous) => Ok(Some(Initial::Calculated)),
+        (C::Independent, V::Continuous) => Ok(None),
+        _ => Err(()),
     }
 }
 

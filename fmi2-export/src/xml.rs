@@ -18,10 +18,10 @@ use std::collections::{BTreeSet, HashMap};
 use std::fmt::Write as _;
 use std::sync::{Arc, Mutex, OnceLock};
 
-use crate::instance::LOG_CATEGORIES;
+use crate::logger::LOG_CATEGORIES;
 use crate::model::{Environment, Model, ModelInfo};
 use crate::units;
-use crate::variables::{Access, Causality, Initial, VarType, Variability, Variable, VariableTable};
+use crate::variables::{Access, Causality, Initial, VarType, Variability, Variable, VariableTable, default_initial};
 
 /// The GUID written while hashing the content.
 pub const GUID_PLACEHOLDER: &str = "{00000000-0000-0000-0000-000000000000}";
@@ -143,23 +143,6 @@ fn check_text(what: &str, text: &str) -> Result<(), String> {
 fn real(v: f64) -> String {
     debug_assert!(v.is_finite());
     format!("{v:?}")
-}
-
-/// `initial` as the standard defines it when the attribute is absent; `None` for
-/// combinations that are illegal in FMI 2.0 (and for input/independent, which have none).
-fn default_initial(c: Causality, v: Variability) -> Result<Option<Initial>, ()> {
-    use Causality as C;
-    use Variability as V;
-    match (c, v) {
-        (C::Output | C::Local, V::Constant) => Ok(Some(Initial::Exact)),
-        (C::Parameter, V::Fixed | V::Tunable) => Ok(Some(Initial::Exact)),
-        (C::CalculatedParameter, V::Fixed | V::Tunable) => Ok(Some(Initial::Calculated)),
-        (C::Local, V::Fixed | V::Tunable) => Ok(Some(Initial::Calculated)),
-        (C::Input, V::Discrete | V::Continuous) => Ok(None),
-        (C::Output | C::Local, V::Discrete | V::Continuous) => Ok(Some(Initial::Calculated)),
-        (C::Independent, V::Continuous) => Ok(None),
-        _ => Err(()),
-    }
 }
 
 /// Values of `initial` the standard allows for a (legal) causality/variability pair.

@@ -8,8 +8,8 @@ use std::ptr::{null, null_mut};
 use std::sync::Mutex;
 
 use common::{DISCARD_INPUT, PANIC_INPUT, Toy, WARN_INPUT, vr};
+use fmi2_export::ffi::CallbackFunctions;
 use fmi2_export::fmi_rs::fmi2::types::*;
-use fmi2_export::instance::CallbackFunctions;
 
 fmi2_export::export_fmi2!(Toy);
 use fmi2_functions::*;

@@ -293,14 +293,15 @@ def test_a_flood_of_corrupted_and_unrelated_frames_changes_nothing_and_is_counte
 def test_the_drivers_fault_and_zero_the_currents_within_two_periods_of_a_stopped_controller(
     bridge, mock_fmus, tmp_path
 ):
-    # 50 ms: an emulated guest on a busy host can stall for tens of ms, and a stall of 1.5
-    # periods would be a (correctly detected) missed period long before the controller stops
-    period = 0.05
+    # 100 ms: an emulated guest on a busy host can stall for tens of ms (in the full suite a
+    # stall of 2 periods of 50 ms once tripped the watchdog at 1.1 s, 2026-12-15), and a stall
+    # of 1.5 periods would be a (correctly detected) missed period long before the controller stops
+    period = 0.1
     lis = Listener(BUS)
     rt = ["--mode", "realtime", "--period", str(period)]
-    robot = start(bridge, "robot", mock_fmus["plant"], tmp_path, *rt, "--duration", "6")
+    robot = start(bridge, "robot", mock_fmus["plant"], tmp_path, *rt, "--duration", "9")
     ctrl = start(bridge, "controller", mock_fmus["controller"], tmp_path, *rt, "--duration", "30")
-    time.sleep(3.0)
+    time.sleep(4.5)
     ctrl.kill()  # the controller dies mid-run
     ctrl.wait(30)
     rs = finish(robot, tmp_path, "robot")
