@@ -842,6 +842,12 @@ impl<M: Model> Instance<M> {
             return s;
         }
         let snapshot = self.snapshot();
+        self.store(F, state, snapshot)
+    }
+
+    /// Keeps `snapshot` as FMU state `*state`: a new one when `*state` is NULL, else `*state`
+    /// (one of this instance's; FMI 2.0, 2.1.8) overwritten.
+    fn store(&mut self, function: &str, state: &mut fmi2FMUstate, snapshot: Snapshot<M>) -> fmi2Status {
         if state.is_null() {
             let boxed = Box::new(snapshot);
             let address = &*boxed as *const Snapshot<M> as usize;
@@ -852,7 +858,7 @@ impl<M: Model> Instance<M> {
             **existing = snapshot;
             fmi2Status::Ok
         } else {
-            self.fail(F, format!("FMUstate {:p} was not created by this instance or has been freed", *state))
+            self.fail(function, format!("FMUstate {:p} was not created by this instance or has been freed", *state))
         }
     }
 
@@ -1007,19 +1013,7 @@ impl<M: Model> Instance<M> {
             stop_time: layer.stop_time,
             bytes: Some(bytes.to_vec()),
         };
-        if state.is_null() {
-            let boxed = Box::new(snapshot);
-            let address = &*boxed as *const Snapshot<M> as usize;
-            self.snapshots.insert(address, boxed);
-            *state = address as fmi2FMUstate;
-            fmi2Status::Ok
-        } else if let Some(existing) = self.snapshots.get_mut(&(*state as usize)) {
-            // FMI 2.0, 2.1.8: a non-NULL FMUstate is one of ours, to be overwritten.
-            **existing = snapshot;
-            fmi2Status::Ok
-        } else {
-            self.fail(F, format!("FMUstate {:p} was not created by this instance or has been freed", *state))
-        }
+        self.store(F, state, snapshot)
     }
 
     /// Number of FMU states currently allocated (for tests and diagnostics).
