@@ -124,9 +124,28 @@ pub struct BumpMap {
     pub length: f64,
 }
 
+/// Where the measured CoG is with respect to the bump on the map (Sec. 5.2), latched: it
+/// moves on only forward, so a CoG that sways back and forth across an edge does not switch
+/// the height reference on and off.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+pub enum BumpPhase {
+    #[default]
+    Before,
+    Over,
+    After,
+}
+
 impl BumpMap {
-    fn under(&self, y: f64) -> bool {
-        self.enabled && y >= self.start_y && y <= self.start_y + self.length
+    /// The phase after a sample of the measured CoG y (m), from the phase before it.
+    fn phase(&self, before: BumpPhase, y: f64) -> BumpPhase {
+        if !self.enabled {
+            return BumpPhase::Before;
+        }
+        match before {
+            BumpPhase::Before if y >= self.start_y => BumpPhase::Over,
+            BumpPhase::Over if y >= self.start_y + self.length => BumpPhase::After,
+            phase => phase,
+        }
     }
 }
 
@@ -241,6 +260,8 @@ pub struct Controller {
     ik_clamp_reported: bool,
     /// The sample instants t_start + k·control.period (from initialisation on).
     samples: Option<Grid>,
+    /// Where the measured CoG is with respect to the bump.
+    bump_phase: BumpPhase,
 }
 
 impl Controller {
@@ -260,6 +281,7 @@ impl Controller {
             correction_at_liftoff: [[0.0; 2]; LEGS],
             ik_clamp_reported: false,
             samples: None,
+            bump_phase: BumpPhase::Before,
         }
     }
 
@@ -273,10 +295,10 @@ impl Controller {
         let Some(gait) = self.gait.as_ref() else { return };
         let p = &self.params;
         let mut state = gait.state(t);
-        // Sec. 5.2: the height reference rises while the CoG is over the bump. The planned
-        // CoG decides: the measured one sways across the edge and would switch it on and off.
-        let over_bump = p.bump.under(state.body.y);
-        let offset = if over_bump { p.bump_height_offset } else { 0.0 };
+        // Sec. 5.2: the height reference rises "when the position of the CoG of the body is the
+        // same as that of the bump": the measured CoG (laser range finder), latched.
+        self.bump_phase = p.bump.phase(self.bump_phase, self.inputs.y);
+        let offset = if self.bump_phase == BumpPhase::Over { p.bump_height_offset } else { 0.0 };
         state.body.z += offset;
         // Swing legs stop moving down on contact; support legs stand where they landed. The
         // joints lag their references, so a foot may touch down only after its swing has
@@ -901,6 +923,7 @@ impl Model for Controller {
         };
         // The first sample is taken by the first step, from the inputs set for it.
         self.samples = Some(Grid::new(start_time, self.params.period)?);
+        self.bump_phase = BumpPhase::Before;
         log.info(format!("controller mode {mode:?}, sample period {} s", self.params.period));
         Ok(())
     }
