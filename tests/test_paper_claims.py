@@ -67,15 +67,8 @@ NOT_REPRODUCED: dict[str, str] = {
     "gait.static_stability.bump_posture": "0 of 6: outside the loaded soles' polygon 15 % of the time",
     "slip.speed": "0 of 6: loaded soles slip at up to 9.5-10 mm/s (99th percentile 4.5 mm/s), 5x the paper's 2 mm/s",
     "slip.per_phase": "0 of 6: 2.9 mm per support phase (median), below the paper's approximately 10 mm",
-    "bump.height_switch.bump_posture": "0 of 6: the reference steps on the planned CoG, 2.3 s early on the way up and "
-    "6.7 s early on the way down (posture-only walking lags its plan)",
-    "bump.deviation.x": "fragile, 5 of 6: posture-only max |x error| 0.95-1.39x the 6-DoF run's",
-    "bump.deviation.yaw": "2 of 6: posture-only max |yaw error| 0.73-1.05x the 6-DoF run's",
     "A.same.yaw": "fragile, 4 of 6: Case A's RMS yaw error is 1.89-2.02x Case B's against 2x; met (5 of 6 or more) "
     "before the controller's samples moved onto the absolute grid (2026-12-15): the verdict sits at the threshold",
-    "bump.grows.bump_posture.x": "fragile, 5 of 6: the posture-only x error grows 1.53-1.98x (median 1.88) from the "
-    "bump on against 1.5x, one member below; met before the samples moved onto the absolute grid (2026-12-15)",
-    "bump.grows.bump_posture.yaw": "0 of 6: the posture-only yaw error grows 0.87-1.3x from the bump on, not 1.5x",
     "bump.steady.bump_6dof.x": "0 of 6: the 6-DoF x error grows 4.3-5.0x from the bump on (3 -> 13 mm)",
     "bump.steady.bump_6dof.yaw": "0 of 6: the 6-DoF yaw error grows 1.8-2.1x from the bump on (6 -> 11 mrad)",
 }
