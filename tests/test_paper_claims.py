@@ -29,7 +29,8 @@ from hexapod_cosim.runner import run_jobs
 
 #: Claims whose ensemble verdict is not "met" (docs/reproduction.md), with the measured reason
 #: (the CI ensemble: 3 coupling schemes x 2 replicates, reduced engine at 0.5 ms, 2026-12-15, after the
-#: controller's samples moved onto the absolute grid: 29 met, 5 fragile, 26 not met). The
+#: controller's samples moved onto the absolute grid and the height switch onto the measured CoG: 34 met, 3
+#: fragile, 23 not met). The
 #: tests stay and are expected to fail (strict: one that starts passing fails the suite, so this
 #: table and the docs get updated).
 _LAG = (
@@ -69,8 +70,9 @@ NOT_REPRODUCED: dict[str, str] = {
     "slip.per_phase": "0 of 6: 2.9 mm per support phase (median), below the paper's approximately 10 mm",
     "A.same.yaw": "fragile, 4 of 6: Case A's RMS yaw error is 1.89-2.02x Case B's against 2x; met (5 of 6 or more) "
     "before the controller's samples moved onto the absolute grid (2026-12-15): the verdict sits at the threshold",
-    "bump.steady.bump_6dof.x": "0 of 6: the 6-DoF x error grows 4.3-5.0x from the bump on (3 -> 13 mm)",
-    "bump.steady.bump_6dof.yaw": "0 of 6: the 6-DoF yaw error grows 1.8-2.1x from the bump on (6 -> 11 mrad)",
+    "bump.steady.bump_6dof.x": "0 of 6: the 6-DoF x error grows 4.3-5.0x from the bump on (3 -> 13 mm), peaking just after the "
+    "height-reference steps",
+    "bump.steady.bump_6dof.yaw": "0 of 6: the 6-DoF yaw error grows 1.8-2.2x from the bump on (6 -> 11 mrad)",
 }
 
 RUNS = (  # longest first
