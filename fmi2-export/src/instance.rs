@@ -661,15 +661,24 @@ impl<M: Model> Instance<M> {
         if vrs.len() != values.len() {
             return self.fail(function, format!("{} value references but {} values", vrs.len(), values.len()));
         }
-        if let Err(s) = self.ensure_preview(function) {
+        // In Initialization Mode the computed variables (outputs, calculated parameters, locals)
+        // are those the model will have at the start time; parameters and inputs are as set.
+        let computed = |var: &Variable<M>| !matches!(var.causality, Causality::Parameter | Causality::Input);
+        if vrs.iter().any(|&vr| self.table.get(vr).is_some_and(computed))
+            && let Err(s) = self.ensure_preview(function)
+        {
             return s;
         }
-        // In Initialization Mode the values are those the model will have at the start time.
-        let model = self.preview.as_ref().map_or(&self.model, |p| &p.0);
         let mut failure = None;
         for (&vr, value) in vrs.iter().zip(values.iter_mut()) {
             match lookup::<M, T>(&self.table, vr) {
-                Ok(var) => *value = T::getter(&var.access).expect("type checked by lookup")(model),
+                Ok(var) => {
+                    let model = match &self.preview {
+                        Some(p) if computed(var) => &p.0,
+                        _ => &self.model,
+                    };
+                    *value = T::getter(&var.access).expect("type checked by lookup")(model)
+                }
                 Err(e) => {
                     failure = Some(e);
                     break;
