@@ -61,10 +61,6 @@ impl Grid {
         Ok(grid)
     }
 
-    pub fn period(&self) -> f64 {
-        self.period
-    }
-
     /// The time of grid point `k`, s.
     pub fn point(&self, k: u64) -> f64 {
         self.origin + k as f64 * self.period

@@ -732,15 +732,8 @@ impl<M: Model> Instance<M> {
         // is not taken, the input keeps its previous value, and the call returns fmi2Warning.
         let mut held: Vec<(usize, String)> = Vec::new();
         for (k, (&vr, &value)) in vrs.iter().zip(values).enumerate() {
-            if let Ok(var) = lookup::<M, T>(&self.table, vr)
-                && var.causality == Causality::Input
-                && settable_in(var, self.state)
-                && let Err(e) = value.check(var)
-            {
-                held.push((k, format!("{e} (vr {vr}); the input keeps its previous value")));
-                continue;
-            }
-            let checked = lookup::<M, T>(&self.table, vr).and_then(|var| {
+            // Ok(None): take the value; Ok(Some(why)): hold the input; Err: refuse the call.
+            let verdict = lookup::<M, T>(&self.table, vr).and_then(|var| {
                 if !settable_in(var, self.state) {
                     let initial = var.effective_initial().map_or("none", Initial::as_str);
                     return Err(format!(
@@ -751,10 +744,18 @@ impl<M: Model> Instance<M> {
                         self.state
                     ));
                 }
-                value.check(var).map_err(|e| format!("{e} (vr {vr})"))
+                match value.check(var) {
+                    Ok(()) => Ok(None),
+                    Err(e) if var.causality == Causality::Input => {
+                        Ok(Some(format!("{e} (vr {vr}); the input keeps its previous value")))
+                    }
+                    Err(e) => Err(format!("{e} (vr {vr})")),
+                }
             });
-            if let Err(e) = checked {
-                return self.fail(function, e);
+            match verdict {
+                Ok(None) => {}
+                Ok(Some(why)) => held.push((k, why)),
+                Err(e) => return self.fail(function, e),
             }
         }
         self.preview = None;
