@@ -290,39 +290,65 @@ def test_a_flood_of_corrupted_and_unrelated_frames_changes_nothing_and_is_counte
     assert sum("signals" in x for x in lines) >= 19 * round(dur / PERIOD)
 
 
+def largest_gap_before(frames, frame_id: int, until: float) -> float:
+    """The largest interval (s, kernel receive timestamps) without a frame of one ID before
+    ``until``: between consecutive frames, and from the last one to ``until``."""
+    t = [f.timestamp for f in frames if f.arbitration_id == frame_id and f.timestamp < until]
+    return float(np.max(np.diff([*t, until]))) if t else 0.0
+
+
 def test_the_drivers_fault_and_zero_the_currents_within_two_periods_of_a_stopped_controller(
     bridge, mock_fmus, tmp_path
 ):
-    # 100 ms: an emulated guest on a busy host can stall for tens of ms (in the full suite a
-    # stall of 2 periods of 50 ms once tripped the watchdog at 1.1 s, 2026-12-15), and a stall
-    # of 1.5 periods would be a (correctly detected) missed period long before the controller stops
+    import cantools
+
+    db = cantools.database.load_file(str(DBC))
+    st = db.get_message_by_name("DriverStatus")
+    hb = db.get_message_by_name("Heartbeat")
+    # The guest is emulated on a shared host: it can stall for hundreds of ms (CI, 2026-12-15:
+    # a trip at cycle 26 of a 100 ms period, the controller killed at about cycle 45). Such a trip
+    # is correct (commands really were missing), but it is not the case under test. A run counts
+    # only if the watchdog stayed quiet while both nodes kept their period; a trip before the kill
+    # must be justified by a gap of at least 1.5 periods in the bus capture (kernel timestamps of
+    # the controller's heartbeats or the robot's status frames), else it is a spurious trip and
+    # fails at once. At most 3 runs.
     period = 0.1
-    lis = Listener(BUS)
-    rt = ["--mode", "realtime", "--period", str(period)]
-    robot = start(bridge, "robot", mock_fmus["plant"], tmp_path, *rt, "--duration", "9")
-    ctrl = start(bridge, "controller", mock_fmus["controller"], tmp_path, *rt, "--duration", "30")
-    time.sleep(4.5)
-    ctrl.kill()  # the controller dies mid-run
-    ctrl.wait(30)
-    rs = finish(robot, tmp_path, "robot")
-    frames = lis.stop()
-    log = read_log(tmp_path / "robot.csv")
-    fault = log["driver.watchdog_fault"]
-    first = int(np.argmax(fault == 1.0))
-    assert fault[first] == 1.0, "the watchdog never tripped"
-    missed = log["driver.missed_periods"][:first]
-    last_ok = int(np.flatnonzero(missed == 0)[-1])
-    assert first - last_ok <= 2, f"fault at cycle {first}, last valid command set at cycle {last_ok}"
-    assert last_ok > 30, f"commands stopped at cycle {last_ok}, before the controller was killed"
+    stalls = []
+    for attempt in range(3):
+        out = tmp_path / f"run{attempt}"
+        out.mkdir()
+        lis = Listener(BUS)
+        rt = ["--mode", "realtime", "--period", str(period)]
+        robot = start(bridge, "robot", mock_fmus["plant"], out, *rt, "--duration", "9")
+        ctrl = start(bridge, "controller", mock_fmus["controller"], out, *rt, "--duration", "30")
+        time.sleep(4.5)
+        ctrl.kill()  # the controller dies mid-run
+        ctrl.wait(30)
+        rs = finish(robot, out, "robot")
+        frames = lis.stop()
+        log = read_log(out / "robot.csv")
+        fault = log["driver.watchdog_fault"]
+        first = int(np.argmax(fault == 1.0))
+        assert fault[first] == 1.0, "the watchdog never tripped"
+        missed = log["driver.missed_periods"][:first]
+        last_ok = int(np.flatnonzero(missed == 0)[-1])
+        assert first - last_ok <= 2, f"fault at cycle {first}, last valid command set at cycle {last_ok}"
+        status = [(f.timestamp, st.decode(bytes(f.data))) for f in frames if f.arbitration_id == st.frame_id]
+        t_fault = next(t for t, d in status if d["watchdog_fault"] == 1)
+        if last_ok > 30:
+            break
+        gap = max(largest_gap_before(frames, i, t_fault) for i in (hb.frame_id, st.frame_id))
+        assert gap >= 1.5 * period, (
+            f"the watchdog tripped at cycle {first} while both nodes kept their period (largest gap {gap:.3f} s)"
+        )
+        stalls.append(f"run {attempt}: trip at cycle {first} after a {gap:.3f} s stall")
+    else:
+        pytest.fail(f"the guest stalled in every run: {stalls}")
     currents = [c for c in log if c.endswith(".current")]
     assert len(currents) == 18
     assert all(np.all(log[c][first:-1] == 0.0) for c in currents)
     # the status frames on the bus say so, from the same cycle on
-    import cantools
-
-    st = cantools.database.load_file(str(DBC)).get_message_by_name("DriverStatus")
-    status = [st.decode(bytes(f.data)) for f in frames if f.arbitration_id == st.frame_id]
-    first_frame = next(d for d in status if d["watchdog_fault"] == 1)
+    first_frame = next(d for _, d in status if d["watchdog_fault"] == 1)
     assert first_frame["robot_cycle"] == first
     assert rs["first_watchdog_fault_cycle"] == first
     # real-time figures are reported
