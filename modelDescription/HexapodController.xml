@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="HexapodController"
-  guid="{c7cce007-ac5a-86ac-951c-8d384ffbe355}"
+  guid="{2be39b69-78e9-8534-8fe2-bccdbfb93e81}"
   description="Controller of the six-legged robot: tripod gait (Sec. 3), PD joint control (Eq. 22); posture and walking-directional LQI (Sec. 4) in later modes"
   author="hexapod-fmu developers"
   version="0.1.0"
@@ -1217,291 +1217,291 @@
     </ScalarVariable>
     <!-- index 127 -->
     <ScalarVariable
-      name="gait.height_offset"
-      valueReference="126"
-      description="body-height reference minus the nominal height l_is + l_3 + l_4"
-      causality="parameter"
-      variability="fixed">
-      <Real unit="m" min="-0.3" max="0.3" start="0.0"/>
-    </ScalarVariable>
-    <!-- index 128 -->
-    <ScalarVariable
       name="gait.cycles"
-      valueReference="127"
+      valueReference="126"
       description="number of walking cycles (0: stand still)"
       causality="parameter"
       variability="fixed">
       <Integer min="0" max="1000000" start="4"/>
     </ScalarVariable>
-    <!-- index 129 -->
-    <ScalarVariable
-      name="terrain.bump.enabled"
-      valueReference="128"
-      description="the robot&apos;s map has a bump (set as on the plant)"
-      causality="parameter"
-      variability="fixed">
-      <Boolean start="false"/>
-    </ScalarVariable>
-    <!-- index 130 -->
-    <ScalarVariable
-      name="terrain.bump.start_y"
-      valueReference="129"
-      description="y of the bump&apos;s leading edge (as on the plant)"
-      causality="parameter"
-      variability="fixed">
-      <Real unit="m" min="-100.0" max="100.0" start="0.425"/>
-    </ScalarVariable>
-    <!-- index 131 -->
-    <ScalarVariable
-      name="terrain.bump.length"
-      valueReference="130"
-      description="bump extent along y (as on the plant)"
-      causality="parameter"
-      variability="fixed">
-      <Real unit="m" min="0.0" max="100.0" start="0.7"/>
-    </ScalarVariable>
-    <!-- index 132 -->
-    <ScalarVariable
-      name="gait.bump_height_offset"
-      valueReference="131"
-      description="added to the height reference while the CoG is over the bump (Sec. 5.2: 0.04)"
-      causality="parameter"
-      variability="fixed">
-      <Real unit="m" min="-0.3" max="0.3" start="0.04"/>
-    </ScalarVariable>
-    <!-- index 133 -->
-    <ScalarVariable
-      name="gait.touchdown_force"
-      valueReference="132"
-      description="foot force above which a swing leg stops moving down"
-      causality="parameter"
-      variability="fixed">
-      <Real unit="N" min="0.0" max="1000.0" start="20.0"/>
-    </ScalarVariable>
-    <!-- index 134 -->
-    <ScalarVariable
-      name="geometry.l1"
-      valueReference="133"
-      description="rotating-link length l_1 (blank in Table 1)"
-      causality="parameter"
-      variability="fixed">
-      <Real unit="m" min="0.0" max="1.0" start="0.082"/>
-    </ScalarVariable>
-    <!-- index 135 -->
-    <ScalarVariable
-      name="geometry.lis"
-      valueReference="134"
-      description="knee offset l_is (blank in Table 1)"
-      causality="parameter"
-      variability="fixed">
-      <Real unit="m" min="0.0" max="1.0" start="0.0"/>
-    </ScalarVariable>
-    <!-- index 136 -->
-    <ScalarVariable
-      name="pd.kp[1]"
-      valueReference="135"
-      description="proportional gain K_p1, rotating link (Table 2)"
-      causality="parameter"
-      variability="fixed">
-      <Real unit="A/rad" min="0.0" max="10000.0" start="26.7"/>
-    </ScalarVariable>
-    <!-- index 137 -->
-    <ScalarVariable
-      name="pd.kp[2]"
-      valueReference="136"
-      description="proportional gain K_p2, thigh (Table 2)"
-      causality="parameter"
-      variability="fixed">
-      <Real unit="A/rad" min="0.0" max="10000.0" start="33.3"/>
-    </ScalarVariable>
-    <!-- index 138 -->
-    <ScalarVariable
-      name="pd.kp[3]"
-      valueReference="137"
-      description="proportional gain K_p3, shank (Table 2)"
-      causality="parameter"
-      variability="fixed">
-      <Real unit="A/rad" min="0.0" max="10000.0" start="42.5"/>
-    </ScalarVariable>
-    <!-- index 139 -->
-    <ScalarVariable
-      name="pd.kv[1]"
-      valueReference="138"
-      description="velocity gain K_v1, rotating link (Table 2)"
-      causality="parameter"
-      variability="fixed">
-      <Real unit="A.s/rad" min="0.0" max="1000.0" start="0.267"/>
-    </ScalarVariable>
-    <!-- index 140 -->
-    <ScalarVariable
-      name="pd.kv[2]"
-      valueReference="139"
-      description="velocity gain K_v2, thigh (Table 2)"
-      causality="parameter"
-      variability="fixed">
-      <Real unit="A.s/rad" min="0.0" max="1000.0" start="0.333"/>
-    </ScalarVariable>
-    <!-- index 141 -->
-    <ScalarVariable
-      name="pd.kv[3]"
-      valueReference="140"
-      description="velocity gain K_v3, shank (Table 2)"
-      causality="parameter"
-      variability="fixed">
-      <Real unit="A.s/rad" min="0.0" max="1000.0" start="0.425"/>
-    </ScalarVariable>
-    <!-- index 142 -->
-    <ScalarVariable
-      name="pd.case_a_scale"
-      valueReference="141"
-      description="factor on K_p1, K_v1 of legs II, IV, VI (Case A: 0.5)"
-      causality="parameter"
-      variability="fixed">
-      <Real unit="1" min="0.0" max="10.0" start="1.0"/>
-    </ScalarVariable>
-    <!-- index 143 -->
-    <ScalarVariable
-      name="posture.Ke"
-      valueReference="142"
-      description="imaginary spring K_e of Eq. (3) (Table 2)"
-      causality="parameter"
-      variability="fixed">
-      <Real unit="N/m" min="0.0" max="1000000000.0" start="1000.0"/>
-    </ScalarVariable>
-    <!-- index 144 -->
-    <ScalarVariable
-      name="posture.Ce"
-      valueReference="143"
-      description="imaginary damper C_e of Eq. (3) (Table 2)"
-      causality="parameter"
-      variability="fixed">
-      <Real unit="N.s/m" min="0.0" max="1000000000.0" start="100.0"/>
-    </ScalarVariable>
-    <!-- index 145 -->
-    <ScalarVariable
-      name="posture.J"
-      valueReference="144"
-      description="thigh drive inertia J of Eq. (5) (Table 2)"
-      causality="parameter"
-      variability="fixed">
-      <Real unit="kg.m2" min="0.0" max="100.0" start="8.34"/>
-    </ScalarVariable>
-    <!-- index 146 -->
-    <ScalarVariable
-      name="posture.c"
-      valueReference="145"
-      description="thigh drive damping c of Eq. (5) (Table 2)"
-      causality="parameter"
-      variability="fixed">
-      <Real unit="N.m.s/rad" min="0.0" max="10000.0" start="66.2"/>
-    </ScalarVariable>
-    <!-- index 147 -->
-    <ScalarVariable
-      name="posture.Kt"
-      valueReference="146"
-      description="torque constant K_t of Eq. (5) (Table 2: 6.92; Sec. 5 also uses 1)"
-      causality="parameter"
-      variability="fixed">
-      <Real unit="N.m/A" min="0.0" max="100.0" start="6.92"/>
-    </ScalarVariable>
-    <!-- index 148 -->
-    <ScalarVariable
-      name="posture.q"
-      valueReference="147"
-      description="posture LQI weight on the integrated errors, Eq. (14) (Table 2: 1e3)"
-      causality="parameter"
-      variability="fixed">
-      <Real unit="1" min="0.0" max="1000000000000.0" start="1000.0"/>
-    </ScalarVariable>
-    <!-- index 149 -->
-    <ScalarVariable
-      name="posture.r"
-      valueReference="148"
-      description="posture LQI weight on the inputs, Eq. (14) (Table 2: 1)"
-      causality="parameter"
-      variability="fixed">
-      <Real unit="1" min="0.0" max="1000000000000.0" start="1.0"/>
-    </ScalarVariable>
-    <!-- index 150 -->
-    <ScalarVariable
-      name="walking.q"
-      valueReference="149"
-      description="walking LQI weight on the integrated errors, Eq. (14) (Table 2: 1e2)"
-      causality="parameter"
-      variability="fixed">
-      <Real unit="1" min="0.0" max="1000000000000.0" start="100.0"/>
-    </ScalarVariable>
-    <!-- index 151 -->
-    <ScalarVariable
-      name="walking.r"
-      valueReference="150"
-      description="walking LQI weight on the inputs, Eq. (14) (Table 2: 1)"
-      causality="parameter"
-      variability="fixed">
-      <Real unit="1" min="0.0" max="1000000000000.0" start="1.0"/>
-    </ScalarVariable>
-    <!-- index 152 -->
-    <ScalarVariable
-      name="correction.Kc1"
-      valueReference="151"
-      description="reference-correction gain K_c1 of Fig. 13 (Table 2)"
-      causality="parameter"
-      variability="fixed">
-      <Real unit="1" min="0.0" max="1000.0" start="0.035"/>
-    </ScalarVariable>
-    <!-- index 153 -->
-    <ScalarVariable
-      name="correction.Kc3"
-      valueReference="152"
-      description="reference-correction gain K_c3 of Fig. 13 (Table 2)"
-      causality="parameter"
-      variability="fixed">
-      <Real unit="1" min="0.0" max="1000.0" start="0.035"/>
-    </ScalarVariable>
-    <!-- index 154 -->
+    <!-- index 128 -->
     <ScalarVariable
       name="gait.swing_rise"
-      valueReference="153"
+      valueReference="127"
       description="fraction of the swing in which the sole rises"
       causality="parameter"
       variability="fixed">
       <Real unit="1" min="0.0" max="1.0" start="0.35"/>
     </ScalarVariable>
-    <!-- index 155 -->
+    <!-- index 129 -->
     <ScalarVariable
       name="gait.swing_descent"
-      valueReference="154"
+      valueReference="128"
       description="fraction of the swing in which the sole comes down (at its end)"
       causality="parameter"
       variability="fixed">
       <Real unit="1" min="0.0" max="1.0" start="0.15"/>
     </ScalarVariable>
-    <!-- index 156 -->
+    <!-- index 130 -->
     <ScalarVariable
       name="gait.swing_travel_start"
-      valueReference="155"
+      valueReference="129"
       description="fraction of the swing at which the sole starts to move forward"
       causality="parameter"
       variability="fixed">
       <Real unit="1" min="0.0" max="1.0" start="0.2"/>
     </ScalarVariable>
-    <!-- index 157 -->
+    <!-- index 131 -->
     <ScalarVariable
       name="gait.swing_travel_end"
-      valueReference="156"
+      valueReference="130"
       description="fraction of the swing at which the sole stops moving forward (docs/decisions.md, Swing profile)"
       causality="parameter"
       variability="fixed">
       <Real unit="1" min="0.0" max="1.0" start="0.95"/>
     </ScalarVariable>
-    <!-- index 158 -->
+    <!-- index 132 -->
     <ScalarVariable
       name="gait.first_swing"
-      valueReference="157"
+      valueReference="131"
       description="support set that swings first: 1 = legs I, IV, V; 2 = legs II, III, VI (Fig. 5)"
       causality="parameter"
       variability="fixed">
       <Integer min="1" max="2" start="2"/>
+    </ScalarVariable>
+    <!-- index 133 -->
+    <ScalarVariable
+      name="gait.height_offset"
+      valueReference="132"
+      description="body-height reference minus the nominal height l_is + l_3 + l_4"
+      causality="parameter"
+      variability="fixed">
+      <Real unit="m" min="-0.3" max="0.3" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 134 -->
+    <ScalarVariable
+      name="terrain.bump.enabled"
+      valueReference="133"
+      description="the robot&apos;s map has a bump (set as on the plant)"
+      causality="parameter"
+      variability="fixed">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <!-- index 135 -->
+    <ScalarVariable
+      name="terrain.bump.start_y"
+      valueReference="134"
+      description="y of the bump&apos;s leading edge (as on the plant)"
+      causality="parameter"
+      variability="fixed">
+      <Real unit="m" min="-100.0" max="100.0" start="0.425"/>
+    </ScalarVariable>
+    <!-- index 136 -->
+    <ScalarVariable
+      name="terrain.bump.length"
+      valueReference="135"
+      description="bump extent along y (as on the plant)"
+      causality="parameter"
+      variability="fixed">
+      <Real unit="m" min="0.0" max="100.0" start="0.7"/>
+    </ScalarVariable>
+    <!-- index 137 -->
+    <ScalarVariable
+      name="gait.bump_height_offset"
+      valueReference="136"
+      description="added to the height reference while the CoG is over the bump (Sec. 5.2: 0.04)"
+      causality="parameter"
+      variability="fixed">
+      <Real unit="m" min="-0.3" max="0.3" start="0.04"/>
+    </ScalarVariable>
+    <!-- index 138 -->
+    <ScalarVariable
+      name="gait.touchdown_force"
+      valueReference="137"
+      description="foot force above which a swing leg stops moving down"
+      causality="parameter"
+      variability="fixed">
+      <Real unit="N" min="0.0" max="1000.0" start="20.0"/>
+    </ScalarVariable>
+    <!-- index 139 -->
+    <ScalarVariable
+      name="geometry.l1"
+      valueReference="138"
+      description="rotating-link length l_1 (blank in Table 1)"
+      causality="parameter"
+      variability="fixed">
+      <Real unit="m" min="0.0" max="1.0" start="0.082"/>
+    </ScalarVariable>
+    <!-- index 140 -->
+    <ScalarVariable
+      name="geometry.lis"
+      valueReference="139"
+      description="knee offset l_is (blank in Table 1)"
+      causality="parameter"
+      variability="fixed">
+      <Real unit="m" min="0.0" max="1.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 141 -->
+    <ScalarVariable
+      name="pd.kp[1]"
+      valueReference="140"
+      description="proportional gain K_p1 (joint 1: 1 rotating link, 2 thigh, 3 shank; Table 2)"
+      causality="parameter"
+      variability="fixed">
+      <Real unit="A/rad" min="0.0" max="10000.0" start="26.7"/>
+    </ScalarVariable>
+    <!-- index 142 -->
+    <ScalarVariable
+      name="pd.kp[2]"
+      valueReference="141"
+      description="proportional gain K_p2 (joint 2: 1 rotating link, 2 thigh, 3 shank; Table 2)"
+      causality="parameter"
+      variability="fixed">
+      <Real unit="A/rad" min="0.0" max="10000.0" start="33.3"/>
+    </ScalarVariable>
+    <!-- index 143 -->
+    <ScalarVariable
+      name="pd.kp[3]"
+      valueReference="142"
+      description="proportional gain K_p3 (joint 3: 1 rotating link, 2 thigh, 3 shank; Table 2)"
+      causality="parameter"
+      variability="fixed">
+      <Real unit="A/rad" min="0.0" max="10000.0" start="42.5"/>
+    </ScalarVariable>
+    <!-- index 144 -->
+    <ScalarVariable
+      name="pd.kv[1]"
+      valueReference="143"
+      description="velocity gain K_v1 (joint 1: 1 rotating link, 2 thigh, 3 shank; Table 2)"
+      causality="parameter"
+      variability="fixed">
+      <Real unit="A.s/rad" min="0.0" max="1000.0" start="0.267"/>
+    </ScalarVariable>
+    <!-- index 145 -->
+    <ScalarVariable
+      name="pd.kv[2]"
+      valueReference="144"
+      description="velocity gain K_v2 (joint 2: 1 rotating link, 2 thigh, 3 shank; Table 2)"
+      causality="parameter"
+      variability="fixed">
+      <Real unit="A.s/rad" min="0.0" max="1000.0" start="0.333"/>
+    </ScalarVariable>
+    <!-- index 146 -->
+    <ScalarVariable
+      name="pd.kv[3]"
+      valueReference="145"
+      description="velocity gain K_v3 (joint 3: 1 rotating link, 2 thigh, 3 shank; Table 2)"
+      causality="parameter"
+      variability="fixed">
+      <Real unit="A.s/rad" min="0.0" max="1000.0" start="0.425"/>
+    </ScalarVariable>
+    <!-- index 147 -->
+    <ScalarVariable
+      name="pd.case_a_scale"
+      valueReference="146"
+      description="factor on K_p1, K_v1 of legs II, IV, VI (Case A: 0.5)"
+      causality="parameter"
+      variability="fixed">
+      <Real unit="1" min="0.0" max="10.0" start="1.0"/>
+    </ScalarVariable>
+    <!-- index 148 -->
+    <ScalarVariable
+      name="posture.Ke"
+      valueReference="147"
+      description="imaginary spring K_e of Eq. (3) (Table 2)"
+      causality="parameter"
+      variability="fixed">
+      <Real unit="N/m" min="0.0" max="1000000000.0" start="1000.0"/>
+    </ScalarVariable>
+    <!-- index 149 -->
+    <ScalarVariable
+      name="posture.Ce"
+      valueReference="148"
+      description="imaginary damper C_e of Eq. (3) (Table 2)"
+      causality="parameter"
+      variability="fixed">
+      <Real unit="N.s/m" min="0.0" max="1000000000.0" start="100.0"/>
+    </ScalarVariable>
+    <!-- index 150 -->
+    <ScalarVariable
+      name="posture.J"
+      valueReference="149"
+      description="thigh drive inertia J of Eq. (5) (Table 2)"
+      causality="parameter"
+      variability="fixed">
+      <Real unit="kg.m2" min="0.0" max="100.0" start="8.34"/>
+    </ScalarVariable>
+    <!-- index 151 -->
+    <ScalarVariable
+      name="posture.c"
+      valueReference="150"
+      description="thigh drive damping c of Eq. (5) (Table 2)"
+      causality="parameter"
+      variability="fixed">
+      <Real unit="N.m.s/rad" min="0.0" max="10000.0" start="66.2"/>
+    </ScalarVariable>
+    <!-- index 152 -->
+    <ScalarVariable
+      name="posture.Kt"
+      valueReference="151"
+      description="torque constant K_t of Eq. (5) (Table 2: 6.92; Sec. 5 also uses 1)"
+      causality="parameter"
+      variability="fixed">
+      <Real unit="N.m/A" min="0.0" max="100.0" start="6.92"/>
+    </ScalarVariable>
+    <!-- index 153 -->
+    <ScalarVariable
+      name="posture.q"
+      valueReference="152"
+      description="posture LQI weight on the integrated errors, Eq. (14) (Table 2: 1e3)"
+      causality="parameter"
+      variability="fixed">
+      <Real unit="1" min="0.0" max="1000000000000.0" start="1000.0"/>
+    </ScalarVariable>
+    <!-- index 154 -->
+    <ScalarVariable
+      name="posture.r"
+      valueReference="153"
+      description="posture LQI weight on the inputs, Eq. (14) (Table 2: 1)"
+      causality="parameter"
+      variability="fixed">
+      <Real unit="1" min="0.0" max="1000000000000.0" start="1.0"/>
+    </ScalarVariable>
+    <!-- index 155 -->
+    <ScalarVariable
+      name="walking.q"
+      valueReference="154"
+      description="walking LQI weight on the integrated errors, Eq. (14) (Table 2: 1e2)"
+      causality="parameter"
+      variability="fixed">
+      <Real unit="1" min="0.0" max="1000000000000.0" start="100.0"/>
+    </ScalarVariable>
+    <!-- index 156 -->
+    <ScalarVariable
+      name="walking.r"
+      valueReference="155"
+      description="walking LQI weight on the inputs, Eq. (14) (Table 2: 1)"
+      causality="parameter"
+      variability="fixed">
+      <Real unit="1" min="0.0" max="1000000000000.0" start="1.0"/>
+    </ScalarVariable>
+    <!-- index 157 -->
+    <ScalarVariable
+      name="correction.Kc1"
+      valueReference="156"
+      description="reference-correction gain K_c1 of Fig. 13 (Table 2)"
+      causality="parameter"
+      variability="fixed">
+      <Real unit="1" min="0.0" max="1000.0" start="0.035"/>
+    </ScalarVariable>
+    <!-- index 158 -->
+    <ScalarVariable
+      name="correction.Kc3"
+      valueReference="157"
+      description="reference-correction gain K_c3 of Fig. 13 (Table 2)"
+      causality="parameter"
+      variability="fixed">
+      <Real unit="1" min="0.0" max="1000.0" start="0.035"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

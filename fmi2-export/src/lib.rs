@@ -3,6 +3,7 @@
 //! [`export_fmi2!`] once to get every FMI 2.0 common and Co-Simulation C function.
 //!
 //! * [`model`], [`variables`]: what a model provides;
+//! * [`declare`]: variables declared on struct fields (`#[derive(Variables)]`);
 //! * [`units`]: the SI units a variable may carry;
 //! * [`state`]: serialized FMU states;
 //! * [`xml`]: `modelDescription.xml` and its content-derived GUID;
@@ -12,6 +13,10 @@
 //! * [`instance`]: the FMI 2.0 Co-Simulation state machine (safe Rust);
 //! * [`ffi`]: the C functions behind the symbols that [`export_fmi2!`] generates.
 
+// `#[derive(Variables)]` names this crate `::fmi2_export`, also in its own unit tests.
+extern crate self as fmi2_export;
+
+pub mod declare;
 pub mod error;
 pub mod ffi;
 pub mod grid;
@@ -30,6 +35,9 @@ mod testing;
 /// The FMI type definitions used by the generated functions (`fmi_rs::fmi2::types`).
 pub use fmi_rs;
 
+pub use declare::{At, Codec, FieldDecl, FmiType, Labels, OneBased, Plain, Scalar, Variables, checks};
+/// `#[derive(Variables)]`: see [`declare`] and the crate `fmi2-export-derive`.
+pub use fmi2_export_derive::Variables;
 pub use grid::Grid;
 pub use instance::{Instance, State};
 pub use logger::Logger;

@@ -2,7 +2,8 @@
 #![allow(dead_code)]
 
 use crate::{
-    DefaultExperiment, Dependencies, Environment, Log, Model, ModelError, ModelInfo, ModelResult, VariableTable, state,
+    DefaultExperiment, Dependencies, Environment, Log, Model, ModelError, ModelInfo, ModelResult, VariableTable,
+    Variables, checks, state,
 };
 
 include!("../tests/common/toy.rs");

@@ -219,6 +219,10 @@ impl<M> VariableTable<M> {
         self.vars.iter().position(|v| v.name == name).map(|i| (i as u32, &self.vars[i]))
     }
 
+    pub(crate) fn push_variable(&mut self, v: Variable<M>) {
+        self.vars.push(v);
+    }
+
     fn push(&mut self, name: impl Into<String>, access: Access<M>) -> VarBuilder<'_, M> {
         self.vars.push(Variable {
             name: name.into(),

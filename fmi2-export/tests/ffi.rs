@@ -377,7 +377,7 @@ fn non_finite_and_out_of_range_reals_are_rejected() {
 fn model_setter_error_is_reported() {
     let f = Fmu::new(false);
     assert_eq!(f.set_real(vr::TAU, 0.0), Error);
-    f.assert_logged(Error, "fmi2SetReal: setting 'tau' (vr 5) to 0.0 failed: tau must be positive, got 0");
+    f.assert_logged(Error, "fmi2SetReal: setting 'tau' (vr 5) to 0.0 failed: tau must be > 0, got 0");
 }
 
 #[test]

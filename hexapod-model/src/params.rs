@@ -15,6 +15,8 @@ pub const GRAVITY: f64 = 9.81;
 pub const JOINT_NAMES: [&str; JOINTS] = ["rotating", "thigh", "shank"];
 /// Roman leg numerals of the paper, index i − 1.
 pub const LEG_NUMERALS: [&str; LEGS] = ["I", "II", "III", "IV", "V", "VI"];
+/// Leg numbers as variable names carry them (`leg[1]` is leg I).
+pub const LEG_LABELS: [&str; LEGS] = ["1", "2", "3", "4", "5", "6"];
 
 /// Side of a leg: −1 for legs I, III, V (left, x < 0), +1 for II, IV, VI (right).
 pub fn side(leg: usize) -> f64 {

@@ -14,11 +14,11 @@ pub mod reduced;
 pub mod terrain;
 
 use fmi2_export::{
-    DefaultExperiment, Dependencies, Environment, Grid, Lens, Log, Model, ModelError, ModelInfo, ModelResult,
-    VariableTable, lens,
+    DefaultExperiment, Dependencies, Environment, Grid, Log, Model, ModelError, ModelInfo, ModelResult, Scalar,
+    VariableTable, Variables, checks,
 };
 use hexapod_model::gait::{BodyPose, GaitParams, neutral_angles};
-use hexapod_model::params::{ACTUATORS, Geometry, JOINT_LIMITS, JOINT_NAMES, JOINTS, LEGS};
+use hexapod_model::params::{ACTUATORS, Geometry, JOINT_LIMITS, JOINT_NAMES, JOINTS, LEG_LABELS, LEGS};
 use nalgebra::Vector3;
 
 use actuator::JointActuator;
@@ -34,12 +34,16 @@ pub enum EngineKind {
     Rapier = 2,
 }
 
-impl EngineKind {
-    pub fn from_code(code: i32) -> Option<Self> {
+impl Scalar for EngineKind {
+    type Fmi = i32;
+    fn to_fmi(&self) -> i32 {
+        *self as i32
+    }
+    fn from_fmi(code: i32) -> Result<Self, String> {
         match code {
-            1 => Some(Self::Reduced),
-            2 => Some(Self::Rapier),
-            _ => None,
+            1 => Ok(Self::Reduced),
+            2 => Ok(Self::Rapier),
+            _ => Err("must be 1 (reduced) or 2 (rapier)".to_string()),
         }
     }
 }
@@ -67,30 +71,74 @@ impl Physics {
     }
 }
 
-/// Parameters of the plant (all SI).
-#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+/// Parameters of the plant (all SI). Ranges: docs/decisions.md, "Parameter ranges".
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize, Variables)]
 pub struct PlantParams {
     /// Internal physics step, s.
+    #[fmi(parameter, name = "physics.step", unit = "s", min = 1e-5, max = 1e-2, check = checks::positive,
+          description = "internal physics step; the plant advances on the grid start time + k physics.step")]
     pub step: f64,
-    /// The engine.
-    pub engine: EngineKind,
+    #[fmi(parameter, name = "contact.stiffness", path = stiffness, unit = "N/m", min = 0.0, max = 1e9,
+          check = checks::positive, description = "normal spring per contact point (4 per sole; paper: 1e5)")]
+    #[fmi(parameter, name = "contact.damping", path = damping, unit = "N.s/m", min = 0.0, max = 1e8,
+          description = "normal damper per contact point (paper: 1e4)")]
+    #[fmi(parameter, name = "contact.friction", path = friction, unit = "1", min = 0.0, max = 10.0,
+          description = "Coulomb friction coefficient (paper: 0.35)")]
+    #[fmi(parameter, name = "contact.stick_damping", path = stick_damping, unit = "N.s/m", min = 0.0, max = 1e8,
+          check = checks::positive,
+          description = "tangential damping of a sticking point (creep speed = friction force / this)")]
     pub contact: ContactParams,
+    #[fmi(parameter, name = "terrain.bump.enabled", description = "put a box bump on the ground (Sec. 5.2)")]
     pub bump_enabled: bool,
+    #[fmi(parameter, name = "terrain.bump.height", path = height, unit = "m", min = 0.0, max = 0.5,
+          description = "bump height (paper: 0.05)")]
+    #[fmi(parameter, name = "terrain.bump.start_y", path = start_y, unit = "m", min = -100.0, max = 100.0,
+          description = "y of the bump's leading edge")]
+    #[fmi(parameter, name = "terrain.bump.length", path = length, unit = "m", min = 0.0, max = 100.0,
+          description = "bump extent along y")]
+    #[fmi(parameter, name = "terrain.bump.width", path = width, unit = "m", min = 0.0, max = 100.0,
+          description = "bump extent along x, centred on x = 0")]
     pub bump: Bump,
+    #[fmi(parameter, name = "geometry.l1", path = l1, unit = "m", min = 0.0, max = 1.0,
+          description = "rotating-link length l_1 (blank in Table 1)")]
+    #[fmi(parameter, name = "geometry.lis", path = lis, unit = "m", min = 0.0, max = 1.0,
+          description = "knee offset l_is (blank in Table 1)")]
     pub geometry: Geometry,
+    #[fmi(parameter, name = "initial.x", path = x, unit = "m", min = -1e3, max = 1e3, description = "initial CoG x")]
+    #[fmi(parameter, name = "initial.y", path = y, unit = "m", min = -1e3, max = 1e3, description = "initial CoG y")]
+    #[fmi(parameter, name = "initial.yaw", path = yaw, unit = "rad", min = -std::f64::consts::PI,
+          max = std::f64::consts::PI, description = "initial yaw")]
+    #[fmi(parameter, name = "leg[{leg}].{joint}.initial_angle", path = angles, index(leg = LEG_LABELS, joint = JOINT_NAMES),
+          unit = "rad", min = -JOINT_LIMITS[joint], max = JOINT_LIMITS[joint],
+          description = "initial joint angle (the body is placed so that the feet carry its weight)")]
     pub initial: InitialPose,
     /// Whether the load slows the rotating links (off: the joints follow Eq. (1) alone).
+    #[fmi(
+        parameter,
+        name = "actuator.rotating_load",
+        description = "the ground's torque slows a rotating link that moves against it (never back-drives it); off: Eq. (1) alone"
+    )]
     pub rotating_load: bool,
     /// Motor torque constant that turns a load torque into an equivalent current, N m/A
     /// (Table 2's K_t of the thigh drive; the paper gives none for the rotating links).
+    #[fmi(parameter, name = "actuator.Kt", unit = "N.m/A", min = 0.0, max = 100.0, check = checks::positive,
+          description = "motor torque constant for actuator.rotating_load (Table 2's K_t: 6.92)")]
     pub motor_kt: f64,
+    /// The engine.
+    #[fmi(
+        parameter,
+        name = "physics.engine",
+        min = 1,
+        max = 2,
+        description = "physics engine: 1 = reduced floating-base engine (default), 2 = rapier3d multibody (the reference)"
+    )]
+    pub engine: EngineKind,
 }
 
 impl Default for PlantParams {
     fn default() -> Self {
         Self {
             step: 5e-4,
-            engine: EngineKind::Reduced,
             contact: ContactParams::default(),
             bump_enabled: false,
             bump: Bump { height: 0.05, start_y: 0.425, length: 0.7, width: 2.0 },
@@ -98,49 +146,90 @@ impl Default for PlantParams {
             initial: InitialPose { x: 0.0, y: 0.0, yaw: 0.0, angles: neutral_angles(&GaitParams::default()) },
             rotating_load: false,
             motor_kt: 6.92,
+            engine: EngineKind::Reduced,
         }
     }
 }
 
 /// Everything the plant outputs, refreshed after initialisation and after every step.
-#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize, Variables)]
 pub struct PlantOutputs {
     /// Joint angles (rad) and rates (rad/s) as the encoders measure them.
+    #[fmi(output, group = "joint", name = "leg[{leg}].{joint}.angle", index(leg = LEG_LABELS, joint = JOINT_NAMES),
+          unit = "rad", description = "joint angle (encoder)")]
     pub angle: [[f64; JOINTS]; LEGS],
+    #[fmi(output, group = "joint", name = "leg[{leg}].{joint}.rate", index(leg = LEG_LABELS, joint = JOINT_NAMES),
+          unit = "rad/s", description = "joint rate")]
     pub rate: [[f64; JOINTS]; LEGS],
     /// CoG position (m) and velocity (m/s), world frame.
+    #[fmi(output, name = "body.x", path = x, unit = "m", description = "CoG x (world; right of the travel direction)")]
+    #[fmi(output, name = "body.y", path = y, unit = "m", description = "CoG y (world; travel direction)")]
+    #[fmi(output, name = "body.z", path = z, unit = "m", description = "CoG z (world)")]
     pub position: Vector3<f64>,
+    #[fmi(output, name = "body.vx", path = x, unit = "m/s", description = "CoG velocity x")]
+    #[fmi(output, name = "body.vy", path = y, unit = "m/s", description = "CoG velocity y")]
+    #[fmi(output, name = "body.vz", path = z, unit = "m/s", description = "CoG velocity z")]
     pub velocity: Vector3<f64>,
-    /// Yaw, pitch, roll (rad) and their rates (rad/s).
-    pub yaw: f64,
-    pub pitch: f64,
+    /// Roll, pitch, yaw (rad) and their rates (rad/s).
+    #[fmi(output, name = "body.roll", unit = "rad", description = "roll angle (positive: right side up)")]
     pub roll: f64,
-    pub yaw_rate: f64,
-    pub pitch_rate: f64,
+    #[fmi(output, name = "body.pitch", unit = "rad", description = "pitch angle (positive: front up)")]
+    pub pitch: f64,
+    #[fmi(
+        output,
+        name = "body.yaw",
+        unit = "rad",
+        description = "yaw angle (positive: counter-clockwise seen from above)"
+    )]
+    pub yaw: f64,
+    #[fmi(output, name = "body.roll_rate", unit = "rad/s", description = "roll rate")]
     pub roll_rate: f64,
+    #[fmi(output, name = "body.pitch_rate", unit = "rad/s", description = "pitch rate")]
+    pub pitch_rate: f64,
+    #[fmi(output, name = "body.yaw_rate", unit = "rad/s", description = "yaw rate")]
+    pub yaw_rate: f64,
+    /// The body-height sensor, m.
+    #[fmi(
+        output,
+        name = "body.height",
+        unit = "m",
+        description = "body-height sensor: CoG height above the starting ground level z = 0 (see docs/decisions.md)"
+    )]
+    pub height: f64,
     /// Foot normal forces (N), slip speeds (m/s), sole centres (m), penetrations (m).
+    #[fmi(output, group = "foot", name = "leg[{leg}].foot.force", index(leg = LEG_LABELS), unit = "N",
+          description = "contact normal force on the sole (sum of its four points)")]
     pub foot_force: [f64; LEGS],
+    #[fmi(output, group = "foot", name = "leg[{leg}].foot.slip_speed", index(leg = LEG_LABELS), unit = "m/s",
+          description = "tangential speed of the sole centre while in contact (0 in the air)")]
     pub slip_speed: [f64; LEGS],
+    #[fmi(output, group = "foot", name = "leg[{leg}].foot.{axis}", index(leg = LEG_LABELS, axis = AXES), unit = "m",
+          description = "sole centre {axis} (world)")]
     pub sole: [Vector3<f64>; LEGS],
+    #[fmi(output, group = "foot", name = "leg[{leg}].foot.penetration", index(leg = LEG_LABELS), unit = "m",
+          description = "deepest contact point below the ground surface (0 when none)")]
     pub penetration: [f64; LEGS],
 }
 
-/// A row of an output table: name, unit, description and the getter.
-type OutputRow<T> = (&'static str, &'static str, &'static str, fn(&T) -> f64);
-/// (min, max) of a parameter.
-type Bounds = (f64, f64);
+/// Axis labels of vectors in variable names.
+const AXES: [&str; 3] = ["x", "y", "z"];
 
-/// The plant model.
-#[derive(Clone, serde::Serialize, serde::Deserialize)]
+/// The plant model: its inputs, outputs and parameters declare its FMI variables (in this
+/// order of value references).
+#[derive(Clone, serde::Serialize, serde::Deserialize, Variables)]
 pub struct Plant {
-    pub params: PlantParams,
     /// Motor currents, A.
+    #[fmi(input, name = "leg[{leg}].{joint}.current", index(leg = LEG_LABELS, joint = JOINT_NAMES), unit = "A",
+          min = -100.0, max = 100.0, description = "motor current command of the {joint} joint of leg {leg}")]
     pub current: [[f64; JOINTS]; LEGS],
+    #[fmi(flatten)]
+    pub out: PlantOutputs,
+    #[fmi(flatten)]
+    pub params: PlantParams,
     actuators: [[JointActuator; JOINTS]; LEGS],
     world: Option<Physics>,
     /// The physics grid, from the start time (built with the world).
     grid: Option<Grid>,
-    pub out: PlantOutputs,
 }
 
 impl Plant {
@@ -228,6 +317,7 @@ impl Plant {
         let (pos, rot) = w.body_pose();
         let (vel, omega) = w.body_velocity();
         o.position = pos;
+        o.height = pos.z;
         o.velocity = vel;
         let (yaw, pitch, roll) = BodyPose::angles_of(&rot);
         o.yaw = yaw;
@@ -257,11 +347,6 @@ impl Plant {
     }
 }
 
-/// A setter of a fixed parameter with a positivity check.
-fn positive(name: &'static str, v: f64) -> ModelResult<f64> {
-    if v > 0.0 { Ok(v) } else { Err(ModelError::error(format!("{name} must be > 0, got {v}"))) }
-}
-
 impl Model for Plant {
     fn info() -> ModelInfo {
         ModelInfo {
@@ -280,237 +365,7 @@ impl Model for Plant {
     }
 
     fn variables() -> VariableTable<Self> {
-        let mut t = VariableTable::new();
-        for leg in 0..LEGS {
-            for j in 0..JOINTS {
-                let n = format!("leg[{}].{}", leg + 1, JOINT_NAMES[j]);
-                t.real(format!("{n}.current"), move |m: &Plant| m.current[leg][j])
-                    .input()
-                    .unit("A")
-                    .min(-100.0)
-                    .max(100.0)
-                    .description(format!("motor current command of the {} joint of leg {}", JOINT_NAMES[j], leg + 1))
-                    .set_real(move |m, v| {
-                        m.current[leg][j] = v;
-                        Ok(())
-                    });
-            }
-        }
-        for leg in 0..LEGS {
-            for j in 0..JOINTS {
-                let n = format!("leg[{}].{}", leg + 1, JOINT_NAMES[j]);
-                t.real(format!("{n}.angle"), move |m: &Plant| m.out.angle[leg][j])
-                    .output()
-                    .unit("rad")
-                    .description("joint angle (encoder)");
-                t.real(format!("{n}.rate"), move |m: &Plant| m.out.rate[leg][j])
-                    .output()
-                    .unit("rad/s")
-                    .description("joint rate");
-            }
-        }
-        let body: [OutputRow<PlantOutputs>; 13] = [
-            ("body.x", "m", "CoG x (world; right of the travel direction)", |o| o.position.x),
-            ("body.y", "m", "CoG y (world; travel direction)", |o| o.position.y),
-            ("body.z", "m", "CoG z (world)", |o| o.position.z),
-            ("body.vx", "m/s", "CoG velocity x", |o| o.velocity.x),
-            ("body.vy", "m/s", "CoG velocity y", |o| o.velocity.y),
-            ("body.vz", "m/s", "CoG velocity z", |o| o.velocity.z),
-            ("body.roll", "rad", "roll angle (positive: right side up)", |o| o.roll),
-            ("body.pitch", "rad", "pitch angle (positive: front up)", |o| o.pitch),
-            ("body.yaw", "rad", "yaw angle (positive: counter-clockwise seen from above)", |o| o.yaw),
-            ("body.roll_rate", "rad/s", "roll rate", |o| o.roll_rate),
-            ("body.pitch_rate", "rad/s", "pitch rate", |o| o.pitch_rate),
-            ("body.yaw_rate", "rad/s", "yaw rate", |o| o.yaw_rate),
-            (
-                "body.height",
-                "m",
-                "body-height sensor: CoG height above the starting ground level z = 0 (see docs/decisions.md)",
-                |o| o.position.z,
-            ),
-        ];
-        for (name, unit, desc, f) in body {
-            t.real(name, move |m: &Plant| f(&m.out)).output().unit(unit).description(desc);
-        }
-        for leg in 0..LEGS {
-            let n = format!("leg[{}].foot", leg + 1);
-            t.real(format!("{n}.force"), move |m: &Plant| m.out.foot_force[leg])
-                .output()
-                .unit("N")
-                .description("contact normal force on the sole (sum of its four points)");
-            t.real(format!("{n}.slip_speed"), move |m: &Plant| m.out.slip_speed[leg])
-                .output()
-                .unit("m/s")
-                .description("tangential speed of the sole centre while in contact (0 in the air)");
-            for (k, axis) in ["x", "y", "z"].into_iter().enumerate() {
-                t.real(format!("{n}.{axis}"), move |m: &Plant| m.out.sole[leg][k])
-                    .output()
-                    .unit("m")
-                    .description(format!("sole centre {axis} (world)"));
-            }
-            t.real(format!("{n}.penetration"), move |m: &Plant| m.out.penetration[leg])
-                .output()
-                .unit("m")
-                .description("deepest contact point below the ground surface (0 when none)");
-        }
-
-        t.real("physics.step", |m: &Plant| m.params.step)
-            .parameter()
-            .unit("s")
-            .min(1e-5)
-            .max(1e-2)
-            .description("internal physics step; the plant advances on the grid start time + k physics.step")
-            .set_real(|m, v| {
-                m.params.step = positive("physics.step", v)?;
-                Ok(())
-            });
-        t.real("contact.stiffness", |m: &Plant| m.params.contact.stiffness)
-            .parameter()
-            .unit("N/m")
-            .min(0.0)
-            .max(1e9)
-            .description("normal spring per contact point (4 per sole; paper: 1e5)")
-            .set_real(|m, v| {
-                m.params.contact.stiffness = positive("contact.stiffness", v)?;
-                Ok(())
-            });
-        t.real("contact.damping", |m: &Plant| m.params.contact.damping)
-            .parameter()
-            .unit("N.s/m")
-            .min(0.0)
-            .max(1e8)
-            .description("normal damper per contact point (paper: 1e4)")
-            .set_real(|m, v| {
-                m.params.contact.damping = v;
-                Ok(())
-            });
-        t.real("contact.friction", |m: &Plant| m.params.contact.friction)
-            .parameter()
-            .unit("1")
-            .min(0.0)
-            .max(10.0)
-            .description("Coulomb friction coefficient (paper: 0.35)")
-            .set_real(|m, v| {
-                m.params.contact.friction = v;
-                Ok(())
-            });
-        t.real("contact.stick_damping", |m: &Plant| m.params.contact.stick_damping)
-            .parameter()
-            .unit("N.s/m")
-            .min(0.0)
-            .max(1e8)
-            .description("tangential damping of a sticking point (creep speed = friction force / this)")
-            .set_real(|m, v| {
-                m.params.contact.stick_damping = positive("contact.stick_damping", v)?;
-                Ok(())
-            });
-        t.boolean("terrain.bump.enabled", |m: &Plant| m.params.bump_enabled)
-            .parameter()
-            .description("put a box bump on the ground (Sec. 5.2)")
-            .set_boolean(|m, v| {
-                m.params.bump_enabled = v;
-                Ok(())
-            });
-        // Ranges: docs/decisions.md, "Parameter ranges".
-        let bump: [(&str, &str, Lens<Bump>, Bounds); 4] = [
-            ("terrain.bump.height", "bump height (paper: 0.05)", lens!(Bump: height), (0.0, 0.5)),
-            ("terrain.bump.start_y", "y of the bump's leading edge", lens!(Bump: start_y), (-100.0, 100.0)),
-            ("terrain.bump.length", "bump extent along y", lens!(Bump: length), (0.0, 100.0)),
-            ("terrain.bump.width", "bump extent along x, centred on x = 0", lens!(Bump: width), (0.0, 100.0)),
-        ];
-        for (name, desc, (get, field), (min, max)) in bump {
-            t.real(name, move |m: &Plant| get(&m.params.bump))
-                .parameter()
-                .unit("m")
-                .min(min)
-                .max(max)
-                .description(desc)
-                .set_real(move |m, v| {
-                    *field(&mut m.params.bump) = v;
-                    Ok(())
-                });
-        }
-        let geometry: [(&str, &str, Lens<Geometry>); 2] = [
-            ("geometry.l1", "rotating-link length l_1 (blank in Table 1)", lens!(Geometry: l1)),
-            ("geometry.lis", "knee offset l_is (blank in Table 1)", lens!(Geometry: lis)),
-        ];
-        for (name, desc, (get, field)) in geometry {
-            t.real(name, move |m: &Plant| get(&m.params.geometry))
-                .parameter()
-                .unit("m")
-                .min(0.0)
-                .max(1.0)
-                .description(desc)
-                .set_real(move |m, v| {
-                    *field(&mut m.params.geometry) = v;
-                    Ok(())
-                });
-        }
-        let initial: [(&str, &str, &str, Lens<InitialPose>, f64); 3] = [
-            ("initial.x", "m", "initial CoG x", lens!(InitialPose: x), 1e3),
-            ("initial.y", "m", "initial CoG y", lens!(InitialPose: y), 1e3),
-            ("initial.yaw", "rad", "initial yaw", lens!(InitialPose: yaw), std::f64::consts::PI),
-        ];
-        for (name, unit, desc, (get, field), bound) in initial {
-            t.real(name, move |m: &Plant| get(&m.params.initial))
-                .parameter()
-                .unit(unit)
-                .min(-bound)
-                .max(bound)
-                .description(desc)
-                .set_real(move |m, v| {
-                    *field(&mut m.params.initial) = v;
-                    Ok(())
-                });
-        }
-        for leg in 0..LEGS {
-            for j in 0..JOINTS {
-                t.real(format!("leg[{}].{}.initial_angle", leg + 1, JOINT_NAMES[j]), move |m: &Plant| {
-                    m.params.initial.angles[leg][j]
-                })
-                .parameter()
-                .unit("rad")
-                .min(-JOINT_LIMITS[j])
-                .max(JOINT_LIMITS[j])
-                .description("initial joint angle (the body is placed so that the feet carry its weight)")
-                .set_real(move |m, v| {
-                    m.params.initial.angles[leg][j] = v;
-                    Ok(())
-                });
-            }
-        }
-        // Appended at the end, so the value references of the earlier variables stay as they were.
-        t.boolean("actuator.rotating_load", |m: &Plant| m.params.rotating_load)
-            .parameter()
-            .description("the ground's torque slows a rotating link that moves against it (never back-drives it); off: Eq. (1) alone")
-            .set_boolean(|m, v| {
-                m.params.rotating_load = v;
-                Ok(())
-            });
-        t.real("actuator.Kt", |m: &Plant| m.params.motor_kt)
-            .parameter()
-            .unit("N.m/A")
-            .min(0.0)
-            .max(100.0)
-            .description("motor torque constant for actuator.rotating_load (Table 2's K_t: 6.92)")
-            .set_real(|m, v| {
-                m.params.motor_kt = positive("actuator.Kt", v)?;
-                Ok(())
-            });
-        t.integer("physics.engine", |m: &Plant| m.params.engine as i32)
-            .parameter()
-            .min(1.0)
-            .max(2.0)
-            .description(
-                "physics engine: 1 = reduced floating-base engine (default), 2 = rapier3d multibody (the reference)",
-            )
-            .set_integer(|m, v| {
-                m.params.engine = EngineKind::from_code(v).ok_or_else(|| {
-                    ModelError::error(format!("physics.engine must be 1 (reduced) or 2 (rapier), got {v}"))
-                })?;
-                Ok(())
-            });
-        t
+        VariableTable::declared()
     }
 
     fn new(_env: &Environment) -> ModelResult<Self> {

@@ -28,26 +28,47 @@ pub mod vr {
     pub const COUNT: u32 = 11;
 }
 
-#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+/// The toy declares its variables on its fields (`#[derive(Variables)]`), one of each kind.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize, Variables)]
 pub struct Toy {
     /// Input, m.
+    #[fmi(input, name = "u", unit = "m", check = panic_on, description = "input")]
     pub u: f64,
+    #[fmi(input, name = "enable")]
     pub enable: bool,
     /// Output, m.
+    #[fmi(output, name = "y", unit = "m", description = "output")]
     pub y: f64,
     /// y > 0.5 m.
+    #[fmi(output, name = "above", description = "y > 0.5 m")]
     pub above: bool,
+    #[fmi(output, name = "steps", description = "number of steps taken")]
     pub steps: i32,
     /// Time constant, s.
+    #[fmi(parameter, name = "tau", unit = "s", min = 0.0, max = 1000.0, check = checks::positive,
+          description = "time constant")]
     pub tau: f64,
+    #[fmi(tunable, name = "gain", unit = "1")]
     pub gain: f64,
+    #[fmi(parameter, name = "substeps", min = 1, max = 100)]
     pub substeps: i32,
     /// Initial output, m.
+    #[fmi(parameter, name = "y0", unit = "m")]
     pub y0: f64,
     /// 1 / tau, 1/s (computed at initialisation).
+    #[fmi(calculated_parameter, name = "rate", unit = "1/s", description = "1/tau")]
     pub rate: f64,
     /// dy/dt at the end of the last step, m/s.
+    #[fmi(local, name = "dydt", unit = "m/s", description = "derivative of y")]
     pub dydt: f64,
+}
+
+/// The check of `u`: panics on [`PANIC_INPUT`] (to test the panic path).
+fn panic_on(u: &f64) -> Result<(), String> {
+    if *u == PANIC_INPUT {
+        panic!("the toy panics on u = {u}");
+    }
+    Ok(())
 }
 
 impl Model for Toy {
@@ -68,53 +89,7 @@ impl Model for Toy {
     }
 
     fn variables() -> VariableTable<Self> {
-        let mut t = VariableTable::new();
-        t.real("u", |m: &Toy| m.u)
-            .input()
-            .unit("m")
-            .description("input")
-            .set_real(|m, v| {
-                if v == PANIC_INPUT {
-                    panic!("the toy panics on u = {v}");
-                }
-                m.u = v;
-                Ok(())
-            });
-        t.boolean("enable", |m: &Toy| m.enable).input().set_boolean(|m, v| {
-            m.enable = v;
-            Ok(())
-        });
-        t.real("y", |m: &Toy| m.y).output().unit("m").description("output");
-        t.boolean("above", |m: &Toy| m.above).output().description("y > 0.5 m");
-        t.integer("steps", |m: &Toy| m.steps).output().description("number of steps taken");
-        t.real("tau", |m: &Toy| m.tau)
-            .parameter()
-            .unit("s")
-            .min(0.0)
-            .max(1000.0)
-            .description("time constant")
-            .set_real(|m, v| {
-                if v <= 0.0 {
-                    return Err(ModelError::error(format!("tau must be positive, got {v}")));
-                }
-                m.tau = v;
-                Ok(())
-            });
-        t.real("gain", |m: &Toy| m.gain).tunable().unit("1").set_real(|m, v| {
-            m.gain = v;
-            Ok(())
-        });
-        t.integer("substeps", |m: &Toy| m.substeps).parameter().min(1.0).max(100.0).set_integer(|m, v| {
-            m.substeps = v;
-            Ok(())
-        });
-        t.real("y0", |m: &Toy| m.y0).parameter().unit("m").set_real(|m, v| {
-            m.y0 = v;
-            Ok(())
-        });
-        t.real("rate", |m: &Toy| m.rate).calculated_parameter().unit("1/s").description("1/tau");
-        t.real("dydt", |m: &Toy| m.dydt).unit("m/s").description("derivative of y");
-        t
+        VariableTable::declared()
     }
 
     fn new(_env: &Environment) -> ModelResult<Self> {
