@@ -13,6 +13,7 @@ support switch (t >= 5 s, :data:`hexapod_cosim.metrics.SETTLE_TIME`).
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
+from contextvars import ContextVar
 from dataclasses import dataclass
 from typing import Any
 
@@ -458,7 +459,15 @@ def _bump_growth(run: str, dof: str, grows: bool) -> Callable:
     return measure
 
 
+#: the bump's (start_y, length) (m) that :func:`evaluate` was given, else None: the bump of
+#: ``scenarios/bump_6dof.toml``
+_EDGES: ContextVar[tuple[float, float] | None] = ContextVar("bump_edges", default=None)
+
+
 def _bump_edges() -> tuple[float, float]:
+    given = _EDGES.get()
+    if given is not None:
+        return given
     from .scenario import load_scenario
 
     p = load_scenario("bump_6dof").parameters["plant"]
@@ -749,16 +758,38 @@ def _claims() -> list[Claim]:
 CLAIMS: tuple[Claim, ...] = tuple(_claims())
 
 
-def evaluate(data: Mapping[str, np.ndarray], missing: Mapping[str, str] | None = None) -> list[Verdict]:
+def evaluate(
+    data: Mapping[str, np.ndarray],
+    missing: Mapping[str, str] | None = None,
+    bump_edges: tuple[float, float] | None = None,
+    known: Mapping[str, Verdict] | None = None,
+) -> list[Verdict]:
     """Measure every claim on ``data`` (run name -> result table). A claim whose runs are not all
-    in ``data`` is "not evaluated", with the reason from ``missing`` (run name -> why)."""
-    missing = missing or {}
+    in ``data`` is "not evaluated", with the reason from ``missing`` (run name -> why).
+
+    ``bump_edges``: the bump's leading edge and length (m) that the bump claims measure against;
+    default: the bump of ``scenarios/bump_6dof.toml`` (a sweep passes each run's own).
+    ``known``: claim key -> the verdict already measured on these runs (the rows of the runner,
+    :func:`hexapod_cosim.results.known_verdicts`), taken instead of measuring again."""
+    token = _EDGES.set(None if bump_edges is None else (float(bump_edges[0]), float(bump_edges[1])))
+    try:
+        return _evaluate(data, missing or {}, known or {})
+    finally:
+        _EDGES.reset(token)
+
+
+def _evaluate(
+    data: Mapping[str, np.ndarray], missing: Mapping[str, str], known: Mapping[str, Verdict]
+) -> list[Verdict]:
     verdicts = []
     for claim in CLAIMS:
         absent = [r for r in claim.runs if r not in data]
         if absent:
             why = "; ".join(f"{RUN_LABELS[r]} {missing.get(r, 'not run')}" for r in absent)
             verdicts.append(Verdict(claim, "-", f"not evaluated: {why}"))
+            continue
+        if claim.key in known:
+            verdicts.append(known[claim.key])
             continue
         try:
             measured, ok, value = claim.measure(data)
@@ -770,14 +801,20 @@ def evaluate(data: Mapping[str, np.ndarray], missing: Mapping[str, str] | None =
 
 
 def evaluate_ensemble(
-    members: Sequence[Mapping[str, np.ndarray]], missing: Mapping[str, str] | None = None
+    members: Sequence[Mapping[str, np.ndarray]],
+    missing: Mapping[str, str] | None = None,
+    known: Sequence[Mapping[str, Verdict]] | None = None,
 ) -> list[EnsembleVerdict]:
     """Every claim over an ensemble: ``members`` is one run name -> data mapping per member (the
     first is the nominal one; ``missing`` says why its absent runs are absent). A member whose
-    runs are missing does not count for the claim."""
+    runs are missing does not count for the claim. ``known``: per member, the verdicts already
+    measured (see :func:`evaluate`)."""
     from .ensemble import Spread, status
 
-    per_member = [evaluate(d, missing if k == 0 else None) for k, d in enumerate(members)]
+    known = list(known) if known is not None else [{} for _ in members]
+    if len(known) != len(members):
+        raise ValueError(f"{len(members)} members but known verdicts for {len(known)}")
+    per_member = [evaluate(d, missing if k == 0 else None, known=kn) for k, (d, kn) in enumerate(zip(members, known))]
     out = []
     for k, claim in enumerate(CLAIMS):
         judged = [v[k] for v in per_member if v[k].status in ("met", "not met")]

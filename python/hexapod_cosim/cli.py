@@ -1,4 +1,4 @@
-"""Command line: ``python -m hexapod_cosim {run,plot,report,info,ssp} ...``.
+"""Command line: ``python -m hexapod_cosim {run,plot,report,sweep,info,ssp} ...``.
 
 Examples::
 
@@ -8,6 +8,8 @@ Examples::
     python -m hexapod_cosim run --scenario walk_pd --out build/walk_pd.csv
     python -m hexapod_cosim plot build/run.csv --out report/
     python -m hexapod_cosim report --all --out report/ --design report/design.json
+    python -m hexapod_cosim sweep scenarios/sweep_friction_bump.toml --out build/sweeps/friction_bump
+    python -m hexapod_cosim sweep scenarios/sweep_smoke.toml --scheduler tcp://head:8786
     python -m hexapod_cosim info build/fmu/HexapodPlant.fmu
     python -m hexapod_cosim ssp --out build/fmu/Hexapod.ssp [--scenario bump_6dof]
 
@@ -146,6 +148,36 @@ def build_parser() -> argparse.ArgumentParser:
     )
     report.add_argument("--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS)
 
+    sweep = sub.add_parser(
+        "sweep",
+        help="run a parameter sweep (grid, random draws, replicates) on Dask; one results table",
+        description="Run the sweep of SPEC.toml (hexapod_cosim.sweep): its base scenario over a grid and/or "
+        "random draws of plant and controller parameters, each point under replicates and coupling schemes, "
+        "on a Dask cluster (default: a local one sized to this machine). Writes DIR/results.csv (one row per "
+        "run; resumed when run again), DIR/sweep.json and the plots.",
+    )
+    sweep.add_argument("spec", type=Path, help="the sweep spec (TOML), e.g. scenarios/sweep_smoke.toml")
+    sweep.add_argument(
+        "--scheduler", help="address of an existing Dask scheduler, e.g. tcp://host:8786 (default: a local cluster)"
+    )
+    sweep.add_argument("--out", type=Path, help="output folder (default build/sweeps/<spec name>/)")
+    sweep.add_argument(
+        "--workers",
+        type=int,
+        help="worker processes of the local cluster (default: this machine's CPUs; 1 runs serially)",
+    )
+    sweep.add_argument("--plant", type=Path, help="plant FMU (default: the spec's, the scenario's or build/fmu/)")
+    sweep.add_argument(
+        "--controller", type=Path, help="controller FMU (default: the spec's, the scenario's or build/fmu/)"
+    )
+    sweep.add_argument("--no-plots", dest="plots", action="store_false", help="write the table only")
+    sbar = sweep.add_mutually_exclusive_group()
+    sbar.add_argument(
+        "--progress", dest="progress", action="store_true", default=None, help="always show the progress bar"
+    )
+    sbar.add_argument("--no-progress", dest="progress", action="store_false", help="never show the progress bar")
+    sweep.add_argument("--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS)
+
     ssp = sub.add_parser("ssp", help="write the coupled system as an SSP 1.0 file (both FMUs, the connections)")
     ssp.add_argument("--out", type=Path, required=True, help="the .ssp file to write")
     ssp.add_argument("--scenario", help="bind this scenario's parameters and times (default: the start values)")
@@ -243,6 +275,31 @@ def _cmd_report(args) -> int:
     return 0
 
 
+def _cmd_sweep(args) -> int:
+    from .sweep import run_sweep
+
+    summary = run_sweep(
+        args.spec,
+        out_dir=args.out,
+        workers=args.workers,
+        scheduler=args.scheduler,
+        fmus={"plant": args.plant, "controller": args.controller},
+        progress=args.progress,
+        plots=args.plots,
+    )
+    print(summary.table)
+    for path in summary.files:
+        print(path)
+    if summary.lost:
+        print(
+            f"error: {len(summary.lost)} run(s) lost (no result from the cluster); run the same command again "
+            "to run them",
+            file=sys.stderr,
+        )
+        return EXIT_FAILED
+    return 0
+
+
 def _cmd_ssp(args) -> int:
     from .master import normalize_parameters
     from .scenario import load_scenario, resolve_fmus, scenario_parameters
@@ -289,6 +346,8 @@ def main(argv: list[str] | None = None) -> int:
             return _cmd_plot(args)
         if args.command == "report":
             return _cmd_report(args)
+        if args.command == "sweep":
+            return _cmd_sweep(args)
         if args.command == "ssp":
             return _cmd_ssp(args)
         return _cmd_info(args)

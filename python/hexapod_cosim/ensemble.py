@@ -67,6 +67,15 @@ class Member:
     def coupling(self) -> tuple[str, tuple[str, ...] | None]:
         return SCHEMES[self.scheme]
 
+    @property
+    def perturbation(self) -> float:
+        """The initial-yaw offset of this member (rad)."""
+        return perturbation(self.replicate)
+
+    def labels(self) -> dict[str, Any]:
+        """The member's columns in a results table (:mod:`hexapod_cosim.results`)."""
+        return {"scheme": self.scheme, "replicate": self.replicate, "perturbation [rad]": self.perturbation}
+
     def overrides(self, base_yaw: float = 0.0) -> list[tuple[str, Any]]:
         """The parameter overrides of this member (none for replicate 0)."""
         if self.replicate == 0:
@@ -85,19 +94,26 @@ def job_name(run: str, member: Member) -> str:
     return f"{run}@{member.label}"
 
 
+def base_yaw(scenario: str, overrides: Sequence[tuple[str, Any]] = ()) -> float:
+    """The initial yaw (rad) that a scenario and ``overrides`` set (0, the plant's start value,
+    when they set none): a member's perturbation is added to it."""
+    from .scenario import load_scenario, scenario_parameters
+
+    return float(scenario_parameters(load_scenario(scenario), overrides).get(PERTURBED, 0.0))
+
+
 def jobs(runs: Sequence[str], ensemble: Sequence[Member], overrides: Sequence[tuple[str, Any]] = (), **job_args):
-    """:class:`~hexapod_cosim.runner.Job` s for every run x member (longest runs first, as given).
+    """:class:`~hexapod_cosim.runner.Job` s for every run x member (longest runs first, as given),
+    labelled with the run and the member (their columns in a results table).
 
     ``overrides`` apply to every job (like ``--set``); a member's perturbation is added to the
     initial yaw the scenario and ``overrides`` give.
     """
     from .runner import Job
-    from .scenario import load_scenario, scenario_parameters
 
     out = []
     for run in runs:
-        params = scenario_parameters(load_scenario(run), overrides)
-        base = float(params.get("plant", {}).get(PERTURBED.partition(".")[2], 0.0))
+        base = base_yaw(run, list(overrides))
         for member in ensemble:
             scheme, order = member.coupling
             out.append(
@@ -107,6 +123,7 @@ def jobs(runs: Sequence[str], ensemble: Sequence[Member], overrides: Sequence[tu
                     [*overrides, *member.overrides(base)],
                     scheme=scheme,
                     order=order,
+                    labels={"run": run, "scenario": run, **member.labels()},
                     **job_args,
                 )
             )

@@ -11,6 +11,7 @@ paper's figures are read after it.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -326,3 +327,52 @@ def bump_deviation(
     before = e[(t >= t0) & (t < t_edge)]
     after = e[t >= t_edge]
     return (float(before.max()) if before.size else float("nan"), float(after.max()) if after.size else float("nan"))
+
+
+# ------------------------------------------------------------------------------------------------
+# One run's summary: the numbers the report tabulates per run, as named values
+# ------------------------------------------------------------------------------------------------
+
+#: the statistics of :class:`DofStats` in a summary: (name in the summary, attribute)
+SUMMARY_STATS = (("max_abs_error", "max_abs"), ("rms_error", "rms"), ("mean_error", "mean"), ("final_error", "final"))
+
+
+def _peak(template: str) -> Callable[[np.ndarray], float | None]:
+    def peak(data: np.ndarray) -> float | None:
+        names = data.dtype.names
+        cols = [template.format(i=i) for i in range(1, LEGS + 1) if template.format(i=i) in names]
+        return max(float(np.abs(data[c]).max()) for c in cols) if cols else None
+
+    return peak
+
+
+#: the report's further quantities of one run: (name, label in metrics.md, unit, function of the
+#: result table; None when the table lacks its columns)
+EXTRAS: tuple[tuple[str, str, str, Callable[[np.ndarray], float | None]], ...] = (
+    ("yaw.final_mean", "yaw at the end (mean of the last 1 s)", "rad", lambda d: final_mean(d, "plant.body.yaw")),
+    ("y.advanced", "y advanced", "m", lambda d: float(d["plant.body.y"][-1] - d["plant.body.y"][0])),
+    ("foot.max_slip_speed", "max foot slip speed", "m/s", _peak("plant.leg[{i}].foot.slip_speed")),
+    ("foot.max_penetration", "max foot penetration", "m", _peak("plant.leg[{i}].foot.penetration")),
+    ("rotating.max_abs_fb_torque", "max |τ_i1| (Fig. 17)", "N m", _peak("controller.leg[{i}].rotating.fb_torque")),
+    ("thigh.max_abs_fb_current", "max |i_ai2| (Fig. 18)", "A", _peak("controller.leg[{i}].thigh.fb_current")),
+    ("leg.max_abs_fb_force_xy", "max |F_ixy| (Fig. 19)", "N", _peak("controller.leg[{i}].fb_force_xy")),
+)
+
+
+def summary_names() -> list[tuple[str, str]]:
+    """(name, unit) of every value of :func:`summary`, in its order."""
+    names = [(f"{dof}.{name}", DOF_UNITS[dof]) for dof in DOF_NAMES for name, _ in SUMMARY_STATS]
+    return names + [(name, unit) for name, _, unit, _ in EXTRAS]
+
+
+def summary(data: np.ndarray, t0: float = SETTLE_TIME) -> dict[str, float | None]:
+    """One run's numbers, by the names of :func:`summary_names`: the error statistics of every
+    DoF over t >= ``t0`` (:func:`all_stats`) and the quantities of :data:`EXTRAS` (None where
+    the table lacks their columns). Raises ValueError for a run that ends before ``t0``."""
+    out: dict[str, float | None] = {}
+    for dof, stats in all_stats(data, t0).items():
+        for name, attr in SUMMARY_STATS:
+            out[f"{dof}.{name}"] = float(getattr(stats, attr))
+    for name, _, _, fn in EXTRAS:
+        out[name] = fn(data)
+    return out

@@ -1,7 +1,9 @@
 """The Sec. 5 report: ``python -m hexapod_cosim report [--all] [--out report/] [--design FILE]``.
 
-It runs the scenarios of the paper's Sec. 5 through the co-simulation master, in parallel worker
-processes (:mod:`hexapod_cosim.runner`; ``--workers 1`` runs them one after the other):
+It runs the scenarios of the paper's Sec. 5 through the co-simulation master, each under every
+member of an ensemble (:mod:`hexapod_cosim.ensemble`: coupling schemes x replicates), in parallel
+worker processes -- a sweep with replicates only, through the sweep's runner
+(:mod:`hexapod_cosim.runner`; ``--workers 1`` runs them one after the other):
 
 * always the bump pair of Sec. 5.2: ``bump_6dof`` and ``bump_posture`` (150 s each);
 * with ``--all`` also Cases A, B and C of Sec. 5.1: ``even_a``, ``even_b``, ``even_c`` (40 s), and
@@ -11,8 +13,11 @@ processes (:mod:`hexapod_cosim.runner`; ``--workers 1`` runs them one after the 
 
 It writes into the output folder (default ``report/``):
 
-* ``<run>.csv`` -- each run's result table, and ``runs.json`` -- each run's scenario, parameters,
-  wall time and, for a failed run, the reason;
+* ``<run>.csv`` -- each run's result table (the nominal member: Jacobi, unperturbed), and
+  ``runs.json`` -- each run's scenario, parameters, wall time and, for a failed run, the reason;
+* ``ensemble.csv`` -- the results table of every run of the ensemble, one row per run
+  (:mod:`hexapod_cosim.results`: the member, status, every metric, the claims on the run alone),
+  the table a sweep writes;
 * ``fig14_even_6dof.png`` (+ ``fig14_even_errors.png``), ``fig15_support_legs.png``,
   ``fig16_rotating_angles.png``, ``fig17_fb_torques.png``, ``fig18_thigh_fb_currents.png``,
   ``fig19_fb_forces.png`` -- Cases A, B, C overlaid (without ``--all`` these say they need it);
@@ -45,7 +50,7 @@ from . import ensemble as _ens
 from . import figures as _fig
 from . import metrics as m
 from .errors import ConfigError
-from .runner import Job, Outcome, default_workers, run_jobs
+from .runner import Outcome, default_workers, run_jobs
 
 EVEN = ("even_a", "even_b", "even_c")
 #: control runs: not cases of the paper, in the claims and the tables but not in the figures
@@ -139,18 +144,36 @@ def _outcome_from_record(name: str, rec: Mapping, data: np.ndarray | None) -> Ou
     )
 
 
-def run_cases(
+ENSEMBLE_TABLE = "ensemble.csv"
+#: the label columns of the report's results table
+ENSEMBLE_LABELS = ("run", "scenario", "scheme", "replicate", "perturbation [rad]")
+
+
+def run_ensemble(
     names: Sequence[str],
     out_dir: Path,
+    replicates: int,
     workers: int | None = None,
     fmus: Mapping[str, str | Path | None] | None = None,
     overrides: Iterable[tuple[str, Any]] = (),
     reuse: bool = False,
     stop: float | None = None,
     log: Callable[[str], None] = lambda s: None,
-) -> dict[str, Outcome]:
-    """Run the named scenarios (their CSVs go to ``out_dir``), or, with ``reuse``, read the CSVs
-    of earlier successful runs recorded in ``out_dir/runs.json``. Writes ``runs.json``."""
+) -> tuple[dict[str, Outcome], list[dict[str, np.ndarray]], list[dict[str, Any]]]:
+    """The report's runs: ``names`` under every member of the ensemble
+    (:mod:`hexapod_cosim.ensemble`) -- a sweep with replicates only, through the sweep's runner
+    (:mod:`hexapod_cosim.runner`), every run a row of ``out_dir/ensemble.csv``
+    (:mod:`hexapod_cosim.results`).
+
+    The nominal member (Jacobi, unperturbed) writes each run's CSV into ``out_dir`` and
+    ``runs.json``; with ``reuse``, the nominal runs recorded there as successful are read back
+    from their CSVs instead of being run (their rows stay in ``ensemble.csv``). Returns the
+    nominal outcomes (run name -> :class:`Outcome`), one run name -> data mapping per member, the
+    nominal one first (failed runs are left out of their member, and logged), and per member the
+    verdicts of the claims on one run that the runner measured in the workers (the rows' claim
+    cells, :func:`hexapod_cosim.results.known_verdicts`)."""
+    from .results import ResultsTable, claim_keys, columns, known_verdicts
+    from .runner import FmuStore, prepare
     from .table import read_csv
 
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -161,38 +184,79 @@ def run_cases(
             index = json.loads(index_path.read_text(encoding="utf-8"))
         except (OSError, ValueError):
             index = {}
-    outcomes: dict[str, Outcome] = {}
-    jobs = []
-    fmus = {k: v for k, v in (fmus or {}).items() if v is not None}
+    members = _ens.members(replicates)
+    nominal_member = _ens.Member("jacobi", 0)
+    fmus = {k: v for k, v in (fmus or {}).items() if v is not None} or None
     overrides = list(overrides)
-    for name in names:
-        csv = out_dir / f"{name}.csv"
-        rec = index.get(name)
-        if reuse and rec and rec.get("ok") and csv.is_file():
-            log(f"report: {name}: reusing {csv}")
-            outcomes[name] = _outcome_from_record(name, rec, read_csv(csv))
-            continue
-        jobs.append(Job(name, name, overrides, fmus or None, csv, stop))
-    if jobs:
-        n_workers = default_workers(len(jobs)) if workers is None else workers
-        log(f"report: running {', '.join(j.name for j in jobs)} on {min(n_workers, len(jobs))} worker(s)")
+    jobs = _ens.jobs(names, members, overrides, fmus=fmus, stop=stop)
+    which = {job.name: (run, member) for job, (run, member) in zip(jobs, [(r, mb) for r in names for mb in members])}
+    nominal: dict[str, Outcome] = {}
+    todo, reused_keys = [], set()
+    store = FmuStore()
+    for job in jobs:
+        run, member = which[job.name]
+        if member == nominal_member:
+            job.csv = out_dir / f"{run}.csv"
+            rec = index.get(run)
+            if reuse and rec and rec.get("ok") and job.csv.is_file():
+                log(f"report: {run}: reusing {job.csv}")
+                nominal[run] = _outcome_from_record(run, rec, read_csv(job.csv))
+                try:
+                    reused_keys.add(prepare(job, store).key)
+                except ConfigError:
+                    pass
+                continue
+        todo.append(job)
+    n_workers = default_workers(len(todo)) if workers is None else workers
+    t0 = time.perf_counter()
+    if todo:
+        log(
+            f"report: {len(names)} run(s) x {len(members)} members ({len(_ens.SCHEMES)} coupling schemes x "
+            f"{replicates} replicate(s)): {len(todo)} co-simulations on {min(n_workers, len(todo))} worker(s)"
+        )
 
-        def done(o: Outcome) -> None:
-            if o.ok:
-                log(f"report: {o.name}: {o.stop_time:g} s simulated in {o.wall_time:.1f} s wall time")
-            else:
-                log(f"report: {o.name} FAILED: {o.error}")
+    def done(o: Outcome) -> None:
+        run, member = which[o.name]
+        if not o.ok:
+            log(f"report: {o.name} FAILED: {o.error}")
+        elif member == nominal_member:
+            log(f"report: {run}: {o.stop_time:g} s simulated in {o.wall_time:.1f} s wall time")
 
-        outcomes.update(run_jobs(jobs, workers=n_workers, on_done=done))
-    for name in names:
-        o = outcomes[name]
+    header = columns(ENSEMBLE_LABELS, [k for run in names for k in claim_keys(run)])
+    with ResultsTable(out_dir / ENSEMBLE_TABLE, header, keep=reused_keys.__contains__, log=log) as table:
+        outcomes = run_jobs(todo, workers=n_workers, on_done=done, table=table) if todo else {}
+    if todo:
+        log(f"report: {len(todo)} co-simulations done in {time.perf_counter() - t0:.0f} s")
+    for name, o in outcomes.items():
+        run, member = which[name]
+        if member == nominal_member:
+            o.name = run
+            nominal[run] = o
+    for run in names:
+        o = nominal[run]
         if not o.ok and o.csv is None:
-            stale = out_dir / f"{name}.csv"
+            stale = out_dir / f"{run}.csv"
             if stale.is_file():
                 stale.unlink()  # a CSV of an earlier run must not pass for this one's
-        index[name] = _outcome_record(o)
+        index[run] = _outcome_record(o)
     index_path.write_text(json.dumps(index, indent=1, default=str) + "\n", encoding="utf-8")
-    return {name: outcomes[name] for name in names}
+
+    def verdicts(runs: Iterable[Outcome]) -> dict[str, Any]:
+        out: dict[str, Any] = {}
+        for o in runs:
+            if o.ok:
+                out.update(known_verdicts(o.row))
+        return out
+
+    data = [{run: nominal[run].data for run in names if nominal[run].ok}]
+    known = [verdicts(nominal.values())]
+    for member in members:
+        if member == nominal_member:
+            continue
+        runs = {r: outcomes[_ens.job_name(r, member)] for r in names if _ens.job_name(r, member) in outcomes}
+        data.append({r: o.data for r, o in runs.items() if o.ok})
+        known.append(verdicts(runs.values()))
+    return {run: nominal[run] for run in names}, data, known
 
 
 # ------------------------------------------------------------------------------------------------
@@ -413,71 +477,33 @@ def design_section(path: Path | None) -> list[str]:
 
 
 def _extras(data: np.ndarray) -> list[tuple[str, str]]:
-    names = data.dtype.names
-    out = [
-        ("yaw at the end (mean of the last 1 s)", _claims.fmt(m.final_mean(data, "plant.body.yaw"), "rad")),
-        ("y advanced", _claims.fmt(float(data["plant.body.y"][-1] - data["plant.body.y"][0]), "m")),
-    ]
-
-    def peak(template: str, unit: str, label: str) -> None:
-        cols = [template.format(i=i) for i in range(1, 7) if template.format(i=i) in names]
-        if cols:
-            out.append((label, _claims.fmt(max(float(np.abs(data[c]).max()) for c in cols), unit)))
-
-    peak("plant.leg[{i}].foot.slip_speed", "m/s", "max foot slip speed")
-    peak("plant.leg[{i}].foot.penetration", "m", "max foot penetration")
-    peak("controller.leg[{i}].rotating.fb_torque", "N m", "max |τ_i1| (Fig. 17)")
-    peak("controller.leg[{i}].thigh.fb_current", "A", "max |i_ai2| (Fig. 18)")
-    peak("controller.leg[{i}].fb_force_xy", "N", "max |F_ixy| (Fig. 19)")
+    """The quantities of :data:`hexapod_cosim.metrics.EXTRAS` that the table has columns for."""
+    out = []
+    for _, label, unit, fn in m.EXTRAS:
+        value = fn(data)
+        if value is not None:
+            out.append((label, _claims.fmt(value, unit)))
     return out
 
 
 def _status(name: str, o: Outcome) -> str:
     if not o.ok:
         return f"FAILED: {o.error}"
+    if o.status == "fell":
+        return f"ran to the end, but {o.row['message']}"
     mode = o.parameter("controller.control.mode")
     if mode is not None and mode != EXPECTED_MODE.get(name, mode):
         return f"ok, but run with control.mode = {mode}: the case needs {EXPECTED_MODE[name]}"
     return "ok"
 
 
-def run_ensemble(
-    names: Sequence[str],
-    nominal: Mapping[str, Outcome],
-    replicates: int,
-    workers: int | None = None,
-    fmus: Mapping[str, str | Path | None] | None = None,
-    overrides: Iterable[tuple[str, Any]] = (),
-    stop: float | None = None,
-    log: Callable[[str], None] = lambda s: None,
-) -> list[dict[str, np.ndarray]]:
-    """The runs ``names`` under every member of the ensemble (:mod:`hexapod_cosim.ensemble`): one
-    run name -> data mapping per member, the nominal one (Jacobi, unperturbed: ``nominal``) first.
-    Failed runs are left out of their member (and logged)."""
-    members = _ens.members(replicates)
-    others = [mb for mb in members if mb != _ens.Member("jacobi", 0)]
-    fmus = {k: v for k, v in (fmus or {}).items() if v is not None} or None
-    jobs = _ens.jobs(names, others, list(overrides), fmus=fmus, stop=stop)
-    t0 = time.perf_counter()
-    if jobs:
-        log(
-            f"report: ensemble of {len(members)} members ({len(_ens.SCHEMES)} coupling schemes x {replicates} "
-            f"replicate(s)): {len(jobs)} more runs"
-        )
-    outcomes = run_jobs(jobs, workers=workers) if jobs else {}
-    for name, o in outcomes.items():
-        if not o.ok:
-            log(f"report: {name} FAILED: {o.error}")
-    if jobs:
-        log(f"report: ensemble runs done in {time.perf_counter() - t0:.0f} s")
-    grouped = _ens.by_member(outcomes, names, others)
-    out = [{n: o.data for n, o in nominal.items() if o.ok}]
-    out += [{n: o.data for n, o in runs.items() if o.ok} for runs in grouped.values()]
-    return out
-
-
-def claims_section(outcomes: Mapping[str, Outcome], members: Sequence[Mapping[str, np.ndarray]]) -> list[str]:
-    """The claims over the ensemble ``members`` (see :func:`run_ensemble`)."""
+def claims_section(
+    outcomes: Mapping[str, Outcome],
+    members: Sequence[Mapping[str, np.ndarray]],
+    known: Sequence[Mapping[str, Any]] | None = None,
+) -> list[str]:
+    """The claims over the ensemble ``members`` (see :func:`run_ensemble`; ``known``: the verdicts
+    the runner measured, per member)."""
     n = len(members)
     L = [
         "## The paper's claims",
@@ -493,7 +519,9 @@ def claims_section(outcomes: Mapping[str, Outcome], members: Sequence[Mapping[st
         "",
     ]
     missing = {n: (f"failed ({o.error})" if not o.ok else "") for n, o in outcomes.items()}
-    verdicts = [v for v in _claims.evaluate_ensemble(members, missing) if all(r in outcomes for r in v.claim.runs)]
+    verdicts = [
+        v for v in _claims.evaluate_ensemble(members, missing, known) if all(r in outcomes for r in v.claim.runs)
+    ]
     skipped = [c for c in _claims.CLAIMS if not all(r in outcomes for r in c.runs)]
     if skipped:
         L.append(
@@ -541,6 +569,7 @@ def metrics_markdown(
     total_wall: float,
     workers: int,
     members: Sequence[Mapping[str, np.ndarray]] | None = None,
+    known: Sequence[Mapping[str, Any]] | None = None,
 ) -> str:
     L: list[str] = ["# Sec. 5 report: 6-DoF control of the hexapod, co-simulated", ""]
     L.append(
@@ -618,8 +647,8 @@ def metrics_markdown(
         L.append("")
 
     if members is None:
-        members = [{n: o.data for n, o in outcomes.items() if o.ok}]
-    L += claims_section(outcomes, members)
+        members, known = [{n: o.data for n, o in outcomes.items() if o.ok}], None
+    L += claims_section(outcomes, members, known)
 
     L += design_section(design)
     L.append("")
@@ -630,6 +659,10 @@ def metrics_markdown(
     ]
     L += [f"- `{name}.csv`" for name, o in outcomes.items() if o.ok]
     L.append("- `runs.json`: every run's scenario, parameters, start values and wall time")
+    L.append(
+        f"- `{ENSEMBLE_TABLE}`: one row per run of the ensemble (member, status, wall time, every metric above, "
+        "the claims on the run alone), the results table of `python -m hexapod_cosim sweep`"
+    )
     return "\n".join(L) + "\n"
 
 
@@ -667,13 +700,14 @@ def make_report(
     even = list(EVEN + CONTROL) if include_even else []
     names = list(BUMP) + even  # longest runs first
     n_workers = default_workers(len(names)) if workers is None else workers
-    outcomes = run_cases(names, out_dir, n_workers, fmus, overrides, reuse, stop, log)
-    members = run_ensemble(names, outcomes, replicates, n_workers, fmus, overrides, stop, log)
+    outcomes, members, known = run_ensemble(names, out_dir, replicates, workers, fmus, overrides, reuse, stop, log)
     ordered = {n: outcomes[n] for n in even + list(BUMP)}
     figures = even_figures(out_dir, ordered if include_even else None) + bump_figures(out_dir, ordered)
     metrics = out_dir / "metrics.md"
     metrics.write_text(
-        metrics_markdown(ordered, include_even, design_path, figures, time.perf_counter() - t0, n_workers, members),
+        metrics_markdown(
+            ordered, include_even, design_path, figures, time.perf_counter() - t0, n_workers, members, known
+        ),
         encoding="utf-8",
     )
     log(f"report: wrote {metrics} and {len(figures)} figures in {time.perf_counter() - t0:.0f} s")
