@@ -18,11 +18,14 @@ import pytest
 from conftest import REPO
 from hexapod_cosim import ConfigError, load_scenario
 from hexapod_cosim import claims as cl
+from hexapod_cosim import ensemble as ens
 from hexapod_cosim import figures as fg
 from hexapod_cosim import metrics as m
 from hexapod_cosim import report as rp
+from hexapod_cosim.results import read_table
 from hexapod_cosim.runner import Job, Outcome, run_jobs
 from hexapod_cosim.scenario import check_bump_in_run, parse_scenario
+from hexapod_cosim.table import read_csv
 
 SCENARIOS = sorted(p.stem for p in (REPO / "scenarios").glob("*.toml"))
 
@@ -502,6 +505,16 @@ def test_report_command_end_to_end(fmus, tmp_path):
     assert text.count("| ok |") == 2
     runs = json.loads((out / "runs.json").read_text())
     assert runs["bump_6dof"]["ok"] and runs["bump_6dof"]["parameters"]["controller"]["control.mode"] == 3
+    # the ensemble's results table: one row per run and member, as a sweep writes it
+    _, rows, _ = read_table(out / "ensemble.csv")
+    members = ens.members(ens.SMALL)
+    assert sorted((r["run"], r["scheme"], int(r["replicate"])) for r in rows) == sorted(
+        (run, mb.scheme, mb.replicate) for run in rp.BUMP for mb in members
+    )
+    assert all(r["status"] == "ok" and r["claim.bump.6dof_tracks.x"] for r in rows if r["run"] == "bump_6dof")
+    nominal = next(r for r in rows if r["run"] == "bump_6dof" and r["scheme"] == "jacobi" and r["replicate"] == "0")
+    from_csv = m.dof_stats(read_csv(out / "bump_6dof.csv"), "y").max_abs
+    assert float(nominal["y.max_abs_error [m]"]) == pytest.approx(from_csv, rel=1e-9)
 
 
 def test_report_command_bad_workers():

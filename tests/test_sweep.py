@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from conftest import REPO
-from hexapod_cosim import ConfigError
+from hexapod_cosim import ConfigError, run_scenario
 from hexapod_cosim import claims as cl
 from hexapod_cosim import ensemble as ens
 from hexapod_cosim import results as rs
@@ -266,6 +266,10 @@ def test_the_runners_claims_are_the_claims_module_s(fmus):
             assert k.value == v.value or (np.isnan(k.value) and np.isnan(v.value))
     for name in rs.metric_columns():
         assert name in result.row
+    # the runner adds nothing to the run: the same table as run_scenario's, column for column
+    direct = run_scenario("bump_6dof", fmus=fmus, stop=8.0)
+    assert result.data.dtype.names == direct.data.dtype.names
+    assert all(np.array_equal(result.data[c], direct.data[c]) for c in direct.data.dtype.names)
 
 
 # ------------------------------------------------------------------------------------------------

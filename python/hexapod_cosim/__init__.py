@@ -9,13 +9,16 @@ Main entry points:
 * :func:`load_table` -- connection tables (:mod:`hexapod_cosim.connections`; the hexapod pair's
   table is :data:`HEXAPOD_TABLE`);
 * :func:`load_scenario` / :func:`run_scenario` -- scenario files (:mod:`hexapod_cosim.scenario`);
-* :func:`run_jobs` -- several scenarios in parallel worker processes (:mod:`hexapod_cosim.runner`);
+* :func:`run_jobs` -- many runs in this process or on Dask, a local or an existing cluster
+  (:mod:`hexapod_cosim.runner`, the one runner of the report and the sweeps);
+* sweeps over grids and random draws of parameters, with replicates: :mod:`hexapod_cosim.sweep`,
+  their results table :mod:`hexapod_cosim.results` and plots :mod:`hexapod_cosim.sweepplots`;
 * the Sec. 5 report: :mod:`hexapod_cosim.report` (runs, figures of :mod:`hexapod_cosim.figures`,
   tracking errors of :mod:`hexapod_cosim.metrics`, the paper's claims of
   :mod:`hexapod_cosim.claims`);
 * :func:`read_csv` / :func:`write_csv` -- the result table (:mod:`hexapod_cosim.table`);
 * :func:`plot_result` -- PNG plots (:mod:`hexapod_cosim.plot`);
-* ``python -m hexapod_cosim {run,plot,report,info}`` -- the command line (:mod:`hexapod_cosim.cli`).
+* ``python -m hexapod_cosim {run,plot,report,sweep,info,ssp}`` -- the command line (:mod:`hexapod_cosim.cli`).
 
 All quantities are SI: s, m, rad, m/s, rad/s, N, A.
 """

@@ -339,7 +339,8 @@ class RunSpec:
         connections: the connection table, None for the package's hexapod table.
         connections_id: SHA-256 of the connection table's file (``"package"`` for the default).
         scheme, order: the coupling (:mod:`hexapod_cosim.master`).
-        fmus: ``(role, SHA-256 of the FMU's bytes)``.
+        fmus: ``(role, SHA-256 of the FMU's bytes)`` in the roles' order (the master's stepping and
+            column order, and Gauss-Seidel's default order).
         claims: keys of the claims of :mod:`hexapod_cosim.claims` to judge on the run alone.
         labels: the row's describing columns (not part of the key).
     """
@@ -429,7 +430,7 @@ def _prepare(job: Job, store: FmuStore, claims: Sequence[str] | None = None):
         connections_id=connections_id,
         scheme=job.scheme,
         order=tuple(job.order) if job.order is not None else None,
-        fmus=tuple(sorted(shas.items())),
+        fmus=tuple(shas.items()),  # in the roles' order: the master steps and records them so
         claims=tuple(claim_keys(scenario.name) if claims is None else claims),
         labels=tuple((job.labels or {}).items()),
     )

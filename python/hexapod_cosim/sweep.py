@@ -478,7 +478,8 @@ def run_sweep(
                                 failed += 1
                             if on_row is not None:
                                 on_row(row)
-                        bar.set_postfix_str(f"done {done}, failed {failed}, remaining {len(todo) - done - len(lost)}")
+                        remaining = len(todo) - done - len(lost)
+                        bar.set_postfix_str(f"done {done}, failed {failed}, remaining {remaining}", refresh=False)
                         bar.update(1)
         rows = [table.rows[p.spec.key] for p in runs if p.spec.key in table.rows]
     for row in rows:

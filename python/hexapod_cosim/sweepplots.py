@@ -170,9 +170,8 @@ def plot_claims(
         ax.text(
             0.5, -0.25, "the base scenario has no claims of its own", transform=ax.transAxes, ha="center", fontsize=8
         )
-    fig.tight_layout()
     path = out_dir / "claims_met.png"
-    fig.savefig(path, dpi=90)
+    fig.savefig(path, dpi=90, bbox_inches="tight")
     plt.close(fig)
     return path
 
