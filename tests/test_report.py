@@ -27,7 +27,8 @@ from hexapod_cosim.runner import Job, Outcome, run_jobs
 from hexapod_cosim.scenario import check_bump_in_run, parse_scenario
 from hexapod_cosim.table import read_csv
 
-SCENARIOS = sorted(p.stem for p in (REPO / "scenarios").glob("*.toml"))
+#: the scenario files (scenarios/sweep_*.toml are sweep specs, tests/test_sweep.py)
+SCENARIOS = sorted(p.stem for p in (REPO / "scenarios").glob("*.toml") if not p.stem.startswith("sweep_"))
 
 
 # ------------------------------------------------------------------------------------------------

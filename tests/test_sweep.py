@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from conftest import REPO
-from hexapod_cosim import ConfigError, run_scenario
+from hexapod_cosim import ConfigError, load_scenario, run_scenario
 from hexapod_cosim import claims as cl
 from hexapod_cosim import ensemble as ens
 from hexapod_cosim import results as rs
@@ -94,6 +94,14 @@ def same_results(a: list[dict], b: list[dict]) -> None:
 def test_spec_errors_say_what_is_wrong(data, message):
     with pytest.raises(ConfigError, match=message.replace("[", r"\[").replace("]", r"\]")):
         sw.parse_spec(data, "bad")
+
+
+@pytest.mark.parametrize("path", sorted((REPO / "scenarios").glob("sweep_*.toml")), ids=lambda p: p.stem)
+def test_every_sweep_spec_parses_and_is_no_scenario(path, fmus):
+    spec = sw.load_spec(path)
+    assert spec.description and sw.plan(spec, fmus)
+    with pytest.raises(ConfigError, match="is a sweep spec"):
+        load_scenario(str(path))
 
 
 def test_the_two_sweeps_of_the_docs_parse():

@@ -93,6 +93,11 @@ def _number(data: Mapping, key: str, where: str, positive: bool = True) -> float
 def parse_scenario(data: Mapping[str, Any], name: str, path: Path | None = None) -> Scenario:
     """Build a :class:`Scenario` from parsed TOML (see the module doc)."""
     where = f"scenario {path or name}"
+    if "scenario" in data:
+        raise ConfigError(
+            f"{path or name} is a sweep spec (it names a base scenario), not a scenario: run it with "
+            f"python -m hexapod_cosim sweep {path or name}"
+        )
     unknown = set(data) - _TOP_KEYS
     if unknown:
         raise ConfigError(f"{where}: unknown key(s) {', '.join(sorted(unknown))}")
