@@ -333,10 +333,19 @@ class Cluster:
         with Client(self.address, timeout="30s") as c:
             c.wait_for_workers(n_workers, timeout=60)
 
-    def _start(self, cmd, cwd: Path, env) -> subprocess.Popen:
-        cwd.mkdir(parents=True)
-        log = open(cwd.parent / f"{cwd.name}.log", "w")
-        return subprocess.Popen(cmd, cwd=cwd, env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+    def _start(self, cmd, home: Path, env) -> subprocess.Popen:
+        """A process in ``home/cwd`` (empty), with its temporary files in ``home/tmp``."""
+        (home / "cwd").mkdir(parents=True)
+        (home / "tmp").mkdir()
+        with open(home / "log.txt", "w") as log:
+            return subprocess.Popen(
+                cmd,
+                cwd=home / "cwd",
+                env={**env, "TMPDIR": str(home / "tmp")},
+                stdout=log,
+                stderr=subprocess.STDOUT,
+                start_new_session=True,
+            )
 
     def kill(self, name: str) -> None:
         os.killpg(self.procs[name].pid, signal.SIGKILL)
@@ -389,8 +398,8 @@ def test_smoke_sweep_on_a_dask_cluster_equals_a_serial_run_bit_for_bit(cluster, 
         stats = c.run(fmu_cache_stats)
     assert all(set(s["writes"].values()) <= {1} for s in stats.values()), stats
     assert all(not s["held"] for s in stats.values())  # forgotten again after the sweep
-    for name in ("w0", "w1"):
-        left = {p.name for p in (cluster.root / name).rglob("*")}
+    for name in ("w0", "w1"):  # the workers' folders hold no FMU and no scenario
+        left = {p.name for p in (cluster.root / name / "cwd").rglob("*")}
         assert not any(n.endswith((".fmu", ".toml")) for n in left), left
 
 

@@ -119,6 +119,7 @@ def _outcome_record(o: Outcome) -> dict:
         "scenario": o.scenario,
         "description": o.description,
         "ok": o.ok,
+        "status": o.status,
         "error": o.error,
         "csv": str(o.csv) if o.csv else None,
         "wall_time": o.wall_time,
@@ -134,6 +135,7 @@ def _outcome_from_record(name: str, rec: Mapping, data: np.ndarray | None) -> Ou
         scenario=rec.get("scenario", name),
         description=rec.get("description", ""),
         ok=bool(rec.get("ok")) and data is not None,
+        status=rec.get("status", "ok" if rec.get("ok") else "not run"),
         error=rec.get("error"),
         data=data,
         csv=Path(rec["csv"]) if rec.get("csv") else None,
@@ -490,7 +492,7 @@ def _status(name: str, o: Outcome) -> str:
     if not o.ok:
         return f"FAILED: {o.error}"
     if o.status == "fell":
-        return f"ran to the end, but {o.row['message']}"
+        return f"ran to the end, but it {o.error or 'fell'}"
     mode = o.parameter("controller.control.mode")
     if mode is not None and mode != EXPECTED_MODE.get(name, mode):
         return f"ok, but run with control.mode = {mode}: the case needs {EXPECTED_MODE[name]}"

@@ -108,7 +108,8 @@ class Outcome:
         scenario: path of the scenario file (or the name given, when it was not found).
         description: the scenario's description.
         ok: the co-simulation ran to its stop time (a run that fell did too; see ``status``).
-        error: one line saying why it did not (the FMU's own message where there is one).
+        error: one line saying why it did not (the FMU's own message where there is one), or
+            how it fell.
         data: the result table (structured array, see :class:`~hexapod_cosim.master.CosimResult`),
             or ``None`` (failed run, or ``keep_data`` false).
         csv: the CSV written, if any.
@@ -746,8 +747,9 @@ def _outcome(job: Job, spec: RunSpec, scenario, result: RunResult | LostRun) -> 
     outcome.wall_time = float(result.row.get("wall_time [s]", 0.0))
     outcome.row = {"key": spec.key, **dict(spec.labels), **result.row}
     outcome.ok = result.completed
+    if not result.completed or outcome.status != "ok":
+        outcome.error = result.row["message"]  # why it failed, or how it fell
     if not result.completed:
-        outcome.error = result.row["message"]
         return outcome
     outcome.parameters = result.parameters
     outcome.start_values = result.start_values
