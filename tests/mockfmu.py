@@ -307,8 +307,9 @@ def build_hexapod_mocks(folder: Path) -> dict[str, Path]:
 
     Plant: ``leg[i].<j>.angle`` integrates ``leg[i].<j>.current`` (angle' = current, rad/s per
     A), starting at ``0.01 * (3*(i-1) + joint index + 1)`` rad; ``body.y`` advances at 0.01 m/s;
-    the other outputs stay at their start values. It refuses a step that is not a multiple of
-    ``physics.step``. Controller: ``leg[i].<j>.current`` = -MOCK_GAIN * the angle input of the
+    ``body.roll`` turns at ``mock.tilt_rate`` rad/s (default 0); ``body.x`` becomes NaN from the
+    step that starts at ``mock.nan_time`` s on (default never); the other outputs stay at their
+    start values. It refuses a step that is not a multiple of ``physics.step``. Controller: ``leg[i].<j>.current`` = -MOCK_GAIN * the angle input of the
     step (computed in doStep), ``gait.support_set`` (Integer) alternates each step.
     """
     folder = Path(folder)
@@ -316,11 +317,15 @@ def build_hexapod_mocks(folder: Path) -> dict[str, Path]:
         Var("physics.step", "parameter", start=0.001, variability="fixed"),
         Var("contact.friction", "parameter", start=0.5),
         Var("terrain.bump.enabled", "parameter", "Boolean", False, variability="fixed"),
+        Var("mock.tilt_rate", "parameter", start=0.0, variability="fixed"),
+        Var("mock.nan_time", "parameter", start=1e300, variability="fixed"),
     ]
     step = [
         "{ double n = h / ${physics.step};",
         "  if (fabs(n - round(n)) > 1e-6 * fmax(1.0, n))",
         '    return err(m, "%s: the step is not a multiple of physics.step", "fmi2DoStep"); }',
+        "${body.roll} += h * ${mock.tilt_rate};",
+        "if (t >= ${mock.nan_time}) ${body.x} = NAN;",
     ]
     for i in LEGS:
         for k, j in enumerate(JOINTS):

@@ -27,7 +27,7 @@ from hexapod_cosim import claims as cl
 from hexapod_cosim import ensemble as ens
 from hexapod_cosim import results as rs
 from hexapod_cosim import sweep as sw
-from hexapod_cosim.runner import FmuStore, Job, execute, fmu_cache_stats, prepare, receive_fmus
+from hexapod_cosim.runner import FmuStore, Job, execute, fmu_cache_stats, prepare, receive_fmus, run_jobs
 
 SMOKE = REPO / "scenarios" / "sweep_smoke.toml"
 #: columns that say where and how fast a run ran, not what it gave
@@ -255,6 +255,46 @@ def test_a_table_with_a_key_twice_is_refused(tmp_path):
     path.write_text("key,status\na,ok\na,ok\n")
     with pytest.raises(ConfigError, match="twice"):
         rs.read_table(path)
+
+
+def test_every_way_a_run_fails_is_a_row_with_its_status(mock_pair, tmp_path):
+    """On the C mock pair: a step the FMU refuses, a non-finite output, a fall, a value out of
+    range; each a row with its status and message, next to a run that is fine."""
+    scenario = spec_of('description = "mock"\nstop = 6.0\nstep = 0.01\n', tmp_path, "mock_scenario")
+    cases = {
+        "fine": [],
+        "fmu-error": [("plant.physics.step", 0.003)],  # 0.01 s is no multiple of it: fmi2DoStep refuses
+        "non-finite": [("plant.mock.nan_time", 5.5)],
+        "fell": [("plant.mock.tilt_rate", 0.1)],  # roll 0.5 rad at 5 s, 0.6 at the end
+    }
+    jobs = [
+        Job(name, str(scenario), overrides, fmus=mock_pair, labels={"point": k})
+        for k, (name, overrides) in enumerate(cases.items())
+    ]
+    with rs.ResultsTable(tmp_path / "results.csv", rs.columns(["point"], [])) as table:
+        outcomes = run_jobs(jobs, workers=1, table=table)
+    _, rows, _ = rs.read_table(tmp_path / "results.csv")
+    by_point = {int(r["point"]): r for r in rows}
+    status = {name: by_point[k]["status"] for k, name in enumerate(cases)}
+    assert status == {"fine": "ok", "fmu-error": "fmu-error", "non-finite": "non-finite", "fell": "fell"}
+    assert "not a multiple of physics.step" in by_point[1]["message"]
+    assert "non-finite output(s): body.x" in by_point[2]["message"] and "t = 5.5" in by_point[2]["message"]
+    assert by_point[3]["message"].startswith("fell at t = 5.0") and "tilted" in by_point[3]["message"]
+    assert by_point[3]["roll.max_abs_error [rad]"] and float(by_point[3]["roll.max_abs_error [rad]"]) > 0.5
+    assert outcomes["fell"].ok and not outcomes["non-finite"].ok and outcomes["fine"].error is None
+
+
+def test_a_fall_is_a_tilt_or_a_drop():
+    t = np.arange(0.0, 8.0, 0.01)
+    names = ["time"] + [f"plant.body.{d}" for d in ("roll", "pitch", "height")] + ["controller.ref.height"]
+    data = np.zeros(len(t), dtype=[(n, float) for n in names])
+    data["time"], data["plant.body.height"], data["controller.ref.height"] = t, 0.3, 0.3
+    assert rs.fall(data) is None
+    data["plant.body.pitch"] = np.where(t >= 6.0, -0.51, 0.0)
+    assert rs.fall(data).startswith("fell at t = 6.000 s: body tilted 0.510 rad")
+    data["plant.body.pitch"] = 0.0
+    data["plant.body.height"] = np.where(t >= 7.0, 0.19, 0.3)
+    assert rs.fall(data).startswith("fell at t = 7.000 s: body 0.110 m below its height reference")
 
 
 @pytest.mark.filterwarnings("ignore::RuntimeWarning")
