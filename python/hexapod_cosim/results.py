@@ -129,8 +129,8 @@ def _summarise(data, scenario, claims, bump_edges) -> dict[str, Any]:
     except (KeyError, ValueError) as exc:
         out.update(status="error", message=f"metrics: {' '.join(str(exc).split())}")
         return out
-    for (name, unit), value in zip(m.summary_names(), values.values()):
-        out[f"{name} [{unit}]"] = value
+    for name, unit in m.summary_names():
+        out[f"{name} [{unit}]"] = values[name]
     if claims:
         wanted = set(claims)
         edges = None
