@@ -17,6 +17,7 @@ import signal
 import subprocess
 import sys
 import time
+import tomllib
 from pathlib import Path
 
 import numpy as np
@@ -170,6 +171,10 @@ draws = 2
 """
 
 
+def _toml(text):
+    return tomllib.loads(text)
+
+
 def test_plan_is_points_x_schemes_x_replicates_with_the_ensembles_perturbation(tmp_path, fmus):
     spec = sw.load_spec(spec_of(MIXED, tmp_path))
     runs = sw.plan(spec, fmus)
@@ -195,12 +200,6 @@ def test_plan_is_points_x_schemes_x_replicates_with_the_ensembles_perturbation(t
             assert params["plant.initial.yaw"] == ens.perturbation(member.replicate)
         point = sw.points(spec)[labels["point"]]
         assert all(params[k] == v and labels[k] == v for k, v in point.items())
-
-
-def _toml(text):
-    import tomllib
-
-    return tomllib.loads(text)
 
 
 def test_the_key_is_the_runs_whole_identity(fmus, tmp_path):
