@@ -44,5 +44,5 @@ pub use logger::Logger;
 pub use model::{
     DefaultExperiment, Dependencies, Environment, Log, LogLevel, Model, ModelError, ModelInfo, ModelResult, Severity,
 };
-pub use variables::{Access, Causality, Initial, Lens, VarBuilder, VarType, Variability, Variable, VariableTable};
+pub use variables::{Access, Causality, Initial, VarBuilder, VarType, Variability, Variable, VariableTable};
 pub use xml::{guid, model_description};

@@ -1,4 +1,7 @@
-//! The variable table: each variable is declared once, with its accessors.
+//! The variable table: each variable is declared once, with its accessors. Models declare
+//! their variables on their fields with `#[derive(Variables)]` ([`crate::declare`]), which
+//! writes the table; the builder below is the table's own API (the derive's code, and models
+//! with a variable that is no field):
 //!
 //! ```ignore
 //! let mut t = VariableTable::new();
@@ -91,19 +94,6 @@ impl VarType {
             VarType::Boolean => "Boolean",
         }
     }
-}
-
-/// Read and write access to one Real field of a struct (a parameter or input kept in the
-/// model), written once with [`lens!`](crate::lens): `(getter, mutable accessor)`.
-pub type Lens<T> = (fn(&T) -> f64, fn(&mut T) -> &mut f64);
-
-/// `lens!(Type: path)` is the [`Lens`] of the field `path` of `Type`, e.g.
-/// `lens!(Params: gait.period)` or `lens!(Params: kp[0])`.
-#[macro_export]
-macro_rules! lens {
-    ($ty:ty : $($f:tt)+) => {
-        (|p: &$ty| p.$($f)+, |p: &mut $ty| &mut p.$($f)+)
-    };
 }
 
 pub type Getter<M, T> = Box<dyn Fn(&M) -> T + Send + Sync>;
