@@ -8,7 +8,8 @@ first and controller first, x ensemble.SMALL replicates with the initial yaw mov
   of legs II, IV, VI halved), ``even_b`` (Case B: 6-DoF), ``even_c`` (Case C: posture only,
   gains as in Case A), and the control run ``even_c_equal`` (Case C with the nominal gains, ours),
   both also on a plant whose load slows the rotating links (``even_c_loaded``,
-  ``even_c_equal_loaded``);
+  ``even_c_equal_loaded``), and the control runs ``even_pd_c`` (PD only, Case C's gains) and
+  ``even_b_no_kc3`` (Case B without the shank correction, K_c3 = 0), ours;
 * Sec. 5.2, a 50 mm bump, 15 cycles (150 s): ``bump_6dof`` and ``bump_posture``.
 
 Errors are measured - reference (plant ``body.*`` - controller ``ref.*``) after the first support
@@ -19,6 +20,8 @@ A claim passes when its ensemble verdict is "met" (it holds in >= 90 % of the me
 """
 
 from __future__ import annotations
+
+import os
 
 import numpy as np
 import pytest
@@ -84,15 +87,19 @@ RUNS = (  # longest first
     "even_b",
     "even_c",
     "even_c_equal",
+    "even_pd_c",
+    "even_b_no_kc3",
 )
 T_SETTLE = m.SETTLE_TIME  # s, after the first support switch
 HEIGHT_BOUND = claims.HEIGHT_BOUND  # m, Sec. 5.1: "the body height amplitude remains within ±0.01 m"
 MEMBERS = ens.members(ens.SMALL)
+#: worker processes for the ensemble (HEXAPOD_TEST_WORKERS, default 2: the CI machine's cores)
+WORKERS = int(os.environ.get("HEXAPOD_TEST_WORKERS", "2"))
 
 
 @pytest.fixture(scope="module")
 def ensemble(fmus):
-    outcomes = run_jobs(ens.jobs(RUNS, MEMBERS, fmus=fmus), workers=2)
+    outcomes = run_jobs(ens.jobs(RUNS, MEMBERS, fmus=fmus), workers=WORKERS)
     failed = {k: o.error for k, o in outcomes.items() if not o.ok}
     assert not failed, f"co-simulations failed: {failed}"
     return ens.by_member(outcomes, RUNS, MEMBERS)
@@ -138,6 +145,10 @@ def data(runs, name: str) -> np.ndarray:
         # ours: both again on a plant whose load slows the rotating links
         ("even_c_loaded", 2, 0.5, 4, 40.0),
         ("even_c_equal_loaded", 2, 1.0, 4, 40.0),
+        # ours: PD only with Case C's gains (Case C's posture "is reduced" against it), and Case B
+        # without the shank correction (its x error "is reduced by the FB control input of the shank")
+        ("even_pd_c", 1, 0.5, 4, 40.0),
+        ("even_b_no_kc3", 3, 1.0, 4, 40.0),
         # "the total walking cycle is 15 cycles, and the total walking time is 150 s"
         ("bump_6dof", 3, 1.0, 15, 150.0),
         ("bump_posture", 2, 1.0, 15, 150.0),
@@ -151,6 +162,8 @@ def test_scenario_is_the_papers(name, mode, scale, cycles, stop):
     # Sec. 5: "the influence of the interference was increased to K_t = 1 Nm/A"
     assert c["posture.Kt"] == 1.0
     assert c["gait.cycles"] == cycles and s.stop == stop
+    # Table 2's K_c3 but in the control run without the shank correction
+    assert c.get("correction.Kc3", 0.035) == (0.0 if name == "even_b_no_kc3" else 0.035)
     # the loaded-rotating-link plant only where the name says so
     assert p.get("actuator.rotating_load", False) is name.endswith("_loaded")
     bump = name.startswith("bump")

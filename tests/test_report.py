@@ -122,12 +122,15 @@ def synthetic(
     bump: bool = False,
     right_range: float = 1.0,
     fb_offset: dict | None = None,
+    delay: dict | None = None,
 ) -> np.ndarray:
     """A result table with the columns the report reads; body = reference + errors[dof](t). The
     soles carry 60 N while not swinging and land as their swing ends, slipping at 1.5 mm/s;
     ``bump``: the height reference steps by 0.04 m while the measured CoG is over the bump;
     ``right_range``: the right legs' rotating amplitude over the left's; ``fb_offset``: leg ->
-    offset of its rotating FB torque (N m)."""
+    offset of its rotating FB torque (N m); ``delay``: leg -> time shift of its rotating angle (s).
+    The support legs' posture FB current peaks at each support switch and decays within 0.3 s,
+    minus the walking control's interference current (Eq. 19), which it cancels."""
     t = np.round(np.arange(0.0, t_end + DT / 2, DT), 10)
     cols = {"time": t}
     refs = {"x": 0 * t, "y": y_speed * t, "yaw": 0 * t, "height": 0.312 + 0 * t, "pitch": 0 * t, "roll": 0 * t}
@@ -140,8 +143,10 @@ def synthetic(
         step = 0.04 * ((y >= 0.425) & (y < 0.425 + 0.7))
         cols["controller.ref.height"] = cols["controller.ref.height"] + step
         cols["plant.body.height"] = cols["plant.body.height"] + step
+    cols["controller.gait.support_set"] = np.where((t // 5).astype(int) % 2 == 0, 1.0, 2.0)
     for i in range(1, 7):
         swinging = ((t // 5).astype(int) % 2 == (0 if i in (2, 3, 6) else 1)) & (t % 5 < 4)
+        support = cols["controller.gait.support_set"] == (1.0 if i in (1, 4, 5) else 2.0)
         cols[f"controller.leg[{i}].swinging"] = swinging.astype(float)
         cols[f"plant.leg[{i}].foot.x"] = (0.355 if i % 2 == 0 else -0.355) + 0.001 * np.sin(t)
         cols[f"plant.leg[{i}].foot.y"] = cols["plant.body.y"] + (0.3, 0.3, 0.0, 0.0, -0.3, -0.3)[i - 1]
@@ -149,11 +154,19 @@ def synthetic(
         cols[f"plant.leg[{i}].foot.slip_speed"] = np.where(swinging, 0.0, 0.0015)
         cols[f"plant.leg[{i}].foot.penetration"] = 0 * t + 0.001
         amplitude = 0.2 * (right_range if i % 2 == 0 else 1.0)
-        cols[f"plant.leg[{i}].rotating.angle"] = amplitude * np.sin(2 * np.pi * t / 10)
+        shifted = 2 * np.pi * (t - (delay or {}).get(i, 0.0)) / 10
+        cols[f"plant.leg[{i}].rotating.angle"] = amplitude * np.sin(shifted)
+        cols[f"plant.leg[{i}].rotating.rate"] = amplitude * 2 * np.pi / 10 * np.cos(shifted)
+        cols[f"plant.leg[{i}].thigh.angle"] = 0 * t
+        cols[f"plant.leg[{i}].shank.angle"] = 0 * t
         cols[f"controller.leg[{i}].rotating.angle_ref"] = 0.2 * np.sin(2 * np.pi * t / 10 + 0.05)
         cols[f"controller.leg[{i}].rotating.fb_torque"] = 0.1 * np.sin(t + i) + (fb_offset or {}).get(i, 0.0)
-        cols[f"controller.leg[{i}].thigh.fb_current"] = 0.05 * np.cos(t + i)
-        cols[f"controller.leg[{i}].fb_force_xy"] = (0.03 if i == 3 else 0.02) * np.sin(0.5 * t + i)
+        force = (0.03 if i == 3 else 0.02) * np.sin(0.5 * t + i)
+        cols[f"controller.leg[{i}].fb_force_xy"] = force
+        interference = (1.0 if i % 2 == 0 else -1.0) * (m.L3 + m.L4) * force  # -s J_11 F / K_t, K_t = 1
+        cols[f"controller.leg[{i}].thigh.fb_current"] = np.where(
+            support, 0.5 * np.exp(-(t % 5) / 0.3) - interference, 0
+        )
     data = np.zeros(len(t), dtype=[(k, np.float64) for k in cols])
     for k, v in cols.items():
         data[k] = v
@@ -169,6 +182,7 @@ GOOD = {  # data sets that meet every claim
         {d: noise(0.001) for d in m.DOF_NAMES},
         right_range=0.85,
         fb_offset={2: -0.01, 4: -0.01, 6: -0.01, 1: 0.01, 5: 0.01},
+        delay={1: 0.05, 5: 0.05, 2: -0.05, 6: -0.05},
     ),
     "even_b": synthetic({d: noise(0.001) for d in m.DOF_NAMES}),
     "even_c": synthetic(
@@ -182,6 +196,8 @@ GOOD = {  # data sets that meet every claim
     "even_c_equal": synthetic({"y": lambda t: -0.0005 * t - 0.001, "height": noise(0.001)}),
     "even_c_loaded": synthetic({"yaw": lambda t: -0.0005 * t}),
     "even_c_equal_loaded": synthetic({"height": noise(0.001)}),
+    "even_pd_c": synthetic({"height": noise(0.002), "pitch": noise(0.002), "roll": noise(0.002)}),
+    "even_b_no_kc3": synthetic({d: noise(0.002 if d == "x" else 0.001) for d in m.DOF_NAMES}),
     "bump_6dof": synthetic({"height": noise(0.01), "pitch": noise(0.02), "x": noise(0.005)}, 150.0, bump=True),
     "bump_posture": synthetic(
         {
@@ -258,9 +274,25 @@ def test_the_walks_conditions_fail_on_a_walk_that_breaks_them():
     assert m.touchdown_delays(late).min() == pytest.approx(1.5)
     status = {v.claim.key: v.status for v in cl.evaluate(dict(GOOD, even_b=late))}
     assert status["gait.lands_firmly.even_b"] == "not met"
+    assert status["gait.touches_down.even_b"] == "not met"
     assert status["gait.six_loaded.even_b"] == "not met"
     assert status["slip.speed"] == "not met"
     assert status["gait.lands_firmly.bump_6dof"] == "met"
+
+
+def test_fig16_fig18_and_the_interference_claims_fail_on_data_that_breaks_them():
+    # Case A's legs I and V advanced instead of delayed; the posture FB current does not decay and does
+    # not answer the interference
+    a = synthetic(right_range=0.85, delay={1: -0.05, 5: 0.005, 2: -0.05, 6: -0.05})
+    b = synthetic({d: noise(0.001) for d in m.DOF_NAMES})
+    for i in range(1, 7):
+        b[f"controller.leg[{i}].thigh.fb_current"] = 0.05 * np.cos(b["time"]) + 0.05
+    status = {v.claim.key: v.status for v in cl.evaluate(dict(GOOD, even_a=a, even_b=b))}
+    assert status["A.fig16.leg1"] == "not met" and status["A.fig16.leg5"] == "not met"  # 5 ms: below the floor
+    assert status["A.fig16.leg2"] == "met"
+    assert status["B.fig18"] == "not met" and status["C.fig18"] == "met"
+    assert status["B.cancels_interference"] == "not met"
+    assert m.support_delay(GOOD["even_a"], GOOD["even_b"], 1) == pytest.approx(0.05, rel=0.05)
 
 
 def test_the_support_margin_is_signed():
@@ -303,7 +335,7 @@ def _outcomes(names, failed=()):
             out[name] = Outcome(name, name, error="controller (HexapodController): mode 3 refused")
             continue
         mode = rp.EXPECTED_MODE[name]
-        scale = 0.5 if name in ("even_a", "even_c", "even_c_loaded") else 1.0
+        scale = 0.5 if name in ("even_a", "even_c", "even_c_loaded", "even_pd_c") else 1.0
         out[name] = Outcome(
             name,
             name,

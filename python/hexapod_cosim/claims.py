@@ -74,6 +74,20 @@ GROWTH = 1.0
 #: this times its max before the bump
 BUMP_GROWTH = 1.5
 
+#: ours, for Fig. 18's "decline to nearly zero": the posture FB current after the switch, averaged,
+#: below this fraction of its peak at the switch (an order of magnitude; the median over the switches)
+NEARLY_ZERO = 0.1
+#: ours, for Fig. 16's "delayed" / "advanced": Case A's rotating angle follows Case B's by more than
+#: this (s), later or earlier: one control period, the resolution of the sampled curves
+DELAY_FLOOR = 0.01
+#: ours, for "reduced" (Case C's posture by the posture control, Case B's x error by the shank
+#: correction): the control run's RMS error more than this times the case's (10 %, as
+#: OSCILLATION_FACTOR: more than the ensemble's spread of these RMS values)
+REDUCTION_FACTOR = 1.1
+#: ours, for "generates inputs to eliminate this disturbance": the posture FB current's least-squares
+#: slope on Eq. (19)'s interference current at most this (-1 cancels it exactly; -0.5 removes half)
+CANCELLED = -0.5
+
 RUN_LABELS = {
     "even_a": "Case A",
     "even_b": "Case B",
@@ -81,6 +95,8 @@ RUN_LABELS = {
     "even_c_equal": "posture only, nominal gains",
     "even_c_loaded": "Case C, loaded rotating links",
     "even_c_equal_loaded": "posture only, nominal gains, loaded rotating links",
+    "even_pd_c": "PD only, Case C's gains",
+    "even_b_no_kc3": "Case B without the shank correction",
     "bump_6dof": "bump, 6-DoF",
     "bump_posture": "bump, posture only",
 }
@@ -167,6 +183,24 @@ QUOTE_FIG17 = (
     "This is because the FB control inputs of the rotating links in Legs II, IV, and VI generate negative "
     "inputs when compared with Case B, and the FB control inputs in Legs I and V generate positive inputs, as "
     "shown in Fig. 17."
+)
+QUOTE_FIG18 = (
+    "The FB control inputs produced by posture control shown in Fig. 18 are generated largely at the time of "
+    "support leg switching. After the support leg switching process is allowed to continue for a while, the FB "
+    "control inputs decline to nearly zero."
+)
+QUOTE_FIG16 = (
+    "Therefore, it can be seen that the trajectory responses of rotating links in the support phase of Legs I and "
+    "V are delayed, and the trajectory responses of Legs II and VI are advanced, as shown in Fig. 16."
+)
+QUOTE_CANCELS = (
+    "The FB control input of the walking directional control interferes with the FB control input of the posture "
+    "control, but the posture control detects the walking directional control input as a disturbance, and "
+    "generates inputs to eliminate this disturbance."
+)
+QUOTE_SHANK_X = (
+    "As a result, the robot follows the target trajectory, and the error in the x-direction is reduced by the FB "
+    "control input of the shank link."
 )
 
 
@@ -337,6 +371,19 @@ def _touchdown(run: str) -> Callable:
     return measure
 
 
+def _touches_down(run: str) -> Callable:
+    def measure(data):
+        d = m.touchdown_delays(data[run], force=m.TOUCH_FORCE)
+        late = float(d.max()) if d.size else float("nan")
+        return (
+            f"{d.size} swings: first contact {np.median(d):+.2f} s after the swing phase (median), latest {late:+.2f} s",
+            bool(d.size) and late < m.SWITCH_INTERVAL,
+            late,
+        )
+
+    return measure
+
+
 def _six_loaded(run: str) -> Callable:
     def measure(data):
         f = m.six_feet_loaded_fraction(data[run])
@@ -442,6 +489,50 @@ def _fb_torque_sign(run: str, base: str, leg: int, sign: float) -> Callable:
         return f"mean tau_{leg}1 in support, Case A - Case B = {fmt(diff, 'N m')}", sign * diff > 0, diff
 
     return measure
+
+
+def _fb_decays(run: str) -> Callable:
+    def measure(data):
+        r = m.fb_current_decay(data[run])
+        med = float(np.median(r))
+        return (
+            f"{r.size} switches: mean |i_ai2| 2-4 s after the switch / its peak at the switch = {med:.2f} (median), "
+            f"{float(r.max()):.2f} (largest)",
+            med < NEARLY_ZERO,
+            med,
+        )
+
+    return measure
+
+
+def _delay(run: str, base: str, leg: int, sign: float) -> Callable:
+    def measure(data):
+        d = m.support_delay(data[run], data[base], leg)
+        return (
+            f"leg {leg}'s rotating angle in support, Case A against Case B: {d * 1e3:+.1f} ms (+: delayed)",
+            sign * d > DELAY_FLOOR,
+            d,
+        )
+
+    return measure
+
+
+def _cancels(run: str) -> Callable:
+    def measure(data):
+        slope, r = m.interference_rejection(data[run], _controller_parameter(run, "posture.Kt"))
+        return (
+            f"slope of i_ai2 on the interference current {slope:+.2f}, correlation {r:+.2f}",
+            slope <= CANCELLED,
+            slope,
+        )
+
+    return measure
+
+
+def _controller_parameter(run: str, name: str) -> float:
+    from .scenario import load_scenario
+
+    return float(load_scenario(run).parameters["controller"][name])
 
 
 def _bump_growth(run: str, dof: str, grows: bool) -> Callable:
@@ -557,6 +648,18 @@ def _claims() -> list[Claim]:
     )
     for run in ("even_b", "bump_6dof", "bump_posture"):
         section = "5.1" if run.startswith("even") else "5.2"
+        claims.append(
+            Claim(
+                f"gait.touches_down.{run}",
+                section,
+                QUOTE_LAND_FIRMLY,
+                f"{RUN_LABELS[run]}, swings ending at t >= 5 s: every sole first carries > {m.TOUCH_FORCE:g} N (ours: "
+                f"the first contact) less than {m.SWITCH_INTERVAL:g} s after its swing phase ends (the paper's "
+                "switching interval)",
+                (run,),
+                _touches_down(run),
+            )
+        )
         claims.append(
             Claim(
                 f"gait.lands_firmly.{run}",
@@ -680,6 +783,67 @@ def _claims() -> list[Claim]:
                 _fb_torque_sign("even_a", "even_b", leg, sign),
             )
         )
+    for leg, sign in ((1, 1.0), (5, 1.0), (2, -1.0), (6, -1.0)):
+        claims.append(
+            Claim(
+                f"A.fig16.leg{leg}",
+                "5.1",
+                QUOTE_FIG16,
+                f"leg {leg}'s rotating angle over its support phases (t >= 5 s): Case A follows Case B "
+                f"{'later' if sign > 0 else 'earlier'} by more than {DELAY_FLOOR * 1e3:g} ms (the least-squares shift; "
+                "ours: one control period)",
+                ("even_a", "even_b"),
+                _delay("even_a", "even_b", leg, sign),
+            )
+        )
+    for run in ("even_c", "even_b"):
+        claims.append(
+            Claim(
+                f"{run[-1].upper()}.fig18",
+                "5.1",
+                QUOTE_FIG18,
+                f"{RUN_LABELS[run]}: the posture FB current i_ai2 (largest |i| of the legs) averaged 2 s to 4 s after "
+                f"each support switch < {NEARLY_ZERO:g} x its peak from 1 s before to 1 s after the switch (median "
+                "over the switches; ours: 'nearly zero' an order of magnitude below)",
+                (run,),
+                _fb_decays(run),
+            )
+        )
+    claims.append(
+        Claim(
+            "B.cancels_interference",
+            "5.1",
+            QUOTE_CANCELS,
+            "Case B, support legs, t >= 5 s: the least-squares slope of the posture FB current i_ai2 on the "
+            f"interference current -s J_11 F_ixy / K_t of Eq. (19) <= {CANCELLED:g} (ours: at least half of it "
+            "cancelled; -1 cancels it exactly)",
+            ("even_b",),
+            _cancels("even_b"),
+        )
+    )
+    for dof in ("height", "pitch", "roll"):
+        claims.append(
+            Claim(
+                f"C.posture_reduced.{dof}",
+                "5.1",
+                QUOTE_C_POSTURE,
+                f"RMS {dof} error, t >= 5 s: PD only with Case C's gains > {REDUCTION_FACTOR:g} x Case C (our "
+                "factor for 'reduced' by the posture control)",
+                ("even_pd_c", "even_c"),
+                _rms_larger("even_pd_c", "even_c", dof, REDUCTION_FACTOR),
+            )
+        )
+    claims.append(
+        Claim(
+            "B.shank_reduces_x",
+            "5.1",
+            QUOTE_SHANK_X,
+            f"RMS x error, t >= 5 s: Case B without the shank correction (K_c3 = 0) > {REDUCTION_FACTOR:g} x Case B "
+            "(our factor for 'reduced')",
+            ("even_b_no_kc3", "even_b"),
+            _rms_larger("even_b_no_kc3", "even_b", "x", REDUCTION_FACTOR),
+        )
+    )
     for dof in m.DOF_NAMES:
         unit = m.DOF_UNITS[dof]
         claims.append(

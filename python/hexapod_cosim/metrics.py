@@ -140,6 +140,9 @@ LANDED_FORCE = 20.0
 #: N, a sole "carries load" above this (1 % of the robot's weight; ours, above the contact
 #: model's numerical noise and below any force that matters for the balance)
 LOADED_FORCE = 0.01 * 24.9 * 9.81
+#: N, a sole "touches down" once it carries more than this (ours, issue 9: the first contact,
+#: well above the contact model's numerical noise and far below any load that matters)
+TOUCH_FORCE = 1.0
 #: s, Sec. 4.4: "An interval of 1 s … is set as the switching length of the support legs"
 SWITCH_INTERVAL = 1.0
 
@@ -172,6 +175,15 @@ def touchdown_delays(data: np.ndarray, t0: float = SETTLE_TIME, force: float = L
             elif t[-1] - t[i1] >= 2 * SWITCH_INTERVAL:
                 out.append(np.inf)
     return np.asarray(out, dtype=float)
+
+
+def loaded_feet_count(data: np.ndarray, t0: float = SETTLE_TIME, force: float = LOADED_FORCE) -> np.ndarray:
+    """How many soles carry ``force`` at each sample t >= t0."""
+    mask = window(data, t0)
+    return sum(
+        (np.asarray(data[f"plant.leg[{leg}].foot.force"], dtype=float)[mask] >= force).astype(int)
+        for leg in range(1, LEGS + 1)
+    )
 
 
 def switching_intervals(data: np.ndarray, t0: float = SETTLE_TIME) -> list[tuple[int, int]]:
@@ -326,3 +338,88 @@ def bump_deviation(
     before = e[(t >= t0) & (t < t_edge)]
     after = e[t >= t_edge]
     return (float(before.max()) if before.size else float("nan"), float(after.max()) if after.size else float("nan"))
+
+
+# ------------------------------------------------------------------------------------------------
+# Figs. 16 and 18 and Eq. (19)'s interference
+# ------------------------------------------------------------------------------------------------
+
+#: m, Table 1's l_2, l_3, l_4 and our l_is (blank in Table 1; docs/decisions.md, Geometry): the
+#: controller's Eq. (17) with the foot rigid with the shank (erratum 9)
+L2, L3, L4, LIS = 0.168, 0.287, 0.025, 0.0
+
+
+def support_switches(data: np.ndarray, t0: float = SETTLE_TIME) -> np.ndarray:
+    """Times (s, t >= t0) at which the controller's support set (``gait.support_set``) changes."""
+    t = np.asarray(data["time"], dtype=float)
+    s = np.asarray(data["controller.gait.support_set"], dtype=float)
+    k = np.flatnonzero(np.diff(s) != 0) + 1
+    return t[k][t[k] >= t0 - 1e-9]
+
+
+def fb_current_decay(data: np.ndarray, t0: float = SETTLE_TIME, half: float = CYCLE / 2) -> np.ndarray:
+    """Fig. 18: for every support switch at t_s >= t0 that is followed by a whole support phase, the
+    posture control's thigh FB current (``leg[i].thigh.fb_current``, largest |i| over the legs at
+    each sample) averaged over [t_s + 2 s, t_s + half - 1 s), "after the support leg switching process
+    is allowed to continue for a while" and before the next landing, over its peak within
+    [t_s - 1 s, t_s + 1 s), the switching interval and the first second of the new support set."""
+    t = np.asarray(data["time"], dtype=float)
+    i = np.max(
+        np.abs(np.stack([np.asarray(data[f"controller.leg[{leg}].thigh.fb_current"]) for leg in range(1, 7)])), 0
+    )
+    out = []
+    for ts in support_switches(data, t0):
+        if ts + half > t[-1] + 1e-9:
+            continue
+        near = (t >= ts - SWITCH_INTERVAL - 1e-9) & (t < ts + SWITCH_INTERVAL - 1e-9)
+        late = (t >= ts + 2 * SWITCH_INTERVAL - 1e-9) & (t < ts + half - SWITCH_INTERVAL - 1e-9)
+        peak = float(i[near].max())
+        out.append(float(i[late].mean()) / peak if peak > 0 else float("nan"))
+    return np.asarray(out, dtype=float)
+
+
+def support_delay(data: np.ndarray, base: np.ndarray, leg: int, t0: float = SETTLE_TIME) -> float:
+    """Fig. 16: the time (s) by which leg ``leg``'s rotating angle in ``data`` follows the one in
+    ``base`` during the leg's support phases (not swinging in either run, t >= t0): the least-squares
+    d of θ(t) ≈ θ_base(t) − d θ̇_base(t), with θ̇_base the plant's rate. Positive: delayed."""
+    col = f"plant.leg[{leg}].rotating.angle"
+    n = min(len(data), len(base))
+    t = np.asarray(base["time"], dtype=float)[:n]
+    if not np.allclose(np.asarray(data["time"], dtype=float)[:n], t, atol=1e-9):
+        raise ValueError("the two runs are not on the same time grid")
+    mask = (t >= t0 - 1e-9) & (np.asarray(data[f"controller.leg[{leg}].swinging"])[:n] < 0.5)
+    mask &= np.asarray(base[f"controller.leg[{leg}].swinging"])[:n] < 0.5
+    diff = np.asarray(data[col], dtype=float)[:n][mask] - np.asarray(base[col], dtype=float)[:n][mask]
+    rate = np.asarray(base[f"plant.leg[{leg}].rotating.rate"], dtype=float)[:n][mask]
+    return float(-np.dot(diff, rate) / np.dot(rate, rate))
+
+
+def interference_current(data: np.ndarray, leg: int, kt: float) -> np.ndarray:
+    """Eq. (19)'s interference as the controller adds it to a support thigh (A): −s J_11 F_ixy / K_t,
+    with J_11 of Eq. (17) at the measured thigh and shank angles and s = +1 for the right legs (II,
+    IV, VI), −1 for the left (docs/decisions.md, "Reference correction")."""
+    th2 = np.asarray(data[f"plant.leg[{leg}].thigh.angle"], dtype=float)
+    th3 = np.asarray(data[f"plant.leg[{leg}].shank.angle"], dtype=float)
+    j11 = -L2 * np.sin(th2) - LIS * np.cos(th2) - (L3 + L4) * np.cos(th2 + th3)
+    s = 1.0 if leg % 2 == 0 else -1.0
+    return -s * j11 * np.asarray(data[f"controller.leg[{leg}].fb_force_xy"], dtype=float) / kt
+
+
+def interference_rejection(data: np.ndarray, kt: float, t0: float = SETTLE_TIME) -> tuple[float, float]:
+    """How the posture control's thigh FB current i_ai2 answers Eq. (19)'s interference current
+    (:func:`interference_current`), pooled over the legs' samples where both act (t >= t0): the
+    least-squares slope of i_ai2 on the interference, each leg's means removed (−1: cancelled
+    exactly), and their correlation coefficient."""
+    mask = window(data, t0)
+    xs, ys = [], []
+    for leg in range(1, LEGS + 1):
+        x = interference_current(data, leg, kt)[mask]
+        y = np.asarray(data[f"controller.leg[{leg}].thigh.fb_current"], dtype=float)[mask]
+        on = (x != 0) & (y != 0)
+        if on.sum() > 1:
+            xs.append(x[on] - x[on].mean())
+            ys.append(y[on] - y[on].mean())
+    if not xs:
+        raise ValueError("no samples where the interference and the posture FB act together")
+    x, y = np.concatenate(xs), np.concatenate(ys)
+    return float(np.dot(x, y) / np.dot(x, x)), float(np.dot(x, y) / np.sqrt(np.dot(x, x) * np.dot(y, y)))

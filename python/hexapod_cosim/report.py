@@ -6,7 +6,8 @@ processes (:mod:`hexapod_cosim.runner`; ``--workers 1`` runs them one after the 
 * always the bump pair of Sec. 5.2: ``bump_6dof`` and ``bump_posture`` (150 s each);
 * with ``--all`` also Cases A, B and C of Sec. 5.1: ``even_a``, ``even_b``, ``even_c`` (40 s), and
   the control run ``even_c_equal`` (Case C with the nominal gains), and both again on a plant
-  whose load slows the rotating links (``even_c_loaded``, ``even_c_equal_loaded``); these
+  whose load slows the rotating links (``even_c_loaded``, ``even_c_equal_loaded``), PD only with
+  Case C's gains (``even_pd_c``) and Case B without the shank correction (``even_b_no_kc3``); these
   control runs are in the claims and the tables, not in the figures.
 
 It writes into the output folder (default ``report/``):
@@ -49,7 +50,7 @@ from .runner import Job, Outcome, default_workers, run_jobs
 
 EVEN = ("even_a", "even_b", "even_c")
 #: control runs: not cases of the paper, in the claims and the tables but not in the figures
-CONTROL = ("even_c_equal", "even_c_loaded", "even_c_equal_loaded")
+CONTROL = ("even_c_equal", "even_c_loaded", "even_c_equal_loaded", "even_pd_c", "even_b_no_kc3")
 BUMP = ("bump_6dof", "bump_posture")
 #: the control.mode each run is meant to have
 EXPECTED_MODE = {
@@ -59,6 +60,8 @@ EXPECTED_MODE = {
     "even_c_equal": 2,
     "even_c_loaded": 2,
     "even_c_equal_loaded": 2,
+    "even_pd_c": 1,
+    "even_b_no_kc3": 3,
     "bump_6dof": 3,
     "bump_posture": 2,
 }
@@ -70,6 +73,8 @@ NICE = {
     "even_c_equal": "control run for Case C (posture only, nominal gains)",
     "even_c_loaded": "Case C on a plant with loaded rotating links",
     "even_c_equal_loaded": "control run for Case C on a plant with loaded rotating links",
+    "even_pd_c": "control run for Case C (PD only, K_p1, K_v1 × {scale:g} on legs II, IV, VI)",
+    "even_b_no_kc3": "control run for Case B (6-DoF without the shank correction, K_c3 = 0)",
     "bump_6dof": "6-DoF control",
     "bump_posture": "posture control only",
 }
