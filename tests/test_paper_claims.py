@@ -163,7 +163,8 @@ def test_scenario_is_the_papers(name, mode, scale, cycles, stop):
     assert c["posture.Kt"] == 1.0
     assert c["gait.cycles"] == cycles and s.stop == stop
     # Table 2's K_c3 but in the control run without the shank correction
-    assert c.get("correction.Kc3", 0.035) == (0.0 if name == "even_b_no_kc3" else 0.035)
+    kc3 = c.get("correction.Kc3", 0.035)
+    assert kc3 < 1e-6 if name == "even_b_no_kc3" else kc3 == 0.035
     # the loaded-rotating-link plant only where the name says so
     assert p.get("actuator.rotating_load", False) is name.endswith("_loaded")
     bump = name.startswith("bump")

@@ -302,6 +302,17 @@ def test_the_support_margin_is_signed():
     assert m.support_margin(np.array([0.0, 0.0]), feet[:2]) < 0  # two feet have no inside
 
 
+def test_the_vectorised_support_margins_are_the_scalar_ones():
+    rng = np.random.default_rng(1)
+    k = 3000
+    feet, loaded, points = rng.normal(size=(k, 6, 2)), rng.random((k, 6)) < 0.6, rng.normal(size=(k, 2))
+    feet[:50, 1] = feet[:50, 0]  # two feet at one place
+    feet[50:100, 2] = 0.5 * (feet[50:100, 0] + feet[50:100, 1])  # three collinear feet: no inside
+    loaded[50:100] = [True, True, True, False, False, False]
+    scalar = np.array([m.support_margin(points[i], feet[i][loaded[i]]) for i in range(k)])
+    assert np.allclose(m.support_margins(points, feet, loaded), scalar, rtol=0, atol=1e-12)
+
+
 def test_claims_without_their_runs_are_not_evaluated():
     verdicts = cl.evaluate({"bump_6dof": GOOD["bump_6dof"]}, {"bump_posture": "failed (no mode 2)"})
     by_key = {v.claim.key: v.status for v in verdicts}

@@ -814,9 +814,10 @@ def _claims() -> list[Claim]:
             "B.cancels_interference",
             "5.1",
             QUOTE_CANCELS,
-            "Case B, support legs, t >= 5 s: the least-squares slope of the posture FB current i_ai2 on the "
-            f"interference current -s J_11 F_ixy / K_t of Eq. (19) <= {CANCELLED:g} (ours: at least half of it "
-            "cancelled; -1 cancels it exactly)",
+            "Case B, support legs, 2 s to 4 s after each support switch (t >= 5 s; away from Fig. 18's switching "
+            "transients): the least-squares slope of the posture FB current i_ai2 on the interference current "
+            f"-s J_11 F_ixy / K_t of Eq. (19) <= {CANCELLED:g} (ours: at least half of it cancelled; -1 cancels it "
+            "exactly)",
             ("even_b",),
             _cancels("even_b"),
         )

@@ -264,7 +264,54 @@ def stability_margins(data: np.ndarray, t0: float = SETTLE_TIME, force: float = 
     loaded = np.stack(
         [np.asarray(data[f"plant.leg[{leg}].foot.force"])[mask] >= force for leg in range(1, LEGS + 1)], axis=1
     )
-    return np.asarray([support_margin(cog[k], feet[k][loaded[k]]) for k in range(len(cog))], dtype=float)
+    return support_margins(cog, feet, loaded)
+
+
+def support_margins(points: np.ndarray, feet: np.ndarray, loaded: np.ndarray) -> np.ndarray:
+    """:func:`support_margin` of many samples at once: ``points`` (K, 2), ``feet`` (K, n, 2), ``loaded``
+    (K, n) which feet count. A directed pair of feet (i, j) is an edge of the counter-clockwise hull
+    when every other counted foot lies on its left (or on its line); the point is inside when it lies
+    left of every edge, and its distance is the smallest to an edge segment (a hull with collinear
+    feet has no inside)."""
+    points, feet, loaded = np.asarray(points, float), np.asarray(feet, float), np.asarray(loaded, bool)
+    k, n = loaded.shape
+
+    def cross(a, b):
+        return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+
+    def segment_distance(a, b, p):
+        ab, ap = b - a, p - a
+        length2 = np.einsum("...i,...i", ab, ab)
+        s = np.clip(
+            np.divide(np.einsum("...i,...i", ap, ab), length2, out=np.zeros_like(length2), where=length2 > 0), 0, 1
+        )
+        return np.linalg.norm(ap - s[..., None] * ab, axis=-1)
+
+    pairs = [(i, j) for i in range(n) for j in range(n) if i != j]
+    count = loaded.sum(axis=1)
+    edge_dist = np.full((k, len(pairs)), np.inf)
+    any_dist = np.full((k, len(pairs) + n), np.inf)  # to every counted foot and pair: the hull of < 3
+    inside = count >= 3
+    area = np.zeros(k)
+    scale = np.abs(feet).max() if feet.size else 1.0
+    for q, (i, j) in enumerate(pairs):
+        a, b = feet[:, i], feet[:, j]
+        both = loaded[:, i] & loaded[:, j]
+        side = cross((b - a)[:, None, :], feet - a[:, None, :])  # (k, n): > 0 left of i -> j
+        others = loaded.copy()
+        others[:, [i, j]] = False
+        is_edge = both & np.all(~others | (side >= -1e-12 * scale**2), axis=1)
+        dist = segment_distance(a, b, points)
+        edge_dist[is_edge, q] = dist[is_edge]
+        any_dist[both, q] = dist[both]
+        inside &= ~is_edge | (cross(b - a, points - a) >= 0)
+        area = np.maximum(area, np.where(both, np.abs(side).max(axis=1, where=others, initial=0.0), 0.0))
+    for i in range(n):
+        d = np.linalg.norm(points - feet[:, i], axis=1)
+        any_dist[loaded[:, i], len(pairs) + i] = d[loaded[:, i]]
+    polygon = (count >= 3) & (area > 1e-12 * scale**2)
+    out = np.where(polygon, np.where(inside, 1.0, -1.0) * edge_dist.min(axis=1), -any_dist.min(axis=1))
+    return np.where(count == 0, -np.inf, out)
 
 
 def loaded_slip_speeds(data: np.ndarray, t0: float = SETTLE_TIME, force: float = LOADED_FORCE) -> np.ndarray:
@@ -405,12 +452,24 @@ def interference_current(data: np.ndarray, leg: int, kt: float) -> np.ndarray:
     return -s * j11 * np.asarray(data[f"controller.leg[{leg}].fb_force_xy"], dtype=float) / kt
 
 
+def between_switches(data: np.ndarray, t0: float = SETTLE_TIME, half: float = CYCLE / 2) -> np.ndarray:
+    """Mask of the samples from 2 s after each support switch (t >= t0) to 1 s before the next
+    landing, [t_s + 2 s, t_s + half − 1 s): the windows of :func:`fb_current_decay`, away from the
+    switching transients."""
+    t = np.asarray(data["time"], dtype=float)
+    mask = np.zeros(len(t), dtype=bool)
+    for ts in support_switches(data, t0):
+        mask |= (t >= ts + 2 * SWITCH_INTERVAL - 1e-9) & (t < ts + half - SWITCH_INTERVAL - 1e-9)
+    return mask
+
+
 def interference_rejection(data: np.ndarray, kt: float, t0: float = SETTLE_TIME) -> tuple[float, float]:
     """How the posture control's thigh FB current i_ai2 answers Eq. (19)'s interference current
-    (:func:`interference_current`), pooled over the legs' samples where both act (t >= t0): the
-    least-squares slope of i_ai2 on the interference, each leg's means removed (−1: cancelled
-    exactly), and their correlation coefficient."""
-    mask = window(data, t0)
+    (:func:`interference_current`) between the switches (:func:`between_switches`; the switching
+    transients of Fig. 18 are two orders of magnitude larger than the interference and unrelated to
+    it), pooled over the legs' samples where both act: the least-squares slope of i_ai2 on the
+    interference, each leg's means removed (−1: cancelled exactly), and their correlation."""
+    mask = between_switches(data, t0)
     xs, ys = [], []
     for leg in range(1, LEGS + 1):
         x = interference_current(data, leg, kt)[mask]
