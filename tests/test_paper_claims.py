@@ -1,7 +1,7 @@
 """The paper's Sec. 5 claims, asserted over an ensemble of full co-simulations of the scenarios.
 
-Runs (module-scoped, on two worker processes, hexapod_cosim.runner), each under every member of the
-small ensemble of CI (hexapod_cosim.ensemble: the coupling schemes Jacobi, Gauss-Seidel plant
+Runs (module-scoped, on two worker processes, or HEXAPOD_TEST_WORKERS; hexapod_cosim.runner), each
+under every member of the small ensemble of CI (hexapod_cosim.ensemble: the coupling schemes Jacobi, Gauss-Seidel plant
 first and controller first, x ensemble.SMALL replicates with the initial yaw moved by nrad):
 
 * Sec. 5.1, even terrain, 4 cycles (40 s), K_t = 1 N m/A: ``even_a`` (Case A: 6-DoF, K_p1/K_v1
@@ -32,8 +32,8 @@ from hexapod_cosim.runner import run_jobs
 
 #: Claims whose ensemble verdict is not "met" (docs/reproduction.md), with the measured reason
 #: (the CI ensemble: 3 coupling schemes x 2 replicates, reduced engine at 0.5 ms, 2026-12-15, after the
-#: controller's samples moved onto the absolute grid and the height switch onto the measured CoG: 34 met, 3
-#: fragile, 23 not met). The
+#: controller's samples moved onto the absolute grid and the height switch onto the measured CoG, with the 14
+#: claims added for issue 9: 39 met, 4 fragile, 31 not met of 74). The
 #: tests stay and are expected to fail (strict: one that starts passing fails the suite, so this
 #: table and the docs get updated).
 _LAG = (
@@ -56,6 +56,22 @@ NOT_REPRODUCED: dict[str, str] = {
     "A.fig17.leg4": "0 of 6: tau_41 is +0.025 to +0.042 N m above Case B's, not below",
     "A.fig17.leg6": "0 of 6: tau_61 is +0.050 to +0.060 N m above Case B's, not below",
     "A.fig17.leg5": "0 of 6: tau_51 is -0.009 to -0.014 N m below Case B's, not above",
+    "gait.touches_down.even_b": "0 of 6: first contact (> 1 N) 1.15 s (median) after the swing phase, latest 1.29 s: "
+    "the sole is still 33 mm above the ground when its swing phase ends and touches down as the other tripod lifts; "
+    + _LAG,
+    "gait.touches_down.bump_6dof": "0 of 6: median first contact 0.19 s before the phase ends, latest 1.33 s after: "
+    + _LAG,
+    "gait.touches_down.bump_posture": "0 of 6: median first contact 0.19 s before the phase ends, latest 1.32 s after: "
+    + _LAG,
+    "A.fig16.leg1": "0 of 6: leg I's rotating angle in Case A leads Case B's by 59-63 ms (advanced, not delayed)",
+    "A.fig16.leg5": "fragile, 4 of 6: leg V's rotating angle in Case A follows Case B's by 8-11 ms, at the 10 ms floor",
+    "A.fig16.leg2": "0 of 6: leg II is delayed by 322-334 ms, not advanced: its halved K_p1 doubles the ramp lag "
+    "a/(b K_p1) from 0.35 s to 0.70 s, and the walking control's correction takes back only 0.03 s",
+    "A.fig16.leg6": "0 of 6: leg VI is delayed by 248-258 ms, not advanced (the halved K_p1's ramp lag, as leg II)",
+    "C.posture_reduced.roll": "0 of 6: PD only with Case C's gains has 1.08x Case C's RMS roll error (0.435 vs 0.402 "
+    "mrad), below our 1.1x; height (1.63-1.75x) and pitch (1.15-1.16x) are reduced",
+    "B.shank_reduces_x": "0 of 6: without the shank correction the RMS x error is 1.06-1.07x Case B's (0.784 vs 0.742 "
+    "mm): reduced in every member, but by less than our 10 %",
     "gait.lands_firmly.even_b": "0 of 6: soles land 1.15 s (median) after the swing phase, latest 1.29 s: " + _LAG,
     "gait.lands_firmly.bump_6dof": "0 of 6: median landing 0.19 s before the phase ends, latest 1.32 s after: " + _LAG,
     "gait.lands_firmly.bump_posture": "0 of 6: median landing 0.19 s before the phase ends, latest 1.31 s after: "

@@ -476,6 +476,9 @@ def test_metrics_tabulate_errors_claims_and_designs(full_report):
     assert "max \\|e\\|" in text and "RMS e" in text
     assert f"**{len(cl.CLAIMS)} met, 0 fragile, 0 not met, 0 not evaluated** (ensemble of 1)." in text
     assert cl.QUOTE_B_POSTURE in text
+    # the walk's conditions, measured from the contact: the synthetic soles land as their swing ends
+    assert "## The walk's conditions (Sec. 2, 3, 4.4)" in text
+    assert "| even_b | +0.00 / +0.00 | +0.00 / +0.00 | 100% |" in text
     assert "| posture | toy | 1 |" in text and "| yes |" in text
 
 

@@ -345,6 +345,54 @@ def slip_per_support_phase(
     return np.asarray(out, dtype=float)
 
 
+def two_feet_time(data: np.ndarray, t0: float = SETTLE_TIME, share: float = 0.99) -> float:
+    """Time (s, t >= t0) during which the two most loaded soles carry at least ``share`` of the soles'
+    total normal force (the robot balances on a line)."""
+    mask = window(data, t0)
+    f = np.sort(
+        np.stack([np.asarray(data[f"plant.leg[{leg}].foot.force"], dtype=float)[mask] for leg in range(1, 7)]), 0
+    )
+    total = f.sum(axis=0)
+    on_two = (f[-2:].sum(axis=0) >= share * total) & (total > 0)
+    t = np.asarray(data["time"], dtype=float)[mask]
+    return float(np.sum(np.diff(t, append=t[-1])[on_two]))
+
+
+def walk_conditions(data: np.ndarray, t0: float = SETTLE_TIME) -> dict[str, float]:
+    """The walk's conditions of Sec. 2, 3 and 4.4 measured from the contact, t >= t0 (s, m, m/s):
+    touchdown (first contact > :data:`TOUCH_FORCE`) and firm landing (:data:`LANDED_FORCE`) after the
+    swing phase ends, median and latest; the mean fraction of the switching intervals with six soles
+    at :data:`LANDED_FORCE`; the shares of time with exactly three and with at most two soles at
+    :data:`LOADED_FORCE`, and the time on two feet (:func:`two_feet_time`); the least static-stability
+    margin and the share of time outside the polygon; the loaded soles' largest and 99th-percentile
+    slip speed; the median and largest slip per support phase."""
+    touch, firm = touchdown_delays(data, t0, TOUCH_FORCE), touchdown_delays(data, t0, LANDED_FORCE)
+    loaded = loaded_feet_count(data, t0)
+    margin = stability_margins(data, t0)
+    slip, phases = loaded_slip_speeds(data, t0), slip_per_support_phase(data, t0)
+    six = six_feet_loaded_fraction(data, t0)
+
+    def stat(values, f):
+        return float(f(values)) if len(values) else float("nan")
+
+    return {
+        "touch_median": stat(touch, np.median),
+        "touch_latest": stat(touch, np.max),
+        "firm_median": stat(firm, np.median),
+        "firm_latest": stat(firm, np.max),
+        "six_loaded": stat(six, np.mean),
+        "three_loaded": float(np.mean(loaded == 3)),
+        "two_or_fewer": float(np.mean(loaded <= 2)),
+        "two_feet_time": two_feet_time(data, t0),
+        "least_margin": float(margin.min()),
+        "outside": float(np.mean(margin < 0)),
+        "slip_max": stat(slip, np.max),
+        "slip_p99": stat(slip, lambda v: np.percentile(v, 99)),
+        "slip_phase_median": stat(phases, np.median),
+        "slip_phase_max": stat(phases, np.max),
+    }
+
+
 # ------------------------------------------------------------------------------------------------
 # Quantities of Figs. 16-19 and of the bump run
 # ------------------------------------------------------------------------------------------------

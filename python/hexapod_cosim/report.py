@@ -21,7 +21,8 @@ It writes into the output folder (default ``report/``):
   where the cases overlap gets a strip of each case minus Case B;
 * ``fig22_bump_6dof.png`` (+ ``fig22_bump_errors.png``) -- the bump pair; panel (d) draws each
   run's own height reference (``controller.ref.height`` of its table);
-* ``metrics.md`` -- per run and DoF the max |error| and RMS error (t >= 5 s), the paper's claims
+* ``metrics.md`` -- per run and DoF the max |error| and RMS error (t >= 5 s), the walk's conditions
+  of Sec. 2, 3, 4.4 measured from the contact (touchdown, six soles loaded, static stability, slip), the paper's claims
   (:mod:`hexapod_cosim.claims`) with the measured values and "met"/"not met", and, when the design
   JSON of ``cargo xtask design`` exists, each LQI design's largest closed-loop real part.
 
@@ -437,6 +438,63 @@ def _extras(data: np.ndarray) -> list[tuple[str, str]]:
     return out
 
 
+def walk_section(outcomes: Mapping[str, Outcome]) -> list[str]:
+    """The walk's conditions the paper states (Sec. 2, 3, 4.4), measured from the contact in every run
+    (:func:`hexapod_cosim.metrics.walk_conditions`; the nominal run, the claims give the ensemble)."""
+    L = [
+        "## The walk's conditions (Sec. 2, 3, 4.4)",
+        "",
+        "Measured from the contact (the plant's sole forces), t ≥ 5 s, nominal run. *touchdown*: a sole first "
+        f"carries > {m.TOUCH_FORCE:g} N, *firm*: ≥ {m.LANDED_FORCE:g} N, in s after its swing phase ends (median / "
+        f'latest; the paper: within the {m.SWITCH_INTERVAL:g} s switching interval, "after the three swinging legs '
+        'land firmly"); *six loaded*: mean share of the switching intervals with all six soles firm; *3 / ≤ 2 '
+        f"loaded*: share of the time with exactly three / at most two soles carrying ≥ {m.LOADED_FORCE:.3g} N (1 % "
+        "of the weight); *on two*: time the two most loaded soles carry ≥ 99 % of the load; *margin*: the least "
+        "signed distance of the CoG's ground projection inside the loaded soles' polygon and the share of time "
+        'outside it (the paper: "certain to remain within"); *slip*: the loaded soles\' largest and 99th-percentile '
+        "speed (the paper: at most 2 mm/s) and the median and largest slip per support phase (the paper: about "
+        '10 mm per 5-s phase). Analysis: `docs/decisions.md`, "The walk\'s stated conditions".',
+        "",
+    ]
+    rows = []
+    for name, o in outcomes.items():
+        if not o.ok:
+            continue
+        try:
+            c = m.walk_conditions(o.data)
+        except (KeyError, ValueError) as exc:
+            rows.append([name, f"not measured: {exc}"] + [""] * 7)
+            continue
+        rows.append(
+            [
+                name,
+                f"{c['touch_median']:+.2f} / {c['touch_latest']:+.2f}",
+                f"{c['firm_median']:+.2f} / {c['firm_latest']:+.2f}",
+                f"{c['six_loaded']:.0%}",
+                f"{c['three_loaded']:.0%} / {c['two_or_fewer']:.1%}",
+                f"{c['two_feet_time']:.1f} s",
+                f"{c['least_margin'] * 1e3:+.1f} mm, {c['outside']:.1%}",
+                f"{c['slip_max'] * 1e3:.1f} / {c['slip_p99'] * 1e3:.1f}",
+                f"{c['slip_phase_median'] * 1e3:.1f} / {c['slip_phase_max'] * 1e3:.1f}",
+            ]
+        )
+    L += _table(
+        [
+            "run",
+            "touchdown [s]",
+            "firm [s]",
+            "six loaded",
+            "3 / ≤ 2 loaded",
+            "on two",
+            "margin, outside",
+            "slip [mm/s] max / p99",
+            "slip per phase [mm] median / max",
+        ],
+        rows,
+    )
+    return L
+
+
 def _status(name: str, o: Outcome) -> str:
     if not o.ok:
         return f"FAILED: {o.error}"
@@ -621,6 +679,9 @@ def metrics_markdown(
         L.append("")
         L += _table(["quantity", "value"], _extras(o.data))
         L.append("")
+
+    L += walk_section(outcomes)
+    L.append("")
 
     if members is None:
         members = [{n: o.data for n, o in outcomes.items() if o.ok}]
