@@ -438,6 +438,11 @@ def _extras(data: np.ndarray) -> list[tuple[str, str]]:
     return out
 
 
+def _number(value: float, spec: str, scale: float = 1.0) -> str:
+    """``value * scale`` formatted with ``spec``, or "-" when it is not finite (nothing to measure)."""
+    return format(value * scale, spec) if np.isfinite(value) else "-"
+
+
 def walk_section(outcomes: Mapping[str, Outcome]) -> list[str]:
     """The walk's conditions the paper states (Sec. 2, 3, 4.4), measured from the contact in every run
     (:func:`hexapod_cosim.metrics.walk_conditions`; the nominal run, the claims give the ensemble)."""
@@ -468,14 +473,14 @@ def walk_section(outcomes: Mapping[str, Outcome]) -> list[str]:
         rows.append(
             [
                 name,
-                f"{c['touch_median']:+.2f} / {c['touch_latest']:+.2f}",
-                f"{c['firm_median']:+.2f} / {c['firm_latest']:+.2f}",
-                f"{c['six_loaded']:.0%}",
-                f"{c['three_loaded']:.0%} / {c['two_or_fewer']:.1%}",
-                f"{c['two_feet_time']:.1f} s",
-                f"{c['least_margin'] * 1e3:+.1f} mm, {c['outside']:.1%}",
-                f"{c['slip_max'] * 1e3:.1f} / {c['slip_p99'] * 1e3:.1f}",
-                f"{c['slip_phase_median'] * 1e3:.1f} / {c['slip_phase_max'] * 1e3:.1f}",
+                f"{_number(c['touch_median'], '+.2f')} / {_number(c['touch_latest'], '+.2f')}",
+                f"{_number(c['firm_median'], '+.2f')} / {_number(c['firm_latest'], '+.2f')}",
+                _number(c["six_loaded"], ".0%"),
+                f"{_number(c['three_loaded'], '.0%')} / {_number(c['two_or_fewer'], '.1%')}",
+                f"{_number(c['two_feet_time'], '.1f')} s",
+                f"{_number(c['least_margin'], '+.1f', 1e3)} mm, {_number(c['outside'], '.1%')}",
+                f"{_number(c['slip_max'], '.1f', 1e3)} / {_number(c['slip_p99'], '.1f', 1e3)}",
+                f"{_number(c['slip_phase_median'], '.1f', 1e3)} / {_number(c['slip_phase_max'], '.1f', 1e3)}",
             ]
         )
     L += _table(
