@@ -1,8 +1,9 @@
 """The paper's Sec. 5 claims, asserted over an ensemble of full co-simulations of the scenarios.
 
-Runs (module-scoped, on two worker processes, or HEXAPOD_TEST_WORKERS; hexapod_cosim.runner), each
-under every member of the small ensemble of CI (hexapod_cosim.ensemble: the coupling schemes Jacobi, Gauss-Seidel plant
-first and controller first, x ensemble.SMALL replicates with the initial yaw moved by nrad):
+Runs (module-scoped, on two worker processes, or HEXAPOD_TEST_WORKERS; hexapod_cosim.runner),
+each under every member of the small ensemble of CI (hexapod_cosim.ensemble: the coupling schemes
+Jacobi, Gauss-Seidel plant first and controller first, x ensemble.SMALL replicates with the
+initial yaw moved by nrad):
 
 * Sec. 5.1, even terrain, 4 cycles (40 s), K_t = 1 N m/A: ``even_a`` (Case A: 6-DoF, K_p1/K_v1
   of legs II, IV, VI halved), ``even_b`` (Case B: 6-DoF), ``even_c`` (Case C: posture only,

@@ -350,7 +350,7 @@ def two_feet_time(data: np.ndarray, t0: float = SETTLE_TIME, share: float = 0.99
     total normal force (the robot balances on a line)."""
     mask = window(data, t0)
     f = np.sort(
-        np.stack([np.asarray(data[f"plant.leg[{leg}].foot.force"], dtype=float)[mask] for leg in range(1, 7)]), 0
+        np.stack([np.asarray(data[f"plant.leg[{leg}].foot.force"], dtype=float)[mask] for leg in range(1, LEGS + 1)]), 0
     )
     total = f.sum(axis=0)
     on_two = (f[-2:].sum(axis=0) >= share * total) & (total > 0)
@@ -455,19 +455,20 @@ def support_switches(data: np.ndarray, t0: float = SETTLE_TIME) -> np.ndarray:
 def fb_current_decay(data: np.ndarray, t0: float = SETTLE_TIME, half: float = CYCLE / 2) -> np.ndarray:
     """Fig. 18: for every support switch at t_s >= t0 that is followed by a whole support phase, the
     posture control's thigh FB current (``leg[i].thigh.fb_current``, largest |i| over the legs at
-    each sample) averaged over [t_s + 2 s, t_s + half - 1 s), "after the support leg switching process
-    is allowed to continue for a while" and before the next landing, over its peak within
-    [t_s - 1 s, t_s + 1 s), the switching interval and the first second of the new support set."""
+    each sample) averaged over [t_s + 2 s, t_s + half - 1 s) (:func:`between_switches`: "after the
+    support leg switching process is allowed to continue for a while", until the next switching
+    interval), over its peak within [t_s - 1 s, t_s + 1 s), the switching interval and the first
+    second of the new support set."""
     t = np.asarray(data["time"], dtype=float)
     i = np.max(
-        np.abs(np.stack([np.asarray(data[f"controller.leg[{leg}].thigh.fb_current"]) for leg in range(1, 7)])), 0
+        np.abs(np.stack([np.asarray(data[f"controller.leg[{leg}].thigh.fb_current"]) for leg in range(1, LEGS + 1)])), 0
     )
     out = []
     for ts in support_switches(data, t0):
         if ts + half > t[-1] + 1e-9:
             continue
         near = (t >= ts - SWITCH_INTERVAL - 1e-9) & (t < ts + SWITCH_INTERVAL - 1e-9)
-        late = (t >= ts + 2 * SWITCH_INTERVAL - 1e-9) & (t < ts + half - SWITCH_INTERVAL - 1e-9)
+        late = _after_switch(t, ts, half)
         peak = float(i[near].max())
         out.append(float(i[late].mean()) / peak if peak > 0 else float("nan"))
     return np.asarray(out, dtype=float)
@@ -501,14 +502,17 @@ def interference_current(data: np.ndarray, leg: int, kt: float) -> np.ndarray:
 
 
 def between_switches(data: np.ndarray, t0: float = SETTLE_TIME, half: float = CYCLE / 2) -> np.ndarray:
-    """Mask of the samples from 2 s after each support switch (t >= t0) to 1 s before the next
-    landing, [t_s + 2 s, t_s + half − 1 s): the windows of :func:`fb_current_decay`, away from the
-    switching transients."""
+    """Mask of the samples from 2 s after each support switch t_s (t_s >= t0) until the next
+    switching interval starts, [t_s + 2 s, t_s + half − 1 s): away from the switching transients."""
     t = np.asarray(data["time"], dtype=float)
     mask = np.zeros(len(t), dtype=bool)
     for ts in support_switches(data, t0):
-        mask |= (t >= ts + 2 * SWITCH_INTERVAL - 1e-9) & (t < ts + half - SWITCH_INTERVAL - 1e-9)
+        mask |= _after_switch(t, ts, half)
     return mask
+
+
+def _after_switch(t: np.ndarray, ts: float, half: float) -> np.ndarray:
+    return (t >= ts + 2 * SWITCH_INTERVAL - 1e-9) & (t < ts + half - SWITCH_INTERVAL - 1e-9)
 
 
 def interference_rejection(data: np.ndarray, kt: float, t0: float = SETTLE_TIME) -> tuple[float, float]:
