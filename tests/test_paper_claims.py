@@ -1,14 +1,16 @@
 """The paper's Sec. 5 claims, asserted over an ensemble of full co-simulations of the scenarios.
 
-Runs (module-scoped, on two worker processes, hexapod_cosim.runner), each under every member of the
-small ensemble of CI (hexapod_cosim.ensemble: the coupling schemes Jacobi, Gauss-Seidel plant
-first and controller first, x ensemble.SMALL replicates with the initial yaw moved by nrad):
+Runs (module-scoped, on two worker processes, or HEXAPOD_TEST_WORKERS; hexapod_cosim.runner),
+each under every member of the small ensemble of CI (hexapod_cosim.ensemble: the coupling schemes
+Jacobi, Gauss-Seidel plant first and controller first, x ensemble.SMALL replicates with the
+initial yaw moved by nrad):
 
 * Sec. 5.1, even terrain, 4 cycles (40 s), K_t = 1 N m/A: ``even_a`` (Case A: 6-DoF, K_p1/K_v1
   of legs II, IV, VI halved), ``even_b`` (Case B: 6-DoF), ``even_c`` (Case C: posture only,
   gains as in Case A), and the control run ``even_c_equal`` (Case C with the nominal gains, ours),
   both also on a plant whose load slows the rotating links (``even_c_loaded``,
-  ``even_c_equal_loaded``);
+  ``even_c_equal_loaded``), and the control runs ``even_pd_c`` (PD only, Case C's gains) and
+  ``even_b_no_kc3`` (Case B without the shank correction, K_c3 = 0), ours;
 * Sec. 5.2, a 50 mm bump, 15 cycles (150 s): ``bump_6dof`` and ``bump_posture``.
 
 Errors are measured - reference (plant ``body.*`` - controller ``ref.*``) after the first support
@@ -20,6 +22,8 @@ A claim passes when its ensemble verdict is "met" (it holds in >= 90 % of the me
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 import pytest
 from hexapod_cosim import claims, load_scenario
@@ -29,8 +33,8 @@ from hexapod_cosim.runner import run_jobs
 
 #: Claims whose ensemble verdict is not "met" (docs/reproduction.md), with the measured reason
 #: (the CI ensemble: 3 coupling schemes x 2 replicates, reduced engine at 0.5 ms, 2026-12-15, after the
-#: controller's samples moved onto the absolute grid and the height switch onto the measured CoG: 34 met, 3
-#: fragile, 23 not met). The
+#: controller's samples moved onto the absolute grid and the height switch onto the measured CoG, with the 14
+#: claims added for issue 9: 39 met, 4 fragile, 31 not met of 74). The
 #: tests stay and are expected to fail (strict: one that starts passing fails the suite, so this
 #: table and the docs get updated).
 _LAG = (
@@ -53,6 +57,22 @@ NOT_REPRODUCED: dict[str, str] = {
     "A.fig17.leg4": "0 of 6: tau_41 is +0.025 to +0.042 N m above Case B's, not below",
     "A.fig17.leg6": "0 of 6: tau_61 is +0.050 to +0.060 N m above Case B's, not below",
     "A.fig17.leg5": "0 of 6: tau_51 is -0.009 to -0.014 N m below Case B's, not above",
+    "gait.touches_down.even_b": "0 of 6: first contact (> 1 N) 1.15 s (median) after the swing phase, latest 1.29 s: "
+    "the sole is still 33 mm above the ground when its swing phase ends and touches down as the other tripod lifts; "
+    + _LAG,
+    "gait.touches_down.bump_6dof": "0 of 6: median first contact 0.19 s before the phase ends, latest 1.33 s after: "
+    + _LAG,
+    "gait.touches_down.bump_posture": "0 of 6: median first contact 0.19 s before the phase ends, latest 1.32 s after: "
+    + _LAG,
+    "A.fig16.leg1": "0 of 6: leg I's rotating angle in Case A leads Case B's by 59-63 ms (advanced, not delayed)",
+    "A.fig16.leg5": "fragile, 4 of 6: leg V's rotating angle in Case A follows Case B's by 8-11 ms, at the 10 ms floor",
+    "A.fig16.leg2": "0 of 6: leg II is delayed by 322-334 ms, not advanced: its halved K_p1 doubles the ramp lag "
+    "a/(b K_p1) from 0.35 s to 0.70 s, and the walking control's correction takes back only 0.03 s",
+    "A.fig16.leg6": "0 of 6: leg VI is delayed by 248-258 ms, not advanced (the halved K_p1's ramp lag, as leg II)",
+    "C.posture_reduced.roll": "0 of 6: PD only with Case C's gains has 1.08x Case C's RMS roll error (0.435 vs 0.402 "
+    "mrad), below our 1.1x; height (1.63-1.75x) and pitch (1.15-1.16x) are reduced",
+    "B.shank_reduces_x": "0 of 6: without the shank correction the RMS x error is 1.06-1.07x Case B's (0.784 vs 0.742 "
+    "mm): reduced in every member, but by less than our 10 %",
     "gait.lands_firmly.even_b": "0 of 6: soles land 1.15 s (median) after the swing phase, latest 1.29 s: " + _LAG,
     "gait.lands_firmly.bump_6dof": "0 of 6: median landing 0.19 s before the phase ends, latest 1.32 s after: " + _LAG,
     "gait.lands_firmly.bump_posture": "0 of 6: median landing 0.19 s before the phase ends, latest 1.31 s after: "
@@ -84,15 +104,19 @@ RUNS = (  # longest first
     "even_b",
     "even_c",
     "even_c_equal",
+    "even_pd_c",
+    "even_b_no_kc3",
 )
 T_SETTLE = m.SETTLE_TIME  # s, after the first support switch
 HEIGHT_BOUND = claims.HEIGHT_BOUND  # m, Sec. 5.1: "the body height amplitude remains within ±0.01 m"
 MEMBERS = ens.members(ens.SMALL)
+#: worker processes for the ensemble (HEXAPOD_TEST_WORKERS, default 2: the CI machine's cores)
+WORKERS = int(os.environ.get("HEXAPOD_TEST_WORKERS", "2"))
 
 
 @pytest.fixture(scope="module")
 def ensemble(fmus):
-    outcomes = run_jobs(ens.jobs(RUNS, MEMBERS, fmus=fmus), workers=2)
+    outcomes = run_jobs(ens.jobs(RUNS, MEMBERS, fmus=fmus), workers=WORKERS)
     failed = {k: o.error for k, o in outcomes.items() if not o.ok}
     assert not failed, f"co-simulations failed: {failed}"
     return ens.by_member(outcomes, RUNS, MEMBERS)
@@ -138,6 +162,10 @@ def data(runs, name: str) -> np.ndarray:
         # ours: both again on a plant whose load slows the rotating links
         ("even_c_loaded", 2, 0.5, 4, 40.0),
         ("even_c_equal_loaded", 2, 1.0, 4, 40.0),
+        # ours: PD only with Case C's gains (Case C's posture "is reduced" against it), and Case B
+        # without the shank correction (its x error "is reduced by the FB control input of the shank")
+        ("even_pd_c", 1, 0.5, 4, 40.0),
+        ("even_b_no_kc3", 3, 1.0, 4, 40.0),
         # "the total walking cycle is 15 cycles, and the total walking time is 150 s"
         ("bump_6dof", 3, 1.0, 15, 150.0),
         ("bump_posture", 2, 1.0, 15, 150.0),
@@ -151,6 +179,9 @@ def test_scenario_is_the_papers(name, mode, scale, cycles, stop):
     # Sec. 5: "the influence of the interference was increased to K_t = 1 Nm/A"
     assert c["posture.Kt"] == 1.0
     assert c["gait.cycles"] == cycles and s.stop == stop
+    # Table 2's K_c3 but in the control run without the shank correction
+    kc3 = c.get("correction.Kc3", 0.035)
+    assert kc3 < 1e-6 if name == "even_b_no_kc3" else kc3 == 0.035
     # the loaded-rotating-link plant only where the name says so
     assert p.get("actuator.rotating_load", False) is name.endswith("_loaded")
     bump = name.startswith("bump")

@@ -141,6 +141,9 @@ LANDED_FORCE = 20.0
 #: N, a sole "carries load" above this (1 % of the robot's weight; ours, above the contact
 #: model's numerical noise and below any force that matters for the balance)
 LOADED_FORCE = 0.01 * 24.9 * 9.81
+#: N, a sole "touches down" once it carries more than this (ours, issue 9: the first contact,
+#: well above the contact model's numerical noise and far below any load that matters)
+TOUCH_FORCE = 1.0
 #: s, Sec. 4.4: "An interval of 1 s … is set as the switching length of the support legs"
 SWITCH_INTERVAL = 1.0
 
@@ -173,6 +176,15 @@ def touchdown_delays(data: np.ndarray, t0: float = SETTLE_TIME, force: float = L
             elif t[-1] - t[i1] >= 2 * SWITCH_INTERVAL:
                 out.append(np.inf)
     return np.asarray(out, dtype=float)
+
+
+def loaded_feet_count(data: np.ndarray, t0: float = SETTLE_TIME, force: float = LOADED_FORCE) -> np.ndarray:
+    """How many soles carry ``force`` at each sample t >= t0."""
+    mask = window(data, t0)
+    return sum(
+        (np.asarray(data[f"plant.leg[{leg}].foot.force"], dtype=float)[mask] >= force).astype(int)
+        for leg in range(1, LEGS + 1)
+    )
 
 
 def switching_intervals(data: np.ndarray, t0: float = SETTLE_TIME) -> list[tuple[int, int]]:
@@ -253,7 +265,54 @@ def stability_margins(data: np.ndarray, t0: float = SETTLE_TIME, force: float = 
     loaded = np.stack(
         [np.asarray(data[f"plant.leg[{leg}].foot.force"])[mask] >= force for leg in range(1, LEGS + 1)], axis=1
     )
-    return np.asarray([support_margin(cog[k], feet[k][loaded[k]]) for k in range(len(cog))], dtype=float)
+    return support_margins(cog, feet, loaded)
+
+
+def support_margins(points: np.ndarray, feet: np.ndarray, loaded: np.ndarray) -> np.ndarray:
+    """:func:`support_margin` of many samples at once: ``points`` (K, 2), ``feet`` (K, n, 2), ``loaded``
+    (K, n) which feet count. A directed pair of feet (i, j) is an edge of the counter-clockwise hull
+    when every other counted foot lies on its left (or on its line); the point is inside when it lies
+    left of every edge, and its distance is the smallest to an edge segment (a hull with collinear
+    feet has no inside)."""
+    points, feet, loaded = np.asarray(points, float), np.asarray(feet, float), np.asarray(loaded, bool)
+    k, n = loaded.shape
+
+    def cross(a, b):
+        return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+
+    def segment_distance(a, b, p):
+        ab, ap = b - a, p - a
+        length2 = np.einsum("...i,...i", ab, ab)
+        s = np.clip(
+            np.divide(np.einsum("...i,...i", ap, ab), length2, out=np.zeros_like(length2), where=length2 > 0), 0, 1
+        )
+        return np.linalg.norm(ap - s[..., None] * ab, axis=-1)
+
+    pairs = [(i, j) for i in range(n) for j in range(n) if i != j]
+    count = loaded.sum(axis=1)
+    edge_dist = np.full((k, len(pairs)), np.inf)
+    any_dist = np.full((k, len(pairs) + n), np.inf)  # to every counted foot and pair: the hull of < 3
+    inside = count >= 3
+    area = np.zeros(k)
+    scale = np.abs(feet).max() if feet.size else 1.0
+    for q, (i, j) in enumerate(pairs):
+        a, b = feet[:, i], feet[:, j]
+        both = loaded[:, i] & loaded[:, j]
+        side = cross((b - a)[:, None, :], feet - a[:, None, :])  # (k, n): > 0 left of i -> j
+        others = loaded.copy()
+        others[:, [i, j]] = False
+        is_edge = both & np.all(~others | (side >= -1e-12 * scale**2), axis=1)
+        dist = segment_distance(a, b, points)
+        edge_dist[is_edge, q] = dist[is_edge]
+        any_dist[both, q] = dist[both]
+        inside &= ~is_edge | (cross(b - a, points - a) >= 0)
+        area = np.maximum(area, np.where(both, np.abs(side).max(axis=1, where=others, initial=0.0), 0.0))
+    for i in range(n):
+        d = np.linalg.norm(points - feet[:, i], axis=1)
+        any_dist[loaded[:, i], len(pairs) + i] = d[loaded[:, i]]
+    polygon = (count >= 3) & (area > 1e-12 * scale**2)
+    out = np.where(polygon, np.where(inside, 1.0, -1.0) * edge_dist.min(axis=1), -any_dist.min(axis=1))
+    return np.where(count == 0, -np.inf, out)
 
 
 def loaded_slip_speeds(data: np.ndarray, t0: float = SETTLE_TIME, force: float = LOADED_FORCE) -> np.ndarray:
@@ -285,6 +344,54 @@ def slip_per_support_phase(
                 continue
             out.append(float(np.trapezoid(v[i0:i1], t[i0:i1])))
     return np.asarray(out, dtype=float)
+
+
+def two_feet_time(data: np.ndarray, t0: float = SETTLE_TIME, share: float = 0.99) -> float:
+    """Time (s, t >= t0) during which the two most loaded soles carry at least ``share`` of the soles'
+    total normal force (the robot balances on a line)."""
+    mask = window(data, t0)
+    f = np.sort(
+        np.stack([np.asarray(data[f"plant.leg[{leg}].foot.force"], dtype=float)[mask] for leg in range(1, LEGS + 1)]), 0
+    )
+    total = f.sum(axis=0)
+    on_two = (f[-2:].sum(axis=0) >= share * total) & (total > 0)
+    t = np.asarray(data["time"], dtype=float)[mask]
+    return float(np.sum(np.diff(t, append=t[-1])[on_two]))
+
+
+def walk_conditions(data: np.ndarray, t0: float = SETTLE_TIME) -> dict[str, float]:
+    """The walk's conditions of Sec. 2, 3 and 4.4 measured from the contact, t >= t0 (s, m, m/s):
+    touchdown (first contact > :data:`TOUCH_FORCE`) and firm landing (:data:`LANDED_FORCE`) after the
+    swing phase ends, median and latest; the mean fraction of the switching intervals with six soles
+    at :data:`LANDED_FORCE`; the shares of time with exactly three and with at most two soles at
+    :data:`LOADED_FORCE`, and the time on two feet (:func:`two_feet_time`); the least static-stability
+    margin and the share of time outside the polygon; the loaded soles' largest and 99th-percentile
+    slip speed; the median and largest slip per support phase."""
+    touch, firm = touchdown_delays(data, t0, TOUCH_FORCE), touchdown_delays(data, t0, LANDED_FORCE)
+    loaded = loaded_feet_count(data, t0)
+    margin = stability_margins(data, t0)
+    slip, phases = loaded_slip_speeds(data, t0), slip_per_support_phase(data, t0)
+    six = six_feet_loaded_fraction(data, t0)
+
+    def stat(values, f):
+        return float(f(values)) if len(values) else float("nan")
+
+    return {
+        "touch_median": stat(touch, np.median),
+        "touch_latest": stat(touch, np.max),
+        "firm_median": stat(firm, np.median),
+        "firm_latest": stat(firm, np.max),
+        "six_loaded": stat(six, np.mean),
+        "three_loaded": float(np.mean(loaded == 3)),
+        "two_or_fewer": float(np.mean(loaded <= 2)),
+        "two_feet_time": two_feet_time(data, t0),
+        "least_margin": float(margin.min()),
+        "outside": float(np.mean(margin < 0)),
+        "slip_max": stat(slip, np.max),
+        "slip_p99": stat(slip, lambda v: np.percentile(v, 99)),
+        "slip_phase_median": stat(phases, np.median),
+        "slip_phase_max": stat(phases, np.max),
+    }
 
 
 # ------------------------------------------------------------------------------------------------
@@ -376,3 +483,104 @@ def summary(data: np.ndarray, t0: float = SETTLE_TIME) -> dict[str, float | None
     for name, _, _, fn in EXTRAS:
         out[name] = fn(data)
     return out
+
+
+# ------------------------------------------------------------------------------------------------
+# Figs. 16 and 18 and Eq. (19)'s interference
+# ------------------------------------------------------------------------------------------------
+
+#: m, Table 1's l_2, l_3, l_4 and our l_is (blank in Table 1; docs/decisions.md, Geometry): the
+#: controller's Eq. (17) with the foot rigid with the shank (erratum 9)
+L2, L3, L4, LIS = 0.168, 0.287, 0.025, 0.0
+
+
+def support_switches(data: np.ndarray, t0: float = SETTLE_TIME) -> np.ndarray:
+    """Times (s, t >= t0) at which the controller's support set (``gait.support_set``) changes."""
+    t = np.asarray(data["time"], dtype=float)
+    s = np.asarray(data["controller.gait.support_set"], dtype=float)
+    k = np.flatnonzero(np.diff(s) != 0) + 1
+    return t[k][t[k] >= t0 - 1e-9]
+
+
+def fb_current_decay(data: np.ndarray, t0: float = SETTLE_TIME, half: float = CYCLE / 2) -> np.ndarray:
+    """Fig. 18: for every support switch at t_s >= t0 that is followed by a whole support phase, the
+    posture control's thigh FB current (``leg[i].thigh.fb_current``, largest |i| over the legs at
+    each sample) averaged over [t_s + 2 s, t_s + half - 1 s) (:func:`between_switches`: "after the
+    support leg switching process is allowed to continue for a while", until the next switching
+    interval), over its peak within [t_s - 1 s, t_s + 1 s), the switching interval and the first
+    second of the new support set."""
+    t = np.asarray(data["time"], dtype=float)
+    i = np.max(
+        np.abs(np.stack([np.asarray(data[f"controller.leg[{leg}].thigh.fb_current"]) for leg in range(1, LEGS + 1)])), 0
+    )
+    out = []
+    for ts in support_switches(data, t0):
+        if ts + half > t[-1] + 1e-9:
+            continue
+        near = (t >= ts - SWITCH_INTERVAL - 1e-9) & (t < ts + SWITCH_INTERVAL - 1e-9)
+        late = _after_switch(t, ts, half)
+        peak = float(i[near].max())
+        out.append(float(i[late].mean()) / peak if peak > 0 else float("nan"))
+    return np.asarray(out, dtype=float)
+
+
+def support_delay(data: np.ndarray, base: np.ndarray, leg: int, t0: float = SETTLE_TIME) -> float:
+    """Fig. 16: the time (s) by which leg ``leg``'s rotating angle in ``data`` follows the one in
+    ``base`` during the leg's support phases (not swinging in either run, t >= t0): the least-squares
+    d of θ(t) ≈ θ_base(t) − d θ̇_base(t), with θ̇_base the plant's rate. Positive: delayed."""
+    col = f"plant.leg[{leg}].rotating.angle"
+    n = min(len(data), len(base))
+    t = np.asarray(base["time"], dtype=float)[:n]
+    if not np.allclose(np.asarray(data["time"], dtype=float)[:n], t, atol=1e-9):
+        raise ValueError("the two runs are not on the same time grid")
+    mask = (t >= t0 - 1e-9) & (np.asarray(data[f"controller.leg[{leg}].swinging"])[:n] < 0.5)
+    mask &= np.asarray(base[f"controller.leg[{leg}].swinging"])[:n] < 0.5
+    diff = np.asarray(data[col], dtype=float)[:n][mask] - np.asarray(base[col], dtype=float)[:n][mask]
+    rate = np.asarray(base[f"plant.leg[{leg}].rotating.rate"], dtype=float)[:n][mask]
+    return float(-np.dot(diff, rate) / np.dot(rate, rate))
+
+
+def interference_current(data: np.ndarray, leg: int, kt: float) -> np.ndarray:
+    """Eq. (19)'s interference as the controller adds it to a support thigh (A): −s J_11 F_ixy / K_t,
+    with J_11 of Eq. (17) at the measured thigh and shank angles and s = +1 for the right legs (II,
+    IV, VI), −1 for the left (docs/decisions.md, "Reference correction")."""
+    th2 = np.asarray(data[f"plant.leg[{leg}].thigh.angle"], dtype=float)
+    th3 = np.asarray(data[f"plant.leg[{leg}].shank.angle"], dtype=float)
+    j11 = -L2 * np.sin(th2) - LIS * np.cos(th2) - (L3 + L4) * np.cos(th2 + th3)
+    s = 1.0 if leg % 2 == 0 else -1.0
+    return -s * j11 * np.asarray(data[f"controller.leg[{leg}].fb_force_xy"], dtype=float) / kt
+
+
+def between_switches(data: np.ndarray, t0: float = SETTLE_TIME, half: float = CYCLE / 2) -> np.ndarray:
+    """Mask of the samples from 2 s after each support switch t_s (t_s >= t0) until the next
+    switching interval starts, [t_s + 2 s, t_s + half − 1 s): away from the switching transients."""
+    t = np.asarray(data["time"], dtype=float)
+    mask = np.zeros(len(t), dtype=bool)
+    for ts in support_switches(data, t0):
+        mask |= _after_switch(t, ts, half)
+    return mask
+
+
+def _after_switch(t: np.ndarray, ts: float, half: float) -> np.ndarray:
+    return (t >= ts + 2 * SWITCH_INTERVAL - 1e-9) & (t < ts + half - SWITCH_INTERVAL - 1e-9)
+
+
+def interference_rejection(data: np.ndarray, kt: float, t0: float = SETTLE_TIME) -> tuple[float, float]:
+    """How the posture control's thigh FB current i_ai2 answers Eq. (19)'s interference current
+    (:func:`interference_current`) between the switches (:func:`between_switches`; the switching
+    transients of Fig. 18 are two orders of magnitude larger than the interference and unrelated to
+    it), pooled over the legs' samples where both act: the least-squares slope of i_ai2 on the
+    interference, each leg's means removed (−1: cancelled exactly), and their correlation."""
+    mask = between_switches(data, t0)
+    xs, ys = [], []
+    for leg in range(1, LEGS + 1):
+        x = interference_current(data, leg, kt)[mask]
+        y = np.asarray(data[f"controller.leg[{leg}].thigh.fb_current"], dtype=float)[mask]
+        on = (x != 0) & (y != 0)
+        if on.sum() > 1:
+            xs.append(x[on] - x[on].mean())
+            ys.append(y[on] - y[on].mean())
+    if not xs:
+        raise ValueError("no samples where the interference and the posture FB act together")
+    x, y = np.concatenate(xs), np.concatenate(ys)
+    return float(np.dot(x, y) / np.dot(x, x)), float(np.dot(x, y) / np.sqrt(np.dot(x, x) * np.dot(y, y)))

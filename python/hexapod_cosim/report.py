@@ -8,7 +8,8 @@ worker processes -- a sweep with replicates only, through the sweep's runner
 * always the bump pair of Sec. 5.2: ``bump_6dof`` and ``bump_posture`` (150 s each);
 * with ``--all`` also Cases A, B and C of Sec. 5.1: ``even_a``, ``even_b``, ``even_c`` (40 s), and
   the control run ``even_c_equal`` (Case C with the nominal gains), and both again on a plant
-  whose load slows the rotating links (``even_c_loaded``, ``even_c_equal_loaded``); these
+  whose load slows the rotating links (``even_c_loaded``, ``even_c_equal_loaded``), PD only with
+  Case C's gains (``even_pd_c``) and Case B without the shank correction (``even_b_no_kc3``); these
   control runs are in the claims and the tables, not in the figures.
 
 It writes into the output folder (default ``report/``):
@@ -25,7 +26,8 @@ It writes into the output folder (default ``report/``):
   where the cases overlap gets a strip of each case minus Case B;
 * ``fig22_bump_6dof.png`` (+ ``fig22_bump_errors.png``) -- the bump pair; panel (d) draws each
   run's own height reference (``controller.ref.height`` of its table);
-* ``metrics.md`` -- per run and DoF the max |error| and RMS error (t >= 5 s), the paper's claims
+* ``metrics.md`` -- per run and DoF the max |error| and RMS error (t >= 5 s), the walk's conditions
+  of Sec. 2, 3, 4.4 measured from the contact (touchdown, six soles loaded, static stability, slip), the paper's claims
   (:mod:`hexapod_cosim.claims`) with the measured values and "met"/"not met", and, when the design
   JSON of ``cargo xtask design`` exists, each LQI design's largest closed-loop real part.
 
@@ -54,7 +56,7 @@ from .runner import Outcome, default_workers, run_jobs
 
 EVEN = ("even_a", "even_b", "even_c")
 #: control runs: not cases of the paper, in the claims and the tables but not in the figures
-CONTROL = ("even_c_equal", "even_c_loaded", "even_c_equal_loaded")
+CONTROL = ("even_c_equal", "even_c_loaded", "even_c_equal_loaded", "even_pd_c", "even_b_no_kc3")
 BUMP = ("bump_6dof", "bump_posture")
 #: the control.mode each run is meant to have
 EXPECTED_MODE = {
@@ -64,6 +66,8 @@ EXPECTED_MODE = {
     "even_c_equal": 2,
     "even_c_loaded": 2,
     "even_c_equal_loaded": 2,
+    "even_pd_c": 1,
+    "even_b_no_kc3": 3,
     "bump_6dof": 3,
     "bump_posture": 2,
 }
@@ -75,6 +79,8 @@ NICE = {
     "even_c_equal": "control run for Case C (posture only, nominal gains)",
     "even_c_loaded": "Case C on a plant with loaded rotating links",
     "even_c_equal_loaded": "control run for Case C on a plant with loaded rotating links",
+    "even_pd_c": "control run for Case C (PD only, K_p1, K_v1 × {scale:g} on legs II, IV, VI)",
+    "even_b_no_kc3": "control run for Case B (6-DoF without the shank correction, K_c3 = 0)",
     "bump_6dof": "6-DoF control",
     "bump_posture": "posture control only",
 }
@@ -488,6 +494,68 @@ def _extras(data: np.ndarray) -> list[tuple[str, str]]:
     return out
 
 
+def _number(value: float, spec: str, scale: float = 1.0) -> str:
+    """``value * scale`` formatted with ``spec``, or "-" when it is not finite (nothing to measure)."""
+    return format(value * scale, spec) if np.isfinite(value) else "-"
+
+
+def walk_section(outcomes: Mapping[str, Outcome]) -> list[str]:
+    """The walk's conditions the paper states (Sec. 2, 3, 4.4), measured from the contact in every run
+    (:func:`hexapod_cosim.metrics.walk_conditions`; the nominal run, the claims give the ensemble)."""
+    L = [
+        "## The walk's conditions (Sec. 2, 3, 4.4)",
+        "",
+        "Measured from the contact (the plant's sole forces), t ≥ 5 s, nominal run. *touchdown*: a sole first "
+        f"carries > {m.TOUCH_FORCE:g} N, *firm*: ≥ {m.LANDED_FORCE:g} N, in s after its swing phase ends (median / "
+        f'latest; the paper: within the {m.SWITCH_INTERVAL:g} s switching interval, "after the three swinging legs '
+        'land firmly"); *six loaded*: mean share of the switching intervals with all six soles firm; *3 / ≤ 2 '
+        f"loaded*: share of the time with exactly three / at most two soles carrying ≥ {m.LOADED_FORCE:.3g} N (1 % "
+        "of the weight); *on two*: time the two most loaded soles carry ≥ 99 % of the load; *margin*: the least "
+        "signed distance of the CoG's ground projection inside the loaded soles' polygon and the share of time "
+        'outside it (the paper: "certain to remain within"); *slip*: the loaded soles\' largest and 99th-percentile '
+        "speed (the paper: at most 2 mm/s) and the median and largest slip per support phase (the paper: about "
+        '10 mm per 5-s phase). Analysis: `docs/decisions.md`, "The walk\'s stated conditions".',
+        "",
+    ]
+    rows = []
+    for name, o in outcomes.items():
+        if not o.ok:
+            continue
+        try:
+            c = m.walk_conditions(o.data)
+        except (KeyError, ValueError) as exc:
+            rows.append([name, f"not measured: {exc}"] + [""] * 7)
+            continue
+        rows.append(
+            [
+                name,
+                f"{_number(c['touch_median'], '+.2f')} / {_number(c['touch_latest'], '+.2f')}",
+                f"{_number(c['firm_median'], '+.2f')} / {_number(c['firm_latest'], '+.2f')}",
+                _number(c["six_loaded"], ".0%"),
+                f"{_number(c['three_loaded'], '.0%')} / {_number(c['two_or_fewer'], '.1%')}",
+                f"{_number(c['two_feet_time'], '.1f')} s",
+                f"{_number(c['least_margin'], '+.1f', 1e3)} mm, {_number(c['outside'], '.1%')}",
+                f"{_number(c['slip_max'], '.1f', 1e3)} / {_number(c['slip_p99'], '.1f', 1e3)}",
+                f"{_number(c['slip_phase_median'], '.1f', 1e3)} / {_number(c['slip_phase_max'], '.1f', 1e3)}",
+            ]
+        )
+    L += _table(
+        [
+            "run",
+            "touchdown [s]",
+            "firm [s]",
+            "six loaded",
+            "3 / ≤ 2 loaded",
+            "on two",
+            "margin, outside",
+            "slip [mm/s] max / p99",
+            "slip per phase [mm] median / max",
+        ],
+        rows,
+    )
+    return L
+
+
 def _status(name: str, o: Outcome) -> str:
     if not o.ok:
         return f"FAILED: {o.error}"
@@ -647,6 +715,9 @@ def metrics_markdown(
         L.append("")
         L += _table(["quantity", "value"], _extras(o.data))
         L.append("")
+
+    L += walk_section(outcomes)
+    L.append("")
 
     if members is None:
         members, known = [{n: o.data for n, o in outcomes.items() if o.ok}], None
