@@ -25,7 +25,7 @@ use fmi_rs::fmi2::types::{
     fmi2Integer, fmi2Real, fmi2Status, fmi2StatusKind, fmi2String, fmi2True, fmi2Type, fmi2ValueReference,
 };
 
-use crate::instance::{Instance, panic_message};
+use crate::instance::{Instance, Outcome, Value, panic_message, status};
 use crate::logger::{Category, Logger, escape_message};
 use crate::model::Model;
 
@@ -121,7 +121,7 @@ unsafe fn instance<'a, M: Model>(c: fmi2Component) -> Option<&'a mut Instance<M>
 unsafe fn with<M: Model>(
     c: fmi2Component,
     function: &'static str,
-    body: impl FnOnce(&mut Instance<M>) -> fmi2Status,
+    body: impl FnOnce(&mut Instance<M>) -> Outcome,
 ) -> fmi2Status {
     if unsafe { instance::<M>(c) }.is_none() {
         // Nothing to log with: there is no (valid) instance and hence no logger.
@@ -131,7 +131,7 @@ unsafe fn with<M: Model>(
     // SAFETY: `p` was checked above; the FMI standard forbids concurrent calls on one
     // instance, so this is the only reference.
     match catch_unwind(AssertUnwindSafe(|| body(unsafe { &mut *p }))) {
-        Ok(status) => status,
+        Ok(outcome) => status(outcome),
         Err(payload) => {
             // Reporting calls the importer's logger (or a Rust closure): guard it as well.
             let _ = catch_unwind(AssertUnwindSafe(|| unsafe { &mut *p }.panicked(function, &*payload)));
@@ -141,8 +141,8 @@ unsafe fn with<M: Model>(
 }
 
 /// Logs `what is NULL` as an error.
-fn null(instance: &mut Instance<impl Model>, function: &str, what: &str) -> fmi2Status {
-    instance.fail(function, format!("{what} is NULL"))
+fn null(instance: &mut Instance<impl Model>, function: &str, what: &str) -> Outcome {
+    Err(instance.fail(function, format!("{what} is NULL")))
 }
 
 // --------------------------------------------------------------------- common functions
@@ -290,6 +290,52 @@ pub unsafe fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
 
 // --------------------------------------------------------------------- get / set
 
+/// fmi2Get<Type> of the model's value type `T`, written to the importer's array of `C`.
+unsafe fn get<M: Model, T: Value<M>, C>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut C,
+    to_c: fn(T) -> C,
+) -> fmi2Status {
+    let f = T::GET.name();
+    unsafe {
+        with::<M>(c, f, |i| {
+            let Some(vr) = input(vr, nvr) else { return null(i, f, "vr") };
+            let Some(value) = output(value, nvr) else { return null(i, f, "value") };
+            let mut values = vec![T::default(); nvr];
+            let status = i.get(vr, &mut values)?;
+            for (out, v) in value.iter_mut().zip(values) {
+                *out = to_c(v);
+            }
+            Ok(status)
+        })
+    }
+}
+
+/// fmi2Set<Type> of the model's value type `T`, read from the importer's array of `C`.
+unsafe fn set<M: Model, T: Value<M>, C: Copy>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const C,
+    from_c: fn(C) -> T,
+) -> fmi2Status {
+    let f = T::SET.name();
+    unsafe {
+        with::<M>(c, f, |i| {
+            let Some(vr) = input(vr, nvr) else { return null(i, f, "vr") };
+            let Some(value) = input(value, nvr) else { return null(i, f, "value") };
+            let values: Vec<T> = value.iter().map(|&v| from_c(v)).collect();
+            i.set(vr, &values)
+        })
+    }
+}
+
+fn to_fmi2_boolean(v: bool) -> fmi2Boolean {
+    if v { fmi2True } else { fmi2False }
+}
+
 /// # Safety
 /// As the FMI 2.0 standard requires of the importer (see the [module](self) documentation).
 pub unsafe fn get_real<M: Model>(
@@ -298,14 +344,7 @@ pub unsafe fn get_real<M: Model>(
     nvr: usize,
     value: *mut fmi2Real,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetReal";
-    unsafe {
-        with::<M>(c, F, |i| {
-            let Some(vr) = input(vr, nvr) else { return null(i, F, "vr") };
-            let Some(value) = output(value, nvr) else { return null(i, F, "value") };
-            i.get_real(vr, value)
-        })
-    }
+    unsafe { get::<M, f64, _>(c, vr, nvr, value, |v| v) }
 }
 
 /// # Safety
@@ -316,14 +355,7 @@ pub unsafe fn get_integer<M: Model>(
     nvr: usize,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetInteger";
-    unsafe {
-        with::<M>(c, F, |i| {
-            let Some(vr) = input(vr, nvr) else { return null(i, F, "vr") };
-            let Some(value) = output(value, nvr) else { return null(i, F, "value") };
-            i.get_integer(vr, value)
-        })
-    }
+    unsafe { get::<M, i32, _>(c, vr, nvr, value, |v| v) }
 }
 
 /// # Safety
@@ -334,23 +366,45 @@ pub unsafe fn get_boolean<M: Model>(
     nvr: usize,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetBoolean";
-    unsafe {
-        with::<M>(c, F, |i| {
-            let Some(vr) = input(vr, nvr) else { return null(i, F, "vr") };
-            let Some(value) = output(value, nvr) else { return null(i, F, "value") };
-            let mut values = vec![false; nvr];
-            let status = i.get_boolean(vr, &mut values);
-            if status <= fmi2Status::Warning {
-                for (out, v) in value.iter_mut().zip(values) {
-                    *out = if v { fmi2True } else { fmi2False };
-                }
-            }
-            status
-        })
-    }
+    unsafe { get::<M, bool, _>(c, vr, nvr, value, to_fmi2_boolean) }
 }
 
+/// # Safety
+/// As the FMI 2.0 standard requires of the importer (see the [module](self) documentation).
+pub unsafe fn set_real<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Real,
+) -> fmi2Status {
+    unsafe { set::<M, f64, _>(c, vr, nvr, value, |v| v) }
+}
+
+/// # Safety
+/// As the FMI 2.0 standard requires of the importer (see the [module](self) documentation).
+pub unsafe fn set_integer<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Integer,
+) -> fmi2Status {
+    unsafe { set::<M, i32, _>(c, vr, nvr, value, |v| v) }
+}
+
+/// # Safety
+/// As the FMI 2.0 standard requires of the importer (see the [module](self) documentation).
+pub unsafe fn set_boolean<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Boolean,
+) -> fmi2Status {
+    unsafe { set::<M, bool, _>(c, vr, nvr, value, |v| v != fmi2False) }
+}
+
+/// The layer has no String variables: the calls check their arguments and refuse every
+/// value reference.
+///
 /// # Safety
 /// As the FMI 2.0 standard requires of the importer (see the [module](self) documentation).
 pub unsafe fn get_string<M: Model>(
@@ -367,61 +421,6 @@ pub unsafe fn get_string<M: Model>(
                 return null(i, F, "value");
             }
             i.get_string(vr)
-        })
-    }
-}
-
-/// # Safety
-/// As the FMI 2.0 standard requires of the importer (see the [module](self) documentation).
-pub unsafe fn set_real<M: Model>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2Real,
-) -> fmi2Status {
-    const F: &str = "fmi2SetReal";
-    unsafe {
-        with::<M>(c, F, |i| {
-            let Some(vr) = input(vr, nvr) else { return null(i, F, "vr") };
-            let Some(value) = input(value, nvr) else { return null(i, F, "value") };
-            i.set_real(vr, value)
-        })
-    }
-}
-
-/// # Safety
-/// As the FMI 2.0 standard requires of the importer (see the [module](self) documentation).
-pub unsafe fn set_integer<M: Model>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2Integer,
-) -> fmi2Status {
-    const F: &str = "fmi2SetInteger";
-    unsafe {
-        with::<M>(c, F, |i| {
-            let Some(vr) = input(vr, nvr) else { return null(i, F, "vr") };
-            let Some(value) = input(value, nvr) else { return null(i, F, "value") };
-            i.set_integer(vr, value)
-        })
-    }
-}
-
-/// # Safety
-/// As the FMI 2.0 standard requires of the importer (see the [module](self) documentation).
-pub unsafe fn set_boolean<M: Model>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2Boolean,
-) -> fmi2Status {
-    const F: &str = "fmi2SetBoolean";
-    unsafe {
-        with::<M>(c, F, |i| {
-            let Some(vr) = input(vr, nvr) else { return null(i, F, "vr") };
-            let Some(value) = input(value, nvr) else { return null(i, F, "value") };
-            let values: Vec<bool> = value.iter().map(|&v| v != fmi2False).collect();
-            i.set_boolean(vr, &values)
         })
     }
 }
@@ -646,11 +645,9 @@ pub unsafe fn get_boolean_status<M: Model>(c: fmi2Component, s: fmi2StatusKind, 
         with::<M>(c, F, |i| {
             let Some(out) = value.as_mut() else { return null(i, F, "value") };
             let mut v = false;
-            let status = i.get_boolean_status(s, &mut v);
-            if status <= fmi2Status::Warning {
-                *out = if v { fmi2True } else { fmi2False };
-            }
-            status
+            let status = i.get_boolean_status(s, &mut v)?;
+            *out = to_fmi2_boolean(v);
+            Ok(status)
         })
     }
 }

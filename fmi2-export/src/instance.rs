@@ -39,6 +39,16 @@ use crate::variables::{Access, Causality, Getter, Initial, Setter, VarType, Vari
 
 use State::*;
 
+/// How an FMI call ends: `Ok(status)` when it ran to its end, `Err(status)` when it stopped
+/// early (a broken call rule, a refused argument, a model error), so that `?` ends a call.
+/// Either way the importer gets the status ([`status`]).
+pub type Outcome = Result<fmi2Status, fmi2Status>;
+
+/// The status an importer gets for an outcome.
+pub fn status(outcome: Outcome) -> fmi2Status {
+    outcome.unwrap_or_else(|s| s)
+}
+
 /// Whether `var` may be set in `state` (FMI 2.0, table of section 4.2.4, notes 1, 3, 6):
 /// * Instantiated: inputs and every non-constant variable with initial exact or approx;
 /// * InitializationMode: inputs and every non-constant variable with initial exact;
@@ -151,7 +161,8 @@ struct Snapshot<M> {
 }
 
 /// Accessors of one scalar type, so that get/set are written once for Real/Integer/Boolean.
-trait Scalar<M>: Copy + Debug + Sized {
+/// The value types of fmi2Get/Set<Type>: Real (f64), Integer (i32), Boolean (bool).
+pub trait Value<M>: Copy + Debug + Default + Sized {
     const TYPE: VarType;
     /// fmi2Get<Type> and fmi2Set<Type>.
     const GET: Function;
@@ -177,7 +188,7 @@ fn in_range<M>(var: &Variable<M>, v: f64) -> bool {
     var.min.is_none_or(|lo| v >= lo) && var.max.is_none_or(|hi| v <= hi)
 }
 
-impl<M> Scalar<M> for f64 {
+impl<M> Value<M> for f64 {
     const TYPE: VarType = VarType::Real;
     const GET: Function = Function::GetReal;
     const SET: Function = Function::SetReal;
@@ -204,7 +215,7 @@ impl<M> Scalar<M> for f64 {
     }
 }
 
-impl<M> Scalar<M> for i32 {
+impl<M> Value<M> for i32 {
     const TYPE: VarType = VarType::Integer;
     const GET: Function = Function::GetInteger;
     const SET: Function = Function::SetInteger;
@@ -229,7 +240,7 @@ impl<M> Scalar<M> for i32 {
     }
 }
 
-impl<M> Scalar<M> for bool {
+impl<M> Value<M> for bool {
     const TYPE: VarType = VarType::Boolean;
     const GET: Function = Function::GetBoolean;
     const SET: Function = Function::SetBoolean;
@@ -251,7 +262,7 @@ impl<M> Scalar<M> for bool {
 }
 
 /// Looks `vr` up as a variable of type `T`.
-fn lookup<M, T: Scalar<M>>(table: &VariableTable<M>, vr: u32) -> Result<&Variable<M>, String> {
+fn lookup<M, T: Value<M>>(table: &VariableTable<M>, vr: u32) -> Result<&Variable<M>, String> {
     let var = table.get(vr).ok_or_else(|| {
         format!(
             "unknown value reference {vr} (the model has {} variables, value references 0 to {})",
@@ -465,6 +476,11 @@ impl<M: Model> Instance<M> {
         self.report(function, fmi2Status::Error, message)
     }
 
+    /// [`Self::fail`] as the outcome that ends the call (`?`, `return`).
+    fn refuse(&mut self, function: &str, message: impl fmt::Display) -> Outcome {
+        Err(self.fail(function, message))
+    }
+
     /// `fmi2Fatal` after a panic inside the model, with the panic message.
     pub fn panicked(&mut self, function: &str, payload: &(dyn Any + Send)) -> fmi2Status {
         let message = panic_message(payload);
@@ -476,9 +492,9 @@ impl<M: Model> Instance<M> {
     }
 
     /// A function the layer does not implement; logs and returns `fmi2Error`.
-    pub fn not_supported(&mut self, function: &str, what: &str) -> fmi2Status {
+    pub fn not_supported(&mut self, function: &str, what: &str) -> Outcome {
         self.trace(function, String::new);
-        self.fail(function, format!("not supported: {what}"))
+        self.refuse(function, format!("not supported: {what}"))
     }
 
     /// Traces the call (category `logCalls`; `args` only evaluated when enabled) and checks
@@ -507,15 +523,15 @@ impl<M: Model> Instance<M> {
         warned
     }
 
-    /// The status of a model hook's result (after its log was forwarded).
-    fn model_result(&mut self, function: &str, result: Result<(), ModelError>, warned: bool) -> fmi2Status {
+    /// The outcome of a model hook's result (after its log was forwarded).
+    fn model_result(&mut self, function: &str, result: Result<(), ModelError>, warned: bool) -> Outcome {
         match result {
-            Ok(()) if warned => fmi2Status::Warning,
-            Ok(()) => fmi2Status::Ok,
-            Err(e) => match e.severity {
+            Ok(()) if warned => Ok(fmi2Status::Warning),
+            Ok(()) => Ok(fmi2Status::Ok),
+            Err(e) => Err(match e.severity {
                 Severity::Discard => self.report(function, fmi2Status::Discard, e.message),
                 Severity::Error => self.fail(function, e.message),
-            },
+            }),
         }
     }
 
@@ -523,20 +539,16 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2SetDebugLogging`: switches the `fmi2OK` messages of `categories` (all when
     /// empty; `logAll` switches all). Unknown names are an error, and nothing is changed.
-    pub fn set_debug_logging(&mut self, logging_on: bool, categories: &[&str]) -> fmi2Status {
+    pub fn set_debug_logging(&mut self, logging_on: bool, categories: &[&str]) -> Outcome {
         const F: &str = "fmi2SetDebugLogging";
-        if let Err(s) =
-            self.begin(Function::SetDebugLogging, || format!("loggingOn = {logging_on}, categories = {categories:?}"))
-        {
-            return s;
-        }
+        self.begin(Function::SetDebugLogging, || format!("loggingOn = {logging_on}, categories = {categories:?}"))?;
         let mut parsed = Vec::with_capacity(categories.len());
         for name in categories {
             match Category::by_name(name) {
                 Some(c) => parsed.push(c),
                 None => {
                     let known: Vec<&str> = LOG_CATEGORIES.iter().map(|c| c.0).collect();
-                    return self.fail(F, format!("unknown log category '{name}' (known: {})", known.join(", ")));
+                    return self.refuse(F, format!("unknown log category '{name}' (known: {})", known.join(", ")));
                 }
             }
         }
@@ -550,56 +562,50 @@ impl<M: Model> Instance<M> {
                 self.logger.set(c, logging_on);
             }
         }
-        fmi2Status::Ok
+        Ok(fmi2Status::Ok)
     }
 
     /// `fmi2SetupExperiment`: start time (s) and optional stop time (s); the tolerance is
     /// accepted and ignored (the model integrates with its own fixed scheme).
-    pub fn setup_experiment(&mut self, tolerance: Option<f64>, start_time: f64, stop_time: Option<f64>) -> fmi2Status {
+    pub fn setup_experiment(&mut self, tolerance: Option<f64>, start_time: f64, stop_time: Option<f64>) -> Outcome {
         const F: &str = "fmi2SetupExperiment";
-        if let Err(s) = self.begin(Function::SetupExperiment, || {
+        self.begin(Function::SetupExperiment, || {
             format!("tolerance = {tolerance:?}, startTime = {start_time:?}, stopTime = {stop_time:?}")
-        }) {
-            return s;
-        }
+        })?;
         if !start_time.is_finite() {
-            return self.fail(F, format!("startTime = {start_time:?} is not finite"));
+            return self.refuse(F, format!("startTime = {start_time:?} is not finite"));
         }
         if let Some(stop) = stop_time
             && !(stop.is_finite() && stop >= start_time)
         {
             return self
-                .fail(F, format!("stopTime = {stop:?} must be finite and not before startTime = {start_time:?}"));
+                .refuse(F, format!("stopTime = {stop:?} must be finite and not before startTime = {start_time:?}"));
         }
         if let Some(tol) = tolerance
             && !(tol.is_finite() && tol > 0.0)
         {
-            return self.fail(F, format!("tolerance = {tol:?} must be finite and positive"));
+            return self.refuse(F, format!("tolerance = {tol:?} must be finite and positive"));
         }
         self.start_time = start_time;
         self.stop_time = stop_time;
         self.time = start_time;
-        fmi2Status::Ok
+        Ok(fmi2Status::Ok)
     }
 
-    pub fn enter_initialization_mode(&mut self) -> fmi2Status {
-        if let Err(s) = self.begin(Function::EnterInitializationMode, String::new) {
-            return s;
-        }
+    pub fn enter_initialization_mode(&mut self) -> Outcome {
+        self.begin(Function::EnterInitializationMode, String::new)?;
         self.time = self.start_time;
         self.state = InitializationMode;
-        fmi2Status::Ok
+        Ok(fmi2Status::Ok)
     }
 
     /// Calls `model.initialize(start_time)` (or takes the model that a read in
     /// Initialization Mode already initialised from the same values: the same bits); on
     /// success the instance is in StepComplete at time = start time. A `Discard` from the
     /// model keeps InitializationMode.
-    pub fn exit_initialization_mode(&mut self) -> fmi2Status {
+    pub fn exit_initialization_mode(&mut self) -> Outcome {
         const F: &str = "fmi2ExitInitializationMode";
-        if let Err(s) = self.begin(Function::ExitInitializationMode, String::new) {
-            return s;
-        }
+        self.begin(Function::ExitInitializationMode, String::new)?;
         let (result, mut log) = match self.preview.take() {
             Some(preview) => {
                 let (model, log) = *preview;
@@ -614,30 +620,23 @@ impl<M: Model> Instance<M> {
             }
         };
         let warned = self.forward(F, &mut log);
-        let ok = result.is_ok();
-        let status = self.model_result(F, result, warned);
-        if ok {
-            self.state = StepComplete;
-            self.time = self.start_time;
-        }
-        status
+        let status = self.model_result(F, result, warned)?;
+        self.state = StepComplete;
+        self.time = self.start_time;
+        Ok(status)
     }
 
-    pub fn terminate(&mut self) -> fmi2Status {
-        if let Err(s) = self.begin(Function::Terminate, String::new) {
-            return s;
-        }
+    pub fn terminate(&mut self) -> Outcome {
+        self.begin(Function::Terminate, String::new)?;
         self.state = Terminated;
-        fmi2Status::Ok
+        Ok(fmi2Status::Ok)
     }
 
     /// Recreates the model with `M::new` (start values), back to Instantiated at time 0.
     /// Debug-logging switches and FMU states are kept.
-    pub fn reset(&mut self) -> fmi2Status {
+    pub fn reset(&mut self) -> Outcome {
         const F: &str = "fmi2Reset";
-        if let Err(s) = self.begin(Function::Reset, String::new) {
-            return s;
-        }
+        self.begin(Function::Reset, String::new)?;
         match M::new(&self.env) {
             Ok(model) => {
                 self.model = model;
@@ -646,28 +645,26 @@ impl<M: Model> Instance<M> {
                 self.time = 0.0;
                 self.start_time = 0.0;
                 self.stop_time = None;
-                fmi2Status::Ok
+                Ok(fmi2Status::Ok)
             }
-            Err(e) => self.fail(F, format!("the model could not be recreated: {e}")),
+            Err(e) => self.refuse(F, format!("the model could not be recreated: {e}")),
         }
     }
 
     // ----------------------------------------------------------------- get / set
 
-    fn get_values<T: Scalar<M>>(&mut self, function: &str, vrs: &[u32], values: &mut [T]) -> fmi2Status {
-        if let Err(s) = self.begin(T::GET, || format!("vr = {}", list(vrs))) {
-            return s;
-        }
+    /// `fmi2Get<Type>` of value type `T`.
+    pub fn get<T: Value<M>>(&mut self, vrs: &[u32], values: &mut [T]) -> Outcome {
+        let function = T::GET.name();
+        self.begin(T::GET, || format!("vr = {}", list(vrs)))?;
         if vrs.len() != values.len() {
-            return self.fail(function, format!("{} value references but {} values", vrs.len(), values.len()));
+            return self.refuse(function, format!("{} value references but {} values", vrs.len(), values.len()));
         }
         // In Initialization Mode the computed variables (outputs, calculated parameters, locals)
         // are those the model will have at the start time; parameters and inputs are as set.
         let computed = |var: &Variable<M>| !matches!(var.causality, Causality::Parameter | Causality::Input);
-        if vrs.iter().any(|&vr| self.table.get(vr).is_some_and(computed))
-            && let Err(s) = self.ensure_preview(function)
-        {
-            return s;
+        if vrs.iter().any(|&vr| self.table.get(vr).is_some_and(computed)) {
+            self.ensure_preview(function)?;
         }
         let mut failure = None;
         for (&vr, value) in vrs.iter().zip(values.iter_mut()) {
@@ -686,8 +683,8 @@ impl<M: Model> Instance<M> {
             }
         }
         match failure {
-            Some(e) => self.fail(function, e),
-            None => fmi2Status::Ok,
+            Some(e) => self.refuse(function, e),
+            None => Ok(fmi2Status::Ok),
         }
     }
 
@@ -715,17 +712,17 @@ impl<M: Model> Instance<M> {
                     ),
                     ..e
                 };
-                Err(self.model_result(function, Err(e), warned))
+                self.model_result(function, Err(e), warned).map(|_| ())
             }
         }
     }
 
-    fn set_values<T: Scalar<M>>(&mut self, function: &str, vrs: &[u32], values: &[T]) -> fmi2Status {
-        if let Err(s) = self.begin(T::SET, || format!("vr = {}, value = {}", list(vrs), list(values))) {
-            return s;
-        }
+    /// `fmi2Set<Type>` of value type `T`: every value is checked before any is set.
+    pub fn set<T: Value<M>>(&mut self, vrs: &[u32], values: &[T]) -> Outcome {
+        let function = T::SET.name();
+        self.begin(T::SET, || format!("vr = {}, value = {}", list(vrs), list(values)))?;
         if vrs.len() != values.len() {
-            return self.fail(function, format!("{} value references but {} values", vrs.len(), values.len()));
+            return self.refuse(function, format!("{} value references but {} values", vrs.len(), values.len()));
         }
         // Check every value first, so that a rejected call changes nothing. An input value
         // outside its declared range (or not finite) is not an error but a faulty sample: it
@@ -755,7 +752,7 @@ impl<M: Model> Instance<M> {
             match verdict {
                 Ok(None) => {}
                 Ok(Some(why)) => held.push((k, why)),
-                Err(e) => return self.fail(function, e),
+                Err(e) => return self.refuse(function, e),
             }
         }
         self.preview = None;
@@ -775,59 +772,31 @@ impl<M: Model> Instance<M> {
             }
         }
         if held.is_empty() {
-            return fmi2Status::Ok;
+            return Ok(fmi2Status::Ok);
         }
         for (_, message) in &held {
             self.logger.log(fmi2Status::Warning, Category::StatusWarning, &format!("{function}: {message}"));
         }
-        fmi2Status::Warning
-    }
-
-    pub fn get_real(&mut self, vr: &[u32], values: &mut [f64]) -> fmi2Status {
-        self.get_values("fmi2GetReal", vr, values)
-    }
-
-    pub fn get_integer(&mut self, vr: &[u32], values: &mut [i32]) -> fmi2Status {
-        self.get_values("fmi2GetInteger", vr, values)
-    }
-
-    pub fn get_boolean(&mut self, vr: &[u32], values: &mut [bool]) -> fmi2Status {
-        self.get_values("fmi2GetBoolean", vr, values)
+        Ok(fmi2Status::Warning)
     }
 
     /// The layer has no String variables: every value reference is unknown.
-    pub fn get_string(&mut self, vr: &[u32]) -> fmi2Status {
+    pub fn get_string(&mut self, vr: &[u32]) -> Outcome {
         const F: &str = "fmi2GetString";
-        if let Err(s) = self.begin(Function::GetString, || format!("vr = {}", list(vr))) {
-            return s;
-        }
+        self.begin(Function::GetString, || format!("vr = {}", list(vr)))?;
         match vr.first() {
-            Some(vr) => self.fail(F, format!("unknown value reference {vr} (the model has no String variables)")),
-            None => fmi2Status::Ok,
+            Some(vr) => self.refuse(F, format!("unknown value reference {vr} (the model has no String variables)")),
+            None => Ok(fmi2Status::Ok),
         }
-    }
-
-    pub fn set_real(&mut self, vr: &[u32], values: &[f64]) -> fmi2Status {
-        self.set_values("fmi2SetReal", vr, values)
-    }
-
-    pub fn set_integer(&mut self, vr: &[u32], values: &[i32]) -> fmi2Status {
-        self.set_values("fmi2SetInteger", vr, values)
-    }
-
-    pub fn set_boolean(&mut self, vr: &[u32], values: &[bool]) -> fmi2Status {
-        self.set_values("fmi2SetBoolean", vr, values)
     }
 
     /// The layer has no String variables: every value reference is unknown.
-    pub fn set_string(&mut self, vr: &[u32]) -> fmi2Status {
+    pub fn set_string(&mut self, vr: &[u32]) -> Outcome {
         const F: &str = "fmi2SetString";
-        if let Err(s) = self.begin(Function::SetString, || format!("vr = {}", list(vr))) {
-            return s;
-        }
+        self.begin(Function::SetString, || format!("vr = {}", list(vr)))?;
         match vr.first() {
-            Some(vr) => self.fail(F, format!("unknown value reference {vr} (the model has no String variables)")),
-            None => fmi2Status::Ok,
+            Some(vr) => self.refuse(F, format!("unknown value reference {vr} (the model has no String variables)")),
+            None => Ok(fmi2Status::Ok),
         }
     }
 
@@ -846,38 +815,34 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2GetFMUstate`: a copy of the model, time and state. `*state` NULL → a new FMU
     /// state; otherwise it must be one of this instance's, and is overwritten.
-    pub fn get_fmu_state(&mut self, state: &mut fmi2FMUstate) -> fmi2Status {
+    pub fn get_fmu_state(&mut self, state: &mut fmi2FMUstate) -> Outcome {
         const F: &str = "fmi2GetFMUstate";
-        if let Err(s) = self.begin(Function::GetFmuState, || format!("FMUstate = {:p}", *state)) {
-            return s;
-        }
+        self.begin(Function::GetFmuState, || format!("FMUstate = {:p}", *state))?;
         let snapshot = self.snapshot();
         self.store(F, state, snapshot)
     }
 
     /// Keeps `snapshot` as FMU state `*state`: a new one when `*state` is NULL, else `*state`
     /// (one of this instance's; FMI 2.0, 2.1.8) overwritten.
-    fn store(&mut self, function: &str, state: &mut fmi2FMUstate, snapshot: Snapshot<M>) -> fmi2Status {
+    fn store(&mut self, function: &str, state: &mut fmi2FMUstate, snapshot: Snapshot<M>) -> Outcome {
         if state.is_null() {
             let boxed = Box::new(snapshot);
             let address = &*boxed as *const Snapshot<M> as usize;
             self.snapshots.insert(address, boxed);
             *state = address as fmi2FMUstate;
-            fmi2Status::Ok
+            Ok(fmi2Status::Ok)
         } else if let Some(existing) = self.snapshots.get_mut(&(*state as usize)) {
             **existing = snapshot;
-            fmi2Status::Ok
+            Ok(fmi2Status::Ok)
         } else {
-            self.fail(function, format!("FMUstate {:p} was not created by this instance or has been freed", *state))
+            self.refuse(function, format!("FMUstate {:p} was not created by this instance or has been freed", *state))
         }
     }
 
     /// `fmi2SetFMUstate`: restores model, time and state machine state of the snapshot.
-    pub fn set_fmu_state(&mut self, state: fmi2FMUstate) -> fmi2Status {
+    pub fn set_fmu_state(&mut self, state: fmi2FMUstate) -> Outcome {
         const F: &str = "fmi2SetFMUstate";
-        if let Err(s) = self.begin(Function::SetFmuState, || format!("FMUstate = {state:p}")) {
-            return s;
-        }
+        self.begin(Function::SetFmuState, || format!("FMUstate = {state:p}"))?;
         match self.snapshots.get(&(state as usize)) {
             Some(s) => {
                 let s = (**s).clone();
@@ -887,28 +852,26 @@ impl<M: Model> Instance<M> {
                 self.time = s.time;
                 self.start_time = s.start_time;
                 self.stop_time = s.stop_time;
-                fmi2Status::Ok
+                Ok(fmi2Status::Ok)
             }
-            None if state.is_null() => self.fail(F, "FMUstate is NULL"),
-            None => self.fail(F, format!("FMUstate {state:p} was not created by this instance or has been freed")),
+            None if state.is_null() => self.refuse(F, "FMUstate is NULL"),
+            None => self.refuse(F, format!("FMUstate {state:p} was not created by this instance or has been freed")),
         }
     }
 
     /// `fmi2FreeFMUstate`: NULL is ignored; `*state` is set to NULL.
-    pub fn free_fmu_state(&mut self, state: &mut fmi2FMUstate) -> fmi2Status {
+    pub fn free_fmu_state(&mut self, state: &mut fmi2FMUstate) -> Outcome {
         const F: &str = "fmi2FreeFMUstate";
-        if let Err(s) = self.begin(Function::FreeFmuState, || format!("FMUstate = {:p}", *state)) {
-            return s;
-        }
+        self.begin(Function::FreeFmuState, || format!("FMUstate = {:p}", *state))?;
         if state.is_null() {
-            return fmi2Status::Ok;
+            return Ok(fmi2Status::Ok);
         }
         match self.snapshots.remove(&(*state as usize)) {
             Some(_) => {
                 *state = std::ptr::null_mut();
-                fmi2Status::Ok
+                Ok(fmi2Status::Ok)
             }
-            None => self.fail(F, format!("FMUstate {:p} was not created by this instance or has been freed", *state)),
+            None => self.refuse(F, format!("FMUstate {:p} was not created by this instance or has been freed", *state)),
         }
     }
 
@@ -954,66 +917,59 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2SerializedFMUstateSize`.
-    pub fn serialized_fmu_state_size(&mut self, state: fmi2FMUstate, size: &mut usize) -> fmi2Status {
+    pub fn serialized_fmu_state_size(&mut self, state: fmi2FMUstate, size: &mut usize) -> Outcome {
         const F: &str = "fmi2SerializedFMUstateSize";
-        if let Err(s) = self.begin(Function::SerializedFmuStateSize, || format!("FMUstate = {state:p}")) {
-            return s;
-        }
+        self.begin(Function::SerializedFmuStateSize, || format!("FMUstate = {state:p}"))?;
         match self.serialized(F, state) {
             Ok(bytes) => {
                 *size = bytes.len();
-                fmi2Status::Ok
+                Ok(fmi2Status::Ok)
             }
-            Err(s) => s,
+            Err(s) => Err(s),
         }
     }
 
     /// `fmi2SerializeFMUstate`: `out` must have the size fmi2SerializedFMUstateSize gave.
-    pub fn serialize_fmu_state(&mut self, state: fmi2FMUstate, out: &mut [u8]) -> fmi2Status {
+    pub fn serialize_fmu_state(&mut self, state: fmi2FMUstate, out: &mut [u8]) -> Outcome {
         const F: &str = "fmi2SerializeFMUstate";
-        if let Err(s) =
-            self.begin(Function::SerializeFmuState, || format!("FMUstate = {state:p}, size = {}", out.len()))
-        {
-            return s;
-        }
+        self.begin(Function::SerializeFmuState, || format!("FMUstate = {state:p}, size = {}", out.len()))?;
         let n = out.len();
         match self.serialized(F, state) {
             Ok(bytes) if bytes.len() == n => {
                 out.copy_from_slice(bytes);
-                fmi2Status::Ok
+                Ok(fmi2Status::Ok)
             }
             Ok(bytes) => {
                 let len = bytes.len();
-                self.fail(
+                self.refuse(
                     F,
                     format!("size = {n}, but the serialized FMU state has {len} bytes (fmi2SerializedFMUstateSize)"),
                 )
             }
-            Err(s) => s,
+            Err(s) => Err(s),
         }
     }
 
     /// `fmi2DeSerializeFMUstate`: an FMU state of this instance from `bytes` (a new one when
     /// `*state` is NULL, else `*state`, which must be one of this instance's, overwritten).
-    pub fn deserialize_fmu_state(&mut self, bytes: &[u8], state: &mut fmi2FMUstate) -> fmi2Status {
+    pub fn deserialize_fmu_state(&mut self, bytes: &[u8], state: &mut fmi2FMUstate) -> Outcome {
         const F: &str = "fmi2DeSerializeFMUstate";
-        if let Err(s) = self.begin(Function::DeSerializeFmuState, || format!("size = {}", bytes.len())) {
-            return s;
-        }
+        self.begin(Function::DeSerializeFmuState, || format!("size = {}", bytes.len()))?;
         let guid = match crate::xml::guid::<M>() {
             Ok(g) => g,
-            Err(e) => return self.fail(F, format!("cannot derive the model description: {e}")),
+            Err(e) => return self.refuse(F, format!("cannot derive the model description: {e}")),
         };
         let (layer, model) = match state::read(bytes, &guid) {
             Ok(parts) => parts,
-            Err(e) => return self.fail(F, e),
+            Err(e) => return self.refuse(F, e),
         };
         let Some(machine) = State::from_code(layer.state) else {
-            return self.fail(F, format!("the serialized FMU state has an unknown state-machine code {}", layer.state));
+            return self
+                .refuse(F, format!("the serialized FMU state has an unknown state-machine code {}", layer.state));
         };
         let model = match M::deserialize(model) {
             Ok(m) => m,
-            Err(e) => return self.fail(F, format!("the model state cannot be restored: {}", e.message)),
+            Err(e) => return self.refuse(F, format!("the model state cannot be restored: {}", e.message)),
         };
         let snapshot = Snapshot {
             model,
@@ -1036,18 +992,16 @@ impl<M: Model> Instance<M> {
     /// `fmi2DoStep`: `current` (s) must be the current communication point (relative
     /// tolerance 1e-9), `step` (s) finite and positive, and the step must not pass the stop
     /// time. A model `Discard` leaves the time unchanged and the state StepFailed.
-    pub fn do_step(&mut self, current: f64, step: f64, no_set_fmu_state_prior: bool) -> fmi2Status {
+    pub fn do_step(&mut self, current: f64, step: f64, no_set_fmu_state_prior: bool) -> Outcome {
         const F: &str = "fmi2DoStep";
-        if let Err(s) = self.begin(Function::DoStep, || {
+        self.begin(Function::DoStep, || {
             format!(
                 "currentCommunicationPoint = {current:?}, communicationStepSize = {step:?}, noSetFMUStatePriorToCurrentPoint = {no_set_fmu_state_prior}"
             )
-        }) {
-            return s;
-        }
+        })?;
         let tolerance = |t: f64| 1e-9 * t.abs().max(1.0);
         if !current.is_finite() || (current - self.time).abs() > tolerance(self.time) {
-            return self.fail(
+            return self.refuse(
                 F,
                 format!(
                     "currentCommunicationPoint = {current:?} s is not the current communication point {:?} s (the end of the previous step)",
@@ -1056,13 +1010,13 @@ impl<M: Model> Instance<M> {
             );
         }
         if !(step.is_finite() && step > 0.0) {
-            return self.fail(F, format!("communicationStepSize = {step:?} s must be finite and positive"));
+            return self.refuse(F, format!("communicationStepSize = {step:?} s must be finite and positive"));
         }
         let end = current + step;
         if let Some(stop) = self.stop_time
             && end > stop + tolerance(stop)
         {
-            return self.fail(F, format!("the step would end at {end:?} s, after the stop time {stop:?} s"));
+            return self.refuse(F, format!("the step would end at {end:?} s, after the stop time {stop:?} s"));
         }
         let mut log = Log::default();
         let result =
@@ -1071,17 +1025,17 @@ impl<M: Model> Instance<M> {
         match result {
             Ok(()) => {
                 self.time = end;
-                if warned { fmi2Status::Warning } else { fmi2Status::Ok }
+                Ok(if warned { fmi2Status::Warning } else { fmi2Status::Ok })
             }
             Err(e) if e.severity == Severity::Discard => {
                 self.state = StepFailed;
-                self.report(
+                Err(self.report(
                     F,
                     fmi2Status::Discard,
                     format!("step from {current:?} s by {step:?} s discarded: {}", e.message),
-                )
+                ))
             }
-            Err(e) => self.fail(F, format!("step from {current:?} s by {step:?} s failed: {}", e.message)),
+            Err(e) => self.refuse(F, format!("step from {current:?} s by {step:?} s failed: {}", e.message)),
         }
     }
 
@@ -1093,61 +1047,51 @@ impl<M: Model> Instance<M> {
     /// 2.0.4 (4.2.3) prescribes when "the status cannot be retrieved"; the instance stays
     /// usable. fmi2DoStepStatus and fmi2PendingStatus never have an answer: steps are never
     /// asynchronous.
-    fn no_status(&mut self, function: &str, kind: fmi2StatusKind) -> fmi2Status {
+    fn no_status(&mut self, function: &str, kind: fmi2StatusKind) -> Outcome {
         let why = match kind {
             fmi2StatusKind::DoStepStatus | fmi2StatusKind::PendingStatus => "there are no asynchronous steps",
             _ => "it is not provided by this function",
         };
-        self.report(function, fmi2Status::Discard, format!("{kind:?} is not available: {why}"))
+        Err(self.report(function, fmi2Status::Discard, format!("{kind:?} is not available: {why}")))
     }
 
-    pub fn get_status(&mut self, kind: fmi2StatusKind, _value: &mut fmi2Status) -> fmi2Status {
+    pub fn get_status(&mut self, kind: fmi2StatusKind, _value: &mut fmi2Status) -> Outcome {
         const F: &str = "fmi2GetStatus";
-        if let Err(s) = self.status_call(Function::GetStatus, kind) {
-            return s;
-        }
+        self.status_call(Function::GetStatus, kind)?;
         self.no_status(F, kind)
     }
 
     /// `fmi2LastSuccessfulTime`: end of the last successful step, s.
-    pub fn get_real_status(&mut self, kind: fmi2StatusKind, value: &mut f64) -> fmi2Status {
+    pub fn get_real_status(&mut self, kind: fmi2StatusKind, value: &mut f64) -> Outcome {
         const F: &str = "fmi2GetRealStatus";
-        if let Err(s) = self.status_call(Function::GetRealStatus, kind) {
-            return s;
-        }
+        self.status_call(Function::GetRealStatus, kind)?;
         if kind == fmi2StatusKind::LastSuccessfulTime {
             *value = self.time;
-            return fmi2Status::Ok;
+            return Ok(fmi2Status::Ok);
         }
         self.no_status(F, kind)
     }
 
-    pub fn get_integer_status(&mut self, kind: fmi2StatusKind, _value: &mut i32) -> fmi2Status {
+    pub fn get_integer_status(&mut self, kind: fmi2StatusKind, _value: &mut i32) -> Outcome {
         const F: &str = "fmi2GetIntegerStatus";
-        if let Err(s) = self.status_call(Function::GetIntegerStatus, kind) {
-            return s;
-        }
+        self.status_call(Function::GetIntegerStatus, kind)?;
         self.no_status(F, kind)
     }
 
     /// `fmi2Terminated`: always false (the model never asks to end the simulation).
-    pub fn get_boolean_status(&mut self, kind: fmi2StatusKind, value: &mut bool) -> fmi2Status {
+    pub fn get_boolean_status(&mut self, kind: fmi2StatusKind, value: &mut bool) -> Outcome {
         const F: &str = "fmi2GetBooleanStatus";
-        if let Err(s) = self.status_call(Function::GetBooleanStatus, kind) {
-            return s;
-        }
+        self.status_call(Function::GetBooleanStatus, kind)?;
         if kind == fmi2StatusKind::Terminated {
             *value = false;
-            return fmi2Status::Ok;
+            return Ok(fmi2Status::Ok);
         }
         self.no_status(F, kind)
     }
 
-    pub fn get_string_status(&mut self, kind: fmi2StatusKind, _value: &mut *const c_char) -> fmi2Status {
+    pub fn get_string_status(&mut self, kind: fmi2StatusKind, _value: &mut *const c_char) -> Outcome {
         const F: &str = "fmi2GetStringStatus";
-        if let Err(s) = self.status_call(Function::GetStringStatus, kind) {
-            return s;
-        }
+        self.status_call(Function::GetStringStatus, kind)?;
         self.no_status(F, kind)
     }
 }
@@ -1218,21 +1162,21 @@ mod tests {
         assert_eq!(i.state(), Instantiated);
         assert_eq!(i.environment().instance_name, "toy");
         assert_eq!(i.environment().resource_dir, None);
-        assert_eq!(i.setup_experiment(Some(1e-4), 1.0, None), fmi2Status::Ok);
-        assert_eq!(i.enter_initialization_mode(), fmi2Status::Ok);
-        assert_eq!(i.set_real(&[vr::U, vr::TAU], &[1.0, 0.5]), fmi2Status::Ok);
-        assert_eq!(i.exit_initialization_mode(), fmi2Status::Ok);
+        assert_eq!(i.setup_experiment(Some(1e-4), 1.0, None), Ok(fmi2Status::Ok));
+        assert_eq!(i.enter_initialization_mode(), Ok(fmi2Status::Ok));
+        assert_eq!(i.set(&[vr::U, vr::TAU], &[1.0, 0.5]), Ok(fmi2Status::Ok));
+        assert_eq!(i.exit_initialization_mode(), Ok(fmi2Status::Ok));
         assert_eq!((i.state(), i.time()), (StepComplete, 1.0));
-        assert_eq!(i.do_step(1.0, 0.25, false), fmi2Status::Ok);
-        assert_eq!(i.do_step(1.25, 0.25, false), fmi2Status::Ok);
+        assert_eq!(i.do_step(1.0, 0.25, false), Ok(fmi2Status::Ok));
+        assert_eq!(i.do_step(1.25, 0.25, false), Ok(fmi2Status::Ok));
         assert_eq!(i.time(), 1.5);
         let mut y = [0.0];
-        assert_eq!(i.get_real(&[vr::Y], &mut y), fmi2Status::Ok);
+        assert_eq!(i.get(&[vr::Y], &mut y), Ok(fmi2Status::Ok));
         assert!((y[0] - (1.0 - (-1.0f64).exp())).abs() < 1e-12);
         assert_eq!(i.model().steps, 2);
         assert!(log.borrow().is_empty());
         // Mismatched slice lengths (only possible from Rust) are an error, not a panic.
-        assert_eq!(i.get_real(&[vr::Y, vr::U], &mut y), fmi2Status::Error);
+        assert_eq!(i.get(&[vr::Y, vr::U], &mut y), Err(fmi2Status::Error));
         assert_eq!(i.state(), Error);
         assert!(log.borrow()[0].2.contains("2 value references but 1 values"));
     }
@@ -1242,15 +1186,15 @@ mod tests {
         let (mut i, _log) = instance(false);
         let mut a: fmi2FMUstate = std::ptr::null_mut();
         let mut b: fmi2FMUstate = std::ptr::null_mut();
-        assert_eq!(i.get_fmu_state(&mut a), fmi2Status::Ok);
-        assert_eq!(i.get_fmu_state(&mut b), fmi2Status::Ok);
+        assert_eq!(i.get_fmu_state(&mut a), Ok(fmi2Status::Ok));
+        assert_eq!(i.get_fmu_state(&mut b), Ok(fmi2Status::Ok));
         assert_ne!(a, b);
         assert_eq!(i.fmu_state_count(), 2);
-        assert_eq!(i.free_fmu_state(&mut a), fmi2Status::Ok);
+        assert_eq!(i.free_fmu_state(&mut a), Ok(fmi2Status::Ok));
         assert_eq!(i.fmu_state_count(), 1);
         // A foreign pointer is refused without being dereferenced.
         let mut foreign = 0x1234usize as fmi2FMUstate;
-        assert_eq!(i.free_fmu_state(&mut foreign), fmi2Status::Error);
+        assert_eq!(i.free_fmu_state(&mut foreign), Err(fmi2Status::Error));
         assert_eq!(i.fmu_state_count(), 1);
     }
 
@@ -1259,11 +1203,11 @@ mod tests {
         let (mut i, log) = instance(true);
         assert!(i.logger().enabled(Category::Calls) && i.logger().enabled(Category::Events));
         log.borrow_mut().clear();
-        assert_eq!(i.set_debug_logging(false, &["logCalls"]), fmi2Status::Ok);
+        assert_eq!(i.set_debug_logging(false, &["logCalls"]), Ok(fmi2Status::Ok));
         assert!(!i.logger().enabled(Category::Calls) && i.logger().enabled(Category::Events));
-        assert_eq!(i.set_debug_logging(false, &[]), fmi2Status::Ok);
+        assert_eq!(i.set_debug_logging(false, &[]), Ok(fmi2Status::Ok));
         assert!(!i.logger().enabled(Category::Events));
-        assert_eq!(i.set_debug_logging(true, &["logEvents", "nope"]), fmi2Status::Error);
+        assert_eq!(i.set_debug_logging(true, &["logEvents", "nope"]), Err(fmi2Status::Error));
         assert!(!i.logger().enabled(Category::Events), "nothing changes on an unknown category");
         assert!(log.borrow().last().unwrap().2.contains("unknown log category 'nope'"));
     }
