@@ -531,6 +531,14 @@ def _cancels(run: str) -> Callable:
 
 
 def _controller_parameter(run: str, name: str) -> float:
+    """A controller parameter of the run: the run's own value when :func:`evaluate` was given
+    the run's parameters (a run measured in a worker, which has no scenario files), else the
+    value in ``scenarios/RUN.toml``."""
+    lookup = _PARAMETER.get()
+    if lookup is not None:
+        value = lookup(f"controller.{name}")
+        if value is not None:
+            return float(value)
     from .scenario import load_scenario
 
     return float(load_scenario(run).parameters["controller"][name])
@@ -553,6 +561,10 @@ def _bump_growth(run: str, dof: str, grows: bool) -> Callable:
 #: the bump's (start_y, length) (m) that :func:`evaluate` was given, else None: the bump of
 #: ``scenarios/bump_6dof.toml``
 _EDGES: ContextVar[tuple[float, float] | None] = ContextVar("bump_edges", default=None)
+
+#: the parameter lookup of the run that :func:`evaluate` was given ("role.name" -> its value in
+#: the run, None when unknown), else None
+_PARAMETER: ContextVar[Callable[[str], Any] | None] = ContextVar("run_parameter", default=None)
 
 
 def _bump_edges() -> tuple[float, float]:
@@ -928,6 +940,7 @@ def evaluate(
     missing: Mapping[str, str] | None = None,
     bump_edges: tuple[float, float] | None = None,
     known: Mapping[str, Verdict] | None = None,
+    parameter: Callable[[str], Any] | None = None,
 ) -> list[Verdict]:
     """Measure every claim on ``data`` (run name -> result table). A claim whose runs are not all
     in ``data`` is "not evaluated", with the reason from ``missing`` (run name -> why).
@@ -935,11 +948,15 @@ def evaluate(
     ``bump_edges``: the bump's leading edge and length (m) that the bump claims measure against;
     default: the bump of ``scenarios/bump_6dof.toml`` (a sweep passes each run's own).
     ``known``: claim key -> the verdict already measured on these runs (the rows of the runner,
-    :func:`hexapod_cosim.results.known_verdicts`), taken instead of measuring again."""
+    :func:`hexapod_cosim.results.known_verdicts`), taken instead of measuring again.
+    ``parameter``: "role.name" -> the value the (one) run had, for claims that need one of its
+    parameters (default: read from the scenario file)."""
     token = _EDGES.set(None if bump_edges is None else (float(bump_edges[0]), float(bump_edges[1])))
+    ptoken = _PARAMETER.set(parameter)
     try:
         return _evaluate(data, missing or {}, known or {})
     finally:
+        _PARAMETER.reset(ptoken)
         _EDGES.reset(token)
 
 

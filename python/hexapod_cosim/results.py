@@ -30,7 +30,7 @@ import math
 import os
 import sys
 import warnings
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -108,16 +108,20 @@ def fall(data: np.ndarray) -> str | None:
 
 
 def summarise(
-    data: np.ndarray, scenario: str, claims: Sequence[str], bump_edges: tuple[float, float] | None = None
+    data: np.ndarray,
+    scenario: str,
+    claims: Sequence[str],
+    bump_edges: tuple[float, float] | None = None,
+    parameter: Callable[[str], Any] | None = None,
 ) -> dict[str, Any]:
     """The metric and claim cells of a completed run (plus ``status``/``message`` when it fell or
-    its metrics cannot be computed)."""
+    its metrics cannot be computed); ``parameter``: "role.name" -> the run's value of it."""
     with warnings.catch_warnings():  # short or odd runs: a mean of no samples is nan, and says so
         warnings.simplefilter("ignore", RuntimeWarning)
-        return _summarise(data, scenario, claims, bump_edges)
+        return _summarise(data, scenario, claims, bump_edges, parameter)
 
 
-def _summarise(data, scenario, claims, bump_edges) -> dict[str, Any]:
+def _summarise(data, scenario, claims, bump_edges, parameter) -> dict[str, Any]:
     from . import claims as _claims
 
     out: dict[str, Any] = {}
@@ -136,7 +140,7 @@ def _summarise(data, scenario, claims, bump_edges) -> dict[str, Any]:
         edges = None
         if bump_edges is not None and all(isinstance(v, (int, float)) for v in bump_edges):
             edges = (float(bump_edges[0]), float(bump_edges[1]))
-        for verdict in _claims.evaluate({scenario: data}, bump_edges=edges):
+        for verdict in _claims.evaluate({scenario: data}, bump_edges=edges, parameter=parameter):
             if verdict.claim.key in wanted:
                 out[f"claim.{verdict.claim.key}"] = verdict.status
                 out[f"claim.{verdict.claim.key}.value"] = verdict.value

@@ -522,7 +522,7 @@ def execute(spec: RunSpec, keep_data: bool = False) -> RunResult:
     except (KeyError, ConfigError):
         edges = None
     try:
-        row.update(results.summarise(result.data, spec.scenario, spec.claims, edges))
+        row.update(results.summarise(result.data, spec.scenario, spec.claims, edges, result.parameter))
     except Exception as exc:  # noqa: BLE001 - a bug in a measure must not lose the run
         row.update(status="error", message=f"measuring the run: {_one_line(exc)}")
     return RunResult(
