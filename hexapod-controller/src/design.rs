@@ -10,7 +10,7 @@
 
 use hexapod_model::gait::SUPPORT_SETS;
 use hexapod_model::params::{Geometry, I_PITCH, I_ROLL, I_YAW, SHOULDER_X, SHOULDER_Y, TOTAL_MASS, side};
-use nalgebra::DMatrix;
+use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 
 use crate::DesignParams;
@@ -36,6 +36,52 @@ pub const POSTURE_STATES: [&str; 15] = [
 ];
 /// Names of the walking states, in order.
 pub const WALKING_STATES: [&str; 9] = ["e_x", "e_y", "e_yaw", "x", "y", "yaw", "x_rate", "y_rate", "yaw_rate"];
+/// Names of the walking inputs, in order.
+pub const WALKING_INPUTS: [&str; 6] = ["tau[a]", "tau[b]", "tau[c]", "force_xy[a]", "force_xy[b]", "force_xy[c]"];
+
+/// Where the named state is in `names` (a compile error when it is not there).
+const fn position(names: &[&str], name: &str) -> usize {
+    let mut i = 0;
+    while i < names.len() {
+        if names[i].len() == name.len() {
+            let (a, b) = (names[i].as_bytes(), name.as_bytes());
+            let mut k = 0;
+            while k < a.len() && a[k] == b[k] {
+                k += 1;
+            }
+            if k == a.len() {
+                return i;
+            }
+        }
+        i += 1;
+    }
+    panic!("no such state")
+}
+
+/// Offsets into the posture x_g of [`POSTURE_STATES`]: the integrated errors, leg a's thigh
+/// rate and angle (leg k's are [`posture_layout::LEG`]·k further on), the body's (z, pitch, roll)
+/// and their rates; each block in the order (z, pitch, roll) or (a, b, c).
+pub mod posture_layout {
+    use super::{POSTURE_STATES, position};
+    pub const ERROR: usize = position(&POSTURE_STATES, "e_z");
+    pub const THIGH_RATE: usize = position(&POSTURE_STATES, "thigh_rate[a]");
+    pub const THIGH: usize = position(&POSTURE_STATES, "thigh[a]");
+    pub const LEG: usize = position(&POSTURE_STATES, "thigh[b]") - THIGH;
+    pub const BODY: usize = position(&POSTURE_STATES, "z");
+    pub const BODY_RATE: usize = position(&POSTURE_STATES, "z_rate");
+}
+
+/// Offsets into the walking x_g of [`WALKING_STATES`] (integrated errors, positions, rates;
+/// each in the order x, y, yaw) and into its u of [`WALKING_INPUTS`] (τ_i1, then F_ixy; each
+/// in the order a, b, c of the support set).
+pub mod walking_layout {
+    use super::{WALKING_INPUTS, WALKING_STATES, position};
+    pub const ERROR: usize = position(&WALKING_STATES, "e_x");
+    pub const POSITION: usize = position(&WALKING_STATES, "x");
+    pub const RATE: usize = position(&WALKING_STATES, "x_rate");
+    pub const TORQUE: usize = position(&WALKING_INPUTS, "tau[a]");
+    pub const FORCE: usize = position(&WALKING_INPUTS, "force_xy[a]");
+}
 
 /// An augmented LQI design (Eq. 13-16).
 #[derive(Debug, Clone, Serialize, serde::Deserialize)]
@@ -66,6 +112,13 @@ pub struct Lqi {
     pub f_x: DMatrix<f64>,
     pub eigenvalues: Vec<(f64, f64)>,
     pub riccati_residual: f64,
+}
+
+impl Lqi {
+    /// Eq. (15): the optimal input u = −F x_g = −[F_e F_x] [e; x] for the augmented state x_g.
+    pub fn input(&self, x_g: &DVector<f64>) -> DVector<f64> {
+        -(&self.f * x_g)
+    }
 }
 
 fn rows<S: serde::Serializer>(m: &DMatrix<f64>, s: S) -> Result<S::Ok, S::Error> {
@@ -225,6 +278,13 @@ pub struct Designs {
 }
 
 impl Designs {
+    /// The walking design for a support set (0-based) whose middle leg stands at the rotating
+    /// angle `middle` (rad): B_d fixed at +5° for a non-negative angle, at −5° otherwise
+    /// (Sec. 4.2).
+    pub fn walking_for(&self, set: usize, middle: f64) -> &Lqi {
+        &self.walking[set][if middle >= 0.0 { 0 } else { 1 }]
+    }
+
     pub fn new(d: &DesignParams, g: &Geometry) -> Result<Self, String> {
         let five = 5f64.to_radians();
         Ok(Self {

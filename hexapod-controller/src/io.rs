@@ -5,6 +5,11 @@ use fmi2_export::Variables;
 use hexapod_model::gait::{GaitParams, neutral_angles};
 use hexapod_model::params::{Geometry, JOINT_NAMES, JOINTS, LEG_LABELS, LEGS};
 
+use crate::correction::Corrected;
+use crate::estimate::Estimate;
+use crate::feedback::Command;
+use crate::plan::Plan;
+
 const PI: f64 = std::f64::consts::PI;
 
 /// Sensor inputs (what the robot's sensors measure).
@@ -110,5 +115,34 @@ impl Default for Outputs {
             fb_current: [0.0; LEGS],
             fb_force: [0.0; LEGS],
         }
+    }
+}
+
+impl Outputs {
+    /// The outputs of one sample: the limited motor currents (A) and what the stages gave.
+    pub(crate) fn record(
+        &mut self,
+        plan: &Plan,
+        corrected: &Corrected,
+        measured: &Estimate,
+        cmd: &Command,
+        current: [[f64; JOINTS]; LEGS],
+    ) {
+        let gait = &plan.gait;
+        self.current = current;
+        self.angle_ref = corrected.angles;
+        self.rate_estimate = measured.joint_rates;
+        self.swinging = gait.swinging;
+        self.fb_torque = cmd.torque;
+        self.fb_current = cmd.posture_current;
+        self.fb_force = cmd.force;
+        self.ref_x = gait.body.x;
+        self.ref_y = gait.body.y;
+        self.ref_height = gait.body.z;
+        self.ref_yaw = gait.body.yaw;
+        self.ref_pitch = gait.body.pitch;
+        self.ref_roll = gait.body.roll;
+        self.phase = gait.phase;
+        self.support_set = gait.support_set as i32 + 1;
     }
 }

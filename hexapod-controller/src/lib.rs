@@ -13,12 +13,16 @@
 //! that exchanges values between steps applies them during [t + h, t + 2h): a one-period
 //! computation delay, as on the robot's digital controller.
 
+pub mod correction;
 pub mod design;
+pub mod estimate;
 pub mod feedback;
 pub mod io;
+pub mod limits;
 pub mod lqr;
 pub mod params;
 pub mod pd;
+pub mod plan;
 pub mod rate;
 
 use fmi2_export::{
@@ -26,40 +30,17 @@ use fmi2_export::{
     Variables,
 };
 use hexapod_model::gait::Gait;
-use hexapod_model::params::{JOINTS, LEGS};
 
-use feedback::{Feedback, References};
+use correction::Corrections;
+use estimate::Estimator;
+use feedback::{Command, Feedback, References};
 pub use io::{Inputs, Outputs};
 pub use params::{BumpMap, ControllerParams, DesignParams, Mode};
-use rate::RateEstimator;
-
-/// Where the measured CoG is with respect to the bump on the map (Sec. 5.2), latched: it
-/// moves on only forward, so a CoG that sways back and forth across an edge does not switch
-/// the height reference on and off.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
-pub enum BumpPhase {
-    #[default]
-    Before,
-    Over,
-    After,
-}
-
-impl BumpMap {
-    /// The phase after a sample of the measured CoG y (m), from the phase before it.
-    fn phase(&self, before: BumpPhase, y: f64) -> BumpPhase {
-        if !self.enabled {
-            return BumpPhase::Before;
-        }
-        match before {
-            BumpPhase::Before if y >= self.start_y => BumpPhase::Over,
-            BumpPhase::Over if y >= self.start_y + self.length => BumpPhase::After,
-            phase => phase,
-        }
-    }
-}
+use pd::JointTargets;
+use plan::Planner;
 
 /// The controller model: its inputs, outputs and parameters declare its FMI variables (in
-/// this order of value references).
+/// this order of value references). The other fields are the state of its stages.
 #[derive(Clone, serde::Serialize, serde::Deserialize, Variables)]
 pub struct Controller {
     #[fmi(flatten)]
@@ -68,26 +49,14 @@ pub struct Controller {
     pub out: Outputs,
     #[fmi(flatten)]
     pub params: ControllerParams,
-    gait: Option<Gait>,
+    estimator: Estimator,
+    planner: Option<Planner>,
     feedback: Option<Feedback>,
-    rates: RateEstimator<{ LEGS * JOINTS }>,
-    /// Per leg: the sole height the current or last support stands on (world z, m), and
-    /// the height at which a swing was stopped by ground contact.
-    foothold_z: [f64; LEGS],
-    stopped_z: [Option<f64>; LEGS],
-    /// Whether the leg has touched down since its last lift-off.
-    landed: [bool; LEGS],
-    was_swinging: [bool; LEGS],
-    /// Reference corrections of Fig. 13 (rotating, shank), rad, held per leg; a swinging
-    /// leg's corrections fade out over its swing.
-    correction: [[f64; 2]; LEGS],
-    correction_at_liftoff: [[f64; 2]; LEGS],
+    corrections: Corrections,
     /// Whether inverse kinematics had to clamp a target (reported once).
     ik_clamp_reported: bool,
     /// The sample instants t_start + k·control.period (from initialisation on).
     samples: Option<Grid>,
-    /// Where the measured CoG is with respect to the bump.
-    bump_phase: BumpPhase,
 }
 
 impl Controller {
@@ -96,18 +65,12 @@ impl Controller {
             params,
             inputs: Inputs::default(),
             out: Outputs::default(),
-            gait: None,
+            estimator: Estimator::default(),
+            planner: None,
             feedback: None,
-            rates: RateEstimator::default(),
-            foothold_z: [0.0; LEGS],
-            stopped_z: [None; LEGS],
-            landed: [true; LEGS],
-            was_swinging: [false; LEGS],
-            correction: [[0.0; 2]; LEGS],
-            correction_at_liftoff: [[0.0; 2]; LEGS],
+            corrections: Corrections::default(),
             ik_clamp_reported: false,
             samples: None,
-            bump_phase: BumpPhase::Before,
         }
     }
 
@@ -116,136 +79,31 @@ impl Controller {
         self.feedback.as_ref().map(|f| f.designs())
     }
 
-    /// One control sample at time t (s), from the current inputs.
+    /// One control sample at time t (s), from the current inputs: estimate → plan → feedback
+    /// → corrections → joint control → limits (Fig. 12).
     fn sample(&mut self, t: f64, log: &mut Log) {
-        let Some(gait) = self.gait.as_ref() else { return };
+        let Some(planner) = self.planner.as_mut() else { return };
         let p = &self.params;
-        let mut state = gait.state(t);
-        // Sec. 5.2: the height reference rises "when the position of the CoG of the body is the
-        // same as that of the bump": the measured CoG (laser range finder), latched.
-        self.bump_phase = p.bump.phase(self.bump_phase, self.inputs.y);
-        let offset = if self.bump_phase == BumpPhase::Over { p.bump_height_offset } else { 0.0 };
-        state.body.z += offset;
-        // Swing legs stop moving down on contact; support legs stand where they landed. The
-        // joints lag their references, so a foot may touch down only after its swing has
-        // ended: contact is watched from the second half of the swing until it happens.
-        for leg in 0..LEGS {
-            if state.swinging[leg] && !self.was_swinging[leg] {
-                self.landed[leg] = false;
-            }
-            let planned = if state.swinging[leg] {
-                let s = state.swing_progress[leg];
-                self.foothold_z[leg] * (1.0 - p.gait.swing.travel(s)) + p.gait.swing_height * p.gait.swing.lift(s)
-            } else {
-                if self.was_swinging[leg] {
-                    self.foothold_z[leg] = self.stopped_z[leg].take().unwrap_or(0.0);
-                }
-                self.foothold_z[leg]
-            };
-            let watching = !self.landed[leg] && (!state.swinging[leg] || state.swing_progress[leg] > 0.5);
-            if watching && self.inputs.foot_force[leg] > p.touchdown_force {
-                self.landed[leg] = true;
-                // Where the sole is now in the world: the encoders' forward kinematics from the
-                // measured body pose. A contact within the dead band of the planned ground
-                // counts as the ground.
-                let i = &self.inputs;
-                let measured =
-                    hexapod_model::BodyPose { x: i.x, y: i.y, z: i.height, yaw: i.yaw, pitch: i.pitch, roll: i.roll };
-                let sole = hexapod_model::kinematics::foot_position(leg, &p.geometry, &i.angle[leg]);
-                let z = (measured.position() + measured.rotation() * sole).z;
-                let z = if z > TOUCHDOWN_DEAD_BAND { z } else { 0.0 };
-                if state.swinging[leg] {
-                    self.stopped_z[leg] = Some(z);
-                } else {
-                    self.foothold_z[leg] = z;
-                }
-            }
-            state.feet_world[leg].z = match (state.swinging[leg], self.stopped_z[leg]) {
-                (true, Some(z)) => z,
-                _ => planned,
-            };
-        }
-        let (mut q_ref, clamped) = gait.joint_references_for(&state.body, &state.feet_world);
-        if clamped && !self.ik_clamp_reported {
+        let nominal_height = p.geometry.nominal_height();
+        let measured = self.estimator.update(&self.inputs, p.period, p.rate_filter, nominal_height);
+        let plan = planner.update(t, &measured, p);
+        if plan.out_of_reach && !self.ik_clamp_reported {
             log.warning(format!("t = {t} s: a sole target was out of reach; the leg stretches towards it"));
             self.ik_clamp_reported = true;
         }
-        // Reference rates: central difference of the planned reference over one period.
-        let half = 0.5 * p.period;
-        let lifted = |t: f64| {
-            let mut st = gait.state(t);
-            st.body.z += offset;
-            gait.joint_references_for(&st.body, &st.feet_world).0
+        let refs = References::of(&plan, nominal_height);
+        let cmd = match (p.mode, self.feedback.as_mut()) {
+            (Mode::Pd, _) | (_, None) => Command::default(),
+            (mode, Some(fb)) => fb.update(plan.gait.support_set, mode == Mode::SixDof, &measured, &refs, p.period),
         };
-        let (q_ahead, q_behind) = (lifted(t + half), lifted((t - half).max(0.0)));
-        let span = if t - half < 0.0 { t + half } else { p.period };
-        let angles: [f64; LEGS * JOINTS] = std::array::from_fn(|k| self.inputs.angle[k / JOINTS][k % JOINTS]);
-        let flat = self.rates.update(&angles, p.period, p.rate_filter);
-        let rate_est: [[f64; JOINTS]; LEGS] = std::array::from_fn(|l| std::array::from_fn(|j| flat[l * JOINTS + j]));
-
-        // Feedback of modes 2 and 3 for the support set.
-        let set = state.support_set;
-        let mode = p.mode;
-        let (ahead, behind) = (gait.body_reference(t + half), gait.body_reference((t - half).max(0.0)));
-        let thigh_rate = |leg: usize| if span > 0.0 { (q_ahead[leg][1] - q_behind[leg][1]) / span } else { 0.0 };
-        let refs = References {
-            thigh: std::array::from_fn(|leg| q_ref[leg][1]),
-            thigh_rate: std::array::from_fn(thigh_rate),
-            posture: [state.body.z - p.geometry.nominal_height(), state.body.pitch, state.body.roll],
-            walking: [state.body.x, state.body.y, state.body.yaw],
-            walking_rates: [(ahead.x - behind.x) / span, (ahead.y - behind.y) / span, (ahead.yaw - behind.yaw) / span],
-        };
-        let cmd = match (mode, self.feedback.as_mut()) {
-            (Mode::Pd, _) | (_, None) => feedback::Command::default(),
-            (m, Some(fb)) => fb.update(set, m == Mode::SixDof, &self.inputs, &rate_est, &refs, p.period, p.rate_filter),
-        };
-        for leg in 0..LEGS {
-            let support = hexapod_model::gait::tripod_of(leg) == set && !state.swinging[leg];
-            if support {
-                self.correction[leg] = [cmd.rotating_correction[leg], cmd.shank_correction[leg]];
-            } else if state.swinging[leg] {
-                if !self.was_swinging[leg] {
-                    self.correction_at_liftoff[leg] = self.correction[leg];
-                }
-                let fade = 1.0 - self.params.gait.swing.travel(state.swing_progress[leg]);
-                self.correction[leg] = self.correction_at_liftoff[leg].map(|c| c * fade);
-            }
-            q_ref[leg][0] += self.correction[leg][0];
-            q_ref[leg][2] += self.correction[leg][1];
-            self.was_swinging[leg] = state.swinging[leg];
-        }
-
-        let o = &mut self.out;
-        for leg in 0..LEGS {
-            for j in 0..JOINTS {
-                let rate_ref = if span > 0.0 { (q_ahead[leg][j] - q_behind[leg][j]) / span } else { 0.0 };
-                let mut u =
-                    p.pd.current(leg, j, q_ref[leg][j] - self.inputs.angle[leg][j], rate_ref - rate_est[leg][j]);
-                if j == 1 {
-                    u += cmd.posture_current[leg] + cmd.interference_current[leg];
-                }
-                o.current[leg][j] = u.clamp(-p.current_limit, p.current_limit);
-                o.angle_ref[leg][j] = q_ref[leg][j];
-                o.rate_estimate[leg][j] = rate_est[leg][j];
-            }
-            o.swinging[leg] = state.swinging[leg];
-            o.fb_torque[leg] = cmd.torque[leg];
-            o.fb_current[leg] = cmd.posture_current[leg];
-            o.fb_force[leg] = cmd.force[leg];
-        }
-        o.ref_x = state.body.x;
-        o.ref_y = state.body.y;
-        o.ref_height = state.body.z;
-        o.ref_yaw = state.body.yaw;
-        o.ref_pitch = state.body.pitch;
-        o.ref_roll = state.body.roll;
-        o.phase = state.phase;
-        o.support_set = set as i32 + 1;
+        let conversion = correction::convert(&cmd, &measured.angles, &p.design, &p.geometry);
+        let corrected = self.corrections.update(&plan, &conversion, &p.gait.swing);
+        let thigh_current = std::array::from_fn(|leg| cmd.posture_current[leg] + corrected.interference_current[leg]);
+        let targets = JointTargets { angles: &corrected.angles, rates: &plan.angle_rates, thigh_current: &thigh_current };
+        let currents = limits::currents(&pd::currents(&p.pd, &targets, &measured), p.current_limit);
+        self.out.record(&plan, &corrected, &measured, &cmd, currents);
     }
 }
-
-/// A touchdown less than this above the planned ground (m) is taken to be on the ground.
-const TOUCHDOWN_DEAD_BAND: f64 = 0.01;
 
 impl Model for Controller {
     fn info() -> ModelInfo {
@@ -279,8 +137,9 @@ impl Model for Controller {
         }
         self.params.gait.swing.check().map_err(|e| ModelError::error(format!("gait.swing_*: {e}")))?;
         let height = self.params.geometry.nominal_height() + self.params.height_offset;
-        self.gait = Some(Gait::new(self.params.gait, self.params.geometry, height));
-        self.rates = RateEstimator::default();
+        self.planner = Some(Planner::new(Gait::new(self.params.gait, self.params.geometry, height)));
+        self.estimator = Estimator::default();
+        self.corrections = Corrections::default();
         self.feedback = match mode {
             Mode::Pd => None,
             _ => Some(
@@ -290,7 +149,6 @@ impl Model for Controller {
         };
         // The first sample is taken by the first step, from the inputs set for it.
         self.samples = Some(Grid::new(start_time, self.params.period)?);
-        self.bump_phase = BumpPhase::Before;
         log.info(format!("controller mode {mode:?}, sample period {} s", self.params.period));
         Ok(())
     }

@@ -7,4 +7,4 @@ pub mod kinematics;
 pub mod params;
 
 pub use gait::{BodyPose, Gait, GaitParams, GaitState, SUPPORT_SETS};
-pub use params::{Geometry, JOINTS, LEGS};
+pub use params::{Geometry, JOINTS, Joint, LEGS};

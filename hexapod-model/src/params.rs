@@ -18,9 +18,60 @@ pub const LEG_NUMERALS: [&str; LEGS] = ["I", "II", "III", "IV", "V", "VI"];
 /// Leg numbers as variable names carry them (`leg[1]` is leg I).
 pub const LEG_LABELS: [&str; LEGS] = ["1", "2", "3", "4", "5", "6"];
 
+/// The actuated joints of a leg (j = 1, 2, 3), in the order of every `[_; JOINTS]` array,
+/// which they index: `angles[Joint::Thigh]` is θ_i2.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Joint {
+    /// Rotating link, θ_i1: about the vertical axis at the shoulder.
+    Rotating = 0,
+    /// Thigh link, θ_i2.
+    Thigh = 1,
+    /// Shank link, θ_i3.
+    Shank = 2,
+}
+
+impl Joint {
+    /// All joints, in array order.
+    pub const ALL: [Joint; JOINTS] = [Joint::Rotating, Joint::Thigh, Joint::Shank];
+
+    /// Index j − 1 into a `[_; JOINTS]` array.
+    pub const fn index(self) -> usize {
+        self as usize
+    }
+
+    /// Name as used in variable names (`leg[1].thigh.angle`).
+    pub const fn name(self) -> &'static str {
+        JOINT_NAMES[self as usize]
+    }
+}
+
+impl<T> std::ops::Index<Joint> for [T; JOINTS] {
+    type Output = T;
+    fn index(&self, joint: Joint) -> &T {
+        &self[joint as usize]
+    }
+}
+
+impl<T> std::ops::IndexMut<Joint> for [T; JOINTS] {
+    fn index_mut(&mut self, joint: Joint) -> &mut T {
+        &mut self[joint as usize]
+    }
+}
+
+/// Whether a leg is on the right (x > 0): legs II, IV, VI; I, III, V are on the left.
+pub fn is_right(leg: usize) -> bool {
+    !leg.is_multiple_of(2)
+}
+
 /// Side of a leg: −1 for legs I, III, V (left, x < 0), +1 for II, IV, VI (right).
 pub fn side(leg: usize) -> f64 {
-    if leg.is_multiple_of(2) { -1.0 } else { 1.0 }
+    if is_right(leg) { 1.0 } else { -1.0 }
+}
+
+/// Whether a leg is a middle leg (III, IV), whose rotating angle selects the walking design
+/// (Sec. 4.2: ±5°).
+pub fn is_middle(leg: usize) -> bool {
+    leg == 2 || leg == 3
 }
 
 /// Table 1: the shoulder (rotating-axis) coordinates in the body frame, m.
