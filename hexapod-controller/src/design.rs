@@ -9,7 +9,9 @@
 //!   u = [τ_a1, τ_b1, τ_c1, F_axy, F_bxy, F_cxy].
 
 use hexapod_model::gait::SUPPORT_SETS;
-use hexapod_model::params::{Geometry, I_PITCH, I_ROLL, I_YAW, SHOULDER_X, SHOULDER_Y, TOTAL_MASS, side};
+use hexapod_model::params::{
+    Geometry, I_PITCH, I_ROLL, I_YAW, SHOULDER_X, SHOULDER_Y, TOTAL_MASS, is_front, is_middle, side,
+};
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 
@@ -69,6 +71,8 @@ pub mod posture_layout {
     pub const LEG: usize = position(&POSTURE_STATES, "thigh[b]") - THIGH;
     pub const BODY: usize = position(&POSTURE_STATES, "z");
     pub const BODY_RATE: usize = position(&POSTURE_STATES, "z_rate");
+    /// Where the model state x_p of Eq. (7) starts (after the errors e).
+    pub const MODEL: usize = THIGH_RATE;
 }
 
 /// Offsets into the walking x_g of [`WALKING_STATES`] (integrated errors, positions, rates;
@@ -81,6 +85,8 @@ pub mod walking_layout {
     pub const RATE: usize = position(&WALKING_STATES, "x_rate");
     pub const TORQUE: usize = position(&WALKING_INPUTS, "tau[a]");
     pub const FORCE: usize = position(&WALKING_INPUTS, "force_xy[a]");
+    /// Where the model state x_d of Eq. (10) starts (after the errors e).
+    pub const MODEL: usize = POSITION;
 }
 
 /// An augmented LQI design (Eq. 13-16).
@@ -181,41 +187,47 @@ pub fn posture_model(support_set: usize, d: &DesignParams, g: &Geometry) -> (DMa
     let a1 = (d.c + d.ce * lt * lt) / d.j;
     let a0 = d.ke * lt * lt / d.j;
     let b = d.kt / d.j;
-    let mut a = DMatrix::zeros(12, 12);
-    let mut bm = DMatrix::zeros(12, 3);
+    // Offsets into x_p: the layout of x_g less the errors.
+    use posture_layout::{BODY, BODY_RATE, LEG, MODEL, THIGH, THIGH_RATE};
+    let n = POSTURE_STATES.len() - MODEL;
+    let (body, body_rate) = (BODY - MODEL, BODY_RATE - MODEL);
+    let mut a = DMatrix::zeros(n, n);
+    let mut bm = DMatrix::zeros(n, 3);
     for (k, &leg) in SUPPORT_SETS[support_set - 1].iter().enumerate() {
-        let r = 2 * k;
+        let (rate, angle) = (THIGH_RATE - MODEL + LEG * k, THIGH - MODEL + LEG * k);
         // A_pi of Eq. (7).
-        a[(r, r)] = -a1;
-        a[(r, r + 1)] = -a0;
-        a[(r + 1, r)] = 1.0;
-        bm[(r, k)] = b;
+        a[(rate, rate)] = -a1;
+        a[(rate, angle)] = -a0;
+        a[(angle, rate)] = 1.0;
+        bm[(rate, k)] = b;
         // A_p8i: the leg's impedance force (Eq. 4) accelerates height, pitch (y_i) and
         // roll (x_i) through Eq. (2).
         let (x, y) = (SHOULDER_X[leg], SHOULDER_Y[leg]);
-        let rows = [(9, 1.0 / TOTAL_MASS), (10, y / I_PITCH), (11, x / I_ROLL)];
+        let rows = [(body_rate, 1.0 / TOTAL_MASS), (body_rate + 1, y / I_PITCH), (body_rate + 2, x / I_ROLL)];
         for (row, gain) in rows {
-            a[(row, r)] = d.ce * lt * gain;
-            a[(row, r + 1)] = d.ke * lt * gain;
+            a[(row, rate)] = d.ce * lt * gain;
+            a[(row, angle)] = d.ke * lt * gain;
         }
     }
     // A_p75 = I: the body positions integrate their rates.
     for i in 0..3 {
-        a[(6 + i, 9 + i)] = 1.0;
+        a[(body + i, body_rate + i)] = 1.0;
     }
-    let mut c = DMatrix::zeros(3, 12);
+    let mut c = DMatrix::zeros(3, n);
     for i in 0..3 {
-        c[(i, 6 + i)] = 1.0;
+        c[(i, body + i)] = 1.0;
     }
     (a, bm, c)
 }
 
 /// Rotating angles at which Sec. 4.2 fixes B_d: front 15°, middle ±5°, rear −15°.
 pub fn fixed_rotating_angle(leg: usize, middle: f64) -> f64 {
-    match leg {
-        0 | 1 => 15f64.to_radians(),
-        2 | 3 => middle,
-        _ => -(15f64.to_radians()),
+    if is_front(leg) {
+        15f64.to_radians()
+    } else if is_middle(leg) {
+        middle
+    } else {
+        -(15f64.to_radians())
     }
 }
 
@@ -231,26 +243,31 @@ pub fn force_directions(leg: usize, theta1: f64) -> ([f64; 2], [f64; 2]) {
 /// rotating angle `middle` (rad, ±5°). B_d's upper block is zero (erratum 6); the yaw row
 /// uses the signed moment r_i × F (erratum 7); τ_i1 = l_1 F_i1 with l_1 the rotating link.
 pub fn walking_model(support_set: usize, middle: f64, g: &Geometry) -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>) {
-    let mut a = DMatrix::zeros(6, 6);
+    // Offsets into x_d: the layout of x_g less the errors; u as in x_g's design.
+    use walking_layout::{FORCE, MODEL, POSITION, RATE, TORQUE};
+    let n = WALKING_STATES.len() - MODEL;
+    let (position, rate) = (POSITION - MODEL, RATE - MODEL);
+    let mut a = DMatrix::zeros(n, n);
     for i in 0..3 {
-        a[(i, 3 + i)] = 1.0;
+        a[(position + i, rate + i)] = 1.0;
     }
-    let mut b = DMatrix::zeros(6, 6);
+    let mut b = DMatrix::zeros(n, WALKING_INPUTS.len());
+    let (x, y, yaw) = (rate, rate + 1, rate + 2);
     for (k, &leg) in SUPPORT_SETS[support_set - 1].iter().enumerate() {
         let (t, dxy) = force_directions(leg, fixed_rotating_angle(leg, middle));
         let (rx, ry) = (SHOULDER_X[leg], SHOULDER_Y[leg]);
         // B_d21: τ_i1 / l_1 along t_i.
-        b[(3, k)] = t[0] / (g.l1 * TOTAL_MASS);
-        b[(4, k)] = t[1] / (g.l1 * TOTAL_MASS);
-        b[(5, k)] = (rx * t[1] - ry * t[0]) / (g.l1 * I_YAW);
+        b[(x, TORQUE + k)] = t[0] / (g.l1 * TOTAL_MASS);
+        b[(y, TORQUE + k)] = t[1] / (g.l1 * TOTAL_MASS);
+        b[(yaw, TORQUE + k)] = (rx * t[1] - ry * t[0]) / (g.l1 * I_YAW);
         // B_d22: F_ixy along d_i.
-        b[(3, 3 + k)] = dxy[0] / TOTAL_MASS;
-        b[(4, 3 + k)] = dxy[1] / TOTAL_MASS;
-        b[(5, 3 + k)] = (rx * dxy[1] - ry * dxy[0]) / I_YAW;
+        b[(x, FORCE + k)] = dxy[0] / TOTAL_MASS;
+        b[(y, FORCE + k)] = dxy[1] / TOTAL_MASS;
+        b[(yaw, FORCE + k)] = (rx * dxy[1] - ry * dxy[0]) / I_YAW;
     }
-    let mut c = DMatrix::zeros(3, 6);
+    let mut c = DMatrix::zeros(3, n);
     for i in 0..3 {
-        c[(i, i)] = 1.0;
+        c[(i, position + i)] = 1.0;
     }
     (a, b, c)
 }

@@ -163,4 +163,3 @@ impl Planner {
         (angle_rates, walking_rates)
     }
 }
-

@@ -68,6 +68,11 @@ pub fn side(leg: usize) -> f64 {
     if is_right(leg) { 1.0 } else { -1.0 }
 }
 
+/// Whether a leg is a front leg (I, II).
+pub fn is_front(leg: usize) -> bool {
+    leg < 2
+}
+
 /// Whether a leg is a middle leg (III, IV), whose rotating angle selects the walking design
 /// (Sec. 4.2: ±5°).
 pub fn is_middle(leg: usize) -> bool {
