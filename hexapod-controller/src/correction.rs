@@ -34,7 +34,9 @@ pub struct Conversion {
     pub interference_current: [f64; LEGS],
 }
 
-/// Fig. 13 for the support legs the walking control acted on, at the measured angles.
+/// Fig. 13 for the support legs the walking control acted on, at the measured angles: the
+/// thigh's share of F_ixy of Eq. (19) as a current, and the rotating- and shank-reference
+/// corrections (the shank's through J_12 of Eq. 21, with J_22 = 0).
 pub fn convert(cmd: &Command, angles: &[LegAngles; LEGS], d: &DesignParams, g: &Geometry) -> Conversion {
     let mut c = Conversion::default();
     for leg in cmd.walking_legs.into_iter().flatten() {

@@ -60,3 +60,25 @@ impl Estimator {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn outputs_and_rates_of_two_samples() {
+        let mut e = Estimator::default();
+        let mut inputs = Inputs { height: 0.3, y: 0.1, ..Inputs::default() };
+        let first = e.update(&inputs, 0.01, 0.0, 0.312);
+        assert!((first.posture[0] - (0.3 - 0.312)).abs() < 1e-15);
+        assert_eq!(first.walking, [0.0, 0.1, 0.0]);
+        // The first sample has no predecessor: zero rates.
+        assert_eq!(first.walking_rates, [0.0; 3]);
+        inputs.y += 0.001;
+        inputs.angle[4][2] = 0.002;
+        let second = e.update(&inputs, 0.01, 0.0, 0.312);
+        assert!((second.walking_rates[1] - 0.1).abs() < 1e-9);
+        assert!((second.joint_rates[4][2] - 0.2).abs() < 1e-9);
+        assert_eq!(second.posture_rates, [0.0; 3]);
+    }
+}

@@ -163,3 +163,60 @@ impl Planner {
         (angle_rates, walking_rates)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn planner(p: &ControllerParams) -> Planner {
+        let height = p.geometry.nominal_height() + p.height_offset;
+        Planner::new(Gait::new(p.gait, p.geometry, height))
+    }
+
+    fn at_y(y: f64) -> Estimate {
+        Estimate { pose: hexapod_model::BodyPose { y, ..Default::default() }, ..Estimate::default() }
+    }
+
+    #[test]
+    fn height_reference_rises_over_the_bump_once() {
+        let mut p = ControllerParams::default();
+        p.bump = BumpMap { enabled: true, start_y: 0.4, length: 0.5 };
+        let mut planner = planner(&p);
+        let nominal = p.geometry.nominal_height();
+        let offset = p.bump_height_offset;
+        let mut raised = |y: f64| {
+            let z = planner.update(0.0, &at_y(y), &p).gait.body.z;
+            assert!(z == nominal || (z - (nominal + offset)).abs() < 1e-12, "y = {y}: z = {z}");
+            z != nominal
+        };
+        assert!(!raised(0.3));
+        assert!(raised(0.5));
+        // A CoG that sways back behind the leading edge stays over the bump.
+        assert!(raised(0.35));
+        assert!(!raised(0.95));
+        // Past the bump for good.
+        assert!(!raised(0.5));
+    }
+
+    #[test]
+    fn a_swing_stopped_by_contact_holds_its_height() {
+        let p = ControllerParams::default();
+        let mut planner = planner(&p);
+        // Legs II, III, VI swing first, from t = 0 for 4 s; at t = 3 s leg II is 3/4 through.
+        let leg = 1;
+        let mut measured = Estimate::default();
+        // All joints at zero: the sole is the nominal height below the shoulders, so a body
+        // 5 cm above the nominal height puts it 5 cm above the ground.
+        measured.pose.z = p.geometry.nominal_height() + 0.05;
+        measured.foot_force[leg] = 2.0 * p.touchdown_force;
+        let plan = planner.update(3.0, &measured, &p);
+        assert!(plan.gait.swinging[leg] && plan.lifted_off[leg]);
+        assert!((plan.gait.feet_world[leg].z - 0.05).abs() < 1e-12, "{}", plan.gait.feet_world[leg].z);
+        measured.foot_force[leg] = 0.0;
+        let later = planner.update(3.5, &measured, &p);
+        assert!(!later.lifted_off[leg]);
+        assert!((later.gait.feet_world[leg].z - 0.05).abs() < 1e-12);
+        // The other swing legs follow the planned swing.
+        assert!(later.gait.feet_world[2].z > 0.0 && later.gait.feet_world[2].z != 0.05);
+    }
+}

@@ -156,3 +156,23 @@ pub const JOINT_LIMITS: [f64; JOINTS] =
 /// Table 2: PD gains, A/rad and A s/rad, per joint (rotating, thigh, shank).
 pub const KP: [f64; JOINTS] = [26.7, 33.3, 42.5];
 pub const KV: [f64; JOINTS] = [0.267, 0.333, 0.425];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn joints_index_their_arrays_and_sides_match_the_shoulders() {
+        for (j, joint) in Joint::ALL.into_iter().enumerate() {
+            assert_eq!(joint.index(), j);
+            assert_eq!(JOINT_NAMES[joint], joint.name());
+            assert_eq!(KP[joint], KP[j]);
+        }
+        for leg in 0..LEGS {
+            assert_eq!(side(leg), SHOULDER_X[leg].signum(), "leg {}", LEG_NUMERALS[leg]);
+            assert_eq!(is_right(leg), SHOULDER_X[leg] > 0.0);
+            assert_eq!(is_front(leg), SHOULDER_Y[leg] == SHOULDER_Y[0]);
+            assert_eq!(is_middle(leg), SHOULDER_Y[leg] == SHOULDER_Y[2]);
+        }
+    }
+}
