@@ -182,13 +182,13 @@ fn augment_and_solve(
 /// Eq. (5)-(6) and the impedance of Eq. (4). Per-leg states are [θ̇_i2, θ_i2] (erratum 1),
 /// the body states (z, θ_p, θ_r) then their rates (erratum 2); l_t ≈ l_2 (erratum 8).
 pub fn posture_model(support_set: usize, d: &DesignParams, g: &Geometry) -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>) {
+    use posture_layout::{BODY, BODY_RATE, LEG, MODEL, THIGH, THIGH_RATE};
     let lt = g.l2;
     // Eq. (6): a_1 = (c + C_e l_t²)/J, a_0 = K_e l_t²/J, b = K_t/J.
     let a1 = (d.c + d.ce * lt * lt) / d.j;
     let a0 = d.ke * lt * lt / d.j;
     let b = d.kt / d.j;
     // Offsets into x_p: the layout of x_g less the errors.
-    use posture_layout::{BODY, BODY_RATE, LEG, MODEL, THIGH, THIGH_RATE};
     let n = POSTURE_STATES.len() - MODEL;
     let (body, body_rate) = (BODY - MODEL, BODY_RATE - MODEL);
     let mut a = DMatrix::zeros(n, n);
@@ -243,8 +243,8 @@ pub fn force_directions(leg: usize, theta1: f64) -> ([f64; 2], [f64; 2]) {
 /// rotating angle `middle` (rad, ±5°). B_d's upper block is zero (erratum 6); the yaw row
 /// uses the signed moment r_i × F (erratum 7); τ_i1 = l_1 F_i1 with l_1 the rotating link.
 pub fn walking_model(support_set: usize, middle: f64, g: &Geometry) -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>) {
-    // Offsets into x_d: the layout of x_g less the errors; u as in x_g's design.
     use walking_layout::{FORCE, MODEL, POSITION, RATE, TORQUE};
+    // Offsets into x_d: the layout of x_g less the errors.
     let n = WALKING_STATES.len() - MODEL;
     let (position, rate) = (POSITION - MODEL, RATE - MODEL);
     let mut a = DMatrix::zeros(n, n);

@@ -179,8 +179,10 @@ mod tests {
 
     #[test]
     fn height_reference_rises_over_the_bump_once() {
-        let mut p = ControllerParams::default();
-        p.bump = BumpMap { enabled: true, start_y: 0.4, length: 0.5 };
+        let p = ControllerParams {
+            bump: BumpMap { enabled: true, start_y: 0.4, length: 0.5 },
+            ..ControllerParams::default()
+        };
         let mut planner = planner(&p);
         let nominal = p.geometry.nominal_height();
         let offset = p.bump_height_offset;
