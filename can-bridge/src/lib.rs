@@ -4,7 +4,10 @@
 //! source), [`codec`] packs signals, [`e2e`] is the checksum and counter protection, [`busload`]
 //! the worst-case budget, [`bus`] the SocketCAN and in-process backends, [`udp`] python-can's udp_multicast bus, [`mapping`] the
 //! signal <-> FMU variable table, [`fmu`] the FMU import (fmi-rs), [`driver`] the motor-driver
-//! behaviour of the robot side, and [`node`] the cycle loop (lockstep and real time).
+//! behaviour of the robot side, [`protocol`] the role signals (heartbeat, driver status) by name,
+//! [`role`] what each kind of node does with its frames, [`pacing`] lockstep and real time,
+//! [`transport`] a node's receive checks and outgoing frames, [`log`] the CSV log, [`stats`] the
+//! counts and the run summary, and [`node`] the cycle loop that puts them together.
 
 pub mod bus;
 pub mod busload;
@@ -14,6 +17,12 @@ pub mod driver;
 pub mod e2e;
 pub mod fmu;
 pub mod launch;
+pub mod log;
 pub mod mapping;
 pub mod node;
+pub mod pacing;
+pub mod protocol;
+pub mod role;
+pub mod stats;
+pub mod transport;
 pub mod udp;

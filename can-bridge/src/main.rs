@@ -14,7 +14,9 @@ use can_bridge::dbc::{Database, Layout};
 use can_bridge::e2e;
 use can_bridge::launch;
 use can_bridge::mapping::{self, Mapping};
-use can_bridge::node::{Mode, Node, RunConfig};
+use can_bridge::node::{Node, RunConfig};
+use can_bridge::pacing::Mode;
+use can_bridge::protocol::RoleKind;
 
 #[derive(Parser)]
 #[command(
@@ -168,8 +170,8 @@ fn run(kind: &str, a: RunArgs) -> Result<(), String> {
         (None, _, _) => return Err("gateway needs --mapping FILE".into()),
     };
     let expected_role = match kind {
-        "controller" => Some(mapping::RoleKind::Controller),
-        "robot" => Some(mapping::RoleKind::Robot),
+        "controller" => Some(RoleKind::Controller),
+        "robot" => Some(RoleKind::Robot),
         _ => None,
     };
     if let Some(r) = expected_role

@@ -3,7 +3,7 @@
 //! ```toml
 //! node = "Controller"            # the DBC node this bridge plays (it sends that node's messages)
 //! layout = "classic"             # classic | fd: which messages of the DBC are used
-//! role = "controller"            # plain | controller | robot: the protocol behaviour (see node.rs)
+//! role = "controller"            # plain | controller | robot: the protocol behaviour (protocol.rs, role/)
 //! period_parameter = "control.period"   # optional: FMU parameter set to the bridge's period (s)
 //!
 //! [parameters]                   # optional FMU start values
@@ -35,44 +35,13 @@ use std::path::Path;
 use serde::Deserialize;
 
 use crate::dbc::{Database, Layout};
+use crate::protocol::RoleKind;
 
 /// The mappings shipped for the two hexapod roles.
 pub const CONTROLLER_MAPPING: &str = include_str!("../mappings/controller.toml");
 pub const ROBOT_MAPPING: &str = include_str!("../mappings/robot.toml");
 pub const CONTROLLER_FD_MAPPING: &str = include_str!("../mappings/controller-fd.toml");
 pub const ROBOT_FD_MAPPING: &str = include_str!("../mappings/robot-fd.toml");
-
-/// Protocol behaviour of a bridge node.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, serde::Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum RoleKind {
-    /// Signals only.
-    Plain,
-    /// Sends `cycle`, `enable` and `sensor_cycle` (heartbeat / sync).
-    Controller,
-    /// Motor drivers: limits, enable and watchdog on the received commands; sends the status.
-    Robot,
-}
-
-impl RoleKind {
-    /// The transmitted signals the role fills itself.
-    pub fn provided_signals(self) -> &'static [&'static str] {
-        match self {
-            RoleKind::Plain => &[],
-            RoleKind::Controller => &["cycle", "enable", "sensor_cycle"],
-            RoleKind::Robot => &["robot_cycle", "watchdog_fault", "disabled", "current_limited", "missed_periods"],
-        }
-    }
-
-    /// The received signals the role reads.
-    pub fn consumed_signals(self) -> &'static [&'static str] {
-        match self {
-            RoleKind::Plain => &[],
-            RoleKind::Controller => &["robot_cycle", "watchdog_fault"],
-            RoleKind::Robot => &["cycle", "enable", "sensor_cycle"],
-        }
-    }
-}
 
 /// Motor-driver settings (role robot).
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize, serde::Serialize)]
@@ -261,7 +230,8 @@ pub struct Resolved {
     pub tx_messages: Vec<usize>,
     pub rx: Vec<Link>,
     pub tx: Vec<Link>,
-    /// Role signals: name -> (message, signal), for the ones present in the layout.
+    /// Role signals ([`crate::protocol`]): name -> (message, signal), for the ones present in the
+    /// layout.
     pub role_tx: HashMap<&'static str, (usize, usize)>,
     pub role_rx: HashMap<&'static str, (usize, usize)>,
 }
@@ -330,25 +300,31 @@ impl Resolved {
         };
         let rx = link(&mapping.rx, &rx_messages, Direction::Input, "rx");
         let tx = link(&mapping.tx, &tx_messages, Direction::Output, "tx");
+        let role = mapping.role;
         let mut role_tx = HashMap::new();
-        for &name in mapping.role.provided_signals() {
-            match db.find_signal(&tx_messages, name) {
+        for sig in role.sends() {
+            match db.find_signal(&tx_messages, sig.name) {
                 Ok(ms) => {
-                    role_tx.insert(name, ms);
+                    role_tx.insert(sig.name, ms);
                 }
-                Err(_) if mapping.role == RoleKind::Robot && name != "robot_cycle" && name != "watchdog_fault" => {}
-                Err(e) => errors.push(format!("role {:?} needs signal '{name}' in its messages: {e}", mapping.role)),
+                Err(e) if sig.required => {
+                    errors.push(format!("role {role:?} needs signal '{}' in its messages: {e}", sig.name))
+                }
+                Err(_) => {}
             }
         }
         let mut role_rx = HashMap::new();
-        for &name in mapping.role.consumed_signals() {
-            match db.find_signal(&rx_messages, name) {
+        for sig in role.reads() {
+            match db.find_signal(&rx_messages, sig.name) {
                 Ok(ms) => {
-                    role_rx.insert(name, ms);
+                    role_rx.insert(sig.name, ms);
                 }
-                Err(e) if mapping.role == RoleKind::Robot && name != "sensor_cycle" => {
-                    errors.push(format!("role robot needs signal '{name}' from the controller: {e}"))
-                }
+                Err(e) if sig.required => errors.push(format!(
+                    "role {} needs signal '{}' from the {}: {e}",
+                    role.name(),
+                    sig.name,
+                    role.peer()
+                )),
                 Err(_) => {}
             }
         }

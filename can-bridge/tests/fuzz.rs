@@ -7,7 +7,7 @@ use std::time::Instant;
 use can_bridge::bus::{Frame, Received};
 use can_bridge::codec::{self, decode_message, encode_message};
 use can_bridge::dbc::{Database, Layout};
-use can_bridge::node::Inbox;
+use can_bridge::transport::Inbox;
 
 struct Rng(u64);
 

@@ -11,7 +11,7 @@ use std::time::Duration;
 use can_bridge::bus::{Bus, Frame, InProcessBus, InProcessHub};
 use can_bridge::codec;
 use can_bridge::dbc::{Database, Layout};
-use can_bridge::node::Mode;
+use can_bridge::pacing::Mode;
 use common::{Run, run_node};
 
 fn pair(db: &Database, mode: Mode, duration: f64, dir: &Path, flood: bool) -> (Run, Run, u64) {

@@ -5,7 +5,7 @@ mod common;
 
 use can_bridge::bus::InProcessHub;
 use can_bridge::dbc::Database;
-use can_bridge::node::Mode;
+use can_bridge::pacing::Mode;
 use common::run_node;
 
 #[test]

@@ -11,7 +11,9 @@ use can_bridge::busload::Bitrates;
 use can_bridge::dbc::Database;
 use can_bridge::launch::prepare;
 use can_bridge::mapping::{self, Mapping};
-use can_bridge::node::{Mode, Node, RunConfig, Summary};
+use can_bridge::node::{Node, RunConfig};
+use can_bridge::pacing::Mode;
+use can_bridge::stats::Summary;
 
 pub fn fmu(name: &str) -> PathBuf {
     let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../build/fmu").join(name);

@@ -1,0 +1,298 @@
+//! How a node's cycles are paced: the [`Pacing`] strategies. Cycle k runs at t_k = k * period (the
+//! same arithmetic as the co-simulation master).
+//!
+//! - [`Lockstep`]: send this node's messages (FMU outputs at t_k, role signals), wait until one
+//!   valid frame of every message the other nodes send has arrived for cycle k, then step. Both
+//!   nodes doing this is exactly a Jacobi co-simulation whose exchanged values pass through the
+//!   DBC's quantisation. Counters must advance by exactly 1, so nothing replayed or out of order
+//!   is taken.
+//! - [`Realtime`]: wake at each tick of the wall clock, take the newest valid frame of each
+//!   message (holding older values; a role may wait up to half a period for a set that is late
+//!   because the two clocks are out of phase), step, send the outputs. Deadline misses and the
+//!   wake-up jitter are measured.
+//!
+//! Lockstep start-up: while waiting in cycles 0 and 1, a node repeats its frames of cycles 0..=k
+//! every 50 ms, so the two may be started in any order (the first frames of the node that is
+//! ready first may go out before the other listens).
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+use crate::e2e;
+use crate::role::{MissingSet, Role};
+use crate::stats::{Samples, Summary, Timing};
+use crate::transport::{RxSet, Transport};
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum Mode {
+    Lockstep,
+    Realtime,
+}
+
+/// Lockstep start-up: how often the frames of cycles 0 and 1 are repeated while waiting.
+const STARTUP_REPEAT: Duration = Duration::from_millis(50);
+/// How often a waiting node looks at the stop flag.
+const STOP_POLL: Duration = Duration::from_millis(100);
+
+/// A flag set (by a signal handler) to end the run early.
+pub type StopFlag = Option<&'static AtomicBool>;
+
+pub fn stopping(stop: StopFlag) -> bool {
+    stop.is_some_and(|s| s.load(Ordering::Relaxed))
+}
+
+/// When a node sends, waits and steps. The cycle loop ([`crate::node`]) calls, for each cycle k:
+/// [`Pacing::tick`], then (unless it is the last, output-only one) [`Pacing::before_step`], the
+/// FMU step, [`Pacing::after_step`] with the outputs at t_{k+1}.
+pub trait Pacing {
+    /// The counter check of one received message.
+    fn counter_check(&self) -> e2e::Receiver;
+
+    /// The run starts at `wall0` (after the FMU's initialisation).
+    fn start(&mut self, _wall0: Instant) {}
+
+    /// Wait for the start of cycle `k`.
+    fn tick(&mut self, _k: u64) {}
+
+    /// The frames exchanged before the step of cycle `k` (`outputs`: the FMU's at t_k), and the
+    /// set the step runs on; `None` when a stop was asked while waiting.
+    fn before_step(
+        &mut self,
+        k: u64,
+        outputs: &[f64],
+        tp: &mut Transport,
+        role: &mut dyn Role,
+    ) -> Result<Option<RxSet>, String>;
+
+    /// After the step of cycle `k` (`outputs`: the FMU's at t_{k+1}).
+    fn after_step(
+        &mut self,
+        _k: u64,
+        _outputs: &[f64],
+        _tp: &mut Transport,
+        _role: &mut dyn Role,
+    ) -> Result<(), String> {
+        Ok(())
+    }
+
+    /// Flush the log row of cycle `k` to the file at once.
+    fn flush_row(&self, k: u64) -> bool;
+
+    /// The pacing's figures into the summary.
+    fn summarize(&self, s: &mut Summary);
+}
+
+/// The pacing of `mode`.
+pub fn new(mode: Mode, period: f64, timeout: Duration, max_counter_step: u8, stop: StopFlag) -> Box<dyn Pacing> {
+    match mode {
+        Mode::Lockstep => Box::new(Lockstep::new(period, timeout, stop)),
+        Mode::Realtime => Box::new(Realtime::new(period, max_counter_step)),
+    }
+}
+
+/// Send this node's messages of cycle `k`: the mapped outputs, then the role's signals.
+fn send(k: u64, outputs: &[f64], peer_seen: bool, tp: &mut Transport, role: &mut dyn Role) -> Result<(), String> {
+    tp.put_outputs(outputs);
+    role.fill(k, peer_seen, &mut tp.outbox);
+    tp.send(k)?;
+    role.sent(k, Instant::now());
+    Ok(())
+}
+
+fn now_to(deadline: Instant) -> Duration {
+    deadline.saturating_duration_since(Instant::now())
+}
+
+/// Step when the whole set of the cycle has arrived: deterministic, as fast as the two go.
+pub struct Lockstep {
+    period: f64,
+    /// Longest wait for a cycle's frames before the peer counts as lost.
+    timeout: Duration,
+    stop: StopFlag,
+    /// The last cycle's set did not come (the role rode it out): wait one period only.
+    peer_lost: bool,
+    startup_repeats: u64,
+    peer_timeouts: u64,
+}
+
+impl Lockstep {
+    pub fn new(period: f64, timeout: Duration, stop: StopFlag) -> Lockstep {
+        Lockstep { period, timeout, stop, peer_lost: false, startup_repeats: 0, peer_timeouts: 0 }
+    }
+
+    /// Wait until every receive slot holds a frame (or the time runs out). `false`: no complete
+    /// set (stop asked, or the role rode out the missing set).
+    fn wait_for_set(&mut self, k: u64, tp: &mut Transport, role: &mut dyn Role) -> Result<bool, String> {
+        let limit = if self.peer_lost { Duration::from_secs_f64(self.period) } else { self.timeout };
+        let deadline = Instant::now() + limit;
+        let mut next_repeat = Instant::now() + STARTUP_REPEAT;
+        while !tp.inbox.all_queued() {
+            if stopping(self.stop) {
+                return Ok(false);
+            }
+            // start-up: the other node may not have listened when our first frames went out.
+            // While waiting in cycles 0 and 1, repeat the frames of cycles 0..=k every 50 ms
+            // (same bytes, same counters: a receiver that has them already drops the copies as
+            // repeated or stale). The other node's cycle-1 set shows it had our cycle 0; from
+            // cycle 2 on nothing is repeated.
+            let startup = k <= 1;
+            if startup && Instant::now() >= next_repeat {
+                tp.resend(k == 1)?;
+                self.startup_repeats += 1;
+                next_repeat = Instant::now() + STARTUP_REPEAT;
+            }
+            let wait = now_to(deadline).min(if startup { now_to(next_repeat) } else { STOP_POLL });
+            if tp.receive(wait)? || Instant::now() < deadline {
+                continue;
+            }
+            let missing = tp.inbox.missing();
+            let m = MissingSet { cycle: k, waited: limit, messages: &missing, first: !self.peer_lost };
+            if role.ride_out(&m) {
+                self.peer_lost = true;
+                self.peer_timeouts += 1;
+                return Ok(false);
+            }
+            return Err(format!(
+                "cycle {k}: no complete set of frames within {:.3} s; missing {} (is the other node running on {}?)",
+                limit.as_secs_f64(),
+                missing.join(", "),
+                tp.bus_name()
+            ));
+        }
+        self.peer_lost = false;
+        Ok(true)
+    }
+}
+
+impl Pacing for Lockstep {
+    fn counter_check(&self) -> e2e::Receiver {
+        e2e::Receiver::expecting_first(1)
+    }
+
+    fn before_step(
+        &mut self,
+        k: u64,
+        outputs: &[f64],
+        tp: &mut Transport,
+        role: &mut dyn Role,
+    ) -> Result<Option<RxSet>, String> {
+        // the set of cycle k is complete by construction: the peer is always there
+        send(k, outputs, true, tp, role)?;
+        let complete = self.wait_for_set(k, tp, role)?;
+        if stopping(self.stop) {
+            return Ok(None);
+        }
+        let slots = tp.inbox.take_oldest(complete);
+        Ok(Some(tp.rx_set(slots, complete, true, None)))
+    }
+
+    fn flush_row(&self, k: u64) -> bool {
+        k.is_multiple_of(100)
+    }
+
+    fn summarize(&self, s: &mut Summary) {
+        s.startup_repeats = self.startup_repeats;
+        s.peer_timeouts = self.peer_timeouts;
+    }
+}
+
+/// Paced by the wall clock.
+pub struct Realtime {
+    period: f64,
+    /// Largest counter step accepted (frames lost in between are counted).
+    max_counter_step: u8,
+    /// The wall clock at t = 0.
+    wall0: Instant,
+    jitter: Samples,
+    deadline_misses: u64,
+}
+
+impl Realtime {
+    pub fn new(period: f64, max_counter_step: u8) -> Realtime {
+        Realtime { period, max_counter_step, wall0: Instant::now(), jitter: Samples::default(), deadline_misses: 0 }
+    }
+
+    /// The wall-clock time of simulated time `t`.
+    fn at(&self, t: f64) -> Instant {
+        self.wall0 + Duration::from_secs_f64(t)
+    }
+}
+
+impl Pacing for Realtime {
+    fn counter_check(&self) -> e2e::Receiver {
+        e2e::Receiver::new(self.max_counter_step)
+    }
+
+    fn start(&mut self, wall0: Instant) {
+        self.wall0 = wall0;
+    }
+
+    fn tick(&mut self, k: u64) {
+        let tick = self.at(k as f64 * self.period);
+        sleep_until(tick);
+        self.jitter.push(Instant::now().saturating_duration_since(tick).as_secs_f64());
+    }
+
+    /// The newest frame of each message at the tick. A role that [awaits a late
+    /// set](Role::awaits_late_set) waits until half a period after the tick.
+    fn before_step(
+        &mut self,
+        k: u64,
+        _outputs: &[f64],
+        tp: &mut Transport,
+        role: &mut dyn Role,
+    ) -> Result<Option<RxSet>, String> {
+        tp.drain()?;
+        if role.awaits_late_set() {
+            let grace = self.at(k as f64 * self.period + 0.5 * self.period);
+            while !tp.inbox.all_queued() && Instant::now() < grace {
+                if !tp.receive(now_to(grace))? {
+                    break;
+                }
+            }
+        }
+        let (slots, fresh, newest_arrival) = tp.inbox.take_newest();
+        Ok(Some(tp.rx_set(slots, fresh, false, newest_arrival)))
+    }
+
+    fn after_step(&mut self, k: u64, outputs: &[f64], tp: &mut Transport, role: &mut dyn Role) -> Result<(), String> {
+        // enable the peer only once every message of it has been received
+        let peer_seen = tp.inbox.all_seen();
+        send(k, outputs, peer_seen, tp, role)?;
+        if Instant::now() > self.at((k + 1) as f64 * self.period) {
+            self.deadline_misses += 1;
+        }
+        Ok(())
+    }
+
+    fn flush_row(&self, _k: u64) -> bool {
+        true
+    }
+
+    fn summarize(&self, s: &mut Summary) {
+        let j = self.jitter.spread();
+        s.timing = Some(Timing {
+            deadline_misses: self.deadline_misses,
+            jitter_mean_s: j.mean,
+            jitter_p99_s: j.p99,
+            jitter_max_s: j.max,
+            ..Timing::default()
+        });
+    }
+}
+
+/// Sleep until `deadline`: the OS sleep to about 1 ms before, then a short spin.
+fn sleep_until(deadline: Instant) {
+    loop {
+        let left = deadline.saturating_duration_since(Instant::now());
+        if left.is_zero() {
+            return;
+        }
+        if left > Duration::from_millis(1) {
+            std::thread::sleep(left - Duration::from_millis(1));
+        } else {
+            std::thread::yield_now();
+        }
+    }
+}

@@ -1,0 +1,61 @@
+//! The controller's role: the heartbeat and sync signals, and the drivers' status read back.
+
+use super::{Inputs, Role, needed};
+use crate::mapping::Resolved;
+use crate::protocol::{self, NO_SENSOR_CYCLE, RoleKind};
+use crate::stats::Summary;
+use crate::transport::{Outbox, RxSet, RxSignal, TxSignal};
+
+pub struct ControllerRole {
+    cycle: TxSignal,
+    enable: TxSignal,
+    sensor_cycle: TxSignal,
+    robot_cycle: Option<RxSignal>,
+    watchdog_fault: Option<RxSignal>,
+    /// `robot_cycle` of the last sensor set used.
+    last_sensor_cycle: Option<u64>,
+    /// Status frames that reported a watchdog fault.
+    drivers_reported_fault: u64,
+}
+
+impl ControllerRole {
+    pub fn new(res: &Resolved) -> Result<ControllerRole, String> {
+        let tx = |name| needed(res.role_tx_signal(name), res, name);
+        Ok(ControllerRole {
+            cycle: tx(protocol::CYCLE)?,
+            enable: tx(protocol::ENABLE)?,
+            sensor_cycle: tx(protocol::SENSOR_CYCLE)?,
+            robot_cycle: res.role_rx_signal(protocol::ROBOT_CYCLE),
+            watchdog_fault: res.role_rx_signal(protocol::WATCHDOG_FAULT),
+            last_sensor_cycle: None,
+            drivers_reported_fault: 0,
+        })
+    }
+}
+
+impl Role for ControllerRole {
+    fn kind(&self) -> RoleKind {
+        RoleKind::Controller
+    }
+
+    fn fill(&mut self, k: u64, peer_seen: bool, tx: &mut Outbox) {
+        tx.set(self.cycle, (k & 0xFFFF_FFFF) as f64);
+        // enable the drivers only once every sensor message has been received
+        tx.set(self.enable, f64::from(u8::from(peer_seen)));
+        tx.set(self.sensor_cycle, self.last_sensor_cycle.map_or(NO_SENSOR_CYCLE, |c| (c & 0xFFFF) as f64));
+    }
+
+    fn apply(&mut self, _k: u64, rx: &RxSet, inputs: &mut Inputs) {
+        if let Some(rc) = self.robot_cycle.and_then(|at| rx.get(at)) {
+            self.last_sensor_cycle = Some(rc as u64);
+        }
+        if self.watchdog_fault.and_then(|at| rx.get(at)).is_some_and(|f| f != 0.0) {
+            self.drivers_reported_fault += 1;
+        }
+        inputs.feed(rx);
+    }
+
+    fn summarize(&self, s: &mut Summary) {
+        s.drivers_reported_fault = self.drivers_reported_fault;
+    }
+}

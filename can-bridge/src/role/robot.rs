@@ -1,0 +1,182 @@
+//! The robot's role: the 18 motor drivers between the command frames and the plant, the driver
+//! status they send, the heartbeat checks, and the end-to-end latency (real time: from sending a
+//! sensor set to receiving the commands computed from it).
+
+use std::collections::HashMap;
+use std::time::Instant;
+
+use super::{Inputs, MissingSet, Role, needed};
+use crate::driver::{DriverStatus, Drivers};
+use crate::mapping::{DriverConfig, Resolved};
+use crate::protocol::{self, NO_SENSOR_CYCLE, RoleKind};
+use crate::stats::{Samples, Summary};
+use crate::transport::{Outbox, RxSet, RxSignal, TxSignal};
+
+/// The driver status columns of the log, in [`status_values`] order.
+const LOG_COLUMNS: [&str; 4] =
+    ["driver.watchdog_fault", "driver.disabled", "driver.current_limited", "driver.missed_periods"];
+
+fn status_values(s: DriverStatus) -> [f64; 4] {
+    [
+        f64::from(u8::from(s.watchdog_fault)),
+        f64::from(u8::from(s.disabled)),
+        f64::from(u8::from(s.current_limited)),
+        f64::from(s.missed_periods),
+    ]
+}
+
+/// Where the status signals go (the last three are optional in a layout).
+struct StatusSignals {
+    robot_cycle: TxSignal,
+    watchdog_fault: TxSignal,
+    disabled: Option<TxSignal>,
+    current_limited: Option<TxSignal>,
+    missed_periods: Option<TxSignal>,
+}
+
+pub struct RobotRole {
+    drivers: Drivers,
+    status: StatusSignals,
+    cycle: RxSignal,
+    enable: RxSignal,
+    sensor_cycle: Option<RxSignal>,
+    /// Send time of each sensor set by its cycle's low 16 bits.
+    sensor_sent: HashMap<u16, Instant>,
+    latencies: Samples,
+    cycle_mismatches: u64,
+    watchdog_fault_periods: u64,
+    first_watchdog_fault_cycle: Option<u64>,
+    current_limited_periods: u64,
+    /// Commands of this cycle, one per rx link (kept to save allocating each cycle).
+    commands: Vec<f64>,
+}
+
+impl RobotRole {
+    pub fn new(res: &Resolved, driver: DriverConfig) -> Result<RobotRole, String> {
+        let tx = |name| needed(res.role_tx_signal(name), res, name);
+        let rx = |name| needed(res.role_rx_signal(name), res, name);
+        Ok(RobotRole {
+            drivers: Drivers::new(driver, res.rx.len()),
+            status: StatusSignals {
+                robot_cycle: tx(protocol::ROBOT_CYCLE)?,
+                watchdog_fault: tx(protocol::WATCHDOG_FAULT)?,
+                disabled: res.role_tx_signal(protocol::DISABLED),
+                current_limited: res.role_tx_signal(protocol::CURRENT_LIMITED),
+                missed_periods: res.role_tx_signal(protocol::MISSED_PERIODS),
+            },
+            cycle: rx(protocol::CYCLE)?,
+            enable: rx(protocol::ENABLE)?,
+            sensor_cycle: res.role_rx_signal(protocol::SENSOR_CYCLE),
+            sensor_sent: HashMap::new(),
+            latencies: Samples::default(),
+            cycle_mismatches: 0,
+            watchdog_fault_periods: 0,
+            first_watchdog_fault_cycle: None,
+            current_limited_periods: 0,
+            commands: vec![0.0; res.rx.len()],
+        })
+    }
+
+    /// Real time: the latency of the command set `rx` (arrival of its newest frame minus the
+    /// send time of the sensor set it was computed from).
+    fn measure_latency(&mut self, rx: &RxSet) {
+        if let Some(sc) = self.sensor_cycle.and_then(|at| rx.get(at))
+            && sc < NO_SENSOR_CYCLE
+            && let Some(sent) = self.sensor_sent.get(&(sc as u16))
+        {
+            let arrival = rx.newest_arrival.unwrap_or_else(Instant::now);
+            self.latencies.push(arrival.saturating_duration_since(*sent).as_secs_f64());
+        }
+    }
+}
+
+impl Role for RobotRole {
+    fn kind(&self) -> RoleKind {
+        RoleKind::Robot
+    }
+
+    fn fill(&mut self, k: u64, _peer_seen: bool, tx: &mut Outbox) {
+        let s = self.drivers.status();
+        let st = &self.status;
+        tx.set(st.robot_cycle, (k & 0xFFFF_FFFF) as f64);
+        tx.set(st.watchdog_fault, f64::from(u8::from(s.watchdog_fault)));
+        for (at, v) in [
+            (st.disabled, f64::from(u8::from(s.disabled))),
+            (st.current_limited, f64::from(u8::from(s.current_limited))),
+            (st.missed_periods, f64::from(s.missed_periods.min(255))),
+        ] {
+            if let Some(at) = at {
+                tx.set(at, v);
+            }
+        }
+    }
+
+    fn sent(&mut self, k: u64, at: Instant) {
+        let c = (k & 0xFFFF) as u16;
+        self.sensor_sent.insert(c, at);
+        if self.sensor_sent.len() > 4096 {
+            self.sensor_sent.retain(|&old, _| c.wrapping_sub(old) < 1024);
+        }
+    }
+
+    fn apply(&mut self, k: u64, rx: &RxSet, inputs: &mut Inputs) {
+        if rx.valid {
+            if rx.synchronous {
+                if rx.get(self.cycle).is_some_and(|c| c as u64 != (k & 0xFFFF_FFFF)) {
+                    self.cycle_mismatches += 1;
+                }
+            } else {
+                self.measure_latency(rx);
+            }
+        }
+        let enable = rx.get(self.enable).is_some_and(|e| e != 0.0);
+        for (c, v) in self.commands.iter_mut().zip(&rx.data) {
+            *c = v.unwrap_or(0.0);
+        }
+        inputs.set_all(self.drivers.period(if rx.valid { Some((&self.commands, enable)) } else { None }));
+        let status = self.drivers.status();
+        if status.watchdog_fault {
+            self.watchdog_fault_periods += 1;
+            self.first_watchdog_fault_cycle.get_or_insert(k);
+        }
+        if status.current_limited {
+            self.current_limited_periods += 1;
+        }
+    }
+
+    fn ride_out(&mut self, m: &MissingSet) -> bool {
+        if m.first {
+            eprintln!(
+                "can-bridge: cycle {}: no complete command set within {:.3} s (missing {}): the drivers count a missed period",
+                m.cycle,
+                m.waited.as_secs_f64(),
+                m.messages.join(", ")
+            );
+        }
+        true
+    }
+
+    fn awaits_late_set(&self) -> bool {
+        true
+    }
+
+    fn log_columns(&self) -> &'static [&'static str] {
+        &LOG_COLUMNS
+    }
+
+    fn log_values(&self, out: &mut Vec<f64>) {
+        out.extend(status_values(self.drivers.status()));
+    }
+
+    fn summarize(&self, s: &mut Summary) {
+        s.cycle_mismatches = self.cycle_mismatches;
+        s.watchdog_fault_periods = self.watchdog_fault_periods;
+        s.first_watchdog_fault_cycle = self.first_watchdog_fault_cycle;
+        s.current_limited_periods = self.current_limited_periods;
+        if let Some(t) = &mut s.timing {
+            let l = self.latencies.spread();
+            t.latency_samples = self.latencies.len() as u64;
+            (t.latency_mean_s, t.latency_p99_s, t.latency_max_s) = (l.mean, l.p99, l.max);
+        }
+    }
+}

@@ -1,0 +1,130 @@
+//! What a run did: the reception counts of each message, the timing figures, and the summary a
+//! run returns (written as JSON by `--summary`). The transport, the pacing and the role each fill
+//! their part of it.
+
+use std::collections::BTreeMap;
+
+use crate::codec::Reject;
+
+/// Reception counts of one message.
+#[derive(Debug, Clone, Default, serde::Serialize)]
+pub struct MessageStats {
+    pub accepted: u64,
+    /// Frames missing between accepted ones (counter jumps; realtime only).
+    pub lost: u64,
+    pub wrong_length: u64,
+    pub bad_checksum: u64,
+    pub repeated_counter: u64,
+    pub stale_counter: u64,
+}
+
+impl MessageStats {
+    /// Count one rejected frame under its reason.
+    pub fn count(&mut self, r: Reject) {
+        match r {
+            Reject::WrongLength => self.wrong_length += 1,
+            Reject::BadChecksum => self.bad_checksum += 1,
+            Reject::RepeatedCounter => self.repeated_counter += 1,
+            Reject::StaleCounter => self.stale_counter += 1,
+        }
+    }
+
+    pub fn rejected(&self) -> u64 {
+        self.wrong_length + self.bad_checksum + self.repeated_counter + self.stale_counter
+    }
+}
+
+/// Timing figures (realtime mode), in seconds.
+#[derive(Debug, Clone, Default, serde::Serialize)]
+pub struct Timing {
+    pub deadline_misses: u64,
+    pub jitter_mean_s: f64,
+    pub jitter_p99_s: f64,
+    pub jitter_max_s: f64,
+    pub latency_samples: u64,
+    pub latency_mean_s: f64,
+    pub latency_p99_s: f64,
+    pub latency_max_s: f64,
+}
+
+/// What a run did.
+#[derive(Debug, Clone, Default, serde::Serialize)]
+pub struct Summary {
+    pub node: String,
+    pub mode: String,
+    pub cycles: u64,
+    pub period_s: f64,
+    pub wall_time_s: f64,
+    pub messages: BTreeMap<String, MessageStats>,
+    pub rejected_total: u64,
+    /// Frames with an identifier outside this node's receive set.
+    pub unknown_id: u64,
+    /// Lockstep: cycles whose set did not arrive within the timeout (robot side).
+    pub peer_timeouts: u64,
+    /// Lockstep: times the start-up frames (cycles 0 and 1) were repeated while waiting.
+    pub startup_repeats: u64,
+    /// Robot: heartbeat cycle numbers that were not the robot's own cycle.
+    pub cycle_mismatches: u64,
+    pub timing: Option<Timing>,
+    /// Robot: periods with the watchdog fault set, the first such cycle, periods limited.
+    pub watchdog_fault_periods: u64,
+    pub first_watchdog_fault_cycle: Option<u64>,
+    pub current_limited_periods: u64,
+    /// Controller: status frames from the drivers that reported a watchdog fault.
+    pub drivers_reported_fault: u64,
+    /// The run was ended early by a signal (SIGINT/SIGTERM) after `cycles` cycles.
+    pub stopped_early: bool,
+}
+
+/// Samples of a duration, s: their mean, 99th percentile and maximum.
+#[derive(Debug, Clone, Default)]
+pub struct Samples(Vec<f64>);
+
+/// The figures of a set of [`Samples`] (all 0 without samples).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Spread {
+    pub mean: f64,
+    pub p99: f64,
+    pub max: f64,
+}
+
+impl Samples {
+    pub fn push(&mut self, x: f64) {
+        self.0.push(x);
+    }
+
+    pub fn len(&self) -> usize {
+        self.0.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+
+    pub fn spread(&self) -> Spread {
+        let mut v = self.0.clone();
+        if v.is_empty() {
+            return Spread::default();
+        }
+        v.sort_by(f64::total_cmp);
+        let mean = v.iter().sum::<f64>() / v.len() as f64;
+        let p99 = v[((v.len() - 1) as f64 * 0.99).round() as usize];
+        Spread { mean, p99, max: v[v.len() - 1] }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn spread_of_samples() {
+        assert_eq!(Samples::default().spread(), Spread::default());
+        let mut s = Samples::default();
+        for x in (1..=200).rev() {
+            s.push(f64::from(x));
+        }
+        let sp = s.spread();
+        assert_eq!((sp.mean, sp.p99, sp.max), (100.5, 198.0, 200.0));
+    }
+}

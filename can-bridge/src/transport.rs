@@ -1,0 +1,332 @@
+//! A node's side of the bus: the receive checks ([`Inbox`]), the transmit side ([`Outbox`]) and
+//! the two with the bus ([`Transport`]). Frames only: what a cycle does with them is the pacing's
+//! and the role's business.
+//!
+//! Every received frame goes through the length, checksum and counter checks first; rejected
+//! frames and frames of unknown identifiers are counted, never used.
+
+use std::collections::{HashMap, VecDeque};
+use std::time::{Duration, Instant};
+
+use crate::bus::{Bus, Frame, Received};
+use crate::codec::{self, Reject};
+use crate::dbc::Database;
+use crate::e2e;
+use crate::mapping::Resolved;
+use crate::stats::{MessageStats, Summary};
+
+/// One message of the receive set: its counter check, the accepted frames not used yet, the
+/// newest values used, and its counts.
+pub struct RxSlot {
+    pub msg: usize,
+    guard: e2e::Receiver,
+    pub queue: VecDeque<(Vec<f64>, Instant)>,
+    pub latest: Option<Vec<f64>>,
+    pub stats: MessageStats,
+}
+
+/// The receive side of a node: every frame goes through [`Inbox::intake`], which files the
+/// valid ones of the receive set and counts everything else. Never panics, whatever arrives.
+pub struct Inbox<'a> {
+    db: &'a Database,
+    pub slots: Vec<RxSlot>,
+    slot_of: HashMap<(u32, bool), usize>,
+    /// Frames whose identifier is not in the receive set.
+    pub unknown_id: u64,
+}
+
+impl<'a> Inbox<'a> {
+    /// `lockstep`: counters must step by exactly 1 from the sender's first frame; otherwise any
+    /// first counter, then steps up to `max_counter_step`.
+    pub fn new(db: &'a Database, messages: &[usize], lockstep: bool, max_counter_step: u8) -> Inbox<'a> {
+        Inbox::with_counter_check(db, messages, || {
+            if lockstep { e2e::Receiver::expecting_first(1) } else { e2e::Receiver::new(max_counter_step) }
+        })
+    }
+
+    /// An inbox whose messages each get the counter check `guard()`.
+    pub fn with_counter_check(db: &'a Database, messages: &[usize], guard: impl Fn() -> e2e::Receiver) -> Inbox<'a> {
+        let slots: Vec<RxSlot> = messages
+            .iter()
+            .map(|&m| RxSlot {
+                msg: m,
+                guard: guard(),
+                queue: VecDeque::new(),
+                latest: None,
+                stats: MessageStats::default(),
+            })
+            .collect();
+        let slot_of =
+            slots.iter().enumerate().map(|(i, s)| ((db.messages[s.msg].id, db.messages[s.msg].extended), i)).collect();
+        Inbox { db, slots, slot_of, unknown_id: 0 }
+    }
+
+    /// Check and file one received frame.
+    pub fn intake(&mut self, r: Received) {
+        let f = &r.frame;
+        let Some(&i) = self.slot_of.get(&(f.id, f.extended)) else {
+            self.unknown_id += 1;
+            return;
+        };
+        let slot = &mut self.slots[i];
+        let msg = &self.db.messages[slot.msg];
+        let decoded = if f.fd != msg.fd { Err(Reject::WrongLength) } else { codec::decode_message(msg, &f.data) };
+        match decoded.and_then(|d| slot.guard.check(d.counter).map(|lost| (d, lost))) {
+            Ok((d, lost)) => {
+                slot.stats.accepted += 1;
+                slot.stats.lost += u64::from(lost);
+                slot.queue.push_back((d.values, r.at));
+            }
+            Err(reason) => slot.stats.count(reason),
+        }
+    }
+
+    /// Does every message hold an accepted frame not used yet?
+    pub fn all_queued(&self) -> bool {
+        self.slots.iter().all(|s| !s.queue.is_empty())
+    }
+
+    /// Has every message been used at least once (real time)?
+    pub fn all_seen(&self) -> bool {
+        self.slots.iter().all(|s| s.latest.is_some())
+    }
+
+    /// The names of the messages without a queued frame.
+    pub fn missing(&self) -> Vec<&str> {
+        self.slots.iter().filter(|s| s.queue.is_empty()).map(|s| self.db.messages[s.msg].name.as_str()).collect()
+    }
+
+    /// Lockstep: the oldest queued frame of each message when every message has one (`complete`),
+    /// else an incomplete set that uses nothing.
+    pub fn take_oldest(&mut self, complete: bool) -> Vec<Option<Vec<f64>>> {
+        self.slots.iter_mut().map(|s| if complete { s.queue.pop_front().map(|(v, _)| v) } else { None }).collect()
+    }
+
+    /// Real time: the newest queued frame of each message becomes its latest values (older ones
+    /// are dropped); a message without one keeps its latest. Returns the values, whether every
+    /// message had a fresh frame, and the newest arrival time.
+    pub fn take_newest(&mut self) -> (Vec<Option<Vec<f64>>>, bool, Option<Instant>) {
+        let mut values = Vec::with_capacity(self.slots.len());
+        let mut fresh = true;
+        let mut newest_arrival: Option<Instant> = None;
+        for s in &mut self.slots {
+            let newest = s.queue.drain(..).next_back();
+            fresh &= newest.is_some();
+            if let Some((v, at)) = newest {
+                s.latest = Some(v);
+                newest_arrival = Some(newest_arrival.map_or(at, |a| a.max(at)));
+            }
+            values.push(s.latest.clone());
+        }
+        (values, fresh, newest_arrival)
+    }
+
+    /// The reception counts into the summary.
+    pub fn summarize(&self, s: &mut Summary) {
+        s.unknown_id = self.unknown_id;
+        for slot in &self.slots {
+            s.rejected_total += slot.stats.rejected();
+            s.messages.insert(self.db.messages[slot.msg].name.clone(), slot.stats.clone());
+        }
+    }
+}
+
+/// Where a signal of the receive set is: its slot in the [`Inbox`] and its index in the message.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RxSignal {
+    pub slot: usize,
+    pub signal: usize,
+}
+
+/// Where a signal this node sends is: its message's index in the [`Outbox`] and the signal's.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct TxSignal {
+    pub message: usize,
+    pub signal: usize,
+}
+
+impl Resolved {
+    /// The receive-set position of `(message, signal)` (slots are in `rx_messages` order).
+    pub fn rx_signal(&self, (message, signal): (usize, usize)) -> Option<RxSignal> {
+        self.rx_messages.iter().position(|&m| m == message).map(|slot| RxSignal { slot, signal })
+    }
+
+    /// The outbox position of `(message, signal)` (messages are in `tx_messages` order).
+    pub fn tx_signal(&self, (message, signal): (usize, usize)) -> Option<TxSignal> {
+        self.tx_messages.iter().position(|&m| m == message).map(|message| TxSignal { message, signal })
+    }
+
+    /// The receive-set position of a role signal, when the layout has it.
+    pub fn role_rx_signal(&self, name: &str) -> Option<RxSignal> {
+        self.role_rx.get(name).and_then(|&ms| self.rx_signal(ms))
+    }
+
+    /// The outbox position of a role signal, when the layout has it.
+    pub fn role_tx_signal(&self, name: &str) -> Option<TxSignal> {
+        self.role_tx.get(name).and_then(|&ms| self.tx_signal(ms))
+    }
+}
+
+/// The received values one cycle runs on.
+#[derive(Debug, Clone)]
+pub struct RxSet {
+    /// Per receive slot: the values used this cycle (`None`: nothing to use).
+    pub slots: Vec<Option<Vec<f64>>>,
+    /// Per rx link of the mapping: its signal's value (`None`: nothing to use).
+    pub data: Vec<Option<f64>>,
+    /// Lockstep: the set of the cycle is complete; real time: every message is fresh.
+    pub valid: bool,
+    /// Lockstep: the values belong to this very cycle (the counters say so).
+    pub synchronous: bool,
+    /// Real time: arrival of the newest frame used.
+    pub newest_arrival: Option<Instant>,
+}
+
+impl RxSet {
+    /// The value of a signal of the receive set this cycle.
+    pub fn get(&self, at: RxSignal) -> Option<f64> {
+        self.slots.get(at.slot)?.as_ref()?.get(at.signal).copied()
+    }
+}
+
+/// The transmit side: the values of each message this node sends, their counters, and the frames
+/// of the current and the previous cycle (lockstep start-up repeats them).
+pub struct Outbox {
+    messages: Vec<usize>,
+    values: Vec<Vec<f64>>,
+    counters: Vec<u8>,
+    sent: Vec<Frame>,
+    prev_sent: Vec<Frame>,
+}
+
+impl Outbox {
+    pub fn new(db: &Database, messages: &[usize]) -> Outbox {
+        Outbox {
+            messages: messages.to_vec(),
+            values: messages.iter().map(|&m| vec![0.0; db.messages[m].signals.len()]).collect(),
+            counters: vec![0; messages.len()],
+            sent: Vec::new(),
+            prev_sent: Vec::new(),
+        }
+    }
+
+    /// Set the value of one signal for the next frames.
+    pub fn set(&mut self, at: TxSignal, value: f64) {
+        if let Some(v) = self.values.get_mut(at.message).and_then(|m| m.get_mut(at.signal)) {
+            *v = value;
+        }
+    }
+
+    /// Encode every message with its next counter and send it (cycle `k`, for messages).
+    pub fn send(&mut self, db: &Database, bus: &mut dyn Bus, k: u64) -> Result<(), String> {
+        self.prev_sent = std::mem::take(&mut self.sent);
+        for j in 0..self.messages.len() {
+            let msg = &db.messages[self.messages[j]];
+            let data = codec::encode_message(msg, &self.values[j], self.counters[j])
+                .map_err(|e| format!("cycle {k}: {e} (is an FMU output not finite?)"))?;
+            self.counters[j] = (self.counters[j] + 1) & 0x0F;
+            let frame = Frame { id: msg.id, extended: msg.extended, fd: msg.fd, data };
+            bus.send(&frame).map_err(|e| e.to_string())?;
+            self.sent.push(frame);
+        }
+        Ok(())
+    }
+
+    /// Send again the frames of the previous cycle (when `with_previous`) and of this one:
+    /// the same bytes and counters.
+    pub fn resend(&self, bus: &mut dyn Bus, with_previous: bool) -> Result<(), String> {
+        let earlier: &[Frame] = if with_previous { &self.prev_sent } else { &[] };
+        for f in earlier.iter().chain(&self.sent) {
+            bus.send(f).map_err(|e| e.to_string())?;
+        }
+        Ok(())
+    }
+}
+
+/// The bus with this node's inbox and outbox, and the mapping's links to the FMU variables.
+pub struct Transport<'a> {
+    pub db: &'a Database,
+    pub bus: Box<dyn Bus>,
+    pub inbox: Inbox<'a>,
+    pub outbox: Outbox,
+    /// Per rx link: where its signal is received.
+    rx_links: Vec<RxSignal>,
+    /// Per tx link: where its signal is sent.
+    tx_links: Vec<TxSignal>,
+}
+
+impl<'a> Transport<'a> {
+    pub fn new(
+        db: &'a Database,
+        res: &Resolved,
+        bus: Box<dyn Bus>,
+        guard: impl Fn() -> e2e::Receiver,
+    ) -> Transport<'a> {
+        // every link's message is in its list by construction of `Resolved`; a link that were not
+        // would read nothing and fill nothing
+        let none_rx = RxSignal { slot: usize::MAX, signal: 0 };
+        let none_tx = TxSignal { message: usize::MAX, signal: 0 };
+        Transport {
+            db,
+            bus,
+            inbox: Inbox::with_counter_check(db, &res.rx_messages, guard),
+            outbox: Outbox::new(db, &res.tx_messages),
+            rx_links: res.rx.iter().map(|l| res.rx_signal((l.message, l.signal)).unwrap_or(none_rx)).collect(),
+            tx_links: res.tx.iter().map(|l| res.tx_signal((l.message, l.signal)).unwrap_or(none_tx)).collect(),
+        }
+    }
+
+    /// Put the mapped FMU outputs (one per tx link) into the outgoing messages.
+    pub fn put_outputs(&mut self, outputs: &[f64]) {
+        for (&at, &v) in self.tx_links.iter().zip(outputs) {
+            self.outbox.set(at, v);
+        }
+    }
+
+    /// Encode and send this node's messages for cycle `k`.
+    pub fn send(&mut self, k: u64) -> Result<(), String> {
+        self.outbox.send(self.db, self.bus.as_mut(), k)
+    }
+
+    /// Send the frames of this cycle (and of the previous one) again.
+    pub fn resend(&mut self, with_previous: bool) -> Result<(), String> {
+        self.outbox.resend(self.bus.as_mut(), with_previous)
+    }
+
+    /// Wait at most `wait` for one frame and take it in. Returns whether one came.
+    pub fn receive(&mut self, wait: Duration) -> Result<bool, String> {
+        match self.bus.recv(Some(wait)).map_err(|e| e.to_string())? {
+            Some(r) => {
+                self.inbox.intake(r);
+                Ok(true)
+            }
+            None => Ok(false),
+        }
+    }
+
+    /// Take in everything that has arrived, without waiting.
+    pub fn drain(&mut self) -> Result<(), String> {
+        while self.receive(Duration::ZERO)? {}
+        Ok(())
+    }
+
+    /// A cycle's set from the slots' values.
+    pub fn rx_set(
+        &self,
+        slots: Vec<Option<Vec<f64>>>,
+        valid: bool,
+        synchronous: bool,
+        newest_arrival: Option<Instant>,
+    ) -> RxSet {
+        let data = self
+            .rx_links
+            .iter()
+            .map(|at| slots.get(at.slot).and_then(|v| v.as_ref()).and_then(|v| v.get(at.signal)).copied())
+            .collect();
+        RxSet { slots, data, valid, synchronous, newest_arrival }
+    }
+
+    pub fn bus_name(&self) -> &str {
+        self.bus.name()
+    }
+}
