@@ -79,7 +79,7 @@ impl<'a> Node<'a> {
         driver: Option<DriverConfig>,
     ) -> Result<Node<'a>, String> {
         let pacing = pacing::new(cfg.mode, cfg.period, cfg.timeout, cfg.max_counter_step, cfg.stop);
-        let transport = Transport::new(db, &res, bus, || pacing.counter_check());
+        let transport = Transport::new(db, &res, bus, || pacing.counter_check())?;
         let mut record_vars = Vec::new();
         for name in &cfg.record {
             if name == "*" {

@@ -12,7 +12,7 @@ use crate::bus::{Bus, Frame, Received};
 use crate::codec::{self, Reject};
 use crate::dbc::Database;
 use crate::e2e;
-use crate::mapping::Resolved;
+use crate::mapping::{Link, Resolved};
 use crate::stats::{MessageStats, Summary};
 
 /// One message of the receive set: its counter check, the accepted frames not used yet, the
@@ -36,16 +36,8 @@ pub struct Inbox<'a> {
 }
 
 impl<'a> Inbox<'a> {
-    /// `lockstep`: counters must step by exactly 1 from the sender's first frame; otherwise any
-    /// first counter, then steps up to `max_counter_step`.
-    pub fn new(db: &'a Database, messages: &[usize], lockstep: bool, max_counter_step: u8) -> Inbox<'a> {
-        Inbox::with_counter_check(db, messages, || {
-            if lockstep { e2e::Receiver::expecting_first(1) } else { e2e::Receiver::new(max_counter_step) }
-        })
-    }
-
-    /// An inbox whose messages each get the counter check `guard()`.
-    pub fn with_counter_check(db: &'a Database, messages: &[usize], guard: impl Fn() -> e2e::Receiver) -> Inbox<'a> {
+    /// The receive set `messages`, each message with the counter check `guard()` (the pacing's).
+    pub fn new(db: &'a Database, messages: &[usize], guard: impl Fn() -> e2e::Receiver) -> Inbox<'a> {
         let slots: Vec<RxSlot> = messages
             .iter()
             .map(|&m| RxSlot {
@@ -145,25 +137,28 @@ pub struct TxSignal {
     pub signal: usize,
 }
 
-impl Resolved {
-    /// The receive-set position of `(message, signal)` (slots are in `rx_messages` order).
-    pub fn rx_signal(&self, (message, signal): (usize, usize)) -> Option<RxSignal> {
-        self.rx_messages.iter().position(|&m| m == message).map(|slot| RxSignal { slot, signal })
-    }
-
-    /// The outbox position of `(message, signal)` (messages are in `tx_messages` order).
-    pub fn tx_signal(&self, (message, signal): (usize, usize)) -> Option<TxSignal> {
-        self.tx_messages.iter().position(|&m| m == message).map(|message| TxSignal { message, signal })
+impl RxSignal {
+    /// The receive-set position of `(message, signal)` of `res` (slots are in `rx_messages`
+    /// order).
+    pub fn find(res: &Resolved, (message, signal): (usize, usize)) -> Option<RxSignal> {
+        res.rx_messages.iter().position(|&m| m == message).map(|slot| RxSignal { slot, signal })
     }
 
     /// The receive-set position of a role signal, when the layout has it.
-    pub fn role_rx_signal(&self, name: &str) -> Option<RxSignal> {
-        self.role_rx.get(name).and_then(|&ms| self.rx_signal(ms))
+    pub fn role(res: &Resolved, name: &str) -> Option<RxSignal> {
+        res.role_rx.get(name).and_then(|&ms| RxSignal::find(res, ms))
+    }
+}
+
+impl TxSignal {
+    /// The outbox position of `(message, signal)` of `res` (messages are in `tx_messages` order).
+    pub fn find(res: &Resolved, (message, signal): (usize, usize)) -> Option<TxSignal> {
+        res.tx_messages.iter().position(|&m| m == message).map(|message| TxSignal { message, signal })
     }
 
     /// The outbox position of a role signal, when the layout has it.
-    pub fn role_tx_signal(&self, name: &str) -> Option<TxSignal> {
-        self.role_tx.get(name).and_then(|&ms| self.tx_signal(ms))
+    pub fn role(res: &Resolved, name: &str) -> Option<TxSignal> {
+        res.role_tx.get(name).and_then(|&ms| TxSignal::find(res, ms))
     }
 }
 
@@ -261,19 +256,28 @@ impl<'a> Transport<'a> {
         res: &Resolved,
         bus: Box<dyn Bus>,
         guard: impl Fn() -> e2e::Receiver,
-    ) -> Transport<'a> {
-        // every link's message is in its list by construction of `Resolved`; a link that were not
-        // would read nothing and fill nothing
-        let none_rx = RxSignal { slot: usize::MAX, signal: 0 };
-        let none_tx = TxSignal { message: usize::MAX, signal: 0 };
-        Transport {
+    ) -> Result<Transport<'a>, String> {
+        let outside = |what: &str, l: &Link| {
+            format!("{what} link of '{}': its message is not in the node's {what} set", l.variable.name)
+        };
+        let rx_links = res
+            .rx
+            .iter()
+            .map(|l| RxSignal::find(res, (l.message, l.signal)).ok_or_else(|| outside("rx", l)))
+            .collect::<Result<_, _>>()?;
+        let tx_links = res
+            .tx
+            .iter()
+            .map(|l| TxSignal::find(res, (l.message, l.signal)).ok_or_else(|| outside("tx", l)))
+            .collect::<Result<_, _>>()?;
+        Ok(Transport {
             db,
             bus,
-            inbox: Inbox::with_counter_check(db, &res.rx_messages, guard),
+            inbox: Inbox::new(db, &res.rx_messages, guard),
             outbox: Outbox::new(db, &res.tx_messages),
-            rx_links: res.rx.iter().map(|l| res.rx_signal((l.message, l.signal)).unwrap_or(none_rx)).collect(),
-            tx_links: res.tx.iter().map(|l| res.tx_signal((l.message, l.signal)).unwrap_or(none_tx)).collect(),
-        }
+            rx_links,
+            tx_links,
+        })
     }
 
     /// Put the mapped FMU outputs (one per tx link) into the outgoing messages.

@@ -7,6 +7,7 @@ use std::time::Instant;
 use can_bridge::bus::{Frame, Received};
 use can_bridge::codec::{self, decode_message, encode_message};
 use can_bridge::dbc::{Database, Layout};
+use can_bridge::e2e::Receiver;
 use can_bridge::transport::Inbox;
 
 struct Rng(u64);
@@ -29,7 +30,8 @@ fn arbitrary_frames_never_panic_and_garbage_is_never_accepted() {
     let mut rng = Rng(0x2545_F491_4F6C_DD1D);
     let all: Vec<usize> = (0..db.messages.len()).collect();
     for lockstep in [true, false] {
-        let mut inbox = Inbox::new(&db, &all, lockstep, 3);
+        let mut inbox =
+            Inbox::new(&db, &all, || if lockstep { Receiver::expecting_first(1) } else { Receiver::new(3) });
         let mut frames = 0u64;
         for _ in 0..300_000 {
             // an identifier of the layout most of the time, else anything (11 or 29 bits)

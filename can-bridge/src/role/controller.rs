@@ -2,7 +2,7 @@
 
 use super::{Inputs, Role, needed};
 use crate::mapping::Resolved;
-use crate::protocol::{self, NO_SENSOR_CYCLE, RoleKind};
+use crate::protocol::{self, NO_SENSOR_CYCLE};
 use crate::stats::Summary;
 use crate::transport::{Outbox, RxSet, RxSignal, TxSignal};
 
@@ -20,13 +20,13 @@ pub struct ControllerRole {
 
 impl ControllerRole {
     pub fn new(res: &Resolved) -> Result<ControllerRole, String> {
-        let tx = |name| needed(res.role_tx_signal(name), res, name);
+        let tx = |name| needed(TxSignal::role(res, name), res, name);
         Ok(ControllerRole {
             cycle: tx(protocol::CYCLE)?,
             enable: tx(protocol::ENABLE)?,
             sensor_cycle: tx(protocol::SENSOR_CYCLE)?,
-            robot_cycle: res.role_rx_signal(protocol::ROBOT_CYCLE),
-            watchdog_fault: res.role_rx_signal(protocol::WATCHDOG_FAULT),
+            robot_cycle: RxSignal::role(res, protocol::ROBOT_CYCLE),
+            watchdog_fault: RxSignal::role(res, protocol::WATCHDOG_FAULT),
             last_sensor_cycle: None,
             drivers_reported_fault: 0,
         })
@@ -34,10 +34,6 @@ impl ControllerRole {
 }
 
 impl Role for ControllerRole {
-    fn kind(&self) -> RoleKind {
-        RoleKind::Controller
-    }
-
     fn fill(&mut self, k: u64, peer_seen: bool, tx: &mut Outbox) {
         tx.set(self.cycle, (k & 0xFFFF_FFFF) as f64);
         // enable the drivers only once every sensor message has been received

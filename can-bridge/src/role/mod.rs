@@ -83,8 +83,6 @@ pub struct MissingSet<'a> {
 
 /// The protocol behaviour of a node.
 pub trait Role {
-    fn kind(&self) -> RoleKind;
-
     /// Fill the role's own signals of cycle `k` into the outgoing messages (after the mapped
     /// outputs). `peer_seen`: a frame of every message of the receive set has been used (in
     /// lockstep a cycle's set is complete by construction, so this is always true there).

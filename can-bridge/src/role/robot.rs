@@ -8,7 +8,7 @@ use std::time::Instant;
 use super::{Inputs, MissingSet, Role, needed};
 use crate::driver::{DriverStatus, Drivers};
 use crate::mapping::{DriverConfig, Resolved};
-use crate::protocol::{self, NO_SENSOR_CYCLE, RoleKind};
+use crate::protocol::{self, NO_SENSOR_CYCLE};
 use crate::stats::{Samples, Summary};
 use crate::transport::{Outbox, RxSet, RxSignal, TxSignal};
 
@@ -53,20 +53,20 @@ pub struct RobotRole {
 
 impl RobotRole {
     pub fn new(res: &Resolved, driver: DriverConfig) -> Result<RobotRole, String> {
-        let tx = |name| needed(res.role_tx_signal(name), res, name);
-        let rx = |name| needed(res.role_rx_signal(name), res, name);
+        let tx = |name| needed(TxSignal::role(res, name), res, name);
+        let rx = |name| needed(RxSignal::role(res, name), res, name);
         Ok(RobotRole {
             drivers: Drivers::new(driver, res.rx.len()),
             status: StatusSignals {
                 robot_cycle: tx(protocol::ROBOT_CYCLE)?,
                 watchdog_fault: tx(protocol::WATCHDOG_FAULT)?,
-                disabled: res.role_tx_signal(protocol::DISABLED),
-                current_limited: res.role_tx_signal(protocol::CURRENT_LIMITED),
-                missed_periods: res.role_tx_signal(protocol::MISSED_PERIODS),
+                disabled: TxSignal::role(res, protocol::DISABLED),
+                current_limited: TxSignal::role(res, protocol::CURRENT_LIMITED),
+                missed_periods: TxSignal::role(res, protocol::MISSED_PERIODS),
             },
             cycle: rx(protocol::CYCLE)?,
             enable: rx(protocol::ENABLE)?,
-            sensor_cycle: res.role_rx_signal(protocol::SENSOR_CYCLE),
+            sensor_cycle: RxSignal::role(res, protocol::SENSOR_CYCLE),
             sensor_sent: HashMap::new(),
             latencies: Samples::default(),
             cycle_mismatches: 0,
@@ -91,10 +91,6 @@ impl RobotRole {
 }
 
 impl Role for RobotRole {
-    fn kind(&self) -> RoleKind {
-        RoleKind::Robot
-    }
-
     fn fill(&mut self, k: u64, _peer_seen: bool, tx: &mut Outbox) {
         let s = self.drivers.status();
         let st = &self.status;
