@@ -1,0 +1,108 @@
+//! The two hexapod roles against each other without FMUs: their own signals go through the real
+//! encoding, bus and receive checks (the shipped mappings and DBC), cycle by cycle as lockstep
+//! runs them.
+
+use std::cell::Cell;
+use std::time::Duration;
+
+use can_bridge::bus::InProcessHub;
+use can_bridge::dbc::Database;
+use can_bridge::e2e::Receiver;
+use can_bridge::mapping::{self, Direction, DriverConfig, Mapping, Resolved, VarKind, Variable};
+use can_bridge::protocol;
+use can_bridge::role::{ControllerRole, Inputs, MissingSet, RobotRole, Role};
+use can_bridge::stats::Summary;
+use can_bridge::transport::{RxSet, RxSignal, Transport};
+
+fn resolve(db: &Database, text: &str) -> Resolved {
+    let m = Mapping::parse(text, "shipped").unwrap();
+    // every name is a variable of the right causality, each its own value reference
+    let next = Cell::new(0);
+    let lookup = |name: &str, _: Direction| {
+        next.set(next.get() + 1);
+        Ok(Variable { name: name.to_owned(), vr: next.get(), kind: VarKind::Real })
+    };
+    Resolved::new(&m, db, &lookup).unwrap()
+}
+
+/// The set of the cycle, lockstep style: every message once, or nothing.
+fn take(tp: &mut Transport) -> RxSet {
+    tp.drain().unwrap();
+    let complete = tp.inbox.all_queued();
+    let slots = tp.inbox.take_oldest(complete);
+    tp.rx_set(slots, complete, true, None)
+}
+
+#[test]
+fn heartbeat_drivers_and_status_between_the_roles() {
+    let db = Database::hexapod();
+    let (c_res, r_res) = (resolve(&db, mapping::CONTROLLER_MAPPING), resolve(&db, mapping::ROBOT_MAPPING));
+    let hub = InProcessHub::new();
+    let lockstep = || Receiver::expecting_first(1);
+    let mut c_tp = Transport::new(&db, &c_res, Box::new(hub.endpoint("c")), lockstep).unwrap();
+    let mut r_tp = Transport::new(&db, &r_res, Box::new(hub.endpoint("r")), lockstep).unwrap();
+    let mut c = ControllerRole::new(&c_res).unwrap();
+    let mut r = RobotRole::new(&r_res, DriverConfig { current_limit: 10.0, watchdog_periods: 2 }).unwrap();
+    let (mut c_in, mut r_in) = (Inputs::new(c_res.rx.len()), Inputs::new(r_res.rx.len()));
+    let sensor_cycle = RxSignal::role(&r_res, protocol::SENSOR_CYCLE).unwrap();
+    // cycle 0..3: the controller commands 12 A on every joint (above the limit), the robot
+    // sends encoder values 0.25 rad
+    for k in 0..3 {
+        c_tp.put_outputs(&vec![12.0; c_res.tx.len()]);
+        c.fill(k, true, &mut c_tp.outbox);
+        c_tp.send(k).unwrap();
+        r_tp.put_outputs(&vec![0.25; r_res.tx.len()]);
+        r.fill(k, true, &mut r_tp.outbox);
+        r_tp.send(k).unwrap();
+
+        let rx = take(&mut r_tp);
+        assert!(rx.valid, "cycle {k}");
+        // the heartbeat names the sensor set the commands were computed from: none yet, then k - 1
+        let expected = if k == 0 { protocol::NO_SENSOR_CYCLE } else { (k - 1) as f64 };
+        assert_eq!(rx.get(sensor_cycle), Some(expected), "cycle {k}");
+        r.apply(k, &rx, &mut r_in);
+        // limited to 10 A; every input is set
+        assert!(r_in.values.iter().all(|&x| x == 10.0), "{:?}", r_in.values);
+        assert_eq!(r_in.fresh().count(), r_res.rx.len());
+
+        let rx = take(&mut c_tp);
+        assert!(rx.valid, "cycle {k}");
+        c.apply(k, &rx, &mut c_in);
+        // encoder angles through the DBC quantisation (posture etc. too): all fed
+        assert_eq!(c_in.fresh().count(), c_res.rx.len());
+    }
+    let mut s = Summary::default();
+    r.summarize(&mut s);
+    assert_eq!((s.cycle_mismatches, s.current_limited_periods, s.watchdog_fault_periods), (0, 3, 0));
+
+    // the controller is gone: the robot rides out the missing sets and the watchdog trips on the
+    // second missed period
+    let missing = MissingSet { cycle: 3, waited: Duration::ZERO, messages: &["Heartbeat"], first: true };
+    assert!(r.ride_out(&missing));
+    for k in 3..5 {
+        let rx = take(&mut r_tp);
+        assert!(!rx.valid);
+        r.apply(k, &rx, &mut r_in);
+    }
+    assert!(r_in.values.iter().all(|&x| x == 0.0));
+    let mut s = Summary::default();
+    r.summarize(&mut s);
+    assert_eq!((s.watchdog_fault_periods, s.first_watchdog_fault_cycle), (1, Some(4)));
+    let mut logged = Vec::new();
+    r.log_values(&mut logged);
+    assert_eq!(logged, [1.0, 0.0, 0.0, 2.0]);
+    assert_eq!(r.log_columns().len(), logged.len());
+
+    // the next status frames report the fault to the controller
+    r_tp.put_outputs(&vec![0.25; r_res.tx.len()]);
+    r.fill(5, true, &mut r_tp.outbox);
+    r_tp.send(5).unwrap();
+    let rx = take(&mut c_tp);
+    assert!(rx.valid);
+    c.apply(5, &rx, &mut c_in);
+    let mut s = Summary::default();
+    c.summarize(&mut s);
+    assert_eq!(s.drivers_reported_fault, 1);
+    // and a controller does not ride out a missing set: the run fails
+    assert!(!c.ride_out(&missing));
+}
