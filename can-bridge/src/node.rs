@@ -120,6 +120,9 @@ impl<'a> Node<'a> {
 
     /// Set the inputs the role gave a value this cycle.
     fn set_inputs(&self, inputs: &Inputs) -> Result<(), String> {
+        if inputs.all_fresh() {
+            return self.fmu.set_values(&self.in_vars, &inputs.values);
+        }
         let (vars, vals): (Vec<Variable>, Vec<f64>) =
             inputs.fresh().map(|j| (self.in_vars[j].clone(), inputs.values[j])).unzip();
         self.fmu.set_values(&vars, &vals)

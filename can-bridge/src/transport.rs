@@ -240,8 +240,8 @@ impl Outbox {
 
 /// The bus with this node's inbox and outbox, and the mapping's links to the FMU variables.
 pub struct Transport<'a> {
-    pub db: &'a Database,
-    pub bus: Box<dyn Bus>,
+    db: &'a Database,
+    bus: Box<dyn Bus>,
     pub inbox: Inbox<'a>,
     pub outbox: Outbox,
     /// Per rx link: where its signal is received.

@@ -57,6 +57,11 @@ impl Inputs {
         self.fresh.fill(true);
     }
 
+    /// Is every input to be set this cycle?
+    pub fn all_fresh(&self) -> bool {
+        self.fresh.iter().all(|&f| f)
+    }
+
     /// The inputs to set this cycle: their indices.
     pub fn fresh(&self) -> impl Iterator<Item = usize> + '_ {
         self.fresh.iter().enumerate().filter(|(_, f)| **f).map(|(j, _)| j)
@@ -153,7 +158,7 @@ mod tests {
         assert_eq!(i.fresh().collect::<Vec<_>>(), [1, 2]);
         assert_eq!(i.values, [1.0, 2.0, 4.0]);
         i.set_all(&[5.0, 6.0, 7.0]);
-        assert_eq!(i.fresh().count(), 3);
+        assert!(i.all_fresh() && i.fresh().count() == 3);
         i.clear();
         assert!(i.values.iter().all(|x| x.is_nan()) && i.fresh().count() == 0);
     }
