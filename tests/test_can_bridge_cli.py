@@ -3,6 +3,7 @@ shows, and the one-line errors for bad input. The bus itself is tested in tests/
 
 from __future__ import annotations
 
+import json
 import re
 import subprocess
 from pathlib import Path
@@ -77,3 +78,44 @@ def test_bad_input_gives_one_line_and_a_non_zero_exit(bridge, tmp_path, controll
     r = run(bridge, "gateway", "--fmu", str(controller_fmu), "--bus", "vcan0", "--mapping", str(tmp_path / "m.toml"))
     assert r.returncode == 1 and "unknown signal 'pitchh'" in r.stderr and "no variable 'body.rolll'" in r.stderr
     assert r.stderr.count("\n") == 1, r.stderr
+
+
+def resolved(bridge, role, *args):
+    r = run(bridge, "mapping", role, "--json", *args)
+    assert r.returncode == 0, r.stderr
+    return json.loads(r.stdout)
+
+
+def test_the_bridge_pair_carries_exactly_the_master_s_connections(bridge, plant_fmu, controller_fmu):
+    """`can-bridge mapping` is the one expansion of the mapping files (hexapod_cosim.canbus reads
+    it). Checked against the FMUs, the robot's sent signals received by the controller and the
+    controller's sent signals received by the robot form the same 48 connections as the master's
+    table: the bridge and the direct co-simulation wire the same variables."""
+    from hexapod_cosim.connections import load_table
+
+    m = {
+        "controller": resolved(bridge, "controller", "--fmu", str(controller_fmu)),
+        "robot": resolved(bridge, "robot", "--fmu", str(plant_fmu)),
+    }
+    roles = {"controller": "controller", "robot": "plant"}
+    pair = set()
+    for sender, receiver in (("robot", "controller"), ("controller", "robot")):
+        sent = {(x["message"], x["signal"]): x["variable"] for x in m[sender]["tx"]}
+        for x in m[receiver]["rx"]:
+            source = sent[(x["message"], x["signal"])]
+            pair.add((f"{roles[sender]}.{source}", f"{roles[receiver]}.{x['variable']}"))
+    master = {(c.source, c.destination) for c in load_table()}
+    assert pair == master and len(pair) == 48
+    assert m["robot"]["driver"]["current_limit"] > 0 and m["controller"]["driver"] is None
+    assert all(x["factor"] > 0 and x["min"] < x["max"] for r in m.values() for x in r["rx"] + r["tx"])
+
+
+def test_the_mapping_command_refuses_what_it_cannot_resolve(bridge, tmp_path, controller_fmu):
+    r = run(bridge, "mapping", "gateway")
+    assert r.returncode == 1 and "needs --mapping" in r.stderr
+    bad = tmp_path / "m.toml"
+    bad.write_text('node = "Controller"\nrole = "controller"\n[[rx]]\nsignal = "pitch"\nvariable = "body.pitchh"\n')
+    r = run(bridge, "mapping", "controller", "--mapping", str(bad), "--fmu", str(controller_fmu))
+    assert r.returncode == 1 and "no variable 'body.pitchh'" in r.stderr and "nothing fills it" in r.stderr
+    r = run(bridge, "mapping", "controller", "--mapping", str(bad))  # names unchecked without --fmu
+    assert r.returncode == 1 and "body.pitchh" not in r.stderr and "nothing fills it" in r.stderr

@@ -13,7 +13,8 @@ use can_bridge::codec;
 use can_bridge::dbc::{Database, Layout};
 use can_bridge::e2e;
 use can_bridge::launch;
-use can_bridge::mapping::{self, Mapping};
+use can_bridge::fmu::Fmu;
+use can_bridge::mapping::{self, Mapping, Resolved};
 use can_bridge::node::{Node, RunConfig};
 use can_bridge::pacing::Mode;
 use can_bridge::protocol::RoleKind;
@@ -45,6 +46,11 @@ enum Command {
     Decode(DecodeArgs),
     /// Print the frame table of the DBC (markdown).
     Frames(FramesArgs),
+    /// Print a mapping expanded (`foreach`) and resolved against the DBC: every signal <->
+    /// variable link with the signal's message, scaling and range, and the driver settings.
+    /// With --fmu the variables are checked against the FMU too. The one expansion of the
+    /// mapping format: other tools (hexapod_cosim's bus quantisation) read this output.
+    Mapping(MappingArgs),
 }
 
 #[derive(Args)]
@@ -143,6 +149,27 @@ struct DecodeArgs {
 }
 
 #[derive(Args)]
+struct MappingArgs {
+    /// The role whose mapping is printed: controller, robot or gateway (gateway needs --mapping).
+    #[arg(value_parser = ["controller", "robot", "gateway"])]
+    role: String,
+    /// Mapping file (TOML); default: the shipped mapping of the role (FD with --fd).
+    #[arg(long)]
+    mapping: Option<PathBuf>,
+    /// The CAN FD layout's shipped mapping.
+    #[arg(long)]
+    fd: bool,
+    #[arg(long)]
+    dbc: Option<PathBuf>,
+    /// Check the variables against this FMU as well.
+    #[arg(long)]
+    fmu: Option<PathBuf>,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Args)]
 struct FramesArgs {
     #[arg(long)]
     dbc: Option<PathBuf>,
@@ -159,9 +186,10 @@ fn positive(name: &str, v: f64) -> Result<f64, String> {
     if v.is_finite() && v > 0.0 { Ok(v) } else { Err(format!("--{name} must be a positive number, got {v}")) }
 }
 
-fn run(kind: &str, a: RunArgs) -> Result<(), String> {
-    let db = load_db(&a.dbc)?;
-    let mapping = match (&a.mapping, kind, a.fd) {
+/// The mapping a command uses: `--mapping FILE`, else the role's shipped one (FD with `--fd`),
+/// checked to be of the role and layout asked for.
+fn choose_mapping(kind: &str, file: &Option<PathBuf>, fd: bool) -> Result<Mapping, String> {
+    let mapping = match (file, kind, fd) {
         (Some(p), _, _) => Mapping::load(p)?,
         (None, "controller", false) => Mapping::parse(mapping::CONTROLLER_MAPPING, "mappings/controller.toml")?,
         (None, "controller", true) => Mapping::parse(mapping::CONTROLLER_FD_MAPPING, "mappings/controller-fd.toml")?,
@@ -182,9 +210,15 @@ fn run(kind: &str, a: RunArgs) -> Result<(), String> {
             mapping.source, mapping.role
         ));
     }
-    if a.fd && mapping.layout != Layout::Fd {
+    if fd && mapping.layout != Layout::Fd {
         return Err(format!("--fd given but {} uses the {} layout", mapping.source, mapping.layout));
     }
+    Ok(mapping)
+}
+
+fn run(kind: &str, a: RunArgs) -> Result<(), String> {
+    let db = load_db(&a.dbc)?;
+    let mapping = choose_mapping(kind, &a.mapping, a.fd)?;
     let rates = Bitrates { nominal: positive("bitrate", a.bitrate)?, data: positive("data-bitrate", a.data_bitrate)? };
     let p = launch::prepare(&db, &mapping, &a.fmu, kind, &a.set, a.period, a.duration, rates, a.fmu_logging)?;
     if let Some(w) = &p.warning {
@@ -364,6 +398,85 @@ fn hex(d: &[u8]) -> String {
     d.iter().map(|b| format!("{b:02X}")).collect::<Vec<_>>().join("")
 }
 
+fn print_mapping(a: MappingArgs) -> Result<(), String> {
+    let db = load_db(&a.dbc)?;
+    let mapping = choose_mapping(&a.role, &a.mapping, a.fd)?;
+    let resolved = match &a.fmu {
+        Some(path) => {
+            let fmu = Fmu::load(path, &a.role, false)?;
+            Resolved::new(&mapping, &db, &|name, dir| fmu.variable(name, dir))?
+        }
+        None => {
+            // Without an FMU every name is taken as a Real variable of the right direction;
+            // distinct names get distinct value references, so "fed twice" is still found.
+            let names = std::cell::RefCell::new(Vec::<String>::new());
+            Resolved::new(&mapping, &db, &|name, _dir| {
+                let mut names = names.borrow_mut();
+                let vr = names.iter().position(|n| n == name).unwrap_or_else(|| {
+                    names.push(name.to_owned());
+                    names.len() - 1
+                });
+                Ok(mapping::Variable { name: name.to_owned(), vr: vr as u32, kind: mapping::VarKind::Real })
+            })?
+        }
+    };
+    let links = |list: &[mapping::Link]| -> Vec<serde_json::Value> {
+        list.iter()
+            .map(|l| {
+                let m = &db.messages[l.message];
+                let s = &m.signals[l.signal];
+                serde_json::json!({
+                    "variable": l.variable.name,
+                    "message": m.name,
+                    "signal": s.name,
+                    "factor": s.factor,
+                    "offset": s.offset,
+                    "min": s.min,
+                    "max": s.max,
+                    "unit": s.unit,
+                })
+            })
+            .collect()
+    };
+    let (rx, tx) = (links(&resolved.rx), links(&resolved.tx));
+    if a.json {
+        let out = serde_json::json!({
+            "source": mapping.source,
+            "node": mapping.node,
+            "layout": mapping.layout.to_string(),
+            "role": mapping.role.name(),
+            "period_parameter": mapping.period_parameter,
+            "parameters": mapping.parameters.iter().cloned().collect::<std::collections::BTreeMap<_, _>>(),
+            "driver": mapping.driver,
+            "rx": rx,
+            "tx": tx,
+        });
+        println!("{}", serde_json::to_string_pretty(&out).map_err(|e| e.to_string())?);
+        return Ok(());
+    }
+    println!("{} (node {}, {} layout, role {})", mapping.source, mapping.node, mapping.layout, mapping.role.name());
+    for (what, list, arrow) in [("rx", &rx, "->"), ("tx", &tx, "<-")] {
+        println!("\n| {what} signal | | variable | factor | offset | range |\n|---|---|---|---:|---:|---|");
+        for l in list {
+            println!(
+                "| {}.{} | {arrow} | {} | {} | {} | [{}, {}] {} |",
+                l["message"].as_str().unwrap_or_default(),
+                l["signal"].as_str().unwrap_or_default(),
+                l["variable"].as_str().unwrap_or_default(),
+                l["factor"],
+                l["offset"],
+                l["min"],
+                l["max"],
+                l["unit"].as_str().unwrap_or_default()
+            );
+        }
+    }
+    if let Some(d) = mapping.driver {
+        println!("\ndriver: current limit {} A, watchdog {} periods", d.current_limit, d.watchdog_periods);
+    }
+    Ok(())
+}
+
 fn frames(a: FramesArgs) -> Result<(), String> {
     let db = load_db(&a.dbc)?;
     println!("| ID | message | sender | bytes | period | signals (resolution, range) |\n|---|---|---|---:|---:|---|");
@@ -397,6 +510,12 @@ fn frames(a: FramesArgs) -> Result<(), String> {
 }
 
 fn main() {
+    // A closed stdout (`can-bridge frames | head`) ends the process quietly, as for any Unix
+    // filter, instead of a panic in println!.
+    // SAFETY: restoring the default disposition of SIGPIPE before any thread is started.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Controller(a) => run("controller", a),
@@ -405,6 +524,7 @@ fn main() {
         Command::Busload(a) => busload(a),
         Command::Decode(a) => decode(a),
         Command::Frames(a) => frames(a),
+        Command::Mapping(a) => print_mapping(a),
     };
     if let Err(e) = result {
         eprintln!("can-bridge: {e}");

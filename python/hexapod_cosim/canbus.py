@@ -1,103 +1,81 @@
 """The CAN bus's quantisation of the exchanged values, for a direct co-simulation.
 
 ``can-bridge`` carries every exchanged value as a DBC signal (``can-bridge/hexapod.dbc``), and the
-robot side's motor drivers limit the commanded currents. :func:`bus_quantization` turns the DBC
-and the two shipped mapping files (``can-bridge/mappings/{controller,robot}.toml``) into a
-quantisation specification for the master (:mod:`hexapod_cosim.quantize`): with it, a direct
-co-simulation exchanges exactly the values the bridge pair exchanges in lockstep mode.
+robot side's motor drivers limit the commanded currents. :func:`bus_quantization` turns the two
+mappings of the bridge pair into a quantisation specification for the master
+(:mod:`hexapod_cosim.quantize`): with it, a direct co-simulation exchanges exactly the values the
+bridge pair exchanges in lockstep mode.
 
 For each mapped signal: ``resolution`` = the DBC factor, ``offset`` = the DBC offset, ``min``/``max``
 = the DBC physical range; for the plant's current inputs also the driver's ``current_limit``.
 
-The mapping format (a small TOML with ``foreach`` templates) is documented in
-``can-bridge/src/mapping.rs``; :func:`expand` reads it the same way.
+The mapping format (a small TOML with ``foreach`` templates, ``can-bridge/src/mapping.rs``) is
+expanded and resolved against the DBC in one place, the bridge itself: this module reads
+``can-bridge mapping ROLE --json`` and never parses a mapping file.
 """
 
 from __future__ import annotations
 
-import itertools
-import tomllib
+import json
+import os
+import subprocess
 from pathlib import Path
 from typing import Any
 
 from .errors import ConfigError
 
 REPO = Path(__file__).resolve().parents[2]
-DBC = REPO / "can-bridge" / "hexapod.dbc"
-MAPPINGS = REPO / "can-bridge" / "mappings"
+#: The bridge binary: ``$HEXAPOD_CAN_BRIDGE``, else the repository's release build.
+BRIDGE_ENV = "HEXAPOD_CAN_BRIDGE"
 
 
-def load_dbc(path: Path | str = DBC):
-    import cantools
+def bridge_binary() -> Path:
+    path = Path(os.environ.get(BRIDGE_ENV) or REPO / "target" / "release" / "can-bridge")
+    if not path.is_file():
+        raise ConfigError(
+            f"the CAN bridge binary {path} is missing: build it with `make bridge` "
+            f"(cargo build --release -p can-bridge) or point ${BRIDGE_ENV} at it"
+        )
+    return path
 
+
+def resolved_mapping(role: str, mapping: Path | str | None = None, dbc: Path | str | None = None) -> dict[str, Any]:
+    """The mapping of ``role`` (the shipped one, or ``mapping``) as the bridge expands and resolves
+    it: ``{"node", "layout", "role", "driver", "rx": [{"variable", "message", "signal", "factor",
+    "offset", "min", "max", "unit"}, ...], "tx": [...]}``."""
+    cmd = [str(bridge_binary()), "mapping", role, "--json"]
+    if mapping is not None:
+        cmd += ["--mapping", str(mapping)]
+    if dbc is not None:
+        cmd += ["--dbc", str(dbc)]
     try:
-        return cantools.database.load_file(str(path))
-    except Exception as exc:  # cantools raises several kinds
-        raise ConfigError(f"cannot load DBC {path}: {exc}") from None
+        r = subprocess.run(cmd, capture_output=True, text=True, timeout=60)
+    except subprocess.TimeoutExpired:
+        raise ConfigError(f"`{' '.join(cmd)}` did not answer within 60 s") from None
+    if r.returncode != 0:
+        raise ConfigError(f"`{' '.join(cmd)}` failed: {r.stderr.strip()}")
+    return json.loads(r.stdout)
 
 
-def expand(entries: list[dict[str, Any]]) -> list[tuple[str, str]]:
-    """(signal, variable) pairs of ``[[rx]]``/``[[tx]]`` entries, ``foreach`` expanded (the
-    first key varies slowest, keys in sorted order as the Rust side does)."""
-    out = []
-    for e in entries:
-        keys = sorted(e.get("foreach", {}))
-        lists = [[str(v) for v in e["foreach"][k]] for k in keys]
-        for combo in itertools.product(*lists):
-            sig, var = e["signal"], e["variable"]
-            for k, v in zip(keys, combo):
-                sig = sig.replace("{" + k + "}", v)
-                var = var.replace("{" + k + "}", v)
-            out.append((sig, var))
-    return out
-
-
-def load_mapping(path: Path | str) -> dict[str, Any]:
-    with open(path, "rb") as f:
-        m = tomllib.load(f)
-    m["rx_pairs"] = expand(m.get("rx", []))
-    m["tx_pairs"] = expand(m.get("tx", []))
-    return m
-
-
-def find_signal(db, layout: str, name: str):
-    """A signal of the layout ('classic' or 'fd') by bare or Message.signal name."""
-    fd = layout == "fd"
-    messages = [m for m in db.messages if bool(m.is_fd) == fd]
-    if "." in name:
-        msg, sig = name.split(".", 1)
-        for m in messages:
-            if m.name == msg:
-                return m, m.get_signal_by_name(sig)
-        raise ConfigError(f"unknown message {msg}")
-    hits = [(m, s) for m in messages for s in m.signals if s.name == name and s.name not in ("Counter", "CRC")]
-    if len(hits) != 1:
-        raise ConfigError(f"signal '{name}' found {len(hits)} times in the {layout} layout")
-    return hits[0]
-
-
-def _spec(sig, limit: float | None = None) -> dict[str, float]:
-    lo, hi = float(sig.minimum), float(sig.maximum)
+def _spec(link: dict[str, Any], limit: float | None = None) -> dict[str, float]:
+    lo, hi = float(link["min"]), float(link["max"])
     if limit is not None:
         lo, hi = max(lo, -limit), min(hi, limit)
-    return {"resolution": float(sig.scale), "offset": float(sig.offset), "min": lo, "max": hi}
+    return {"resolution": float(link["factor"]), "offset": float(link["offset"]), "min": lo, "max": hi}
 
 
 def bus_quantization(
-    dbc: Path | str = DBC,
-    controller_mapping: Path | str = MAPPINGS / "controller.toml",
-    robot_mapping: Path | str = MAPPINGS / "robot.toml",
+    dbc: Path | str | None = None,
+    controller_mapping: Path | str | None = None,
+    robot_mapping: Path | str | None = None,
 ) -> dict[str, dict[str, float]]:
-    """Quantisation specification (destination selector -> table) of the bridge pair."""
-    db = load_dbc(dbc)
+    """Quantisation specification (destination selector -> table) of the bridge pair; the
+    shipped DBC and mappings unless others are given."""
     spec: dict[str, dict[str, float]] = {}
-    ctrl = load_mapping(controller_mapping)
-    for sig, var in ctrl["rx_pairs"]:
-        _, s = find_signal(db, ctrl.get("layout", "classic"), sig)
-        spec[f"controller.{var}"] = _spec(s)
-    robot = load_mapping(robot_mapping)
+    for link in resolved_mapping("controller", controller_mapping, dbc)["rx"]:
+        spec[f"controller.{link['variable']}"] = _spec(link)
+    robot = resolved_mapping("robot", robot_mapping, dbc)
     limit = float(robot["driver"]["current_limit"])
-    for sig, var in robot["rx_pairs"]:
-        _, s = find_signal(db, robot.get("layout", "classic"), sig)
-        spec[f"plant.{var}"] = _spec(s, limit)
+    for link in robot["rx"]:
+        spec[f"plant.{link['variable']}"] = _spec(link, limit)
     return spec

@@ -30,6 +30,7 @@ ARTEFACTS = Path(os.environ.get("HEXAPOD_VCAN_ARTEFACTS", REPO / "build" / "vcan
 
 DURATION = 20.0  # s of simulated walking (Case B, 6-DoF control); tests/test_vcan_walk.py too
 PERIOD = 0.01  # s, the controller's default sample period
+FLOOD_WINDOW = 1.0  # s, the flood is judged per window of this length
 CYCLES = round(DURATION / PERIOD)
 CTRL_SETS = {"control.mode": 3, "posture.Kt": 1.0, "gait.cycles": 4}
 PLANT_SETS = {"terrain.bump.enabled": False}
@@ -203,7 +204,13 @@ def test_a_candump_log_of_the_run_decodes_with_cantools(walk, db):
 
 def flood_with(kinds_sent: dict):
     """A flooder: unrelated IDs, bad checksums, wrong lengths and replayed (stale or repeated
-    counter) frames, as fast as python-can goes, until ``done()``."""
+    counter) frames, as fast as python-can goes, until ``done()``.
+
+    Besides the count per kind in ``kinds_sent``, it records which windows of FLOOD_WINDOW (monotonic
+    clock) saw legitimate bus traffic (``kinds_sent["_active"]``) and in which of them each kind
+    was sent (``kinds_sent["_windows"][kind]``): how fast python-can floods depends on the
+    emulated guest's speed, so the test judges the flood by its presence throughout the run,
+    not by a total."""
     import can
     import cantools
 
@@ -215,10 +222,15 @@ def flood_with(kinds_sent: dict):
         stop = threading.Event()
         recent: dict[int, list[bytes]] = {}
 
+        active: set[int] = set()
+        windows: dict[str, set[int]] = {}
+
         def run():
             rng = random.Random(7)
             while not stop.is_set() and not done():
+                window = int(time.monotonic() / FLOOD_WINDOW)
                 while (m := bus.recv(0)) is not None:
+                    active.add(window)
                     lst = recent.setdefault(m.arbitration_id, [])
                     lst.append(bytes(m.data))
                     del lst[:-8]
@@ -246,6 +258,7 @@ def flood_with(kinds_sent: dict):
                     time.sleep(0.001)
                     continue
                 kinds_sent[kind] = kinds_sent.get(kind, 0) + 1
+                windows.setdefault(kind, set()).add(window)
 
         t = threading.Thread(target=run, daemon=True)
         t.start()
@@ -254,7 +267,10 @@ def flood_with(kinds_sent: dict):
             stop.set()
             t.join()
             bus.shutdown()
-            return sum(kinds_sent.values())
+            total = sum(kinds_sent.values())
+            kinds_sent["_active"] = active
+            kinds_sent["_windows"] = windows
+            return total
 
         return end
 
@@ -273,9 +289,19 @@ def test_a_flood_of_corrupted_and_unrelated_frames_changes_nothing_and_is_counte
     run = run_pair(bridge, real_fmus, tmp_path, dur, flood=flood_with(kinds), listen=False)
     decoder.send_signal(signal.SIGTERM)
     decoder.wait(30)
-    assert run.flood_sent > 2000 and all(kinds.get(k, 0) > 200 for k in ("unknown", "checksum", "length", "replay")), (
-        kinds
-    )
+    # The flood must be there throughout the run, every kind of it: in at least 90 % of the 1 s
+    # windows in which the flooder saw the nodes' traffic, each kind was sent (ours; the 10 %
+    # leaves room for the partial first and last windows). Not a total, which measures the
+    # guest's speed (1985 frames in CI on 2026-12-15 against > 2000 before), and not 0.1 s
+    # windows: the emulated guest's python-can sends about 20 frames of a kind per second
+    # (2025 frames in 24.7 s of wall time for the 3 s run), so a kind misses a 0.1 s window by
+    # chance (measured: 'unknown' in 155 of 247).
+    active = kinds.pop("_active")
+    windows = kinds.pop("_windows")
+    assert len(active) >= 3, f"the flooder saw bus traffic in only {len(active)} windows"
+    for kind in ("unknown", "checksum", "length", "replay"):
+        covered = len(windows.get(kind, set()) & active)
+        assert covered >= 0.9 * len(active), (kind, covered, len(active), kinds)
     n = round(dur / PERIOD) + 1
     for a, b in ((run.robot, walk.robot), (run.ctrl, walk.ctrl)):
         for name in a:
