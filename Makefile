@@ -7,13 +7,17 @@
 
 PY := .venv/bin/python
 
-.PHONY: demo report report-all test check test-vcan bridge fmus ssp venv bench clean
+.PHONY: demo report report-all test check test-vcan bridge fmus mocks ssp venv bench clean
 
 venv:
 	scripts/bootstrap.sh
 
 fmus:
 	cargo xtask fmus
+
+# The tests' mock FMUs (crate fmu-mocks, built with fmi2-export) into build/fmu-mock/.
+mocks:
+	cargo xtask mocks
 
 # The coupled system as SSP 1.0: both FMUs, the master's connection table, the start values
 # (python -m hexapod_cosim ssp; the table's one expansion lives in the Python package).
@@ -44,7 +48,7 @@ bridge:
 # The real-time watchdog test runs in a guest of its own, first: in the full suite's guest it met
 # stalls of 0.25 s (2.5 periods) in 3 of 3 runs (2026-12-15), alone none (see the test).
 VCAN_REALTIME = test_the_drivers_fault_and_zero_the_currents_within_two_periods_of_a_stopped_controller
-test-vcan: venv fmus bridge
+test-vcan: venv fmus bridge mocks
 	scripts/vcan-vm/run.sh --timeout 600 -- $(PY) -m pytest tests/vcan -q -p no:cacheprovider -k $(VCAN_REALTIME)
 	scripts/vcan-vm/run.sh --timeout 1500 -- $(PY) -m pytest tests/vcan -q -p no:cacheprovider -k "not $(VCAN_REALTIME)"
 
@@ -55,7 +59,7 @@ check: venv
 	.venv/bin/ruff check python tests scripts
 	.venv/bin/ruff format --check python tests scripts
 
-test: venv check fmus ssp
+test: venv check fmus mocks ssp
 	cargo test --workspace --release --no-fail-fast
 	cargo xtask check-model-descriptions
 	$(MAKE) test-vcan

@@ -2,8 +2,8 @@
 
 ``plant_fmu`` / ``controller_fmu`` are the FMUs the packaging command writes to ``build/fmu/``.
 A test that needs them FAILS (never skips) when they are missing: a green suite must mean that the
-FMUs were tested. ``mock_pair`` builds two small C FMUs with the hexapod's variable names
-(tests/mockfmu.py) for testing the master itself without the Rust FMUs.
+FMUs were tested. ``mock_pair`` is the two mock FMUs with the hexapod's variable names (tests/mocks.py, built
+by ``cargo xtask mocks``) for testing the master itself without the real plant and controller.
 """
 
 from __future__ import annotations
@@ -51,11 +51,14 @@ def fmus(plant_fmu, controller_fmu) -> dict[str, Path]:
 
 
 @pytest.fixture(scope="session")
-def mock_pair(tmp_path_factory) -> dict[str, Path]:
-    """Mock plant and controller FMUs (C, compiled here) with the hexapod's variable names."""
-    from mockfmu import build_hexapod_mocks
+def mock_pair() -> dict[str, Path]:
+    """Mock plant and controller FMUs (crate fmu-mocks) with the hexapod's variable names."""
+    from mocks import mock_paths
 
-    return build_hexapod_mocks(tmp_path_factory.mktemp("mockfmu"))
+    try:
+        return mock_paths()
+    except FileNotFoundError as exc:
+        pytest.fail(str(exc), pytrace=False)
 
 
 def pytest_terminal_summary(terminalreporter):

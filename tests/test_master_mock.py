@@ -1,6 +1,6 @@
-"""The master itself, on two mock C FMUs with the hexapod's variable names (tests/mockfmu.py).
+"""The master itself, on the two mock FMUs with the hexapod's variable names (tests/mocks.py).
 
-These tests do not need the Rust FMUs: they check the Jacobi exchange exactly, quantisation,
+These tests do not need the real plant and controller: they check the Jacobi exchange exactly, quantisation,
 parameter typing, error reports with the FMU's log messages, the CSV and the CLI's exit codes.
 """
 
@@ -11,7 +11,7 @@ import pytest
 from hexapod_cosim import ConfigError, CosimError, Master, read_csv, run_cosimulation
 from hexapod_cosim.cli import main
 from hexapod_cosim.fmu import Fmu, ValueBuffer
-from mockfmu import JOINTS, LEGS, MOCK_GAIN
+from mocks import JOINTS, LEGS, MOCK_GAIN
 
 H = 0.01  # s, the mock controller's control.period
 
@@ -143,39 +143,52 @@ def test_refused_step_reports_the_fmu_message(mock_pair):
 def test_prepared_calls_report_like_checked_calls(mock_pair):
     """The step loop's prepared fmi2Set/fmi2Get/fmi2DoStep fail with the same CosimError as the
     checked calls: call, status, time, detail and the messages the FMU logged during that call
-    (not older ones)."""
-    with Fmu(mock_pair["plant"], "plant") as fmu:
+    (not older ones). After fmi2Error an FMU accepts only get, reset, terminate and free (FMI
+    2.0.4 §2.1.5), so each call is made on an instance of its own."""
+
+    def ready(fmu):
         fmu.instantiate()
         fmu.setup_experiment(0.0, 1.0)
         fmu.enter_initialization_mode()
         fmu.exit_initialization_mode()
-        inputs = fmu.buffer(fmu.names("input"), "Real")
-        inputs.values[:] = 0.0
-        inputs.values[2] = np.nan
         step = fmu.stepper()
         step(0.0, 0.01)
         assert fmu.time == 0.01
-        # a message nobody collected: it must not appear in the next call's report
-        assert fmu.c_function("fmi2SetReal")(fmu.slave.component, inputs.vr, inputs.n, inputs._c_values) == 3
-        unknown = ValueBuffer("Real", [10_000])
-        cases = [
-            (fmu.writer(inputs), lambda: fmu.write(inputs), "fmi2SetReal", "value is not finite"),
-            (fmu.reader(unknown), lambda: fmu.read(unknown), "fmi2GetReal", "unknown value reference"),
-            (lambda: step(0.5, 0.01), lambda: fmu.do_step(0.5, 0.01), "fmi2DoStep", "end of the previous step"),
-        ]
-        for prepared_call, checked_call, name, reason in cases:
-            with pytest.raises(CosimError) as prepared:
-                prepared_call()
-            with pytest.raises(CosimError) as checked:
-                checked_call()
-            p, c = prepared.value, checked.value
-            assert (p.call, p.status, p.time, p.detail) == (c.call, c.status, c.time, c.detail)
-            assert p.call == name and p.status == 3
-            assert [m.message for m in p.messages] == [m.message for m in c.messages]
-            assert len(p.messages) == 1 and reason in p.messages[0].message
-            assert str(p) == str(c)
-        assert p.time == 0.5 and p.detail == "step 0.01 s"
-        assert fmu.time == 0.01  # a failed step does not advance the time
+        # a message nobody collected (a NaN input is held, with a warning): it must not
+        # appear in the next call's report
+        inputs = fmu.buffer(fmu.names("input")[:1], "Real")
+        inputs.values[0] = np.nan
+        assert fmu.c_function("fmi2SetReal")(fmu.slave.component, inputs.vr, inputs.n, inputs._c_values) == 1
+        outputs = fmu.buffer(fmu.names("output")[:3], "Real")  # an output cannot be set
+        outputs.values[:] = 0.0
+        return step, outputs, ValueBuffer("Real", [10_000])
+
+    cases = [
+        (lambda f, s, o, u: f.writer(o)(), lambda f, s, o, u: f.write(o), "fmi2SetReal", "cannot be set"),
+        (lambda f, s, o, u: f.reader(u)(), lambda f, s, o, u: f.read(u), "fmi2GetReal", "unknown value reference"),
+        (
+            lambda f, s, o, u: s(0.5, 0.01),
+            lambda f, s, o, u: f.do_step(0.5, 0.01),
+            "fmi2DoStep",
+            "end of the previous step",
+        ),
+    ]
+    for prepared_call, checked_call, name, reason in cases:
+        errors = []
+        for call in (prepared_call, checked_call):
+            with Fmu(mock_pair["plant"], "plant") as fmu:
+                step, outputs, unknown = ready(fmu)
+                with pytest.raises(CosimError) as info:
+                    call(fmu, step, outputs, unknown)
+                assert fmu.time == 0.01  # a failed step does not advance the time
+            errors.append(info.value)
+        p, c = errors
+        assert (p.call, p.status, p.time, p.detail) == (c.call, c.status, c.time, c.detail)
+        assert p.call == name and p.status == 3
+        assert [m.message for m in p.messages] == [m.message for m in c.messages]
+        assert len(p.messages) == 1 and reason in p.messages[0].message
+        assert str(p) == str(c)
+    assert p.time == 0.5 and p.detail == "step 0.01 s"
 
 
 def test_stop_not_a_multiple_of_the_step(mock_pair):

@@ -256,14 +256,41 @@ def test_a_table_with_a_key_twice_is_refused(tmp_path):
         rs.read_table(path)
 
 
-def test_every_way_a_run_fails_is_a_row_with_its_status(mock_pair, tmp_path):
-    """On the C mock pair: a step the FMU refuses, a non-finite output, a fall, a value out of
-    range; each a row with its status and message, next to a run that is fine."""
+def nan_after(monkeypatch, label: str, name: str, t_nan: float):
+    """Make one FMU behave like a foreign FMU that breaks the standard: from the step that ends
+    after ``t_nan`` on, ``name`` reads NaN although the get returned fmi2OK. (Our own FMUs,
+    the mocks included, refuse that in the layer, so it is injected where the master reads.)"""
+    from hexapod_cosim import fmu as fmu_module
+
+    original = fmu_module.Fmu.reader
+
+    def reader(self, buf):
+        read = original(self, buf)
+        vrs = list(buf.vr)
+        vr = self.variable(name).valueReference if self.label.startswith(label) else None
+        if vr is None or vr not in vrs:
+            return read
+        k = vrs.index(vr)
+
+        def poisoned():
+            read()
+            if self.time > t_nan:
+                buf.values[k] = float("nan")
+
+        return poisoned
+
+    monkeypatch.setattr(fmu_module.Fmu, "reader", reader)
+
+
+def test_every_way_a_run_fails_is_a_row_with_its_status(mock_pair, tmp_path, monkeypatch):
+    """On the mock pair: a step the FMU refuses, an output the FMU's layer refuses to let out
+    as NaN, a NaN that a foreign FMU returns with fmi2OK, a fall, next to a run that is fine;
+    each a row with its status and message."""
     scenario = spec_of('description = "mock"\nstop = 6.0\nstep = 0.01\n', tmp_path, "mock_scenario")
     cases = {
         "fine": [],
         "fmu-error": [("plant.physics.step", 0.003)],  # 0.01 s is no multiple of it: fmi2DoStep refuses
-        "non-finite": [("plant.mock.nan_time", 5.5)],
+        "refused-nan": [("plant.mock.nan_time", 5.5)],  # the layer answers fmi2Error, naming body.x
         "fell": [("plant.mock.tilt_rate", 0.1)],  # roll 0.5 rad at 5 s, 0.6 at the end
     }
     jobs = [
@@ -272,14 +299,28 @@ def test_every_way_a_run_fails_is_a_row_with_its_status(mock_pair, tmp_path):
     ]
     with rs.ResultsTable(tmp_path / "results.csv", rs.columns(["point"], [])) as table:
         outcomes = run_jobs(jobs, workers=1, table=table)
-    _, rows, _ = rs.read_table(tmp_path / "results.csv")
+    # workers=1 runs in this process, so the injected foreign behaviour reaches the master
+    nan_after(monkeypatch, "plant", "body.x", 5.5)
+    # the same run as "fine" (same key), so a second table
+    with rs.ResultsTable(tmp_path / "foreign.csv", rs.columns(["point"], [])) as table:
+        outcomes |= run_jobs(
+            [Job("non-finite", str(scenario), [], fmus=mock_pair, labels={"point": 4})], workers=1, table=table
+        )
+    rows = [*rs.read_table(tmp_path / "results.csv")[1], *rs.read_table(tmp_path / "foreign.csv")[1]]
     by_point = {int(r["point"]): r for r in rows}
-    status = {name: by_point[k]["status"] for k, name in enumerate(cases)}
-    assert status == {"fine": "ok", "fmu-error": "fmu-error", "non-finite": "non-finite", "fell": "fell"}
+    status = {name: by_point[k]["status"] for k, name in enumerate([*cases, "non-finite"])}
+    assert status == {
+        "fine": "ok",
+        "fmu-error": "fmu-error",
+        "refused-nan": "fmu-error",
+        "fell": "fell",
+        "non-finite": "non-finite",
+    }
     assert "not a multiple of physics.step" in by_point[1]["message"]
-    assert "non-finite output(s): body.x" in by_point[2]["message"] and "t = 5.5" in by_point[2]["message"]
+    assert "output 'body.x' would be NaN" in by_point[2]["message"] and "t = 5.5" in by_point[2]["message"]
     assert by_point[3]["message"].startswith("fell at t = 5.0") and "tilted" in by_point[3]["message"]
     assert by_point[3]["roll.max_abs_error [rad]"] and float(by_point[3]["roll.max_abs_error [rad]"]) > 0.5
+    assert "non-finite output(s): body.x" in by_point[4]["message"] and "t = 5.5" in by_point[4]["message"]
     assert outcomes["fell"].ok and not outcomes["non-finite"].ok and outcomes["fine"].error is None
 
 

@@ -53,7 +53,10 @@ def real_fmus() -> dict[str, Path]:
 
 
 @pytest.fixture(scope="session")
-def mock_fmus(tmp_path_factory) -> dict[str, Path]:
-    from mockfmu import build_hexapod_mocks
+def mock_fmus() -> dict[str, Path]:
+    from mocks import mock_paths
 
-    return build_hexapod_mocks(tmp_path_factory.mktemp("mockfmu"))
+    try:
+        return mock_paths()
+    except FileNotFoundError as exc:
+        pytest.fail(str(exc), pytrace=False)

@@ -3,7 +3,7 @@
 Runs inside the QEMU guest of scripts/vcan-vm (``make test-vcan``). The guest emulates the CPU
 (TCG), about 90x slower than this host for the plant's floating-point work. The plant runs at
 its default engine and step (the reduced engine is fast enough for that even emulated; rapier
-needed 5 ms here), and the real-time tests use the C mock FMUs, which keep up with the wall
+needed 5 ms here), and the real-time tests use the mock FMUs (fmu-mocks), which keep up with the wall
 clock even when emulated. The driver logic, codec and timing under test are the bridge's, not the FMUs'.
 """
 

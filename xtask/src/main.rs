@@ -1,5 +1,6 @@
 //! Project tasks: `cargo xtask fmus` builds both FMUs; `cargo xtask check-model-descriptions`
-//! fails when `modelDescription/` differs from what the code generates.
+//! fails when `modelDescription/` differs from what the code generates; `cargo xtask mocks`
+//! builds the test doubles (crate fmu-mocks).
 
 use std::fs;
 use std::io::Write;
@@ -31,6 +32,11 @@ enum Task {
     },
     /// Fail when modelDescription/*.xml differs from what the code generates.
     CheckModelDescriptions,
+    /// Build the mock FMUs of the tests (MockPlant, MockController; crate fmu-mocks) into OUT.
+    Mocks {
+        #[arg(long, default_value = "build/fmu-mock")]
+        out: PathBuf,
+    },
     /// Print the controller's LQI designs as JSON (A, B, C, Q, R of Eq. 13, P, F, F_e, F_x,
     /// closed-loop eigenvalues and every parameter used).
     Design {
@@ -67,6 +73,7 @@ fn main() -> ExitCode {
     let result = match cli.task {
         Task::Fmus { out } => build_fmus(&root().join(out)),
         Task::CheckModelDescriptions => check_model_descriptions(),
+        Task::Mocks { out } => build_mocks(&root().join(out)),
         Task::Bench => bench::run(),
         Task::Robot => robot::run(),
         Task::Design { params } => design::run(params.as_deref()),
@@ -131,6 +138,39 @@ fn build_fmus(out: &Path) -> Result<(), String> {
     Ok(())
 }
 
+/// The mock FMUs: examples of fmu-mocks, one shared library each (`crate_name` is the
+/// example's name here).
+const MOCKS: [Fmu; 2] = [
+    Fmu { identifier: "MockPlant", crate_name: "mock_plant", xml: model_description::<fmu_mocks::MockPlant> },
+    Fmu {
+        identifier: "MockController",
+        crate_name: "mock_controller",
+        xml: model_description::<fmu_mocks::MockController>,
+    },
+];
+
+fn build_mocks(out: &Path) -> Result<(), String> {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let status = Command::new(cargo)
+        .current_dir(root())
+        .args(["build", "--release", "-p", "fmu-mocks", "--examples"])
+        .status()
+        .map_err(|e| format!("cannot run cargo: {e}"))?;
+    if !status.success() {
+        return Err("cargo build of the mock FMU libraries failed".into());
+    }
+    fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let target = std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| root().join("target"));
+    for mock in &MOCKS {
+        let lib = target.join("release").join("examples").join(format!("lib{}.so", mock.crate_name));
+        let binary = fs::read(&lib).map_err(|e| format!("{}: {e}", lib.display()))?;
+        let path = out.join(format!("{}.fmu", mock.identifier));
+        write_fmu(&path, &(mock.xml)()?, mock.identifier, &binary)?;
+        println!("{}", path.display());
+    }
+    Ok(())
+}
+
 fn write_fmu(path: &Path, xml: &str, identifier: &str, binary: &[u8]) -> Result<(), String> {
     let file = fs::File::create(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let mut zip = zip::ZipWriter::new(file);
@@ -164,6 +204,10 @@ mod tests {
         for fmu in &FMUS {
             let xml = (fmu.xml)().unwrap();
             fmi2_export::xml::validate(&xml).unwrap_or_else(|e| panic!("{}: {e:?}", fmu.identifier));
+        }
+        for mock in &MOCKS {
+            let xml = (mock.xml)().unwrap();
+            fmi2_export::xml::validate(&xml).unwrap_or_else(|e| panic!("{}: {e:?}", mock.identifier));
         }
     }
 

@@ -1,0 +1,2 @@
+//! MockPlant.fmu's shared library.
+fmi2_export::export_fmi2!(fmu_mocks::MockPlant);
