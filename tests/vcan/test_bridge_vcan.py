@@ -331,13 +331,14 @@ def test_the_drivers_fault_and_zero_the_currents_within_two_periods_of_a_stopped
     db = cantools.database.load_file(str(DBC))
     st = db.get_message_by_name("DriverStatus")
     hb = db.get_message_by_name("Heartbeat")
-    # The guest is emulated on a shared host: it can stall for hundreds of ms (CI, 2026-12-15:
-    # a trip at cycle 26 of a 100 ms period, the controller killed at about cycle 45). Such a trip
-    # is correct (commands really were missing), but it is not the case under test. A run counts
-    # only if the watchdog stayed quiet while both nodes kept their period; a trip before the kill
-    # must be justified by a gap of at least 1.5 periods in the bus capture (kernel timestamps of
-    # the controller's heartbeats or the robot's status frames), else it is a spurious trip and
-    # fails at once. At most 3 runs.
+    # The controller is killed after the robot has received 30 heartbeats of it (3 s of
+    # steady commands, the watchdog armed), counted live on the bus: not after a fixed wall
+    # time, because the emulated guest loads an FMU in 1-4 s, and a kill 4.5 s after the start
+    # came as early as robot cycle 9 (CI and here, 2026-12-15: read as "stalls" at first).
+    # The guest can also stall for real: a trip before the controller's last heartbeat must
+    # be justified by a gap of at least 1.5 periods in its heartbeats (kernel timestamps),
+    # and is then run again (at most 3 runs); without such a gap it is a spurious trip and
+    # fails at once.
     period = 0.1
     stalls = []
     for attempt in range(3):
@@ -345,11 +346,27 @@ def test_the_drivers_fault_and_zero_the_currents_within_two_periods_of_a_stopped
         out.mkdir()
         lis = Listener(BUS)
         rt = ["--mode", "realtime", "--period", str(period)]
-        robot = start(bridge, "robot", mock_fmus["plant"], out, *rt, "--duration", "9")
-        ctrl = start(bridge, "controller", mock_fmus["controller"], out, *rt, "--duration", "30")
-        time.sleep(4.5)
+        robot = start(bridge, "robot", mock_fmus["plant"], out, *rt, "--duration", "120")
+        ctrl = start(bridge, "controller", mock_fmus["controller"], out, *rt, "--duration", "120")
+
+        def seen(frame_id, until=lambda f: True, lis=lis):
+            return [f for f in list(lis.frames) if f.arbitration_id == frame_id and until(f)]
+
+        deadline = time.monotonic() + 90
+        while len(seen(hb.frame_id)) < 30 and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert len(seen(hb.frame_id)) >= 30, "the controller sent no 30 heartbeats within 90 s"
         ctrl.kill()  # the controller dies mid-run
         ctrl.wait(30)
+
+        def tripped(f):
+            return st.decode(bytes(f.data))["watchdog_fault"] == 1
+
+        deadline = time.monotonic() + 30
+        while not seen(st.frame_id, tripped) and time.monotonic() < deadline:
+            time.sleep(0.05)
+        time.sleep(1.0)  # a few periods of the tripped state
+        robot.send_signal(signal.SIGTERM)  # ends the run cleanly, log and summary written
         rs = finish(robot, out, "robot")
         frames = lis.stop()
         log = read_log(out / "robot.csv")
@@ -361,11 +378,12 @@ def test_the_drivers_fault_and_zero_the_currents_within_two_periods_of_a_stopped
         assert first - last_ok <= 2, f"fault at cycle {first}, last valid command set at cycle {last_ok}"
         status = [(f.timestamp, st.decode(bytes(f.data))) for f in frames if f.arbitration_id == st.frame_id]
         t_fault = next(t for t, d in status if d["watchdog_fault"] == 1)
-        if last_ok > 30:
+        t_last_heartbeat = max(f.timestamp for f in frames if f.arbitration_id == hb.frame_id)
+        if t_fault > t_last_heartbeat:
             break
-        gap = max(largest_gap_before(frames, i, t_fault) for i in (hb.frame_id, st.frame_id))
+        gap = largest_gap_before(frames, hb.frame_id, t_fault)
         assert gap >= 1.5 * period, (
-            f"the watchdog tripped at cycle {first} while both nodes kept their period (largest gap {gap:.3f} s)"
+            f"the watchdog tripped at cycle {first} while the controller kept its period (largest gap {gap:.3f} s)"
         )
         stalls.append(f"run {attempt}: trip at cycle {first} after a {gap:.3f} s stall")
     else:
