@@ -45,12 +45,8 @@ bridge:
 
 # The CAN bridge on a real SocketCAN bus: the tests/vcan suite inside the QEMU guest (this
 # machine's kernel has no CAN); its 20 s walk is compared on the host by tests/test_vcan_walk.py.
-# The real-time watchdog test runs in a guest of its own, first: in the full suite's guest it met
-# stalls of 0.25 s (2.5 periods) in 3 of 3 runs (2026-12-15), alone none (see the test).
-VCAN_REALTIME = test_the_drivers_fault_and_zero_the_currents_within_two_periods_of_a_stopped_controller
 test-vcan: venv fmus bridge mocks
-	scripts/vcan-vm/run.sh --timeout 600 -- $(PY) -m pytest tests/vcan -q -p no:cacheprovider -k $(VCAN_REALTIME)
-	scripts/vcan-vm/run.sh --timeout 1500 -- $(PY) -m pytest tests/vcan -q -p no:cacheprovider -k "not $(VCAN_REALTIME)"
+	scripts/vcan-vm/run.sh --timeout 1500 -- $(PY) -m pytest tests/vcan -q -p no:cacheprovider
 
 # The gates: format and lint of the Rust and Python code (fast; part of make test).
 check: venv

@@ -69,6 +69,31 @@ pub fn body() -> MassProps {
     }
 }
 
+/// A payload carried rigidly on the body (not in the paper; a variable of sweeps and robustness
+/// studies): a point mass at (x, y, z) in the body frame, m. Both plant engines add it to the
+/// body link; the controller is not told of it (its designs keep Table 1's mass and inertias),
+/// so to the controller it is a disturbance, as an unknown load is to the real robot.
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+pub struct Payload {
+    /// kg (0: none).
+    pub mass: f64,
+    pub x: f64,
+    pub y: f64,
+    pub z: f64,
+}
+
+impl Payload {
+    /// Where it sits, body frame, m.
+    pub fn offset(&self) -> Vector3<f64> {
+        Vector3::new(self.x, self.y, self.z)
+    }
+
+    /// Its mass properties in the body frame (a point mass: no inertia of its own).
+    pub fn mass_props(&self) -> MassProps {
+        MassProps { mass: self.mass, com: self.offset(), inertia: Vector3::zeros() }
+    }
+}
+
 /// The three links of a leg (rotating, thigh, shank) at the zero configuration.
 pub fn leg_links(leg: usize, g: &Geometry) -> [LinkSpec; JOINTS] {
     let (points, sole) = zero_points(leg, g);

@@ -17,6 +17,7 @@ use fmi2_export::{
     DefaultExperiment, Dependencies, Environment, Grid, Log, Model, ModelError, ModelInfo, ModelResult, Scalar,
     VariableTable, Variables, checks,
 };
+use hexapod_model::bodies::Payload;
 use hexapod_model::gait::{BodyPose, GaitParams, neutral_angles};
 use hexapod_model::params::{ACTUATORS, Geometry, JOINT_LIMITS, JOINT_NAMES, JOINTS, LEG_LABELS, LEGS};
 use nalgebra::Vector3;
@@ -133,6 +134,16 @@ pub struct PlantParams {
         description = "physics engine: 1 = reduced floating-base engine (default), 2 = rapier3d multibody (the reference)"
     )]
     pub engine: EngineKind,
+    /// A payload on the body (not in the paper; the controller does not know it).
+    #[fmi(parameter, name = "payload.mass", path = mass, unit = "kg", min = 0.0, max = 100.0,
+          description = "payload carried rigidly on the body, a point mass (0: none; the controller is not told)")]
+    #[fmi(parameter, name = "payload.x", path = x, unit = "m", min = -1.0, max = 1.0,
+          description = "payload position along the body's x axis (to the right), from the body's CoG")]
+    #[fmi(parameter, name = "payload.y", path = y, unit = "m", min = -1.0, max = 1.0,
+          description = "payload position along the body's y axis (forward), from the body's CoG")]
+    #[fmi(parameter, name = "payload.z", path = z, unit = "m", min = -1.0, max = 1.0,
+          description = "payload position along the body's z axis (up), from the body's CoG")]
+    pub payload: Payload,
 }
 
 impl Default for PlantParams {
@@ -147,6 +158,7 @@ impl Default for PlantParams {
             rotating_load: false,
             motor_kt: 6.92,
             engine: EngineKind::Reduced,
+            payload: Payload::default(),
         }
     }
 }
@@ -257,10 +269,24 @@ impl Plant {
         let terrain = Terrain { bump: p.bump_enabled.then_some(p.bump) };
         self.world = Some(match p.engine {
             EngineKind::Reduced => {
-                Physics::Reduced(Box::new(reduced::Reduced::new(&p.geometry, &p.initial, p.contact, terrain, p.step)))
+                Physics::Reduced(Box::new(reduced::Reduced::new(
+                    &p.geometry,
+                    &p.payload,
+                    &p.initial,
+                    p.contact,
+                    terrain,
+                    p.step,
+                )))
             }
             EngineKind::Rapier => {
-                Physics::Rapier(Box::new(rapier::World::new(&p.geometry, &p.initial, p.contact, terrain, p.step)))
+                Physics::Rapier(Box::new(rapier::World::new(
+                    &p.geometry,
+                    &p.payload,
+                    &p.initial,
+                    p.contact,
+                    terrain,
+                    p.step,
+                )))
             }
         });
         for leg in 0..LEGS {

@@ -14,7 +14,7 @@
 //! tangential axes carry velocity motors with target 0 whose force is capped at μ F_n, in
 //! the direction of the previous step's friction force: stick below the cap, slip at it.
 
-use hexapod_model::bodies::{self, POINTS, sole_points};
+use hexapod_model::bodies::{self, POINTS, Payload, sole_points};
 use hexapod_model::kinematics::joint_axes;
 use hexapod_model::params::{self, Geometry, JOINTS, LEGS};
 use nalgebra::{Isometry3, Rotation3, UnitQuaternion, Vector3};
@@ -121,7 +121,14 @@ pub const PGS_ITERATIONS: usize = 16;
 impl World {
     /// Builds the robot standing on the terrain at `pose`, its body lowered so that the
     /// contact springs carry the weight (static sinking weight / Σk).
-    pub fn new(g: &Geometry, pose: &InitialPose, contact: ContactParams, terrain: Terrain, step: f64) -> Self {
+    pub fn new(
+        g: &Geometry,
+        payload: &Payload,
+        pose: &InitialPose,
+        contact: ContactParams,
+        terrain: Terrain,
+        step: f64,
+    ) -> Self {
         let mut integration = IntegrationParameters { dt: step, ..Default::default() };
         // The 24 soft contacts are coupled through the robot; too few PGS sweeps leave them
         // too soft (4 sweeps: static sinking 45 % off). One substep with 16 sweeps carries the
@@ -135,18 +142,23 @@ impl World {
 
         // The body lowered so that the springs carry the weight at the initial angles.
         let n_points = (LEGS * POINTS) as f64;
-        let sink = params::TOTAL_MASS * params::GRAVITY / (n_points * contact.stiffness);
+        let sink = (params::TOTAL_MASS + payload.mass) * params::GRAVITY / (n_points * contact.stiffness);
         let body_pose = Isometry3::from_parts(
             Vector3::new(pose.x, pose.y, -bodies::lowest_point(g, &pose.angles) - sink).into(),
             UnitQuaternion::from_axis_angle(&Vector3::z_axis(), pose.yaw),
         );
 
         let mass = bodies::body();
+        let mut body_mass = MassProperties::new(gv(&mass.com), mass.mass, gv(&mass.inertia));
+        if payload.mass > 0.0 {
+            let p = payload.mass_props();
+            body_mass += MassProperties::new(gv(&p.com), p.mass, gv(&p.inertia));
+        }
         let body = bodies.insert(
             RigidBodyBuilder::dynamic()
                 .pose(gpose(&body_pose))
                 .can_sleep(false)
-                .additional_mass_properties(MassProperties::new(gv(&mass.com), mass.mass, gv(&mass.inertia))),
+                .additional_mass_properties(body_mass),
         );
 
         let mut links = [[body; JOINTS]; LEGS];

@@ -26,7 +26,7 @@
 
 use nalgebra::{Matrix3, Matrix6, Rotation3, UnitQuaternion, Vector3, Vector6};
 
-use hexapod_model::bodies::{self, LegMotion, LinkSpec, MassProps, POINTS};
+use hexapod_model::bodies::{self, LegMotion, LinkSpec, MassProps, POINTS, Payload};
 use hexapod_model::kinematics::LegAngles;
 use hexapod_model::params::{self, Geometry, JOINTS, LEGS};
 
@@ -62,6 +62,8 @@ struct Configuration {
 struct Robot {
     geometry: Geometry,
     body: MassProps,
+    /// The payload on the body (a point mass; mass 0 when there is none).
+    payload: MassProps,
     links: [[LinkSpec; JOINTS]; LEGS],
     /// Sole points at the zero configuration, body frame.
     soles: [[Vector3<f64>; POINTS]; LEGS],
@@ -69,17 +71,25 @@ struct Robot {
 }
 
 impl Robot {
-    fn new(g: &Geometry) -> Self {
+    fn new(g: &Geometry, payload: &Payload) -> Self {
         let links = std::array::from_fn(|leg| bodies::leg_links(leg, g));
         let body = bodies::body();
-        let mass = body.mass + links.iter().flatten().map(|l: &LinkSpec| l.mass.mass).sum::<f64>();
-        Self { geometry: *g, body, links, soles: std::array::from_fn(|leg| bodies::sole_points(leg, g)), mass }
+        let payload = payload.mass_props();
+        let mass = body.mass + links.iter().flatten().map(|l: &LinkSpec| l.mass.mass).sum::<f64>() + payload.mass;
+        Self {
+            geometry: *g,
+            body,
+            payload,
+            links,
+            soles: std::array::from_fn(|leg| bodies::sole_points(leg, g)),
+            mass,
+        }
     }
 
     fn configuration(&self, q: &[LegAngles; LEGS], qd: &[LegAngles; LEGS]) -> Configuration {
         // (mass, CoM, CoM velocity, inertia about its CoM, angular velocity), body frame
         let mut parts =
-            [(0.0, Vector3::zeros(), Vector3::zeros(), Matrix3::zeros(), Vector3::zeros()); 1 + LEGS * JOINTS];
+            [(0.0, Vector3::zeros(), Vector3::zeros(), Matrix3::zeros(), Vector3::zeros()); 1 + LEGS * JOINTS + 1];
         parts[0] = (
             self.body.mass,
             self.body.com,
@@ -108,6 +118,9 @@ impl Robot {
             }
             rotating_axis[leg] = (m.origin[0], m.axis[0]);
         }
+        // Last, so that without a payload (mass 0: terms of exactly 0) every sum is unchanged.
+        parts[1 + LEGS * JOINTS] =
+            (self.payload.mass, self.payload.com, Vector3::zeros(), Matrix3::zeros(), Vector3::zeros());
         let com = parts.iter().map(|p| p.0 * p.1).sum::<Vector3<f64>>() / self.mass;
         let com_rate = parts.iter().map(|p| p.0 * p.2).sum::<Vector3<f64>>() / self.mass;
         let mut inertia = Matrix3::zeros();
@@ -201,8 +214,15 @@ pub struct Reduced {
 impl Reduced {
     /// The robot standing on the terrain at `pose`, at rest, its body lowered so that the
     /// contact springs carry the weight (static sinking weight / Σk).
-    pub fn new(g: &Geometry, pose: &InitialPose, contact: ContactParams, terrain: Terrain, step: f64) -> Self {
-        let robot = Robot::new(g);
+    pub fn new(
+        g: &Geometry,
+        payload: &Payload,
+        pose: &InitialPose,
+        contact: ContactParams,
+        terrain: Terrain,
+        step: f64,
+    ) -> Self {
+        let robot = Robot::new(g, payload);
         let q = pose.angles;
         let qd = [[0.0; JOINTS]; LEGS];
         let config = robot.configuration(&q, &qd);
