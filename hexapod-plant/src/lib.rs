@@ -135,13 +135,13 @@ pub struct PlantParams {
     )]
     pub engine: EngineKind,
     /// A payload on the body (not in the paper; the controller does not know it).
-    #[fmi(parameter, name = "payload.mass", path = mass, unit = "kg", min = 0.0, max = 100.0,
+    #[fmi(parameter, name = "payload.mass", path = mass, unit = "kg", min = 0.0, max = 50.0,
           description = "payload carried rigidly on the body, a point mass (0: none; the controller is not told)")]
-    #[fmi(parameter, name = "payload.x", path = x, unit = "m", min = -1.0, max = 1.0,
+    #[fmi(parameter, name = "payload.x", path = x, unit = "m", min = -0.3, max = 0.3,
           description = "payload position along the body's x axis (to the right), from the body's CoG")]
-    #[fmi(parameter, name = "payload.y", path = y, unit = "m", min = -1.0, max = 1.0,
+    #[fmi(parameter, name = "payload.y", path = y, unit = "m", min = -0.3, max = 0.3,
           description = "payload position along the body's y axis (forward), from the body's CoG")]
-    #[fmi(parameter, name = "payload.z", path = z, unit = "m", min = -1.0, max = 1.0,
+    #[fmi(parameter, name = "payload.z", path = z, unit = "m", min = -0.3, max = 0.3,
           description = "payload position along the body's z axis (up), from the body's CoG")]
     pub payload: Payload,
 }
