@@ -268,26 +268,22 @@ impl Plant {
         let p = &self.params;
         let terrain = Terrain { bump: p.bump_enabled.then_some(p.bump) };
         self.world = Some(match p.engine {
-            EngineKind::Reduced => {
-                Physics::Reduced(Box::new(reduced::Reduced::new(
-                    &p.geometry,
-                    &p.payload,
-                    &p.initial,
-                    p.contact,
-                    terrain,
-                    p.step,
-                )))
-            }
-            EngineKind::Rapier => {
-                Physics::Rapier(Box::new(rapier::World::new(
-                    &p.geometry,
-                    &p.payload,
-                    &p.initial,
-                    p.contact,
-                    terrain,
-                    p.step,
-                )))
-            }
+            EngineKind::Reduced => Physics::Reduced(Box::new(reduced::Reduced::new(
+                &p.geometry,
+                &p.payload,
+                &p.initial,
+                p.contact,
+                terrain,
+                p.step,
+            ))),
+            EngineKind::Rapier => Physics::Rapier(Box::new(rapier::World::new(
+                &p.geometry,
+                &p.payload,
+                &p.initial,
+                p.contact,
+                terrain,
+                p.step,
+            ))),
         });
         for leg in 0..LEGS {
             for j in 0..JOINTS {

@@ -155,10 +155,7 @@ impl World {
             body_mass += MassProperties::new(gv(&p.com), p.mass, gv(&p.inertia));
         }
         let body = bodies.insert(
-            RigidBodyBuilder::dynamic()
-                .pose(gpose(&body_pose))
-                .can_sleep(false)
-                .additional_mass_properties(body_mass),
+            RigidBodyBuilder::dynamic().pose(gpose(&body_pose)).can_sleep(false).additional_mass_properties(body_mass),
         );
 
         let mut links = [[body; JOINTS]; LEGS];

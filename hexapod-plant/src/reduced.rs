@@ -76,14 +76,7 @@ impl Robot {
         let body = bodies::body();
         let payload = payload.mass_props();
         let mass = body.mass + links.iter().flatten().map(|l: &LinkSpec| l.mass.mass).sum::<f64>() + payload.mass;
-        Self {
-            geometry: *g,
-            body,
-            payload,
-            links,
-            soles: std::array::from_fn(|leg| bodies::sole_points(leg, g)),
-            mass,
-        }
+        Self { geometry: *g, body, payload, links, soles: std::array::from_fn(|leg| bodies::sole_points(leg, g)), mass }
     }
 
     fn configuration(&self, q: &[LegAngles; LEGS], qd: &[LegAngles; LEGS]) -> Configuration {
