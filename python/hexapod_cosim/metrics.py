@@ -205,7 +205,7 @@ def six_feet_loaded_fraction(data: np.ndarray, t0: float = SETTLE_TIME, force: f
     return np.asarray([all_six[i0:i1].mean() for i0, i1 in switching_intervals(data, t0)], dtype=float)
 
 
-def _hull(points: np.ndarray) -> np.ndarray:
+def convex_hull(points: np.ndarray) -> np.ndarray:
     """Convex hull of 2-D points, counter-clockwise (Andrew's monotone chain)."""
     pts = sorted(map(tuple, points))
     if len(pts) <= 2:
@@ -238,7 +238,7 @@ def support_margin(point: np.ndarray, feet: np.ndarray) -> float:
     positive inside, negative outside; a hull of fewer than three feet has no inside."""
     if len(feet) == 0:
         return -np.inf
-    hull = _hull(feet)
+    hull = convex_hull(feet)
     if len(hull) == 1:
         return -float(np.linalg.norm(point - hull[0]))
     edges = [(hull[k], hull[(k + 1) % len(hull)]) for k in range(len(hull))]
