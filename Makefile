@@ -7,13 +7,18 @@
 
 PY := .venv/bin/python
 
-.PHONY: demo report report-all test check test-vcan bridge fmus mocks ssp venv bench clean
+.PHONY: demo report report-all test check test-vcan bridge fmus mocks scene ssp venv bench clean
 
 venv:
 	scripts/bootstrap.sh
 
 fmus:
 	cargo xtask fmus
+
+# The scene command: every body's pose of a run from its CSV (hexapod-model's kinematics), for
+# the report's pictures, `python -m hexapod_cosim animate` and `run --rerun`.
+scene:
+	cargo build --release -p hexapod-scene
 
 # The tests' mock FMUs (crate fmu-mocks, built with fmi2-export) into build/fmu-mock/.
 mocks:
@@ -28,15 +33,16 @@ ssp: venv fmus
 DESIGN_JSON = mkdir -p report && cargo xtask design > report/design.json.tmp && mv report/design.json.tmp report/design.json
 
 # demo = report: both FMUs, the design JSON and the Sec. 5.2 report (bump pair, 6-DoF vs posture
-# only, run in parallel): report/*.csv, report/fig*.png, report/metrics.md
+# only, run in parallel): report/*.csv, report/fig*.png, the pictures of each run (fig23_*.png,
+# fig20_21_*.png, an animation, a Rerun recording *.rrd), report/metrics.md
 demo: report
 
-report: venv fmus ssp
+report: venv fmus ssp scene
 	$(DESIGN_JSON)
 	$(PY) -m hexapod_cosim report --out report/ --design report/design.json
 
 # report-all: also the even-terrain Cases A, B, C of Sec. 5.1 (Figs. 14-19)
-report-all: venv fmus ssp
+report-all: venv fmus ssp scene
 	$(DESIGN_JSON)
 	$(PY) -m hexapod_cosim report --all --out report/ --design report/design.json
 
@@ -55,7 +61,7 @@ check: venv
 	.venv/bin/ruff check python tests scripts
 	.venv/bin/ruff format --check python tests scripts
 
-test: venv check fmus mocks ssp
+test: venv check fmus mocks scene ssp
 	cargo test --workspace --release --no-fail-fast
 	cargo xtask check-model-descriptions
 	$(MAKE) test-vcan

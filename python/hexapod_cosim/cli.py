@@ -93,12 +93,40 @@ def build_parser() -> argparse.ArgumentParser:
         help="Gauss-Seidel order of the roles, e.g. plant,controller (default: plant,controller)",
     )
     run.add_argument("--out", type=Path, help="write the result as CSV to this file")
+    run.add_argument("--rerun", type=Path, metavar="FILE.rrd", help="also write a Rerun recording of the run")
     bar = run.add_mutually_exclusive_group()
     bar.add_argument(
         "--progress", dest="progress", action="store_true", default=None, help="always show a progress bar"
     )
     bar.add_argument("--no-progress", dest="progress", action="store_false", help="never show a progress bar")
     run.add_argument("--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS)
+
+    animate = sub.add_parser(
+        "animate",
+        help="pictures of a run: its animation, or stills at chosen times (--at), and a Rerun recording (--rerun)",
+    )
+    animate.add_argument("csv", type=Path, help="result CSV of 'run'")
+    animate.add_argument(
+        "--out",
+        type=Path,
+        help="the animation (MP4 with ffmpeg, else WebP; default: next to the CSV), or with --at the stills (PNG)",
+    )
+    animate.add_argument("--at", metavar="T1,T2,...", help="write side and top views at these times (s) instead")
+    animate.add_argument("--rerun", type=Path, metavar="FILE.rrd", help="also write a Rerun recording")
+    animate.add_argument("--no-animation", action="store_true", help="write only what --at and --rerun ask for")
+    animate.add_argument("--scenario", help="the run's scenario (its terrain and geometry; default: flat ground)")
+    animate.add_argument(
+        "--set",
+        dest="sets",
+        action="append",
+        default=[],
+        type=_assignment,
+        metavar="ROLE.NAME=VALUE",
+        help="a parameter of the run, e.g. plant.terrain.bump.enabled=true (repeatable)",
+    )
+    animate.add_argument("--speed", type=float, default=10.0, help="times real time (default 10)")
+    animate.add_argument("--fps", type=float, default=20.0, help="frames per second (default 20)")
+    animate.add_argument("--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS)
 
     plot = sub.add_parser("plot", help="PNG plots of a result CSV")
     plot.add_argument("csv", type=Path, help="result CSV of 'run'")
@@ -232,6 +260,38 @@ def _cmd_run(args) -> int:
         f"{result.step:g} s ({result.wall_time:.1f} s wall time){where}",
         file=sys.stderr,
     )
+    if args.rerun:
+        import tempfile
+
+        from .visualize import Job, draw
+
+        with tempfile.TemporaryDirectory(prefix="hexapod-run-") as tmp:
+            csv = args.out or result.write_csv(Path(tmp) / "run.csv")
+            plant = dict(result.parameters.get("plant", {}))
+            name = scenario.name if scenario else "run"
+            for path in draw(Job(name, Path(csv), plant, recording=args.rerun)):
+                print(f"Rerun recording written to {path} (open it with: rerun {path})", file=sys.stderr)
+    return 0
+
+
+def _cmd_animate(args) -> int:
+    from .scenario import load_scenario, scenario_parameters
+    from .visualize import Job, draw, parse_times, plant_parameters
+
+    if not args.csv.is_file():
+        raise ConfigError(f"result file not found: {args.csv}")
+    scenario = load_scenario(args.scenario) if args.scenario else None
+    plant = plant_parameters(scenario_parameters(scenario, args.sets))
+    at = parse_times(args.at) if args.at else ()
+    job = Job(args.csv.stem, args.csv, plant, speed=args.speed, fps=args.fps, recording=args.rerun)
+    if at:
+        job.stills, job.at = args.out or args.csv.with_name(f"{args.csv.stem}_stills.png"), at
+    elif not args.no_animation:
+        job.animation = args.out or args.csv.with_suffix(".mp4")
+    if job.stills is None and job.animation is None and job.recording is None:
+        raise ConfigError("nothing to write: --no-animation without --at or --rerun")
+    for path in draw(job, progress=None):
+        print(path)
     return 0
 
 
@@ -344,6 +404,8 @@ def main(argv: list[str] | None = None) -> int:
             return _cmd_run(args)
         if args.command == "plot":
             return _cmd_plot(args)
+        if args.command == "animate":
+            return _cmd_animate(args)
         if args.command == "report":
             return _cmd_report(args)
         if args.command == "sweep":

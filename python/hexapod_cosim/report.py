@@ -26,6 +26,11 @@ It writes into the output folder (default ``report/``):
   where the cases overlap gets a strip of each case minus Case B;
 * ``fig22_bump_6dof.png`` (+ ``fig22_bump_errors.png``) -- the bump pair; panel (d) draws each
   run's own height reference (``controller.ref.height`` of its table);
+* per run that ran (the figures' runs: the bump pair, and with ``--all`` Cases A, B, C):
+  ``fig23_<run>.png`` (side and top views at the paper's 42.5 s and 112.5 s; 12.5 s and 32.5 s
+  in a 40 s run), ``fig20_21_<run>.png`` (terrain and start position), ``<run>.mp4`` (``.webp``
+  without ffmpeg; 10x real time) and ``<run>.rrd`` (a Rerun recording: ``rerun report/<run>.rrd``),
+  drawn by :mod:`hexapod_cosim.visualize`;
 * ``metrics.md`` -- per run and DoF the max |error| and RMS error (t >= 5 s), the walk's conditions
   of Sec. 2, 3, 4.4 measured from the contact (touchdown, six soles loaded, static stability, slip), the paper's claims
   (:mod:`hexapod_cosim.claims`) with the measured values and "met"/"not met", and, when the design
@@ -53,6 +58,7 @@ from . import figures as _fig
 from . import metrics as m
 from .errors import ConfigError
 from .runner import Outcome, default_workers, run_jobs
+from .visualize import Job, draw_all
 
 EVEN = ("even_a", "even_b", "even_c")
 #: control runs: not cases of the paper, in the claims and the tables but not in the figures
@@ -776,12 +782,44 @@ def make_report(
     outcomes, members, known = run_ensemble(names, out_dir, replicates, workers, fmus, overrides, reuse, stop, log)
     ordered = {n: outcomes[n] for n in even + list(BUMP)}
     figures = even_figures(out_dir, ordered if include_even else None) + bump_figures(out_dir, ordered)
+    pictures, failed = draw_all(picture_jobs(out_dir, ordered, list(BUMP) + list(EVEN)), n_workers, log)
+    figures += [p for p in pictures if p.suffix == ".png"]
+    movies = [p for p in pictures if p.suffix != ".png"]
     metrics = out_dir / "metrics.md"
     metrics.write_text(
         metrics_markdown(
             ordered, include_even, design_path, figures, time.perf_counter() - t0, n_workers, members, known
-        ),
+        )
+        + pictures_section(movies, failed),
         encoding="utf-8",
     )
     log(f"report: wrote {metrics} and {len(figures)} figures in {time.perf_counter() - t0:.0f} s")
-    return ordered, figures + [metrics]
+    return ordered, figures + movies + [metrics]
+
+
+def picture_jobs(out_dir: Path, outcomes: Mapping[str, Outcome], names: Iterable[str]) -> list[Job]:
+    """The stills, set-up view, animation and recording of each of ``names`` that ran."""
+    jobs = []
+    for name in names:
+        o = outcomes.get(name)
+        if o is None or not o.ok or not o.csv:
+            continue
+        plant = {**o.start_values.get("plant", {}), **o.parameters.get("plant", {})}
+        jobs.append(
+            Job(
+                name,
+                Path(o.csv),
+                plant,
+                stills=out_dir / f"fig23_{name}.png",
+                setup=out_dir / f"fig20_21_{name}.png",
+                animation=out_dir / f"{name}.mp4",
+                recording=out_dir / f"{name}.rrd",
+            )
+        )
+    return jobs
+
+
+def pictures_section(movies: Sequence[Path], failed: Mapping[str, str]) -> str:
+    lines = [f"- `{p.name}`" + (" (open with `rerun`)" if p.suffix == ".rrd" else "") for p in movies]
+    lines += [f"- pictures of {name} FAILED: {why}" for name, why in failed.items()]
+    return "\n".join(lines) + ("\n" if lines else "")
