@@ -17,26 +17,19 @@ expanded and resolved against the DBC in one place, the bridge itself: this modu
 from __future__ import annotations
 
 import json
-import os
 import subprocess
 from pathlib import Path
 from typing import Any
 
 from .errors import ConfigError
+from .tools import rust_binary
 
-REPO = Path(__file__).resolve().parents[2]
 #: The bridge binary: ``$HEXAPOD_CAN_BRIDGE``, else the repository's release build.
 BRIDGE_ENV = "HEXAPOD_CAN_BRIDGE"
 
 
 def bridge_binary() -> Path:
-    path = Path(os.environ.get(BRIDGE_ENV) or REPO / "target" / "release" / "can-bridge")
-    if not path.is_file():
-        raise ConfigError(
-            f"the CAN bridge binary {path} is missing: build it with `make bridge` "
-            f"(cargo build --release -p can-bridge) or point ${BRIDGE_ENV} at it"
-        )
-    return path
+    return rust_binary("can-bridge", BRIDGE_ENV, "make bridge")
 
 
 def resolved_mapping(role: str, mapping: Path | str | None = None, dbc: Path | str | None = None) -> dict[str, Any]:

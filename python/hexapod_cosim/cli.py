@@ -41,6 +41,13 @@ def _assignment(text: str) -> tuple[str, str]:
     return name.strip(), value.strip()
 
 
+def _add_sets(parser: argparse.ArgumentParser, help: str) -> None:
+    """The repeatable ``--set ROLE.NAME=VALUE`` option."""
+    parser.add_argument(
+        "--set", dest="sets", action="append", default=[], type=_assignment, metavar="ROLE.NAME=VALUE", help=help
+    )
+
+
 class _Parser(argparse.ArgumentParser):
     """argparse that reports errors in one line and exits with EXIT_BAD_INPUT."""
 
@@ -61,15 +68,7 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--start", type=float, help="start time [s] (default 0)")
     run.add_argument("--stop", type=float, help="stop time [s] (required without a scenario)")
     run.add_argument("--step", type=float, help="communication step [s] (default: controller control.period)")
-    run.add_argument(
-        "--set",
-        dest="sets",
-        action="append",
-        default=[],
-        type=_assignment,
-        metavar="ROLE.NAME=VALUE",
-        help="set a parameter, e.g. plant.contact.friction=0.35 (repeatable; overrides the scenario)",
-    )
+    _add_sets(run, "set a parameter, e.g. plant.contact.friction=0.35 (repeatable; overrides the scenario)")
     run.add_argument(
         "--quantize",
         action="append",
@@ -115,15 +114,7 @@ def build_parser() -> argparse.ArgumentParser:
     animate.add_argument("--rerun", type=Path, metavar="FILE.rrd", help="also write a Rerun recording")
     animate.add_argument("--no-animation", action="store_true", help="write only what --at and --rerun ask for")
     animate.add_argument("--scenario", help="the run's scenario (its terrain and geometry; default: flat ground)")
-    animate.add_argument(
-        "--set",
-        dest="sets",
-        action="append",
-        default=[],
-        type=_assignment,
-        metavar="ROLE.NAME=VALUE",
-        help="a parameter of the run, e.g. plant.terrain.bump.enabled=true (repeatable)",
-    )
+    _add_sets(animate, "a parameter of the run, e.g. plant.terrain.bump.enabled=true (repeatable)")
     animate.add_argument("--speed", type=float, default=10.0, help="times real time (default 10)")
     animate.add_argument("--fps", type=float, default=20.0, help="frames per second (default 20)")
     animate.add_argument("--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS)
@@ -154,15 +145,7 @@ def build_parser() -> argparse.ArgumentParser:
     report.add_argument("--workers", type=int, help="worker processes (default 2; 1 runs serially)")
     report.add_argument("--plant", type=Path, help=f"plant FMU (default {DEFAULT_PLANT})")
     report.add_argument("--controller", type=Path, help=f"controller FMU (default {DEFAULT_CONTROLLER})")
-    report.add_argument(
-        "--set",
-        dest="sets",
-        action="append",
-        default=[],
-        type=_assignment,
-        metavar="ROLE.NAME=VALUE",
-        help="set a parameter in every run (repeatable; overrides the scenarios)",
-    )
+    _add_sets(report, "set a parameter in every run (repeatable; overrides the scenarios)")
     report.add_argument("--stop", type=float, help="stop every run at this time [s] (for a quick look)")
     report.add_argument(
         "--replicates",

@@ -21,7 +21,6 @@ shank, the four corners of each sole):
 
 from __future__ import annotations
 
-import os
 import subprocess
 import tempfile
 from collections.abc import Mapping
@@ -32,8 +31,8 @@ from typing import Any
 import numpy as np
 
 from .errors import ConfigError
+from .tools import rust_binary
 
-REPO = Path(__file__).resolve().parents[2]
 #: The scene command: ``$HEXAPOD_SCENE``, else the repository's release build.
 SCENE_ENV = "HEXAPOD_SCENE"
 #: The plant parameters the scene command takes (the rest of the geometry is Table 1's).
@@ -41,13 +40,7 @@ GEOMETRY_PARAMETERS = ("geometry.l1", "geometry.lis")
 
 
 def scene_binary() -> Path:
-    path = Path(os.environ.get(SCENE_ENV) or REPO / "target" / "release" / "hexapod-scene")
-    if not path.is_file():
-        raise ConfigError(
-            f"the scene command {path} is missing: build it with `cargo build --release -p hexapod-scene` "
-            f"(make demo does) or point ${SCENE_ENV} at it"
-        )
-    return path
+    return rust_binary("hexapod-scene", SCENE_ENV, "make scene")
 
 
 @dataclass(frozen=True)
