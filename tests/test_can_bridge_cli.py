@@ -119,3 +119,21 @@ def test_the_mapping_command_refuses_what_it_cannot_resolve(bridge, tmp_path, co
     assert r.returncode == 1 and "no variable 'body.pitchh'" in r.stderr and "nothing fills it" in r.stderr
     r = run(bridge, "mapping", "controller", "--mapping", str(bad))  # names unchecked without --fmu
     assert r.returncode == 1 and "body.pitchh" not in r.stderr and "nothing fills it" in r.stderr
+
+
+@pytest.mark.parametrize("args", [["frames"], ["mapping", "robot"], ["busload"]])
+def test_a_closed_stdout_ends_the_command_quietly(bridge, args):
+    """`can-bridge frames | head -1`: the command ends as a Unix filter does when its reader
+    goes away (SIGPIPE), with no panic message and not with Rust's panic status 101. The pipe's
+    read end is closed before the command starts, so its first write finds no reader."""
+    import os
+    import signal
+
+    read, write = os.pipe()
+    os.close(read)
+    try:
+        p = subprocess.run([str(bridge), *args], stdout=write, stderr=subprocess.PIPE, timeout=30)
+    finally:
+        os.close(write)
+    err = p.stderr.decode()
+    assert p.returncode == -signal.SIGPIPE and "panicked" not in err, (p.returncode, err)
