@@ -23,11 +23,23 @@ pub struct Frame {
     pub data: Vec<u8>,
 }
 
+/// What a received frame is: a data frame (classic or FD), or one that carries no signals.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Kind {
+    #[default]
+    Data,
+    /// A remote (RTR) frame: `frame.data` is empty.
+    Remote,
+    /// An error frame of the controller (SocketCAN's CAN_ERR_FLAG): `frame.id` is its error class.
+    Error,
+}
+
 /// A received frame with its arrival time on this host.
 #[derive(Debug, Clone)]
 pub struct Received {
     pub frame: Frame,
     pub at: Instant,
+    pub kind: Kind,
 }
 
 /// A CAN bus endpoint.
@@ -84,7 +96,9 @@ impl Bus for InProcessBus {
         let at = Instant::now();
         let mut eps = self.hub.endpoints.lock().unwrap_or_else(|e| e.into_inner());
         // endpoints that were dropped are removed
-        eps.retain(|(id, tx)| *id == self.me || tx.send(Received { frame: frame.clone(), at }).is_ok());
+        eps.retain(|(id, tx)| {
+            *id == self.me || tx.send(Received { frame: frame.clone(), at, kind: Kind::Data }).is_ok()
+        });
         Ok(())
     }
 
@@ -144,17 +158,18 @@ fn read_loop(socket: &socketcan::CanFdSocket, tx: &Sender<io::Result<Received>>,
         let item = match socket.read_frame() {
             Ok(frame) => {
                 let at = Instant::now();
-                let (id, extended, fd, data) = match &frame {
-                    CanAnyFrame::Normal(f) => (f.id(), f.is_extended(), false, f.data().to_vec()),
-                    CanAnyFrame::Fd(f) => (f.id(), f.is_extended(), true, f.data().to_vec()),
-                    // remote and error frames carry no signals
-                    CanAnyFrame::Remote(_) | CanAnyFrame::Error(_) => continue,
+                // remote and error frames carry no signals: passed on as such, to be counted
+                let (id, extended, fd, data, kind) = match &frame {
+                    CanAnyFrame::Normal(f) => (f.id(), f.is_extended(), false, f.data().to_vec(), Kind::Data),
+                    CanAnyFrame::Fd(f) => (f.id(), f.is_extended(), true, f.data().to_vec(), Kind::Data),
+                    CanAnyFrame::Remote(f) => (f.id(), f.is_extended(), false, Vec::new(), Kind::Remote),
+                    CanAnyFrame::Error(f) => (f.id(), false, false, Vec::new(), Kind::Error),
                 };
                 let id = match id {
                     socketcan::Id::Standard(s) => u32::from(s.as_raw()),
                     socketcan::Id::Extended(e) => e.as_raw(),
                 };
-                Ok(Received { frame: Frame { id, extended, fd, data }, at })
+                Ok(Received { frame: Frame { id, extended, fd, data }, at, kind })
             }
             Err(e)
                 if matches!(

@@ -242,12 +242,14 @@ fn run(kind: &str, a: RunArgs) -> Result<(), String> {
         std::fs::write(p, &json).map_err(|e| format!("cannot write {}: {e}", p.display()))?;
     }
     eprintln!(
-        "can-bridge {kind}: {} cycles of {} s in {:.2} s wall; {} frames rejected, {} of unknown ID{}",
+        "can-bridge {kind}: {} cycles of {} s in {:.2} s wall; {} frames rejected, {} of unknown ID, {} remote, {} error frames{}",
         summary.cycles,
         summary.period_s,
         summary.wall_time_s,
         summary.rejected_total,
         summary.unknown_id,
+        summary.remote_frames,
+        summary.error_frames,
         summary
             .timing
             .as_ref()
@@ -335,6 +337,18 @@ fn decode(a: DecodeArgs) -> Result<(), String> {
         n += 1;
         let t = r.at.saturating_duration_since(start).as_secs_f64();
         let f = &r.frame;
+        if r.kind != bus::Kind::Data {
+            let what = if r.kind == bus::Kind::Remote { "remote" } else { "error" };
+            let line = if a.json {
+                serde_json::json!({"t": t, "id": f.id, what: true}).to_string()
+            } else {
+                format!("{t:10.6} {:03X} {} frame", f.id, what.to_uppercase())
+            };
+            if writeln!(out, "{line}").is_err() {
+                break;
+            }
+            continue;
+        }
         let line = match db.message_index(f.id, f.extended) {
             None => {
                 if a.json {

@@ -59,6 +59,9 @@ pub struct Summary {
     pub rejected_total: u64,
     /// Frames with an identifier outside this node's receive set.
     pub unknown_id: u64,
+    /// Remote (RTR) frames and error frames received (they carry no signals; never used).
+    pub remote_frames: u64,
+    pub error_frames: u64,
     /// Lockstep: cycles whose set did not arrive within the timeout (robot side).
     pub peer_timeouts: u64,
     /// Lockstep: times the start-up frames (cycles 0 and 1) were repeated while waiting.

@@ -8,7 +8,7 @@
 use std::collections::{HashMap, VecDeque};
 use std::time::{Duration, Instant};
 
-use crate::bus::{Bus, Frame, Received};
+use crate::bus::{Bus, Frame, Kind, Received};
 use crate::codec::{self, Reject};
 use crate::dbc::Database;
 use crate::e2e;
@@ -33,6 +33,9 @@ pub struct Inbox<'a> {
     slot_of: HashMap<(u32, bool), usize>,
     /// Frames whose identifier is not in the receive set.
     pub unknown_id: u64,
+    /// Remote (RTR) and error frames: they carry no signals.
+    pub remote_frames: u64,
+    pub error_frames: u64,
 }
 
 impl<'a> Inbox<'a> {
@@ -50,11 +53,16 @@ impl<'a> Inbox<'a> {
             .collect();
         let slot_of =
             slots.iter().enumerate().map(|(i, s)| ((db.messages[s.msg].id, db.messages[s.msg].extended), i)).collect();
-        Inbox { db, slots, slot_of, unknown_id: 0 }
+        Inbox { db, slots, slot_of, unknown_id: 0, remote_frames: 0, error_frames: 0 }
     }
 
     /// Check and file one received frame.
     pub fn intake(&mut self, r: Received) {
+        match r.kind {
+            Kind::Data => {}
+            Kind::Remote => return self.remote_frames += 1,
+            Kind::Error => return self.error_frames += 1,
+        }
         let f = &r.frame;
         let Some(&i) = self.slot_of.get(&(f.id, f.extended)) else {
             self.unknown_id += 1;
@@ -116,6 +124,8 @@ impl<'a> Inbox<'a> {
     /// The reception counts into the summary.
     pub fn summarize(&self, s: &mut Summary) {
         s.unknown_id = self.unknown_id;
+        s.remote_frames = self.remote_frames;
+        s.error_frames = self.error_frames;
         for slot in &self.slots {
             s.rejected_total += slot.stats.rejected();
             s.messages.insert(self.db.messages[slot.msg].name.clone(), slot.stats.clone());
@@ -332,5 +342,29 @@ impl<'a> Transport<'a> {
 
     pub fn bus_name(&self) -> &str {
         self.bus.name()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::time::Instant;
+
+    #[test]
+    fn remote_and_error_frames_are_counted_and_never_filed() {
+        let db = Database::hexapod();
+        let heartbeat = db.messages.iter().position(|m| m.name == "Heartbeat").unwrap();
+        let mut inbox = Inbox::new(&db, &[heartbeat], || e2e::Receiver::new(3));
+        let id = db.messages[heartbeat].id;
+        let frame = Frame { id, extended: false, fd: false, data: Vec::new() };
+        for kind in [Kind::Remote, Kind::Remote, Kind::Error] {
+            inbox.intake(Received { frame: frame.clone(), at: Instant::now(), kind });
+        }
+        assert_eq!((inbox.remote_frames, inbox.error_frames, inbox.unknown_id), (2, 1, 0));
+        assert!(!inbox.all_queued());
+        assert_eq!(inbox.slots[0].stats.rejected(), 0);
+        let mut s = Summary::default();
+        inbox.summarize(&mut s);
+        assert_eq!((s.remote_frames, s.error_frames), (2, 1));
     }
 }

@@ -14,7 +14,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::Sender;
 use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 
-use crate::bus::{Bus, Frame, ReaderThread, Received};
+use crate::bus::{Bus, Frame, Kind, ReaderThread, Received};
 
 /// python-can's default IPv4 group and port.
 pub const DEFAULT_GROUP: Ipv4Addr = Ipv4Addr::new(239, 74, 163, 2);
@@ -144,8 +144,9 @@ impl Reader<'_> {
     }
 }
 
-/// A frame from a python-can datagram; `None` for anything malformed, a remote or an error frame.
-pub fn unpack(datagram: &[u8]) -> Option<Frame> {
+/// A frame from a python-can datagram and what it is (a data, remote or error frame); `None`
+/// for anything malformed.
+pub fn unpack(datagram: &[u8]) -> Option<(Frame, Kind)> {
     let mut r = Reader { b: datagram, i: 0 };
     let t = r.byte()?;
     let n = match t {
@@ -153,7 +154,7 @@ pub fn unpack(datagram: &[u8]) -> Option<Frame> {
         0xDE => r.be(2)? as usize,
         _ => return None,
     };
-    let (mut id, mut ext, mut fd, mut data, mut special) = (None, false, false, None, false);
+    let (mut id, mut ext, mut fd, mut data, mut kind) = (None, false, false, None, Kind::Data);
     for _ in 0..n {
         let Value::Str(key) = r.value()? else { return None };
         let v = r.value()?;
@@ -162,16 +163,18 @@ pub fn unpack(datagram: &[u8]) -> Option<Frame> {
             ("is_extended_id", Value::Bool(b)) => ext = b,
             ("is_fd", Value::Bool(b)) => fd = b,
             ("data", Value::Bin(d)) => data = Some(d),
-            ("is_remote_frame" | "is_error_frame", Value::Bool(b)) => special |= b,
+            ("is_remote_frame", Value::Bool(true)) => kind = Kind::Remote,
+            ("is_error_frame", Value::Bool(true)) => kind = Kind::Error,
             _ => {}
         }
     }
     let (id, data) = (id?, data?);
     let limit = if ext { 0x1FFF_FFFF } else { 0x7FF };
-    if special || id > limit || data.len() > if fd { 64 } else { 8 } || r.i != datagram.len() {
+    if id > limit || data.len() > if fd { 64 } else { 8 } || r.i != datagram.len() {
         return None;
     }
-    Some(Frame { id, extended: ext, fd, data })
+    let data = if kind == Kind::Data { data } else { Vec::new() };
+    Some((Frame { id, extended: ext, fd, data }, kind))
 }
 
 /// An endpoint on a python-can udp_multicast bus.
@@ -221,8 +224,8 @@ fn udp_read_loop(sock: &UdpSocket, own_port: u16, tx: &Sender<Received>, stop: &
                 if from.port() == own_port {
                     continue; // our own frame, looped back
                 }
-                if let Some(frame) = unpack(&buf[..n])
-                    && tx.send(Received { frame, at: Instant::now() }).is_err()
+                if let Some((frame, kind)) = unpack(&buf[..n])
+                    && tx.send(Received { frame, at: Instant::now(), kind }).is_err()
                 {
                     return;
                 }
@@ -291,7 +294,7 @@ mod tests {
             Frame { id: 0x290, extended: false, fd: true, data: (0..64).collect() },
         ] {
             let d = pack(&f, 1.5e9);
-            assert_eq!(unpack(&d), Some(f.clone()));
+            assert_eq!(unpack(&d), Some((f.clone(), Kind::Data)));
             for cut in 0..d.len() {
                 assert_eq!(unpack(&d[..cut]), None);
             }

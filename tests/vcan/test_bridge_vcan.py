@@ -31,6 +31,7 @@ ARTEFACTS = Path(os.environ.get("HEXAPOD_VCAN_ARTEFACTS", REPO / "build" / "vcan
 DURATION = 20.0  # s of simulated walking (Case B, 6-DoF control); tests/test_vcan_walk.py too
 PERIOD = 0.01  # s, the controller's default sample period
 FLOOD_WINDOW = 1.0  # s, the flood is judged per window of this length
+FLOOD_KINDS = ("unknown", "checksum", "length", "replay", "remote")
 CYCLES = round(DURATION / PERIOD)
 CTRL_SETS = {"control.mode": 3, "posture.Kt": 1.0, "gait.cycles": 4}
 PLANT_SETS = {"terrain.bump.enabled": False}
@@ -203,8 +204,8 @@ def test_a_candump_log_of_the_run_decodes_with_cantools(walk, db):
 
 
 def flood_with(kinds_sent: dict):
-    """A flooder: unrelated IDs, bad checksums, wrong lengths and replayed (stale or repeated
-    counter) frames, as fast as python-can goes, until ``done()``.
+    """A flooder: unrelated IDs, bad checksums, wrong lengths, remote (RTR) frames and replayed
+    (stale or repeated counter) frames, as fast as python-can goes, until ``done()``.
 
     Besides the count per kind in ``kinds_sent``, it records which windows of FLOOD_WINDOW (monotonic
     clock) saw legitimate bus traffic (``kinds_sent["_active"]``) and in which of them each kind
@@ -235,7 +236,7 @@ def flood_with(kinds_sent: dict):
                     lst.append(bytes(m.data))
                     del lst[:-8]
                 msg = rng.choice(msgs)
-                kind = rng.choice(["unknown", "checksum", "length", "replay"])
+                kind = rng.choice(FLOOD_KINDS)
                 if kind == "unknown":
                     frame = can.Message(arbitration_id=rng.randrange(0x700, 0x7FF), data=bytes(8), is_extended_id=False)
                 elif kind == "checksum":
@@ -243,6 +244,8 @@ def flood_with(kinds_sent: dict):
                     if data[7] == message_crc(msg, bytes(data)):
                         data[7] ^= 1
                     frame = can.Message(arbitration_id=msg.frame_id, data=bytes(data), is_extended_id=False)
+                elif kind == "remote":  # an RTR frame of a message of the layout
+                    frame = can.Message(arbitration_id=msg.frame_id, is_remote_frame=True, dlc=8, is_extended_id=False)
                 elif kind == "length":
                     frame = can.Message(
                         arbitration_id=msg.frame_id, data=rng.randbytes(rng.randrange(0, 8)), is_extended_id=False
@@ -299,7 +302,7 @@ def test_a_flood_of_corrupted_and_unrelated_frames_changes_nothing_and_is_counte
     active = kinds.pop("_active")
     windows = kinds.pop("_windows")
     assert len(active) >= 3, f"the flooder saw bus traffic in only {len(active)} windows"
-    for kind in ("unknown", "checksum", "length", "replay"):
+    for kind in FLOOD_KINDS:
         covered = len(windows.get(kind, set()) & active)
         assert covered >= 0.9 * len(active), (kind, covered, len(active), kinds)
     n = round(dur / PERIOD) + 1
@@ -310,9 +313,11 @@ def test_a_flood_of_corrupted_and_unrelated_frames_changes_nothing_and_is_counte
         m = s["messages"].values()
         assert sum(x["bad_checksum"] for x in m) > 0 and sum(x["wrong_length"] for x in m) > 0
         assert sum(x["stale_counter"] + x["repeated_counter"] for x in m) > 0 and s["unknown_id"] > 0
+        assert s["remote_frames"] > 0  # RTR frames are counted (issue 14 §2), apart from the rest
     # the live decoder took all of it without failing
     lines = [json.loads(line) for line in (tmp_path / "decode.jsonl").read_text().splitlines()]
     assert any("rejected" in x for x in lines) and any(x.get("unknown") for x in lines)
+    assert any(x.get("remote") for x in lines)
     assert sum("signals" in x for x in lines) >= 19 * round(dur / PERIOD)
 
 
