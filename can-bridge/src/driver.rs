@@ -46,6 +46,9 @@ impl Drivers {
     /// Returns the currents to apply (A).
     pub fn period(&mut self, commands: Option<(&[f64], bool)>) -> &[f64] {
         let mut limited = false;
+        // The status bit says what the DBC says: the heartbeat's enable is 0 or missing in this
+        // period (the drivers may still hold the last currents for a missed period).
+        self.status.disabled = !commands.is_some_and(|(_, enable)| enable);
         match commands {
             Some((cmd, enable)) => {
                 debug_assert_eq!(cmd.len(), self.applied.len());
@@ -71,7 +74,6 @@ impl Drivers {
             }
         }
         self.status.current_limited = limited;
-        self.status.disabled = !self.enabled;
         if self.status.watchdog_fault || !self.enabled {
             self.applied.fill(0.0);
         }
@@ -115,9 +117,9 @@ mod tests {
     fn watchdog_trips_after_the_set_number_of_periods_and_latches() {
         let mut d = drivers();
         d.period(Some((&[3.0, 4.0], true)));
-        // one missed period: hold the last currents
+        // one missed period: hold the last currents; the enable is missing (DBC: disabled)
         assert_eq!(d.period(None), &[3.0, 4.0]);
-        assert!(!d.status().watchdog_fault);
+        assert!(!d.status().watchdog_fault && d.status().disabled);
         // second missed period: zero current and the fault bit
         assert_eq!(d.period(None), &[0.0, 0.0]);
         assert!(d.status().watchdog_fault);
@@ -129,5 +131,17 @@ mod tests {
         assert_eq!(d.period(Some((&[3.0, 4.0], false))), &[0.0, 0.0]);
         assert!(!d.status().watchdog_fault);
         assert_eq!(d.period(Some((&[3.0, 4.0], true))), &[3.0, 4.0]);
+        assert!(!d.status().disabled);
+    }
+
+    #[test]
+    fn disabled_reports_an_enable_of_0_or_missing_in_every_period() {
+        let mut d = drivers();
+        d.period(Some((&[1.0, 1.0], true)));
+        assert!(!d.status().disabled);
+        for _ in 0..700 {
+            d.period(None); // the heartbeat stopped (issue 14: the bit stayed 0 for 688 periods)
+            assert!(d.status().disabled);
+        }
     }
 }

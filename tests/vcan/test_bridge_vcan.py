@@ -399,6 +399,10 @@ def test_the_drivers_fault_and_zero_the_currents_within_two_periods_of_a_stopped
     # the status frames on the bus say so, from the same cycle on
     first_frame = next(d for _, d in status if d["watchdog_fault"] == 1)
     assert first_frame["robot_cycle"] == first
+    # and `disabled` = "enable is 0 or missing" (DBC) in every status frame once the heartbeat is
+    # gone (issue 14: it stayed 0 for 688 periods)
+    after = [d for t, d in status if t > t_last_heartbeat + 1.5 * period]
+    assert after and all(d["disabled"] == 1 for d in after)
     assert rs["first_watchdog_fault_cycle"] == first
     # real-time figures are reported
     t = rs["timing"]
