@@ -30,7 +30,12 @@ def test_the_feet_carry_the_payload(plant_fmu, engine):
     assert out[10.0] - out[0.0] == pytest.approx(10.0 * G, rel=0.01)
 
 
-def test_a_payload_out_of_range_is_refused_with_a_message(plant_fmu, capfd):
+def test_a_payload_out_of_range_is_refused_with_a_message(plant_fmu):
+    messages = []
+
+    def logger(env, instance, status, category, message):
+        messages.append((status, message.decode()))
+
     with pytest.raises(Exception, match="fmi2SetReal"):
-        fmpy.simulate_fmu(str(plant_fmu), stop_time=0.1, start_values={"payload.mass": -1.0})
-    assert "'payload.mass' is outside [0.0, 50.0] kg" in capfd.readouterr().out
+        fmpy.simulate_fmu(str(plant_fmu), stop_time=0.1, start_values={"payload.mass": -1.0}, logger=logger)
+    assert any(status == 3 and "'payload.mass' is outside [0.0, 50.0] kg" in m for status, m in messages), messages
