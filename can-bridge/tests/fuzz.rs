@@ -4,7 +4,7 @@
 
 use std::time::Instant;
 
-use can_bridge::bus::{Frame, Received};
+use can_bridge::bus::{Frame, Kind, Received};
 use can_bridge::codec::{self, decode_message, encode_message};
 use can_bridge::dbc::{Database, Layout};
 use can_bridge::e2e::Receiver;
@@ -49,7 +49,13 @@ fn arbitrary_frames_never_panic_and_garbage_is_never_accepted() {
             };
             let data: Vec<u8> = (0..len).map(|_| rng.next() as u8).collect();
             let fd = rng.below(2) == 0;
-            inbox.intake(Received { frame: Frame { id, extended, fd, data: data.clone() }, at: Instant::now() });
+            // now and then a remote or an error frame (they carry no signals)
+            let kind = match rng.below(50) {
+                0 => Kind::Remote,
+                1 => Kind::Error,
+                _ => Kind::Data,
+            };
+            inbox.intake(Received { frame: Frame { id, extended, fd, data: data.clone() }, at: Instant::now(), kind });
             frames += 1;
             // the decoder alone, on every message whatever the frame
             let m = &db.messages[rng.below(db.messages.len() as u64) as usize];
@@ -57,7 +63,8 @@ fn arbitrary_frames_never_panic_and_garbage_is_never_accepted() {
         }
         let accepted: u64 = inbox.slots.iter().map(|s| s.stats.accepted).sum();
         let rejected: u64 = inbox.slots.iter().map(|s| s.stats.rejected()).sum();
-        assert_eq!(accepted + rejected + inbox.unknown_id, frames);
+        assert_eq!(accepted + rejected + inbox.unknown_id + inbox.remote_frames + inbox.error_frames, frames);
+        assert!(inbox.remote_frames > 0 && inbox.error_frames > 0);
         // random payloads pass the 8-bit CRC about once in 256 and then the counter check; far
         // fewer than 1 % of the frames can get through
         assert!(accepted * 100 < frames, "accepted {accepted} of {frames}");
