@@ -90,7 +90,8 @@ fn heartbeat_drivers_and_status_between_the_roles() {
     assert_eq!((s.watchdog_fault_periods, s.first_watchdog_fault_cycle), (1, Some(4)));
     let mut logged = Vec::new();
     r.log_values(&mut logged);
-    assert_eq!(logged, [1.0, 0.0, 0.0, 2.0]);
+    // fault, disabled (the heartbeat's enable is missing: DBC), not limited, 2 missed periods
+    assert_eq!(logged, [1.0, 1.0, 0.0, 2.0]);
     assert_eq!(r.log_columns().len(), logged.len());
 
     // the next status frames report the fault to the controller
