@@ -161,7 +161,7 @@ BUMP_SHARED = ("terrain.bump.enabled", "terrain.bump.height", "terrain.bump.star
 _BUMP_ROLES = ("plant", "controller")
 
 
-def _normal(value: Any) -> Any:
+def normal_value(value: Any) -> Any:
     """A parameter value (Python or command-line text) in a comparable form."""
     if isinstance(value, bool):
         return value
@@ -188,7 +188,7 @@ def check_bump_consistency(parameters: Mapping[str, Mapping[str, Any]], where: s
     plant = parameters.get("plant", {}) or {}
     controller = parameters.get("controller", {}) or {}
     for name in BUMP_SHARED:
-        if name in plant and name in controller and _normal(plant[name]) != _normal(controller[name]):
+        if name in plant and name in controller and normal_value(plant[name]) != normal_value(controller[name]):
             raise ConfigError(
                 f"{where}: '{name}' differs between the plant ({plant[name]!r}) and the "
                 f"controller ({controller[name]!r}); the bump must be the same on both FMUs"
@@ -212,7 +212,7 @@ def check_bump_in_run(master) -> None:
         if name not in fmu.variables:
             return None
         set_values = master.parameters.get(role, {})
-        return _normal(set_values[name] if name in set_values else fmu.start_value(name))
+        return normal_value(set_values[name] if name in set_values else fmu.start_value(name))
 
     enabled = {role: value(role, "terrain.bump.enabled") for role in _BUMP_ROLES}
     if not any(v is True for v in enabled.values()):

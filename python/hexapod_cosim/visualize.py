@@ -35,22 +35,12 @@ def still_times(stop: float) -> tuple[float, ...]:
     return (first,) if first == last else (first, last)
 
 
-def typed(value: Any) -> Any:
-    """A parameter value from the command line: true/false, a number, else the text."""
-    if not isinstance(value, str):
-        return value
-    low = value.strip().lower()
-    if low in ("true", "false"):
-        return low == "true"
-    try:
-        return float(value)
-    except ValueError:
-        return value
-
-
 def plant_parameters(flat: Mapping[str, Any]) -> dict[str, Any]:
-    """The ``plant.*`` entries of flat ``role.name`` parameters, typed, without the role."""
-    return {k.partition(".")[2]: typed(v) for k, v in flat.items() if k.startswith("plant.")}
+    """The ``plant.*`` entries of flat ``role.name`` parameters, typed (command-line text too),
+    without the role."""
+    from .scenario import normal_value
+
+    return {k.partition(".")[2]: normal_value(v) for k, v in flat.items() if k.startswith("plant.")}
 
 
 @dataclass
