@@ -54,6 +54,21 @@ pub struct PointContact {
     pub depth: f64,
 }
 
+impl PointContact {
+    /// A point at rest at `position`: the ground carries it with the spring alone (the damper
+    /// and the friction see no motion). Both engines start from this, so the outputs at t = 0
+    /// are the standing robot's forces, not "no step yet".
+    pub fn at_rest(position: Vector3<f64>, terrain: &Terrain, contact: &ContactParams) -> Self {
+        match terrain.penetration(&position) {
+            Some(pen) => {
+                let normal_force = contact.stiffness * pen.depth;
+                Self { position, force: pen.normal * normal_force, normal_force, depth: pen.depth }
+            }
+            None => Self { position, ..Self::default() },
+        }
+    }
+}
+
 /// A plant engine.
 pub trait Engine {
     /// One physics step; the joints reach `targets` at its end.

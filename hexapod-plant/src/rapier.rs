@@ -225,7 +225,7 @@ impl World {
             mb.update_rigid_bodies(&mut bodies, true);
         }
 
-        Self {
+        let mut world = Self {
             pipeline: PhysicsPipeline::new(),
             integration,
             islands: IslandManager::new(),
@@ -246,6 +246,21 @@ impl World {
             points: [[PointContact::default(); POINTS]; LEGS],
             contact,
             terrain,
+        };
+        world.measure_at_rest();
+        world
+    }
+
+    /// Every point's contact state at rest, before the first step.
+    fn measure_at_rest(&mut self) {
+        for leg in 0..LEGS {
+            for k in 0..POINTS {
+                let (p, _) = self.point_state(leg, &self.contacts[leg][k].local);
+                let at_rest = PointContact::at_rest(p, &self.terrain, &self.contact);
+                self.contacts[leg][k].force = at_rest.normal_force;
+                self.contacts[leg][k].depth = at_rest.depth;
+                self.points[leg][k] = at_rest;
+            }
         }
     }
 

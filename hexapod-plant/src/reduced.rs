@@ -241,7 +241,7 @@ impl Reduced {
             unconverged_steps: 0,
             newton_iterations: 0,
         };
-        world.measure(&[[Vector3::zeros(); POINTS]; LEGS], &[[0.0; POINTS]; LEGS]);
+        world.measure_at_rest();
         world
     }
 
@@ -287,7 +287,7 @@ impl Reduced {
     /// Moves the whole robot by `d` (world, m), for tests.
     pub fn translate(&mut self, d: Vector3<f64>) {
         self.com += d;
-        self.measure(&[[Vector3::zeros(); POINTS]; LEGS], &[[0.0; POINTS]; LEGS]);
+        self.measure_at_rest();
     }
 
     /// Sets the body's velocity (world frame: CoM velocity, angular velocity), for tests.
@@ -308,6 +308,16 @@ impl Reduced {
         let v_com = self.momentum / self.robot.mass;
         // The body origin is at −com from the robot's CoM in the body frame.
         self.velocity = v_com - self.omega.cross(&(r * cfg.com)) - r * cfg.com_rate;
+    }
+
+    /// Contact state of every point at the current pose, at rest (before the first step).
+    fn measure_at_rest(&mut self) {
+        for leg in 0..LEGS {
+            for k in 0..POINTS {
+                let (x, _) = self.point_state(leg, k);
+                self.contacts[leg][k] = PointContact::at_rest(x, &self.terrain, &self.contact);
+            }
+        }
     }
 
     /// Contact state of every point at the current pose, given the forces of the last step.

@@ -1,7 +1,7 @@
 //! The contact model behaves as the paper's: static sinking = weight / Σk, no bounce.
 
 use hexapod_model::params::{GRAVITY, LEGS, TOTAL_MASS};
-use hexapod_plant::{Plant, PlantParams};
+use hexapod_plant::{EngineKind, Plant, PlantParams};
 
 #[test]
 fn standing_sinks_by_weight_over_total_stiffness_without_bounce() {
@@ -39,4 +39,22 @@ fn the_plant_has_the_papers_mass_and_a_physically_valid_inertia() {
     }
     // The body link itself uses Table 1's pitch and roll inertia.
     assert!(inertia[(0, 0)] > hexapod_model::params::I_PITCH);
+}
+
+#[test]
+fn before_the_first_step_each_engine_outputs_the_standing_robots_forces() {
+    // The outputs at t = 0 are the standing robot's (the springs carry the weight at the
+    // constructed sinking), not "no step yet": Σ sole force = weight to 1e-9 relative (ours:
+    // both engines build the sinking as weight / Σk exactly), every foot loaded and sunk.
+    for engine in [EngineKind::Reduced, EngineKind::Rapier] {
+        let plant = Plant::initialized(PlantParams { engine, ..PlantParams::default() });
+        let force: f64 = plant.out.foot_force.iter().sum();
+        let weight = TOTAL_MASS * GRAVITY;
+        assert!((force - weight).abs() < 1e-9 * weight, "{engine:?}: Σ force at t = 0 is {force} N");
+        let sink = weight / (24.0 * plant.params.contact.stiffness);
+        for leg in 0..LEGS {
+            let pen = plant.out.penetration[leg];
+            assert!((pen - sink).abs() < 1e-9, "{engine:?}: leg {leg} sinks {pen} m at t = 0, expected {sink} m");
+        }
+    }
 }
