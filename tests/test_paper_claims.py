@@ -81,8 +81,6 @@ NOT_REPRODUCED: dict[str, str] = {
     "and mm-level leg-length differences let the landing tripod lift the other",
     "gait.six_loaded.bump_6dof": "0 of 6: the six soles are loaded together for less than 1 % of the intervals",
     "gait.six_loaded.bump_posture": "0 of 6: the six soles are loaded together for less than 1 % of the intervals",
-    "gait.static_stability.even_b": "fragile, 5 of 6: the nominal run keeps a 9.6 mm margin, one member leaves the "
-    "polygon by up to 4.8 mm",
     "gait.static_stability.bump_6dof": "0 of 6: outside the loaded soles' polygon 13 % of the time (down to -0.2 to "
     "-0.5 m): two feet carry the robot while a third stands on the bump's edge or in the air",
     "gait.static_stability.bump_posture": "0 of 6: outside the loaded soles' polygon 15 % of the time",

@@ -361,6 +361,16 @@ impl Plant {
         }
     }
 
+    /// Contact-force evaluations of the contact solve (Newton iterations and line-search
+    /// trials) over all physics steps (reduced engine; 0 for rapier): a cost figure for the
+    /// benchmark.
+    pub fn newton_iterations(&self) -> u64 {
+        match &self.world {
+            Some(Physics::Reduced(w)) => w.newton_iterations,
+            _ => 0,
+        }
+    }
+
     fn all_finite(&self) -> bool {
         let o = &self.out;
         o.position.iter().chain(o.velocity.iter()).all(|v| v.is_finite())

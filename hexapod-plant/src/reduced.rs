@@ -138,6 +138,15 @@ struct Candidate {
     normal: Vector3<f64>,
 }
 
+/// The contact forces at one body velocity and the momentum balance's residual there.
+#[derive(Default)]
+struct Evaluation {
+    forces: [[Vector3<f64>; POINTS]; LEGS],
+    normal_forces: [[f64; POINTS]; LEGS],
+    derivatives: [[Matrix3<f64>; POINTS]; LEGS],
+    residual: Vector6<f64>,
+}
+
 /// The contact force at one point for the body velocity `nu` = (v, ω), and its derivative.
 fn contact_force(c: &ContactParams, h: f64, p: &Candidate, nu: &Vector6<f64>) -> (Vector3<f64>, f64, Matrix3<f64>) {
     let v = nu.fixed_rows::<3>(0).into_owned();
@@ -200,7 +209,8 @@ pub struct Reduced {
     contacts: [[PointContact; POINTS]; LEGS],
     /// Steps whose Newton iteration stopped at MAX_NEWTON without reaching NEWTON_TOL.
     pub unconverged_steps: u64,
-    /// Newton iterations over all steps (a cost figure for the benchmark).
+    /// Contact-force evaluations over all steps (Newton iterations and line-search trials; a
+    /// cost figure for the benchmark).
     pub newton_iterations: u64,
 }
 
@@ -383,46 +393,52 @@ impl Engine for Reduced {
         let mut mass_matrix = Matrix6::zeros();
         mass_matrix.fixed_view_mut::<3, 3>(0, 0).copy_from(&(m * Matrix3::identity()));
         mass_matrix.fixed_view_mut::<3, 3>(3, 3).copy_from(&inertia);
+        // Newton starts from the body's velocity now (the last step's solution): the contact
+        // forces change little from step to step, so this start needs fewer iterations than
+        // the contact-free prediction (measured: 3.1 instead of 4.0 force evaluations per
+        // step walking, 1.55 instead of 2 standing; docs/decisions.md, "Plant engines").
         let mut nu = Vector6::zeros();
-        nu.fixed_rows_mut::<3>(0).copy_from(&(p0 / m));
+        nu.fixed_rows_mut::<3>(0).copy_from(&(self.momentum / m));
         if let Some(ch) = inertia.cholesky() {
             nu.fixed_rows_mut::<3>(3).copy_from(&ch.solve(&(h0 - leg_momentum)));
         }
-        let mut forces = [[Vector3::zeros(); POINTS]; LEGS];
-        let mut normal_forces = [[0.0; POINTS]; LEGS];
-        let mut derivatives = [[Matrix3::zeros(); POINTS]; LEGS];
-        let mut converged = false;
-        for _ in 0..MAX_NEWTON {
-            self.newton_iterations += 1;
-            // The residual of the momentum balance at nu …
+        let evaluate = |nu: &Vector6<f64>, e: &mut Evaluation| {
             let (mut force, mut torque) = (Vector3::zeros(), Vector3::zeros());
             for leg in 0..LEGS {
                 for k in 0..POINTS {
                     let Some(p) = &candidates[leg][k] else { continue };
-                    let (f, f_n, d) = contact_force(&c, h, p, &nu);
-                    (forces[leg][k], normal_forces[leg][k], derivatives[leg][k]) = (f, f_n, d);
+                    let (f, f_n, d) = contact_force(&c, h, p, nu);
+                    (e.forces[leg][k], e.normal_forces[leg][k], e.derivatives[leg][k]) = (f, f_n, d);
                     force += f;
                     torque += p.arm.cross(&f);
                 }
             }
             let momentum = mass_matrix * nu;
-            let residual = Vector6::from_iterator(
+            e.residual = Vector6::from_iterator(
                 (momentum.fixed_rows::<3>(0) - p0 - h * force)
                     .iter()
                     .chain((momentum.fixed_rows::<3>(3) - (h0 - leg_momentum) - h * torque).iter())
                     .copied(),
             );
-            if residual.amax() < NEWTON_TOL {
+        };
+        let mut e = Evaluation::default();
+        let mut trial = Evaluation::default();
+        evaluate(&nu, &mut e);
+        self.newton_iterations += 1;
+        let mut converged = false;
+        for _ in 0..MAX_NEWTON {
+            if e.residual.amax() < NEWTON_TOL {
                 converged = true;
                 break;
             }
-            // … and its Jacobian: M − h Σ Jᵀ (∂f/∂u) J, with J = [I, −[a]×] the point's
-            // velocity per body velocity, so Jᵀ D J = [[D, −D A], [A D, −A D A]], A = [a]×.
+            // The Jacobian of the residual: M − h Σ Jᵀ (∂f/∂u) J, with J = [I, −[a]×] the
+            // point's velocity per body velocity, so Jᵀ D J = [[D, −D A], [A D, −A D A]],
+            // A = [a]×.
             let mut jac = mass_matrix;
             for leg in 0..LEGS {
                 for k in 0..POINTS {
                     let Some(p) = &candidates[leg][k] else { continue };
-                    let d = derivatives[leg][k];
+                    let d = e.derivatives[leg][k];
                     let a = skew(&p.arm);
                     let da = d * a;
                     let mut block = jac.fixed_view_mut::<3, 3>(0, 0);
@@ -435,14 +451,29 @@ impl Engine for Reduced {
                     block += h * (a * da);
                 }
             }
-            match jac.lu().solve(&residual) {
-                Some(delta) => nu -= delta,
-                None => break,
+            let Some(delta) = jac.lu().solve(&e.residual) else { break };
+            // Backtracking on |residual|² (Armijo, halving down to 1/64): the contact law is
+            // only piecewise smooth (contact on/off, stick/slip), and a full Newton step can
+            // cycle between pieces (measured: 123 of 80 000 PD-walking steps stopped at
+            // MAX_NEWTON without it, 18 with it).
+            let merit = e.residual.norm_squared();
+            let mut t = 1.0;
+            loop {
+                let next = nu - t * delta;
+                evaluate(&next, &mut trial);
+                self.newton_iterations += 1;
+                if trial.residual.norm_squared() <= (1.0 - 1e-4 * t) * merit || t < 1.0 / 64.0 {
+                    nu = next;
+                    std::mem::swap(&mut e, &mut trial);
+                    break;
+                }
+                t *= 0.5;
             }
         }
         if !converged {
             self.unconverged_steps += 1;
         }
+        let Evaluation { forces, .. } = e;
         // Momenta from the forces at the solution: exact balance of the impulses applied.
         let mut force = Vector3::zeros();
         let mut torque = Vector3::zeros();
@@ -461,7 +492,7 @@ impl Engine for Reduced {
         self.rotation = UnitQuaternion::from_scaled_axis(h * w) * self.rotation;
         self.rotation_matrix = self.rotation.to_rotation_matrix();
         self.update_velocities();
-        self.measure(&forces, &normal_forces);
+        self.measure(&forces, &e.normal_forces);
     }
 
     fn body_pose(&self) -> (Vector3<f64>, Rotation3<f64>) {

@@ -33,6 +33,13 @@ fn feed(controller: &Controller, plant: &mut Plant) {
 
 struct Figures {
     simulated: f64,
+    /// The physics step, s.
+    step: f64,
+    /// Contact-force evaluations (Newton iterations and line-search trials) per physics step
+    /// (reduced engine), 0 for rapier.
+    newton_per_step: f64,
+    /// Physics steps whose contact solve stopped short of its tolerance (reduced engine).
+    unconverged: u64,
     plant: Duration,
     controller_steps: Vec<Duration>,
 }
@@ -47,7 +54,14 @@ fn cosimulate(engine: EngineKind, cycles: i32, seconds: f64) -> Result<Figures, 
     plant.initialize(0.0, &mut log).map_err(|e| e.to_string())?;
     controller.initialize(0.0, &mut log).map_err(|e| e.to_string())?;
     let n = (seconds / STEP).round() as usize;
-    let mut figures = Figures { simulated: seconds, plant: Duration::ZERO, controller_steps: Vec::with_capacity(n) };
+    let mut figures = Figures {
+        simulated: seconds,
+        step: plant.params.step,
+        newton_per_step: 0.0,
+        unconverged: 0,
+        plant: Duration::ZERO,
+        controller_steps: Vec::with_capacity(n),
+    };
     for k in 0..n {
         let t = k as f64 * STEP;
         connect(&plant, &mut controller);
@@ -59,6 +73,8 @@ fn cosimulate(engine: EngineKind, cycles: i32, seconds: f64) -> Result<Figures, 
         plant.do_step(t, STEP, &mut log).map_err(|e| e.to_string())?;
         figures.plant += p0.elapsed();
     }
+    figures.newton_per_step = plant.newton_iterations() as f64 / (seconds / figures.step).round();
+    figures.unconverged = plant.unconverged_steps();
     Ok(figures)
 }
 
@@ -66,7 +82,7 @@ pub fn run() -> Result<(), String> {
     if cfg!(debug_assertions) {
         println!("note: a debug build; run `cargo xtask bench` (a release build) for real figures");
     }
-    println!("physics step 1 ms, communication step {STEP} s, one core");
+    println!("the plant's default physics step, communication step {STEP} s, one core");
     for (engine, label, cycles, seconds) in [
         (EngineKind::Reduced, "reduced: standing", 0, 10.0),
         (EngineKind::Reduced, "reduced: walking (PD)", 4, 40.0),
@@ -78,8 +94,14 @@ pub fn run() -> Result<(), String> {
         f.controller_steps.sort();
         let median = f.controller_steps[f.controller_steps.len() / 2];
         let p99 = f.controller_steps[f.controller_steps.len() * 99 / 100];
+        let newton = if f.newton_per_step > 0.0 {
+            format!(", {:.2} force evaluations per step ({} steps unconverged)", f.newton_per_step, f.unconverged)
+        } else {
+            String::new()
+        };
         println!(
-            "{label:24} plant: {:6.2} s wall for {:5.1} s simulated = {rtf:5.1}x real time; controller doStep median {:6.1} us, p99 {:6.1} us",
+            "{label:24} plant (step {:.2} ms): {:6.2} s wall for {:5.1} s simulated = {rtf:5.1}x real time{newton}; controller doStep median {:6.1} us, p99 {:6.1} us",
+            f.step * 1e3,
             f.plant.as_secs_f64(),
             f.simulated,
             median.as_secs_f64() * 1e6,
