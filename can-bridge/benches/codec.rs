@@ -18,14 +18,14 @@ fn main() {
         let t0 = Instant::now();
         for r in 0..rounds {
             for (m, v) in msgs.iter().zip(&values) {
-                black_box(encode_message(m, black_box(v), (r & 15) as u8).unwrap());
+                black_box(encode_message(m, black_box(v), r as u64).unwrap());
             }
         }
         let enc = t0.elapsed().as_secs_f64() / (rounds * msgs.len()) as f64;
         let t0 = Instant::now();
         for _ in 0..rounds {
             for (m, f) in msgs.iter().zip(&frames) {
-                black_box(decode_message(m, black_box(f)).unwrap());
+                black_box(decode_message(m, black_box(f), 5).unwrap());
             }
         }
         let dec = t0.elapsed().as_secs_f64() / (rounds * msgs.len()) as f64;

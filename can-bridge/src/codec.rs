@@ -13,19 +13,26 @@
 use crate::dbc::{MessageDef, SignalDef};
 use crate::e2e;
 
-/// Why a received frame was not accepted (the E2E receiver adds the counter checks).
+/// Why a received frame was not accepted (the E2E receiver adds the counter and freshness
+/// checks, [`e2e`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Reject {
     WrongLength,
     BadChecksum,
     RepeatedCounter,
+    /// A frame of another cycle than the one the receiver takes (lockstep), or older than the
+    /// sender's newest by more than [`e2e::MAX_AGE`] cycles or than the last frame accepted
+    /// (real time).
     StaleCounter,
+    /// The sender's cycle is not known for this frame: lockstep, its heartbeat or status frame
+    /// of the cycle has not come yet; real time, none of it has come so far.
+    NoFreshness,
 }
 
 impl Reject {
-    pub const ALL: [Reject; 4] =
-        [Reject::WrongLength, Reject::BadChecksum, Reject::RepeatedCounter, Reject::StaleCounter];
+    pub const ALL: [Reject; 5] =
+        [Reject::WrongLength, Reject::BadChecksum, Reject::RepeatedCounter, Reject::StaleCounter, Reject::NoFreshness];
 
     pub fn name(self) -> &'static str {
         match self {
@@ -33,6 +40,7 @@ impl Reject {
             Reject::BadChecksum => "bad_checksum",
             Reject::RepeatedCounter => "repeated_counter",
             Reject::StaleCounter => "stale_counter",
+            Reject::NoFreshness => "no_freshness",
         }
     }
 }
@@ -134,9 +142,11 @@ impl std::fmt::Display for EncodeError {
 
 impl std::error::Error for EncodeError {}
 
-/// Encode a message: `values[i]` is the physical value of signal `i` (the entries of the E2E
-/// signals are ignored); `counter` is the rolling counter. The CRC is computed last.
-pub fn encode_message(msg: &MessageDef, values: &[f64], counter: u8) -> Result<Vec<u8>, EncodeError> {
+/// Encode a message of the sender's cycle `fv` (its freshness value): `values[i]` is the
+/// physical value of signal `i` (the entries of the E2E signals are ignored); the rolling
+/// counter is `fv`'s low 4 bits. The CRC, over the identifier, `fv` and the payload, is
+/// computed last.
+pub fn encode_message(msg: &MessageDef, values: &[f64], fv: u64) -> Result<Vec<u8>, EncodeError> {
     debug_assert_eq!(values.len(), msg.signals.len());
     let mut data = vec![0u8; msg.len];
     for i in msg.data_signals() {
@@ -148,8 +158,8 @@ pub fn encode_message(msg: &MessageDef, values: &[f64], counter: u8) -> Result<V
         })?;
         insert_bits(&mut data, sig, bits);
     }
-    insert_bits(&mut data, &msg.signals[msg.counter], u64::from(counter & 0x0F));
-    let crc = e2e::message_crc(msg, &data);
+    insert_bits(&mut data, &msg.signals[msg.counter], u64::from(e2e::counter_of(fv)));
+    let crc = e2e::message_crc(msg, &data, fv);
     insert_bits(&mut data, &msg.signals[msg.crc], u64::from(crc));
     Ok(data)
 }
@@ -161,13 +171,29 @@ pub struct Decoded {
     pub counter: u8,
 }
 
-/// Decode a message, checking length and checksum (not the counter: see [`e2e::Receiver`]).
-pub fn decode_message(msg: &MessageDef, data: &[u8]) -> Result<Decoded, Reject> {
+/// The rolling counter of a frame of the right length (not checked: see [`decode_message`]).
+pub fn peek_counter(msg: &MessageDef, data: &[u8]) -> Result<u8, Reject> {
     if data.len() != msg.len {
         return Err(Reject::WrongLength);
     }
-    let crc = extract_bits(data, &msg.signals[msg.crc]) as u8;
-    if crc != e2e::message_crc(msg, data) {
+    Ok(extract_bits(data, &msg.signals[msg.counter]) as u8)
+}
+
+/// The raw value of signal `i` of a frame of the right length (not checked).
+pub fn peek_raw(msg: &MessageDef, data: &[u8], i: usize) -> Result<u64, Reject> {
+    if data.len() != msg.len {
+        return Err(Reject::WrongLength);
+    }
+    Ok(extract_bits(data, &msg.signals[i]))
+}
+
+/// Decode a message of the cycle `fv`, checking length and checksum (the counter and the
+/// freshness: see [`e2e`]).
+pub fn decode_message(msg: &MessageDef, data: &[u8], fv: u64) -> Result<Decoded, Reject> {
+    if data.len() != msg.len {
+        return Err(Reject::WrongLength);
+    }
+    if !e2e::crc_ok(msg, data, fv) {
         return Err(Reject::BadChecksum);
     }
     let values = msg.signals.iter().map(|s| decode_signal(s, extract_bits(data, s))).collect();
@@ -247,10 +273,10 @@ mod tests {
         for m in db.layout(Layout::Classic).into_iter().chain(db.layout(Layout::Fd)) {
             let msg = &db.messages[m];
             let values: Vec<f64> = msg.signals.iter().map(|s| 0.37 * s.max + 0.21 * s.min).collect();
-            for counter in 0..16u8 {
-                let data = encode_message(msg, &values, counter).unwrap();
-                let d = decode_message(msg, &data).unwrap();
-                assert_eq!(d.counter, counter);
+            for fv in (0..16u64).chain([19, 4_000_000_003]) {
+                let data = encode_message(msg, &values, fv).unwrap();
+                let d = decode_message(msg, &data, fv).unwrap();
+                assert_eq!(d.counter, e2e::counter_of(fv));
                 for i in msg.data_signals() {
                     let s = &msg.signals[i];
                     assert!((d.values[i] - values[i]).abs() <= 0.5 * s.resolution() + 1e-12, "{}.{}", msg.name, s.name);
@@ -260,9 +286,12 @@ mod tests {
                 for bit in 0..data.len() * 8 {
                     let mut bad = data.clone();
                     bad[bit / 8] ^= 1 << (bit % 8);
-                    assert_eq!(decode_message(msg, &bad), Err(Reject::BadChecksum), "{} bit {bit}", msg.name);
+                    assert_eq!(decode_message(msg, &bad, fv), Err(Reject::BadChecksum), "{} bit {bit}", msg.name);
                 }
-                assert_eq!(decode_message(msg, &data[..msg.len - 1]), Err(Reject::WrongLength));
+                // the same bytes taken as a frame of another cycle with the same counter: the
+                // freshness values differ in a few bits, which the CRC catches (here, for these)
+                assert_eq!(decode_message(msg, &data, fv + 16), Err(Reject::BadChecksum), "{} fv {fv}", msg.name);
+                assert_eq!(decode_message(msg, &data[..msg.len - 1], fv), Err(Reject::WrongLength));
             }
         }
     }

@@ -9,15 +9,14 @@ use clap::{Args, Parser, Subcommand};
 
 use can_bridge::bus;
 use can_bridge::busload::{Bitrates, BusLoad};
-use can_bridge::codec;
 use can_bridge::dbc::{Database, Layout};
-use can_bridge::e2e;
 use can_bridge::fmu::Fmu;
 use can_bridge::launch;
 use can_bridge::mapping::{self, Mapping, Resolved};
 use can_bridge::node::{Node, RunConfig};
 use can_bridge::pacing::Mode;
 use can_bridge::protocol::RoleKind;
+use can_bridge::transport::{Freshness, Inbox, Intake};
 
 #[derive(Parser)]
 #[command(
@@ -102,9 +101,6 @@ struct RunArgs {
     /// Lockstep: longest wait for a cycle's frames, s.
     #[arg(long, default_value_t = 10.0)]
     timeout: f64,
-    /// Realtime: largest rolling-counter step accepted (lost frames in between are counted).
-    #[arg(long, default_value_t = 3)]
-    max_counter_step: u8,
     /// Pass the FMU's log messages (loggingOn).
     #[arg(long)]
     fmu_logging: bool,
@@ -230,7 +226,6 @@ fn run(kind: &str, a: RunArgs) -> Result<(), String> {
         period: p.period,
         duration: p.duration,
         timeout: Duration::from_secs_f64(positive("timeout", a.timeout)?),
-        max_counter_step: a.max_counter_step.clamp(1, 15),
         log: a.log.clone(),
         record: a.record.clone(),
         stop: Some(stop_on_signals()),
@@ -317,8 +312,12 @@ fn busload(a: BusloadArgs) -> Result<(), String> {
     }
 }
 
+/// Print the frames on the bus, each checked as a real-time node checks it: the checksum over
+/// the sender's cycle, placed by its heartbeat or status frames (`e2e`).
 fn decode(a: DecodeArgs) -> Result<(), String> {
     let db = load_db(&a.dbc)?;
+    let all: Vec<usize> = (0..db.messages.len()).collect();
+    let mut inbox = Inbox::new(&db, &all, Freshness::Realtime);
     let mut bus = bus::open(&a.bus).map_err(|e| e.to_string())?;
     let start = Instant::now();
     let end = a.duration.map(|d| start + Duration::from_secs_f64(d.max(0.0)));
@@ -349,51 +348,46 @@ fn decode(a: DecodeArgs) -> Result<(), String> {
             }
             continue;
         }
-        let line = match db.message_index(f.id, f.extended) {
-            None => {
+        let line = match inbox.intake(r.clone()) {
+            Intake::Remote | Intake::Error => unreachable!("data frames only here"),
+            Intake::Unknown => {
                 if a.json {
                     serde_json::json!({"t": t, "id": f.id, "unknown": true, "data": hex(&f.data)}).to_string()
                 } else {
                     format!("{t:10.6} {:03X} unknown [{}] {}", f.id, f.data.len(), hex(&f.data))
                 }
             }
-            Some(m) => {
-                let msg = &db.messages[m];
-                match codec::decode_message(msg, &f.data) {
-                    Ok(d) => {
-                        if a.json {
-                            let sigs: serde_json::Map<String, serde_json::Value> = msg
-                                .signals
-                                .iter()
-                                .zip(&d.values)
-                                .map(|(s, v)| (s.name.clone(), serde_json::json!(v)))
-                                .collect();
-                            serde_json::json!({"t": t, "id": f.id, "message": msg.name, "signals": sigs}).to_string()
-                        } else {
-                            let sigs: Vec<String> = msg
-                                .data_signals()
-                                .map(|i| {
-                                    format!("{}={}{}", msg.signals[i].name, d.values[i], unit(&msg.signals[i].unit))
-                                })
-                                .collect();
-                            format!("{t:10.6} {:03X} {} #{} {}", f.id, msg.name, d.counter, sigs.join(" "))
-                        }
-                    }
-                    Err(reason) => {
-                        let crc = f.data.len() == msg.len && e2e::crc_ok(msg, &f.data);
-                        if a.json {
-                            serde_json::json!({"t": t, "id": f.id, "message": msg.name, "rejected": reason.name(), "crc_ok": crc, "data": hex(&f.data)}).to_string()
-                        } else {
-                            format!(
-                                "{t:10.6} {:03X} {} REJECTED {} [{}] {}",
-                                f.id,
-                                msg.name,
-                                reason.name(),
-                                f.data.len(),
-                                hex(&f.data)
-                            )
-                        }
-                    }
+            Intake::Accepted { slot, cycle } => {
+                let s = &mut inbox.slots[slot];
+                let msg = &db.messages[s.msg];
+                let values = s.queue.pop_back().map(|(v, _)| v).unwrap_or_default();
+                if a.json {
+                    let sigs: serde_json::Map<String, serde_json::Value> =
+                        msg.signals.iter().zip(&values).map(|(s, v)| (s.name.clone(), serde_json::json!(v))).collect();
+                    serde_json::json!({"t": t, "id": f.id, "message": msg.name, "cycle": cycle, "signals": sigs})
+                        .to_string()
+                } else {
+                    let sigs: Vec<String> = msg
+                        .data_signals()
+                        .map(|i| format!("{}={}{}", msg.signals[i].name, values[i], unit(&msg.signals[i].unit)))
+                        .collect();
+                    format!("{t:10.6} {:03X} {} k={cycle} {}", f.id, msg.name, sigs.join(" "))
+                }
+            }
+            Intake::Rejected { slot, reason } => {
+                let msg = &db.messages[inbox.slots[slot].msg];
+                if a.json {
+                    serde_json::json!({"t": t, "id": f.id, "message": msg.name, "rejected": reason.name(), "data": hex(&f.data)})
+                        .to_string()
+                } else {
+                    format!(
+                        "{t:10.6} {:03X} {} REJECTED {} [{}] {}",
+                        f.id,
+                        msg.name,
+                        reason.name(),
+                        f.data.len(),
+                        hex(&f.data)
+                    )
                 }
             }
         };

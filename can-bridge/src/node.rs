@@ -25,7 +25,7 @@ use crate::mapping::{DriverConfig, Resolved, Variable};
 use crate::pacing::{self, Mode, Pacing, StopFlag, stopping};
 use crate::role::{self, Inputs, Role};
 use crate::stats::Summary;
-use crate::transport::Transport;
+use crate::transport::{Freshness, Transport};
 
 /// Run settings.
 #[derive(Debug, Clone)]
@@ -37,8 +37,6 @@ pub struct RunConfig {
     pub duration: f64,
     /// Lockstep: longest wait for a cycle's frames before the peer counts as lost.
     pub timeout: Duration,
-    /// Realtime: the largest counter step accepted (frames lost in between are counted).
-    pub max_counter_step: u8,
     pub log: Option<PathBuf>,
     /// FMU outputs to log besides the mapped ones (`*` = all outputs).
     pub record: Vec<String>,
@@ -78,8 +76,16 @@ impl<'a> Node<'a> {
         cfg: RunConfig,
         driver: Option<DriverConfig>,
     ) -> Result<Node<'a>, String> {
-        let pacing = pacing::new(cfg.mode, cfg.period, cfg.timeout, cfg.max_counter_step, cfg.stop);
-        let transport = Transport::new(db, &res, bus, || pacing.counter_check())?;
+        let pacing = pacing::new(cfg.mode, cfg.period, cfg.timeout, cfg.stop);
+        let transport = Transport::new(db, &res, bus, pacing.freshness())?;
+        let unplaceable = transport.inbox.unplaceable_senders();
+        if pacing.freshness() == Freshness::Realtime && !unplaceable.is_empty() {
+            return Err(format!(
+                "real-time mode places a sender's frames by the cycle its heartbeat or status frame carries, but the \
+                 receive set has no such frame of {} (add it to the mapping, or run in lockstep)",
+                unplaceable.join(", ")
+            ));
+        }
         let mut record_vars = Vec::new();
         for name in &cfg.record {
             if name == "*" {

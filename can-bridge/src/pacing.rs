@@ -4,8 +4,9 @@
 //! - [`Lockstep`]: send this node's messages (FMU outputs at t_k, role signals), wait until one
 //!   valid frame of every message the other nodes send has arrived for cycle k, then step. Both
 //!   nodes doing this is exactly a Jacobi co-simulation whose exchanged values pass through the
-//!   DBC's quantisation. Counters must advance by exactly 1, so nothing replayed or out of order
-//!   is taken.
+//!   DBC's quantisation. Only frames of cycle k are taken (their freshness value, [`crate::e2e`]),
+//!   so nothing replayed, late or out of order is used: a set that does not come is missing, and
+//!   the next cycle takes its own set again (resynchronisation).
 //! - [`Realtime`]: wake at each tick of the wall clock, take the newest valid frame of each
 //!   message (holding older values; a role may wait up to half a period for a set that is late
 //!   because the two clocks are out of phase), step, send the outputs. Deadline misses and the
@@ -18,10 +19,9 @@
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
-use crate::e2e;
 use crate::role::{MissingSet, Role};
 use crate::stats::{Samples, Summary, Timing};
-use crate::transport::{RxSet, Transport};
+use crate::transport::{Freshness, RxSet, Transport};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
@@ -46,8 +46,8 @@ pub fn stopping(stop: StopFlag) -> bool {
 /// [`Pacing::tick`], then (unless it is the last, output-only one) [`Pacing::before_step`], the
 /// FMU step, [`Pacing::after_step`] with the outputs at t_{k+1}.
 pub trait Pacing {
-    /// The counter check of one received message.
-    fn counter_check(&self) -> e2e::Receiver;
+    /// How received frames are placed in time.
+    fn freshness(&self) -> Freshness;
 
     /// The run starts at `wall0` (after the FMU's initialisation).
     fn start(&mut self, _wall0: Instant) {}
@@ -84,10 +84,10 @@ pub trait Pacing {
 }
 
 /// The pacing of `mode`.
-pub fn new(mode: Mode, period: f64, timeout: Duration, max_counter_step: u8, stop: StopFlag) -> Box<dyn Pacing> {
+pub fn new(mode: Mode, period: f64, timeout: Duration, stop: StopFlag) -> Box<dyn Pacing> {
     match mode {
         Mode::Lockstep => Box::new(Lockstep::new(period, timeout, stop)),
-        Mode::Realtime => Box::new(Realtime::new(period, max_counter_step)),
+        Mode::Realtime => Box::new(Realtime::new(period)),
     }
 }
 
@@ -166,8 +166,8 @@ impl Lockstep {
 }
 
 impl Pacing for Lockstep {
-    fn counter_check(&self) -> e2e::Receiver {
-        e2e::Receiver::expecting_first(1)
+    fn freshness(&self) -> Freshness {
+        Freshness::Lockstep
     }
 
     fn before_step(
@@ -178,6 +178,7 @@ impl Pacing for Lockstep {
         role: &mut dyn Role,
     ) -> Result<Option<RxSet>, String> {
         // the set of cycle k is complete by construction: the peer is always there
+        tp.inbox.set_cycle(k);
         send(k, outputs, true, tp, role)?;
         let complete = self.wait_for_set(k, tp, role)?;
         if stopping(self.stop) {
@@ -200,8 +201,6 @@ impl Pacing for Lockstep {
 /// Paced by the wall clock.
 pub struct Realtime {
     period: f64,
-    /// Largest counter step accepted (frames lost in between are counted).
-    max_counter_step: u8,
     /// The wall clock at t = 0.
     wall0: Instant,
     jitter: Samples,
@@ -209,8 +208,8 @@ pub struct Realtime {
 }
 
 impl Realtime {
-    pub fn new(period: f64, max_counter_step: u8) -> Realtime {
-        Realtime { period, max_counter_step, wall0: Instant::now(), jitter: Samples::default(), deadline_misses: 0 }
+    pub fn new(period: f64) -> Realtime {
+        Realtime { period, wall0: Instant::now(), jitter: Samples::default(), deadline_misses: 0 }
     }
 
     /// The wall-clock time of simulated time `t`.
@@ -220,8 +219,8 @@ impl Realtime {
 }
 
 impl Pacing for Realtime {
-    fn counter_check(&self) -> e2e::Receiver {
-        e2e::Receiver::new(self.max_counter_step)
+    fn freshness(&self) -> Freshness {
+        Freshness::Realtime
     }
 
     fn start(&mut self, wall0: Instant) {

@@ -24,6 +24,10 @@ pub const CURRENT_LIMITED: &str = "current_limited";
 /// Driver status: consecutive periods without a valid command set (saturates at 255).
 pub const MISSED_PERIODS: &str = "missed_periods";
 
+/// The signals that carry their sender's cycle in full: a frame of them is its own freshness
+/// reference ([`crate::e2e`]).
+pub const CARRIES_CYCLE: [&str; 2] = [CYCLE, ROBOT_CYCLE];
+
 /// [`SENSOR_CYCLE`] before any sensor set has been used.
 pub const NO_SENSOR_CYCLE: f64 = 65535.0;
 

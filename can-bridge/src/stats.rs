@@ -10,12 +10,14 @@ use crate::codec::Reject;
 #[derive(Debug, Clone, Default, serde::Serialize)]
 pub struct MessageStats {
     pub accepted: u64,
-    /// Frames missing between accepted ones (counter jumps; realtime only).
+    /// Frames missing between accepted ones (cycles skipped by the freshness value).
     pub lost: u64,
     pub wrong_length: u64,
     pub bad_checksum: u64,
     pub repeated_counter: u64,
     pub stale_counter: u64,
+    /// Real time: frames before the sender's cycle was known.
+    pub no_freshness: u64,
 }
 
 impl MessageStats {
@@ -26,11 +28,12 @@ impl MessageStats {
             Reject::BadChecksum => self.bad_checksum += 1,
             Reject::RepeatedCounter => self.repeated_counter += 1,
             Reject::StaleCounter => self.stale_counter += 1,
+            Reject::NoFreshness => self.no_freshness += 1,
         }
     }
 
     pub fn rejected(&self) -> u64 {
-        self.wrong_length + self.bad_checksum + self.repeated_counter + self.stale_counter
+        self.wrong_length + self.bad_checksum + self.repeated_counter + self.stale_counter + self.no_freshness
     }
 }
 
@@ -66,7 +69,8 @@ pub struct Summary {
     pub peer_timeouts: u64,
     /// Lockstep: times the start-up frames (cycles 0 and 1) were repeated while waiting.
     pub startup_repeats: u64,
-    /// Robot: heartbeat cycle numbers that were not the robot's own cycle.
+    /// Lockstep: sets whose heartbeat (robot) or status (controller) named another cycle than
+    /// the node's own; such a set is treated as missing.
     pub cycle_mismatches: u64,
     pub timing: Option<Timing>,
     /// Robot: periods with the watchdog fault set, the first such cycle, periods limited.

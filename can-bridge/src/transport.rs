@@ -13,13 +13,46 @@ use crate::codec::{self, Reject};
 use crate::dbc::Database;
 use crate::e2e;
 use crate::mapping::{Link, Resolved};
+use crate::protocol;
 use crate::stats::{MessageStats, Summary};
 
-/// One message of the receive set: its counter check, the accepted frames not used yet, the
+/// How a node places received frames in time: the pacing's choice ([`e2e`] says what each
+/// accepts).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Freshness {
+    /// Only frames of the node's own current cycle ([`Inbox::set_cycle`]).
+    Lockstep,
+    /// Frames placed on the sender's cycle, as its heartbeat or status frames say.
+    Realtime,
+}
+
+/// What became of a received frame.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Intake {
+    /// Filed in `slot`'s queue as a frame of the sender's `cycle`.
+    Accepted {
+        slot: usize,
+        cycle: u64,
+    },
+    Rejected {
+        slot: usize,
+        reason: Reject,
+    },
+    /// An identifier outside the receive set.
+    Unknown,
+    Remote,
+    Error,
+}
+
+/// One message of the receive set: its freshness state, the accepted frames not used yet, the
 /// newest values used, and its counts.
 pub struct RxSlot {
     pub msg: usize,
     guard: e2e::Receiver,
+    /// The signal that carries the sender's cycle in full (heartbeat, status), if any.
+    carries_cycle: Option<usize>,
+    /// Index of the message's sender in [`Inbox::newest`].
+    sender: usize,
     pub queue: VecDeque<(Vec<f64>, Instant)>,
     pub latest: Option<Vec<f64>>,
     pub stats: MessageStats,
@@ -31,6 +64,15 @@ pub struct Inbox<'a> {
     db: &'a Database,
     pub slots: Vec<RxSlot>,
     slot_of: HashMap<(u32, bool), usize>,
+    freshness: Freshness,
+    /// Lockstep: the cycle whose frames are taken.
+    cycle: u64,
+    /// Per sender (the DBC's transmitter): its newest cycle accepted, and the cycle of its last
+    /// heartbeat or status frame accepted.
+    newest: Vec<Option<u64>>,
+    synced: Vec<Option<u64>>,
+    /// Per sender: a message of the receive set carries its cycle.
+    has_sync: Vec<bool>,
     /// Frames whose identifier is not in the receive set.
     pub unknown_id: u64,
     /// Remote (RTR) and error frames: they carry no signals.
@@ -39,45 +81,125 @@ pub struct Inbox<'a> {
 }
 
 impl<'a> Inbox<'a> {
-    /// The receive set `messages`, each message with the counter check `guard()` (the pacing's).
-    pub fn new(db: &'a Database, messages: &[usize], guard: impl Fn() -> e2e::Receiver) -> Inbox<'a> {
+    /// The receive set `messages`, placed in time as `freshness` says.
+    pub fn new(db: &'a Database, messages: &[usize], freshness: Freshness) -> Inbox<'a> {
+        let mut senders: Vec<&str> = Vec::new();
         let slots: Vec<RxSlot> = messages
             .iter()
-            .map(|&m| RxSlot {
-                msg: m,
-                guard: guard(),
-                queue: VecDeque::new(),
-                latest: None,
-                stats: MessageStats::default(),
+            .map(|&m| {
+                let msg = &db.messages[m];
+                let sender = senders.iter().position(|&t| t == msg.transmitter).unwrap_or_else(|| {
+                    senders.push(&msg.transmitter);
+                    senders.len() - 1
+                });
+                let carries_cycle = msg.signals.iter().position(|s| protocol::CARRIES_CYCLE.contains(&s.name.as_str()));
+                RxSlot {
+                    msg: m,
+                    guard: e2e::Receiver::default(),
+                    carries_cycle,
+                    sender,
+                    queue: VecDeque::new(),
+                    latest: None,
+                    stats: MessageStats::default(),
+                }
             })
             .collect();
         let slot_of =
             slots.iter().enumerate().map(|(i, s)| ((db.messages[s.msg].id, db.messages[s.msg].extended), i)).collect();
-        Inbox { db, slots, slot_of, unknown_id: 0, remote_frames: 0, error_frames: 0 }
+        let has_sync =
+            (0..senders.len()).map(|i| slots.iter().any(|s| s.sender == i && s.carries_cycle.is_some())).collect();
+        Inbox {
+            db,
+            slots,
+            slot_of,
+            freshness,
+            cycle: 0,
+            newest: vec![None; senders.len()],
+            synced: vec![None; senders.len()],
+            has_sync,
+            unknown_id: 0,
+            remote_frames: 0,
+            error_frames: 0,
+        }
+    }
+
+    /// Lockstep: from now on take the frames of cycle `k` only.
+    pub fn set_cycle(&mut self, k: u64) {
+        self.cycle = k;
+    }
+
+    /// Real time: the senders whose receive set has no message carrying their cycle in full:
+    /// their frames could never be placed.
+    pub fn unplaceable_senders(&self) -> Vec<&str> {
+        let mut out: Vec<&str> = Vec::new();
+        for s in &self.slots {
+            let sender = self.db.messages[s.msg].transmitter.as_str();
+            if !self.has_sync[s.sender] && !out.contains(&sender) {
+                out.push(sender);
+            }
+        }
+        out
     }
 
     /// Check and file one received frame.
-    pub fn intake(&mut self, r: Received) {
+    pub fn intake(&mut self, r: Received) -> Intake {
         match r.kind {
             Kind::Data => {}
-            Kind::Remote => return self.remote_frames += 1,
-            Kind::Error => return self.error_frames += 1,
+            Kind::Remote => {
+                self.remote_frames += 1;
+                return Intake::Remote;
+            }
+            Kind::Error => {
+                self.error_frames += 1;
+                return Intake::Error;
+            }
         }
         let f = &r.frame;
         let Some(&i) = self.slot_of.get(&(f.id, f.extended)) else {
             self.unknown_id += 1;
-            return;
+            return Intake::Unknown;
         };
         let slot = &mut self.slots[i];
         let msg = &self.db.messages[slot.msg];
-        let decoded = if f.fd != msg.fd { Err(Reject::WrongLength) } else { codec::decode_message(msg, &f.data) };
-        match decoded.and_then(|d| slot.guard.check(d.counter).map(|lost| (d, lost))) {
-            Ok((d, lost)) => {
-                slot.stats.accepted += 1;
-                slot.stats.lost += u64::from(lost);
-                slot.queue.push_back((d.values, r.at));
+        let newest = &mut self.newest[slot.sender];
+        let synced = &mut self.synced[slot.sender];
+        let has_sync = self.has_sync[slot.sender];
+        let (freshness, cycle) = (self.freshness, self.cycle);
+        let checked = (|| {
+            if f.fd != msg.fd {
+                return Err(Reject::WrongLength);
             }
-            Err(reason) => slot.stats.count(reason),
+            let counter = codec::peek_counter(msg, &f.data)?;
+            let carried = slot.carries_cycle.map(|c| codec::peek_raw(msg, &f.data, c)).transpose()?;
+            let expect = match freshness {
+                Freshness::Lockstep => e2e::Expect::Cycle {
+                    k: cycle,
+                    carried,
+                    synced: carried.is_some() || !has_sync || *synced == Some(cycle),
+                },
+                Freshness::Realtime => e2e::Expect::Sender { carried, newest: *newest },
+            };
+            let fv = e2e::freshness(counter, expect, slot.guard.last)?;
+            let d = codec::decode_message(msg, &f.data, fv)?;
+            let age_reference = if freshness == Freshness::Realtime { *newest } else { None };
+            let lost = slot.guard.accept(fv, age_reference)?;
+            Ok((d, fv, lost))
+        })();
+        match checked {
+            Ok((d, fv, lost)) => {
+                *newest = Some(newest.map_or(fv, |n| n.max(fv)));
+                if slot.carries_cycle.is_some() {
+                    *synced = Some(fv);
+                }
+                slot.stats.accepted += 1;
+                slot.stats.lost += lost;
+                slot.queue.push_back((d.values, r.at));
+                Intake::Accepted { slot: i, cycle: fv }
+            }
+            Err(reason) => {
+                slot.stats.count(reason);
+                Intake::Rejected { slot: i, reason }
+            }
         }
     }
 
@@ -194,22 +316,30 @@ impl RxSet {
     }
 }
 
-/// The transmit side: the values of each message this node sends, their counters, and the frames
-/// of the current and the previous cycle (lockstep start-up repeats them).
+/// The transmit side: the values of each message this node sends and the frames of the current
+/// and the previous cycle (lockstep start-up repeats them).
 pub struct Outbox {
     messages: Vec<usize>,
+    /// The order of sending: indices into `messages`.
+    order: Vec<usize>,
     values: Vec<Vec<f64>>,
-    counters: Vec<u8>,
     sent: Vec<Frame>,
     prev_sent: Vec<Frame>,
 }
 
 impl Outbox {
+    /// The messages `messages` (a [`TxSignal`]'s index is into them), sent with those that carry
+    /// the node's cycle (heartbeat, status) first: a lockstep receiver takes the other frames of
+    /// a cycle only after them.
     pub fn new(db: &Database, messages: &[usize]) -> Outbox {
+        let carries =
+            |m: usize| db.messages[m].signals.iter().any(|s| protocol::CARRIES_CYCLE.contains(&s.name.as_str()));
+        let mut order: Vec<usize> = (0..messages.len()).collect();
+        order.sort_by_key(|&j| !carries(messages[j]));
         Outbox {
             messages: messages.to_vec(),
+            order,
             values: messages.iter().map(|&m| vec![0.0; db.messages[m].signals.len()]).collect(),
-            counters: vec![0; messages.len()],
             sent: Vec::new(),
             prev_sent: Vec::new(),
         }
@@ -222,14 +352,14 @@ impl Outbox {
         }
     }
 
-    /// Encode every message with its next counter and send it (cycle `k`, for messages).
+    /// Encode every message as a frame of cycle `k` (its freshness value: the counter is k's
+    /// low 4 bits, the checksum covers k) and send it.
     pub fn send(&mut self, db: &Database, bus: &mut dyn Bus, k: u64) -> Result<(), String> {
         self.prev_sent = std::mem::take(&mut self.sent);
-        for j in 0..self.messages.len() {
+        for &j in &self.order {
             let msg = &db.messages[self.messages[j]];
-            let data = codec::encode_message(msg, &self.values[j], self.counters[j])
+            let data = codec::encode_message(msg, &self.values[j], k)
                 .map_err(|e| format!("cycle {k}: {e} (is an FMU output not finite?)"))?;
-            self.counters[j] = (self.counters[j] + 1) & 0x0F;
             let frame = Frame { id: msg.id, extended: msg.extended, fd: msg.fd, data };
             bus.send(&frame).map_err(|e| e.to_string())?;
             self.sent.push(frame);
@@ -265,7 +395,7 @@ impl<'a> Transport<'a> {
         db: &'a Database,
         res: &Resolved,
         bus: Box<dyn Bus>,
-        guard: impl Fn() -> e2e::Receiver,
+        freshness: Freshness,
     ) -> Result<Transport<'a>, String> {
         let outside = |what: &str, l: &Link| {
             format!("{what} link of '{}': its message is not in the node's {what} set", l.variable.name)
@@ -283,7 +413,7 @@ impl<'a> Transport<'a> {
         Ok(Transport {
             db,
             bus,
-            inbox: Inbox::new(db, &res.rx_messages, guard),
+            inbox: Inbox::new(db, &res.rx_messages, freshness),
             outbox: Outbox::new(db, &res.tx_messages),
             rx_links,
             tx_links,
@@ -354,7 +484,7 @@ mod tests {
     fn remote_and_error_frames_are_counted_and_never_filed() {
         let db = Database::hexapod();
         let heartbeat = db.messages.iter().position(|m| m.name == "Heartbeat").unwrap();
-        let mut inbox = Inbox::new(&db, &[heartbeat], || e2e::Receiver::new(3));
+        let mut inbox = Inbox::new(&db, &[heartbeat], Freshness::Realtime);
         let id = db.messages[heartbeat].id;
         let frame = Frame { id, extended: false, fd: false, data: Vec::new() };
         for kind in [Kind::Remote, Kind::Remote, Kind::Error] {

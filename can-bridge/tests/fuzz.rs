@@ -7,8 +7,7 @@ use std::time::Instant;
 use can_bridge::bus::{Frame, Kind, Received};
 use can_bridge::codec::{self, decode_message, encode_message};
 use can_bridge::dbc::{Database, Layout};
-use can_bridge::e2e::Receiver;
-use can_bridge::transport::Inbox;
+use can_bridge::transport::{Freshness, Inbox};
 
 struct Rng(u64);
 
@@ -30,8 +29,7 @@ fn arbitrary_frames_never_panic_and_garbage_is_never_accepted() {
     let mut rng = Rng(0x2545_F491_4F6C_DD1D);
     let all: Vec<usize> = (0..db.messages.len()).collect();
     for lockstep in [true, false] {
-        let mut inbox =
-            Inbox::new(&db, &all, || if lockstep { Receiver::expecting_first(1) } else { Receiver::new(3) });
+        let mut inbox = Inbox::new(&db, &all, if lockstep { Freshness::Lockstep } else { Freshness::Realtime });
         let mut frames = 0u64;
         for _ in 0..300_000 {
             // an identifier of the layout most of the time, else anything (11 or 29 bits)
@@ -55,11 +53,14 @@ fn arbitrary_frames_never_panic_and_garbage_is_never_accepted() {
                 1 => Kind::Error,
                 _ => Kind::Data,
             };
+            if lockstep && rng.below(100) == 0 {
+                inbox.set_cycle(rng.below(1 << 33));
+            }
             inbox.intake(Received { frame: Frame { id, extended, fd, data: data.clone() }, at: Instant::now(), kind });
             frames += 1;
             // the decoder alone, on every message whatever the frame
             let m = &db.messages[rng.below(db.messages.len() as u64) as usize];
-            let _ = decode_message(m, &data);
+            let _ = decode_message(m, &data, rng.next());
         }
         let accepted: u64 = inbox.slots.iter().map(|s| s.stats.accepted).sum();
         let rejected: u64 = inbox.slots.iter().map(|s| s.stats.rejected()).sum();
@@ -96,10 +97,10 @@ fn encode_then_decode_is_the_quantisation_for_arbitrary_values() {
                     s.min - 0.25 * span + 1.5 * span * u
                 })
                 .collect();
-            let counter = rng.below(16) as u8;
-            let data = encode_message(msg, &values, counter).unwrap();
-            let d = decode_message(msg, &data).unwrap();
-            assert_eq!(d.counter, counter);
+            let fv = rng.below(1 << 40);
+            let data = encode_message(msg, &values, fv).unwrap();
+            let d = decode_message(msg, &data, fv).unwrap();
+            assert_eq!(d.counter, (fv & 0x0F) as u8);
             for i in msg.data_signals() {
                 let s = &msg.signals[i];
                 let q = codec::quantize(s, values[i]).unwrap();

@@ -26,21 +26,35 @@ def crc8_j1850(data: bytes) -> int:
     return crc ^ 0xFF
 
 
-def message_crc(msg, data: bytes) -> int:
-    """CRC of a frame of cantools message ``msg``: the ID as 4 bytes little-endian, then the
-    payload with the CRC signal's bits taken as 0 (little-endian signals)."""
+def message_crc(msg, data: bytes, cycle: int) -> int:
+    """CRC of a frame of cantools message ``msg`` sent in the sender's ``cycle`` (its freshness
+    value, whose low 4 bits are the Counter): the ID as 4 bytes little-endian, the cycle's low
+    32 bits as 4 bytes little-endian, then the payload with the CRC signal's bits taken as 0
+    (little-endian signals)."""
     sig = msg.get_signal_by_name("CRC")
     buf = bytearray(data)
     for i in range(sig.length):
         pos = sig.start + i
         buf[pos // 8] &= ~(1 << (pos % 8)) & 0xFF
-    return crc8_j1850(msg.frame_id.to_bytes(4, "little") + bytes(buf))
+    fv = (cycle & 0xFFFFFFFF).to_bytes(4, "little")
+    return crc8_j1850(msg.frame_id.to_bytes(4, "little") + fv + bytes(buf))
 
 
-def crc_ok(msg, data: bytes) -> bool:
+def crc_ok(msg, data: bytes, cycle: int) -> bool:
+    """Is the checksum right for a frame of the sender's ``cycle``?"""
     return len(data) == msg.length and msg.decode(data, decode_choices=False, scaling=False)["CRC"] == message_crc(
-        msg, data
+        msg, data, cycle
     )
+
+
+def flip_one_bit(data: bytes, rng) -> bytes:
+    """``data`` with one bit flipped: a corrupted frame whatever cycle a receiver takes it for
+    (CRC-8/SAE-J1850 detects every error of up to 2 bits in the 16 bytes it covers, and a flipped
+    Counter bit changes the cycle the receiver takes by one bit)."""
+    out = bytearray(data)
+    bit = rng.randrange(8 * len(out))
+    out[bit // 8] ^= 1 << (bit % 8)
+    return bytes(out)
 
 
 class Listener:

@@ -23,7 +23,7 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
-from canhelp import DBC, Listener, crc_ok, finish, message_crc, read_log, start, unique_frames
+from canhelp import DBC, Listener, crc_ok, finish, flip_one_bit, read_log, start, unique_frames
 from conftest import BUS, REPO
 
 ARTEFACTS = Path(os.environ.get("HEXAPOD_VCAN_ARTEFACTS", REPO / "build" / "vcan"))
@@ -157,7 +157,7 @@ def test_python_can_and_cantools_decode_the_live_frames_to_the_exchanged_values(
         for k in range(0, CYCLES, 7):
             f = frames[k]
             data = bytes(f.data)
-            assert crc_ok(msg, data), f"{msg.name} cycle {k}: checksum"
+            assert crc_ok(msg, data, k), f"{msg.name} cycle {k}: checksum"
             d = msg.decode(data)
             assert d["Counter"] == k % 16
             if msg.name == "Heartbeat":
@@ -239,11 +239,12 @@ def flood_with(kinds_sent: dict):
                 kind = rng.choice(FLOOD_KINDS)
                 if kind == "unknown":
                     frame = can.Message(arbitration_id=rng.randrange(0x700, 0x7FF), data=bytes(8), is_extended_id=False)
-                elif kind == "checksum":
-                    data = bytearray(rng.randbytes(8))
-                    if data[7] == message_crc(msg, bytes(data)):
-                        data[7] ^= 1
-                    frame = can.Message(arbitration_id=msg.frame_id, data=bytes(data), is_extended_id=False)
+                elif kind == "checksum":  # a frame of the bus with one bit flipped
+                    old = recent.get(msg.frame_id)
+                    if not old:
+                        continue
+                    data = flip_one_bit(rng.choice(old), rng)
+                    frame = can.Message(arbitration_id=msg.frame_id, data=data, is_extended_id=False)
                 elif kind == "remote":  # an RTR frame of a message of the layout
                     frame = can.Message(arbitration_id=msg.frame_id, is_remote_frame=True, dlc=8, is_extended_id=False)
                 elif kind == "length":
@@ -311,14 +312,110 @@ def test_a_flood_of_corrupted_and_unrelated_frames_changes_nothing_and_is_counte
             assert np.array_equal(a[name][: n - 1], b[name][: n - 1], equal_nan=True), f"{name} changed under the flood"
     for s in (run.rs, run.cs):
         m = s["messages"].values()
-        assert sum(x["bad_checksum"] for x in m) > 0 and sum(x["wrong_length"] for x in m) > 0
-        assert sum(x["stale_counter"] + x["repeated_counter"] for x in m) > 0 and s["unknown_id"] > 0
+        # the flipped-bit and replayed frames are copies of earlier cycles' frames: their counter
+        # or their place in the cycle (before the sender's heartbeat) rejects them before their
+        # checksum is looked at (the checksum itself: the codec's tests)
+        assert sum(x["wrong_length"] for x in m) > 0 and s["unknown_id"] > 0
+        assert sum(x["stale_counter"] + x["repeated_counter"] + x["no_freshness"] for x in m) > 0
+        assert all(x["accepted"] == s["cycles"] for x in m), m
         assert s["remote_frames"] > 0  # RTR frames are counted (issue 14 §2), apart from the rest
     # the live decoder took all of it without failing
     lines = [json.loads(line) for line in (tmp_path / "decode.jsonl").read_text().splitlines()]
     assert any("rejected" in x for x in lines) and any(x.get("unknown") for x in lines)
     assert any(x.get("remote") for x in lines)
     assert sum("signals" in x for x in lines) >= 19 * round(dur / PERIOD)
+
+
+def replay_with(capture, counts: dict):
+    """Two replayers at once, as fast as python-can goes, until ``done()`` (issue 14 §1):
+
+    - *one cycle's frames for the rest of the run*: the 19 frames of cycle 5 (each message's
+      first frame with Counter 5, taken from the bus), sent again and again;
+    - *a whole earlier capture in a loop*: the clean walk's frames of cycles 1000-1999 in their
+      order, over and over (frames from the future of this 3 s run, so never the same bytes as
+      a frame of it; the older cycles' frames of the capture would be the run's own frames).
+
+    A 4-bit counter repeats every 16 cycles, so 1 in 16 of these frames carries the counter the
+    receiver expects; only the checksum over the full cycle number tells it from the real one.
+    ``counts`` receives the frames sent of each kind."""
+    import can
+    import cantools
+
+    db = cantools.database.load_file(str(DBC))
+    classic = {m.frame_id: m for m in db.messages if not m.is_fd}
+    late = [bytes(f.data) for f in capture]  # aligned with ids below
+    ids = [f.arbitration_id for f in capture]
+    loop = [(i, d) for i, d in zip(ids, late, strict=True) if i in classic]
+    per_id = {i: [d for j, d in loop if j == i] for i in classic}
+    loop = [(i, per_id[i][k]) for k in range(1000, min(len(v) for v in per_id.values())) for i in classic]
+    assert loop, "the clean walk's capture is too short to replay cycles 1000 on"
+
+    def begin(done):
+        bus = can.Bus(interface="socketcan", channel=BUS, receive_own_messages=False)
+        stop = threading.Event()
+        cycle5: dict[int, bytes] = {}
+
+        def run():
+            n = 0
+            while not stop.is_set() and not done():
+                while len(cycle5) < len(classic) and (m := bus.recv(0)) is not None:
+                    msg = classic.get(m.arbitration_id)
+                    if msg is not None and m.arbitration_id not in cycle5 and len(m.data) == msg.length:
+                        if msg.decode(bytes(m.data), scaling=False, decode_choices=False)["Counter"] == 5:
+                            cycle5[m.arbitration_id] = bytes(m.data)
+                frames = []
+                if len(cycle5) == len(classic):
+                    i = list(cycle5)[n % len(cycle5)]
+                    frames.append(("cycle5", i, cycle5[i]))
+                i, d = loop[n % len(loop)]
+                frames.append(("capture", i, d))
+                n += 1
+                for kind, i, d in frames:
+                    try:
+                        bus.send(can.Message(arbitration_id=i, data=d, is_extended_id=False))
+                    except can.CanError:
+                        time.sleep(0.001)
+                        continue
+                    counts[kind] = counts.get(kind, 0) + 1
+
+        t = threading.Thread(target=run, daemon=True)
+        t.start()
+
+        def end():
+            stop.set()
+            t.join()
+            bus.shutdown()
+            return sum(counts.values())
+
+        return end
+
+    return begin
+
+
+def test_replayed_old_frames_change_nothing_and_are_rejected(walk, bridge, real_fmus, tmp_path):
+    # Criterion (issue 14 §1): with one cycle's frames replayed for the rest of the run and an
+    # earlier capture replayed in a loop, both nodes' logs are bit-identical to the clean walk's,
+    # every message is accepted exactly once per cycle (so no replayed frame was taken), and the
+    # replayed frames are counted as rejected: stale when their counter names another cycle (15
+    # in 16), else for coming before the sender's heartbeat of the cycle or for their checksum
+    # (docs/decisions.md "CAN bridge").
+    counts: dict[str, int] = {}
+    dur = 3.0
+    run = run_pair(bridge, real_fmus, tmp_path, dur, flood=replay_with(walk.frames, counts), listen=False)
+    assert counts.get("cycle5", 0) > 100 and counts.get("capture", 0) > 100, counts
+    n = round(dur / PERIOD) + 1
+    for a, b in ((run.robot, walk.robot), (run.ctrl, walk.ctrl)):
+        for name in a:
+            assert np.array_equal(a[name][: n - 1], b[name][: n - 1], equal_nan=True), f"{name} changed by the replays"
+    for s in (run.rs, run.cs):
+        m = s["messages"]
+        assert all(x["accepted"] == s["cycles"] == round(dur / PERIOD) for x in m.values()), m
+        stale = sum(x["stale_counter"] for x in m.values())
+        # counter matching: before the sender's heartbeat of the cycle, or a wrong checksum
+        matching = sum(x["no_freshness"] + x["bad_checksum"] for x in m.values())
+        copies = sum(x["repeated_counter"] for x in m.values())  # and the start-up copies
+        assert s["rejected_total"] == stale + matching + copies and stale > matching, s
+        assert s["cycle_mismatches"] == 0 and s.get("watchdog_fault_periods", 0) == 0
 
 
 def largest_gap_before(frames, frame_id: int, until: float) -> float:
@@ -426,7 +523,7 @@ def test_the_fd_layout_runs_at_1_khz(bridge, real_fmus, tmp_path, db):
     log = read_log(tmp_path / "controller.csv")
     d = sensors.decode(bytes(fd[123].data))
     assert d["pitch"] == pytest.approx(log["body.pitch"][123], abs=1e-12)
-    assert crc_ok(sensors, bytes(fd[123].data))
+    assert crc_ok(sensors, bytes(fd[123].data), 123)
 
 
 def test_cli_errors_are_one_line_and_non_zero(bridge, real_fmus, tmp_path):

@@ -16,6 +16,8 @@ pub struct ControllerRole {
     last_sensor_cycle: Option<u64>,
     /// Status frames that reported a watchdog fault.
     drivers_reported_fault: u64,
+    /// Lockstep: sensor sets whose `robot_cycle` was not the controller's cycle.
+    cycle_mismatches: u64,
 }
 
 impl ControllerRole {
@@ -29,6 +31,7 @@ impl ControllerRole {
             watchdog_fault: RxSignal::role(res, protocol::WATCHDOG_FAULT),
             last_sensor_cycle: None,
             drivers_reported_fault: 0,
+            cycle_mismatches: 0,
         })
     }
 }
@@ -41,8 +44,16 @@ impl Role for ControllerRole {
         tx.set(self.sensor_cycle, self.last_sensor_cycle.map_or(NO_SENSOR_CYCLE, |c| (c & 0xFFFF) as f64));
     }
 
-    fn apply(&mut self, _k: u64, rx: &RxSet, inputs: &mut Inputs) {
-        if let Some(rc) = self.robot_cycle.and_then(|at| rx.get(at)) {
+    fn apply(&mut self, k: u64, rx: &RxSet, inputs: &mut Inputs) {
+        let robot_cycle = self.robot_cycle.and_then(|at| rx.get(at));
+        // Lockstep: a sensor set whose status names another cycle is not this cycle's: it is
+        // not used (the inputs keep their values), as the robot treats such a command set.
+        if rx.synchronous && robot_cycle.is_some_and(|c| c as u64 != (k & 0xFFFF_FFFF)) {
+            self.cycle_mismatches += 1;
+            inputs.feed(&RxSet { data: vec![None; rx.data.len()], ..rx.clone() });
+            return;
+        }
+        if let Some(rc) = robot_cycle {
             self.last_sensor_cycle = Some(rc as u64);
         }
         if self.watchdog_fault.and_then(|at| rx.get(at)).is_some_and(|f| f != 0.0) {
@@ -53,5 +64,6 @@ impl Role for ControllerRole {
 
     fn summarize(&self, s: &mut Summary) {
         s.drivers_reported_fault = self.drivers_reported_fault;
+        s.cycle_mismatches = self.cycle_mismatches;
     }
 }

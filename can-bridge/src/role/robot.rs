@@ -116,10 +116,14 @@ impl Role for RobotRole {
     }
 
     fn apply(&mut self, k: u64, rx: &RxSet, inputs: &mut Inputs) {
+        // Lockstep: a command set whose heartbeat names another cycle is not this cycle's: the
+        // drivers treat it as missing (their watchdog counts the period), never apply it late.
+        let mut valid = rx.valid;
         if rx.valid {
             if rx.synchronous {
                 if rx.get(self.cycle).is_some_and(|c| c as u64 != (k & 0xFFFF_FFFF)) {
                     self.cycle_mismatches += 1;
+                    valid = false;
                 }
             } else {
                 self.measure_latency(rx);
@@ -129,7 +133,7 @@ impl Role for RobotRole {
         for (c, v) in self.commands.iter_mut().zip(&rx.data) {
             *c = v.unwrap_or(0.0);
         }
-        inputs.set_all(self.drivers.period(if rx.valid { Some((&self.commands, enable)) } else { None }));
+        inputs.set_all(self.drivers.period(if valid { Some((&self.commands, enable)) } else { None }));
         let status = self.drivers.status();
         if status.watchdog_fault {
             self.watchdog_fault_periods += 1;

@@ -56,7 +56,6 @@ pub fn run_node(
         period: p.period,
         duration: p.duration,
         timeout: Duration::from_secs(20),
-        max_counter_step: 3,
         log: Some(log.clone()),
         record: vec![],
         stop: None,
