@@ -33,15 +33,26 @@ fn take(tp: &mut Transport, k: u64) -> RxSet {
     tp.rx_set(slots, complete, true, None)
 }
 
+/// The two roles on one in-process bus, lockstep; the drivers' limit 10 A.
+fn pair<'a>(
+    db: &'a Database,
+    c_res: &Resolved,
+    r_res: &Resolved,
+    watchdog_periods: u32,
+) -> (Transport<'a>, Transport<'a>, ControllerRole, RobotRole) {
+    let hub = InProcessHub::new();
+    let c_tp = Transport::new(db, c_res, Box::new(hub.endpoint("c")), Freshness::Lockstep).unwrap();
+    let r_tp = Transport::new(db, r_res, Box::new(hub.endpoint("r")), Freshness::Lockstep).unwrap();
+    let c = ControllerRole::new(c_res).unwrap();
+    let r = RobotRole::new(r_res, DriverConfig { current_limit: 10.0, watchdog_periods }).unwrap();
+    (c_tp, r_tp, c, r)
+}
+
 #[test]
 fn heartbeat_drivers_and_status_between_the_roles() {
     let db = Database::hexapod();
     let (c_res, r_res) = (resolve(&db, mapping::CONTROLLER_MAPPING), resolve(&db, mapping::ROBOT_MAPPING));
-    let hub = InProcessHub::new();
-    let mut c_tp = Transport::new(&db, &c_res, Box::new(hub.endpoint("c")), Freshness::Lockstep).unwrap();
-    let mut r_tp = Transport::new(&db, &r_res, Box::new(hub.endpoint("r")), Freshness::Lockstep).unwrap();
-    let mut c = ControllerRole::new(&c_res).unwrap();
-    let mut r = RobotRole::new(&r_res, DriverConfig { current_limit: 10.0, watchdog_periods: 2 }).unwrap();
+    let (mut c_tp, mut r_tp, mut c, mut r) = pair(&db, &c_res, &r_res, 2);
     let (mut c_in, mut r_in) = (Inputs::new(c_res.rx.len()), Inputs::new(r_res.rx.len()));
     let sensor_cycle = RxSignal::role(&r_res, protocol::SENSOR_CYCLE).unwrap();
     // cycle 0..3: the controller commands 12 A on every joint (above the limit), the robot
@@ -122,11 +133,7 @@ fn lockstep_resynchronises_after_a_controller_that_sends_one_cycle_late() {
     // controller's cycle-3 set, in step again.
     let db = Database::hexapod();
     let (c_res, r_res) = (resolve(&db, mapping::CONTROLLER_MAPPING), resolve(&db, mapping::ROBOT_MAPPING));
-    let hub = InProcessHub::new();
-    let mut c_tp = Transport::new(&db, &c_res, Box::new(hub.endpoint("c")), Freshness::Lockstep).unwrap();
-    let mut r_tp = Transport::new(&db, &r_res, Box::new(hub.endpoint("r")), Freshness::Lockstep).unwrap();
-    let mut c = ControllerRole::new(&c_res).unwrap();
-    let mut r = RobotRole::new(&r_res, DriverConfig { current_limit: 10.0, watchdog_periods: 3 }).unwrap();
+    let (mut c_tp, mut r_tp, mut c, mut r) = pair(&db, &c_res, &r_res, 3);
     let mut r_in = Inputs::new(r_res.rx.len());
     let mut send_commands = |k: u64, amps: f64| {
         c_tp.put_outputs(&vec![amps; c_res.tx.len()]);
