@@ -99,8 +99,13 @@ impl Controller {
         let conversion = correction::convert(&cmd, &measured.angles, &p.design, &p.geometry);
         let corrected = self.corrections.update(&plan, &conversion, &p.gait.swing);
         let thigh_current = std::array::from_fn(|leg| cmd.posture_current[leg] + corrected.interference_current[leg]);
-        let targets =
-            JointTargets { angles: &corrected.angles, rates: &plan.angle_rates, thigh_current: &thigh_current };
+        let targets = JointTargets {
+            angles: &corrected.angles,
+            rates: &plan.angle_rates,
+            accelerations: &plan.angle_accelerations,
+            feedforward: p.feedforward,
+            thigh_current: &thigh_current,
+        };
         let currents = limits::currents(&pd::currents(&p.pd, &targets, &measured), p.current_limit);
         self.out.record(&plan, &corrected, &measured, &cmd, currents);
     }

@@ -195,6 +195,29 @@ pub struct ControllerParams {
     #[fmi(parameter, name = "correction.Kc3", path = kc3, unit = "1", min = 0.0, max = 1e3, check = checks::positive,
           description = "reference-correction gain K_c3 of Fig. 13 (Table 2)")]
     pub design: DesignParams,
+    /// Gain on the inverse-model feedforward added to Eq. (22)'s PD current (not in the paper;
+    /// 0, the default, is the paper's control law; docs/decisions.md "The walk's stated
+    /// conditions").
+    #[fmi(
+        parameter,
+        name = "pd.feedforward",
+        unit = "1",
+        min = 0.0,
+        max = 1.0,
+        description = "gain on the feedforward (theta_r'' + a theta_r')/b of Eq. (1)'s inverse added to Eq. (22) (not in the paper; 0 = off)"
+    )]
+    pub feedforward: f64,
+    /// Depth below the planned ground the soles' targets are set to, m (not in the paper; 0,
+    /// the default, is the paper's gait).
+    #[fmi(
+        parameter,
+        name = "gait.landing_preload",
+        unit = "m",
+        min = 0.0,
+        max = 0.02,
+        description = "soles aim this far below the ground at the end of their descent and in support (not in the paper; 0 = off)"
+    )]
+    pub landing_preload: f64,
 }
 
 /// Joint numbers as the paper's gains carry them (K_p1 is the rotating link's).
@@ -215,6 +238,8 @@ impl Default for ControllerParams {
             geometry: Geometry::default(),
             pd: PdGains { kp: KP, kv: KV, case_a_scale: 1.0 },
             design: DesignParams::default(),
+            feedforward: 0.0,
+            landing_preload: 0.0,
         }
     }
 }

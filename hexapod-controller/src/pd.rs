@@ -3,7 +3,7 @@
 //! interference).
 
 use hexapod_model::kinematics::LegAngles;
-use hexapod_model::params::{JOINTS, Joint, LEGS, is_right};
+use hexapod_model::params::{ACTUATORS, JOINTS, Joint, LEGS, is_right};
 
 use crate::estimate::Estimate;
 
@@ -30,21 +30,37 @@ impl PdGains {
 /// What the joint control follows and what it measures, per leg and joint.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct JointTargets<'a> {
-    /// References θ_rij (rad) and their rates (rad/s).
+    /// References θ_rij (rad), their rates (rad/s) and accelerations (rad/s²).
     pub angles: &'a [LegAngles; LEGS],
     pub rates: &'a [LegAngles; LEGS],
+    pub accelerations: &'a [LegAngles; LEGS],
+    /// Gain on the inverse-model feedforward ([`feedforward`]); 0: Eq. (22) alone.
+    pub feedforward: f64,
     /// Feedback current added to each thigh, A.
     pub thigh_current: &'a [f64; LEGS],
 }
 
+/// The current that moves joint `joint` of the plant G(s) = b/(s(s + a)) of Eq. (1) along a
+/// reference with rate `rate` and acceleration `acceleration`: the model's inverse,
+/// i = (θ̈_r + a θ̇_r)/b, A. Not in the paper: Eq. (22) alone lags a ramp by a/(b K_p)
+/// (docs/decisions.md, "The walk's stated conditions"); this removes that lag.
+pub fn feedforward(joint: Joint, rate: f64, acceleration: f64) -> f64 {
+    let act = &ACTUATORS[joint];
+    (acceleration + act.a * rate) / act.b
+}
+
 /// The motor currents (A) before the driver's limit: Eq. (22) for every joint, the thighs
-/// with their feedback currents added.
+/// with their feedback currents added, and the feedforward when its gain is not 0.
 pub fn currents(gains: &PdGains, targets: &JointTargets, measured: &Estimate) -> [[f64; JOINTS]; LEGS] {
     std::array::from_fn(|leg| {
         Joint::ALL.map(|joint| {
             let angle_error = targets.angles[leg][joint] - measured.angles[leg][joint];
             let rate_error = targets.rates[leg][joint] - measured.joint_rates[leg][joint];
-            let u = gains.current(leg, joint, angle_error, rate_error);
+            let mut u = gains.current(leg, joint, angle_error, rate_error);
+            if targets.feedforward != 0.0 {
+                u += targets.feedforward
+                    * feedforward(joint, targets.rates[leg][joint], targets.accelerations[leg][joint]);
+            }
             if joint == Joint::Thigh { u + targets.thigh_current[leg] } else { u }
         })
     })
@@ -67,10 +83,34 @@ mod tests {
     }
 
     #[test]
+    fn the_feedforward_drives_eq1_along_its_reference() {
+        // G(s) = b/(s(s + a)): θ̈ + a θ̇ = b i. On the reference θ_r(t) = t² + t the current
+        // (θ̈_r + a θ̇_r)/b makes θ follow θ_r exactly (integrated here at a fine step).
+        for joint in Joint::ALL {
+            let act = ACTUATORS[joint];
+            let (mut th, mut w, h) = (0.0f64, 1.0f64, 1e-5);
+            for k in 0..100_000 {
+                let t = k as f64 * h;
+                let i = feedforward(joint, 2.0 * t + 1.0, 2.0);
+                let acc = act.b * i - act.a * w;
+                th += h * w + 0.5 * h * h * acc;
+                w += h * acc;
+            }
+            assert!((th - 2.0).abs() < 1e-3, "{joint:?}: θ(1 s) = {th}, θ_r = 2");
+        }
+    }
+
+    #[test]
     fn feedback_current_reaches_only_the_thighs() {
         let g = PdGains { kp: KP, kv: KV, case_a_scale: 1.0 };
         let zero = [[0.0; JOINTS]; LEGS];
-        let targets = JointTargets { angles: &zero, rates: &zero, thigh_current: &[1.5; LEGS] };
+        let targets = JointTargets {
+            angles: &zero,
+            rates: &zero,
+            accelerations: &zero,
+            feedforward: 1.0,
+            thigh_current: &[1.5; LEGS],
+        };
         for leg in currents(&g, &targets, &Estimate::default()) {
             assert_eq!(leg, [0.0, 1.5, 0.0]);
         }

@@ -47,6 +47,8 @@ pub struct Plan {
     /// Joint-angle references θ_rij (rad) and their rates (rad/s).
     pub angles: [LegAngles; LEGS],
     pub angle_rates: [LegAngles; LEGS],
+    /// Accelerations of the joint-angle references (rad/s²; for the optional feedforward).
+    pub angle_accelerations: [LegAngles; LEGS],
     /// Rates of the walking references (x, y: m/s; yaw: rad/s).
     pub walking_rates: [f64; 3],
     /// Which legs lifted off in this sample (swinging now, not in the previous sample).
@@ -93,7 +95,9 @@ impl Planner {
         let lifted_off = self.touchdown(&mut gait, measured, p);
         let (angles, out_of_reach) = self.gait.joint_references_for(&gait.body, &gait.feet_world);
         let (angle_rates, walking_rates) = self.reference_rates(t, offset, p.period);
-        Plan { gait, angles, angle_rates, walking_rates, lifted_off, out_of_reach }
+        let angle_accelerations =
+            if p.feedforward != 0.0 { self.reference_accelerations(t, offset, p.period) } else { [[0.0; 3]; LEGS] };
+        Plan { gait, angles, angle_rates, angle_accelerations, walking_rates, lifted_off, out_of_reach }
     }
 
     /// Sec. 5.2: swing legs stop moving down on contact; support legs stand where they
@@ -137,9 +141,32 @@ impl Planner {
                 (true, Some(z)) => z,
                 _ => planned,
             };
+            // Optional (not in the paper): every sole aims `landing_preload` below its ground, so
+            // that a landing sole carries load and the six share it by force, not by the
+            // 0.05 mm of position agreement the stiff contacts would need.
+            if p.landing_preload != 0.0 {
+                gait.feet_world[leg].z -= p.landing_preload;
+            }
             self.was_swinging[leg] = swinging;
         }
         lifted_off
+    }
+
+    /// Accelerations of the joint-angle references at time t: the second central difference of
+    /// the planned references over one sample period (0 in the first period).
+    fn reference_accelerations(&self, t: f64, offset: f64, period: f64) -> [LegAngles; LEGS] {
+        if t < period {
+            return [[0.0; 3]; LEGS];
+        }
+        let q = |t: f64| {
+            let mut st = self.gait.state(t);
+            st.body.z += offset;
+            self.gait.joint_references_for(&st.body, &st.feet_world).0
+        };
+        let (ahead, now, behind) = (q(t + period), q(t), q(t - period));
+        std::array::from_fn(|leg| {
+            std::array::from_fn(|j| (ahead[leg][j] - 2.0 * now[leg][j] + behind[leg][j]) / (period * period))
+        })
     }
 
     /// Rates of the joint-angle and walking references at time t: central differences of the
