@@ -90,8 +90,9 @@ def _values(ensembles, engine: str, scenario: str) -> tuple[dict[str, list[float
 #: Scenarios whose ensembles do not overlap (measured 2026-12-15), with the reason: strict xfails.
 APART = {
     "walk_pd": "PD walking has no feedback on x and yaw, so their drift is the contact's open-loop "
-    "response: RMS x error reduced 1.5 mm vs rapier 2.8-3.6 mm, RMS yaw 2.5 vs 6.7-9.6 mrad over the three "
-    "coupling schemes (docs/decisions.md, 'Plant engines': the engines differ in the friction law); "
+    "response: RMS x error reduced 1.5 mm vs rapier 3.3-3.7 mm, RMS yaw 2.5-2.6 vs 7.4-10.3 mrad over the three "
+    "coupling schemes (2026-12-20; docs/decisions.md, 'Plant engines': rapier's friction law and its unconverged "
+    "PGS, each measured); "
     "the closed-loop run even_b and standing agree",
 }
 
