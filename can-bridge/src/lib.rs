@@ -7,10 +7,12 @@
 //! behaviour of the robot side, [`protocol`] the role signals (heartbeat, driver status) by name,
 //! [`role`] what each kind of node does with its frames, [`pacing`] lockstep and real time,
 //! [`transport`] a node's receive checks and outgoing frames, [`log`] the CSV log, [`stats`] the
-//! counts and the run summary, and [`node`] the cycle loop that puts them together.
+//! counts and the run summary, and [`node`] the cycle loop that puts them together. [`canopen`]
+//! is the drives' CiA 402 object dictionary and its EDS (the CANopen node is not built yet).
 
 pub mod bus;
 pub mod busload;
+pub mod canopen;
 pub mod codec;
 pub mod dbc;
 pub mod driver;

@@ -50,6 +50,19 @@ enum Command {
     /// With --fmu the variables are checked against the FMU too. The one expansion of the
     /// mapping format: other tools (hexapod_cosim's bus quantisation) read this output.
     Mapping(MappingArgs),
+    /// Write the EDS (CiA 306) of one motor driver as a CiA 402 drive, generated from the one
+    /// object dictionary (can-bridge/src/canopen.rs); the shipped copy is can-bridge/eds/.
+    Eds(EdsArgs),
+}
+
+#[derive(Args)]
+struct EdsArgs {
+    /// The motor's torque constant K_t, N m/A (the rated torque 0x6076 is K_t x 10 A).
+    #[arg(long, default_value_t = 1.0)]
+    kt: f64,
+    /// Write to this file instead of standard output.
+    #[arg(long)]
+    out: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -312,6 +325,21 @@ fn busload(a: BusloadArgs) -> Result<(), String> {
     }
 }
 
+fn write_eds(a: EdsArgs) -> Result<(), String> {
+    if !(a.kt.is_finite() && a.kt > 0.0 && a.kt <= 100.0) {
+        return Err(format!("--kt {}: the torque constant must be in (0, 100] N m/A", a.kt));
+    }
+    let text = can_bridge::canopen::eds(&can_bridge::canopen::dictionary(a.kt));
+    match a.out {
+        Some(path) => std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display())),
+        None => {
+            use std::io::Write;
+            let _ = std::io::stdout().write_all(text.as_bytes());
+            Ok(())
+        }
+    }
+}
+
 /// Print the frames on the bus, each checked as a real-time node checks it: the checksum over
 /// the sender's cycle, placed by its heartbeat or status frames (`e2e`).
 fn decode(a: DecodeArgs) -> Result<(), String> {
@@ -531,6 +559,7 @@ fn main() {
         Command::Gateway(a) => run("gateway", a),
         Command::Busload(a) => busload(a),
         Command::Decode(a) => decode(a),
+        Command::Eds(a) => write_eds(a),
         Command::Frames(a) => frames(a),
         Command::Mapping(a) => print_mapping(a),
     };
