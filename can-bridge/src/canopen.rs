@@ -1,9 +1,10 @@
 //! The motor drivers as CANopen CiA 402 drives (issue 14 §3): the object dictionary of one
 //! drive, written once here, and its EDS file (CiA 306) generated from it.
 //!
-//! This is the first part of `--drives canopen`: the dictionary, the EDS that tools read, and the
-//! SDO server ([`SdoServer`], frames in, frames out; unit-tested). Not built yet: NMT, the
-//! heartbeat producer, SYNC-driven PDOs, the CiA 402 state machine and a node on a bus.
+//! This is the first part of `--drives canopen`: the dictionary, the EDS that tools read, the SDO
+//! server ([`SdoServer`]) and a node with NMT and heartbeat ([`DriveNode`]; frames in, frames
+//! out; `can-bridge drives` puts them on a bus). Not built yet: SYNC-driven PDOs, the CiA 402
+//! state machine, EMCY, the watchdog and the robot role behind them.
 //!
 //! Units of the drive objects (CiA 402 leaves them to the device; ours, documented in the EDS):
 //! - torque objects (0x6071 target torque, 0x6077 torque actual) in per mille of the rated
@@ -453,6 +454,84 @@ impl SdoServer {
     }
 }
 
+/// NMT states of a node (CiA 301 7.3.2), with the byte its heartbeat carries.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum NmtState {
+    PreOperational = 0x7F,
+    Operational = 0x05,
+    Stopped = 0x04,
+}
+
+/// COB-IDs of the predefined connection set.
+pub const NMT_COB: u32 = 0x000;
+pub const SDO_RX_COB: u32 = 0x600;
+pub const SDO_TX_COB: u32 = 0x580;
+pub const HEARTBEAT_COB: u32 = 0x700;
+
+/// One drive node on the bus: NMT slave, heartbeat producer and SDO server (the PDOs and the
+/// CiA 402 state machine are not built yet). Frames in, frames out: the bus is the caller's.
+#[derive(Debug, Clone)]
+pub struct DriveNode {
+    pub id: u8,
+    pub state: NmtState,
+    objects: Vec<Object>,
+    pub sdo: SdoServer,
+}
+
+impl DriveNode {
+    /// A node after power-on; [`DriveNode::boot`] gives its boot-up message.
+    pub fn new(objects: &[Object], id: u8) -> DriveNode {
+        DriveNode { id, state: NmtState::PreOperational, objects: objects.to_vec(), sdo: SdoServer::new(objects, id) }
+    }
+
+    /// The boot-up message (CiA 301: the heartbeat COB-ID with state 0), after which the node
+    /// is pre-operational.
+    pub fn boot(&mut self) -> (u32, Vec<u8>) {
+        self.state = NmtState::PreOperational;
+        (HEARTBEAT_COB + u32::from(self.id), vec![0])
+    }
+
+    /// The heartbeat frame now.
+    pub fn heartbeat(&self) -> (u32, Vec<u8>) {
+        (HEARTBEAT_COB + u32::from(self.id), vec![self.state as u8])
+    }
+
+    /// The producer heartbeat time (0x1017), s; 0: none.
+    pub fn heartbeat_period(&self) -> f64 {
+        self.sdo.get(0x1017, 0).map_or(0.0, |b| f64::from(u16::from_le_bytes([b[0], b[1]])) * 1e-3)
+    }
+
+    /// A received frame; returns the frames to send.
+    pub fn on_frame(&mut self, cob: u32, data: &[u8]) -> Vec<(u32, Vec<u8>)> {
+        if cob == NMT_COB && data.len() == 2 && (data[1] == 0 || data[1] == self.id) {
+            match data[0] {
+                0x01 => self.state = NmtState::Operational,
+                0x02 => self.state = NmtState::Stopped,
+                0x80 => self.state = NmtState::PreOperational,
+                // reset node: the dictionary back to its defaults; reset communication: only the
+                // communication objects, which here are all the writable ones but the drive's
+                0x81 => {
+                    self.sdo = SdoServer::new(&self.objects, self.id);
+                    return vec![self.boot()];
+                }
+                0x82 => return vec![self.boot()],
+                _ => {}
+            }
+            return Vec::new();
+        }
+        // SDO in pre-operational and operational only
+        if cob == SDO_RX_COB + u32::from(self.id) && self.state != NmtState::Stopped {
+            let Ok(req) = <[u8; 8]>::try_from(data) else { return Vec::new() };
+            let r = self.sdo.request(&req);
+            if r == [0; 8] && req[0] >> 5 == 4 {
+                return Vec::new(); // the client's abort is not answered
+            }
+            return vec![(SDO_TX_COB + u32::from(self.id), r.to_vec())];
+        }
+        Vec::new()
+    }
+}
+
 /// The shipped EDS (K_t = 1 N m/A, Sec. 5's torque constant and the plant's default).
 pub const SHIPPED_EDS: &str = include_str!("../eds/HexapodDrive.eds");
 
@@ -552,5 +631,28 @@ mod tests {
         s.request(&req(0x40, 0x1008, 0, [0; 4]));
         s.request(&[0x60, 0, 0, 0, 0, 0, 0, 0]);
         assert_eq!(abort_code(&s.request(&[0x60, 0, 0, 0, 0, 0, 0, 0])), Some(abort::TOGGLE));
+    }
+
+    #[test]
+    fn nmt_states_heartbeat_and_sdo_of_a_node() {
+        let mut n = DriveNode::new(&dictionary(1.0), 5);
+        assert_eq!(n.boot(), (0x705, vec![0]));
+        assert_eq!(n.heartbeat(), (0x705, vec![0x7F]));
+        assert_eq!(n.heartbeat_period(), 0.1);
+        // start all nodes, then stop node 5
+        assert!(n.on_frame(NMT_COB, &[0x01, 0]).is_empty());
+        assert_eq!(n.state, NmtState::Operational);
+        let up = req(0x40, 0x1000, 0, [0; 4]);
+        assert_eq!(n.on_frame(0x605, &up)[0].0, 0x585);
+        assert!(n.on_frame(NMT_COB, &[0x02, 6]).is_empty() && n.state == NmtState::Operational);
+        n.on_frame(NMT_COB, &[0x02, 5]);
+        assert_eq!(n.state, NmtState::Stopped);
+        assert!(n.on_frame(0x605, &up).is_empty(), "no SDO when stopped");
+        // a written heartbeat time, then reset node: defaults and a boot-up message
+        n.on_frame(NMT_COB, &[0x80, 5]);
+        n.on_frame(0x605, &req(0x2B, 0x1017, 0, [0xF4, 0x01, 0, 0]));
+        assert_eq!(n.heartbeat_period(), 0.5);
+        assert_eq!(n.on_frame(NMT_COB, &[0x81, 5]), vec![(0x705, vec![0])]);
+        assert_eq!((n.state, n.heartbeat_period()), (NmtState::PreOperational, 0.1));
     }
 }

@@ -53,6 +53,25 @@ enum Command {
     /// Write the EDS (CiA 306) of one motor driver as a CiA 402 drive, generated from the one
     /// object dictionary (can-bridge/src/canopen.rs); the shipped copy is can-bridge/eds/.
     Eds(EdsArgs),
+    /// Run motor drivers as CANopen nodes on a bus (in progress: NMT slave, heartbeat producer
+    /// and SDO server on the CiA 402 dictionary; no PDOs and no drive state machine yet).
+    Drives(DrivesArgs),
+}
+
+#[derive(Args)]
+struct DrivesArgs {
+    /// The bus: a SocketCAN interface (vcan0) or `udp_multicast[:GROUP[:PORT]]`.
+    #[arg(long)]
+    bus: String,
+    /// Node IDs, first-last (1..=127).
+    #[arg(long, default_value = "1-18")]
+    nodes: String,
+    /// The motors' torque constant, N m/A.
+    #[arg(long, default_value_t = 1.0)]
+    kt: f64,
+    /// Stop after this many seconds (default: run until interrupted).
+    #[arg(long)]
+    duration: Option<f64>,
 }
 
 #[derive(Args)]
@@ -325,6 +344,61 @@ fn busload(a: BusloadArgs) -> Result<(), String> {
     }
 }
 
+fn drives(a: DrivesArgs) -> Result<(), String> {
+    use can_bridge::canopen::{DriveNode, dictionary};
+    let (first, last) = a
+        .nodes
+        .split_once('-')
+        .and_then(|(f, l)| Some((f.trim().parse::<u8>().ok()?, l.trim().parse::<u8>().ok()?)))
+        .or_else(|| a.nodes.trim().parse::<u8>().ok().map(|n| (n, n)))
+        .filter(|&(f, l)| (1..=127).contains(&f) && (f..=127).contains(&l))
+        .ok_or_else(|| format!("--nodes {}: expected FIRST-LAST (or one ID) within 1..=127", a.nodes))?;
+    if !(a.kt.is_finite() && a.kt > 0.0 && a.kt <= 100.0) {
+        return Err(format!("--kt {}: the torque constant must be in (0, 100] N m/A", a.kt));
+    }
+    let od = dictionary(a.kt);
+    let mut nodes: Vec<DriveNode> = (first..=last).map(|id| DriveNode::new(&od, id)).collect();
+    let mut bus = bus::open(&a.bus).map_err(|e| e.to_string())?;
+    let send = |bus: &mut Box<dyn bus::Bus>, (cob, data): (u32, Vec<u8>)| {
+        bus.send(&bus::Frame { id: cob, extended: false, fd: false, data }).map_err(|e| e.to_string())
+    };
+    let start = Instant::now();
+    let end = a.duration.map(|d| start + Duration::from_secs_f64(d.max(0.0)));
+    let mut next_beat: Vec<Instant> = Vec::with_capacity(nodes.len());
+    for n in &mut nodes {
+        send(&mut bus, n.boot())?;
+        next_beat.push(start + Duration::from_secs_f64(n.heartbeat_period()));
+    }
+    let stop = stop_on_signals();
+    while !stop.load(Ordering::Relaxed) && end.is_none_or(|e| Instant::now() < e) {
+        let now = Instant::now();
+        for (n, due) in nodes.iter().zip(next_beat.iter_mut()) {
+            let period = n.heartbeat_period();
+            if period > 0.0 && now >= *due {
+                send(&mut bus, n.heartbeat())?;
+                *due = now + Duration::from_secs_f64(period);
+            }
+        }
+        let wait = next_beat.iter().min().map_or(Duration::from_millis(100), |d| d.saturating_duration_since(now));
+        let Some(r) = bus.recv(Some(wait.min(Duration::from_millis(100)))).map_err(|e| e.to_string())? else {
+            continue;
+        };
+        if r.kind != bus::Kind::Data || r.frame.extended {
+            continue;
+        }
+        for i in 0..nodes.len() {
+            let before = nodes[i].heartbeat_period();
+            for out in nodes[i].on_frame(r.frame.id, &r.frame.data) {
+                send(&mut bus, out)?;
+            }
+            if nodes[i].heartbeat_period() != before {
+                next_beat[i] = Instant::now();
+            }
+        }
+    }
+    Ok(())
+}
+
 fn write_eds(a: EdsArgs) -> Result<(), String> {
     if !(a.kt.is_finite() && a.kt > 0.0 && a.kt <= 100.0) {
         return Err(format!("--kt {}: the torque constant must be in (0, 100] N m/A", a.kt));
@@ -560,6 +634,7 @@ fn main() {
         Command::Busload(a) => busload(a),
         Command::Decode(a) => decode(a),
         Command::Eds(a) => write_eds(a),
+        Command::Drives(a) => drives(a),
         Command::Frames(a) => frames(a),
         Command::Mapping(a) => print_mapping(a),
     };
