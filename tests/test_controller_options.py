@@ -4,18 +4,22 @@ tried"): off by default, and doing what they are for when switched on."""
 from __future__ import annotations
 
 import numpy as np
-from hexapod_cosim.master import run_cosimulation
-from hexapod_cosim.scenario import load_scenario
+from hexapod_cosim.runner import Job, run_jobs
 
 LEG = 2  # leg II swings first in Case B; its swing phase ends at 4 s
 
 
+def _run(fmus, scenario: str, stop: float, overrides: dict) -> np.ndarray:
+    """One run through the project's runner (the scenario's parameters, then ``overrides``)."""
+    job = Job(name=scenario, scenario=scenario, overrides=list(overrides.items()), fmus=fmus, stop=stop)
+    outcome = run_jobs([job], workers=1)[scenario]
+    assert outcome.ok, outcome.error
+    return outcome.data
+
+
 def _sole_at_swing_end(fmus, **controller) -> float:
     """Leg II's sole height (m) in the sample its first swing phase ends, Case B."""
-    sc = load_scenario("even_b")
-    params = {role: dict(values) for role, values in sc.parameters.items()}
-    params.setdefault("controller", {}).update(controller)
-    d = run_cosimulation(fmus, stop_time=5.0, parameters=params, progress=False).data
+    d = _run(fmus, "even_b", 5.0, {f"controller.{k}": v for k, v in controller.items()})
     swinging = d[f"controller.leg[{LEG}].swinging"]
     end = int(np.flatnonzero((swinging[:-1] > 0.5) & (swinging[1:] < 0.5))[0])
     return float(d[f"plant.leg[{LEG}].foot.z"][end])
@@ -32,9 +36,8 @@ def test_the_feedforward_brings_the_swinging_sole_nearer_its_ground(fmus):
 
 
 def _height_standing(fmus, **controller) -> float:
-    """Body height (m) after 3 s of standing under PD control alone (no height feedback)."""
-    params = {"controller": {"control.mode": 1, "gait.cycles": 0, **controller}}
-    d = run_cosimulation(fmus, stop_time=3.0, parameters=params, progress=False).data
+    """Body height (m) after 3 s of the stand scenario (PD control alone, no height feedback)."""
+    d = _run(fmus, "stand", 3.0, {f"controller.{k}": v for k, v in controller.items()})
     return float(d["plant.body.height"][-1])
 
 

@@ -438,20 +438,15 @@ fn decode(a: DecodeArgs) -> Result<(), String> {
         n += 1;
         let t = r.at.saturating_duration_since(start).as_secs_f64();
         let f = &r.frame;
-        if r.kind != bus::Kind::Data {
-            let what = if r.kind == bus::Kind::Remote { "remote" } else { "error" };
-            let line = if a.json {
-                serde_json::json!({"t": t, "id": f.id, what: true}).to_string()
-            } else {
-                format!("{t:10.6} {:03X} {} frame", f.id, what.to_uppercase())
-            };
-            if writeln!(out, "{line}").is_err() {
-                break;
-            }
-            continue;
-        }
         let line = match inbox.intake(r.clone()) {
-            Intake::Remote | Intake::Error => unreachable!("data frames only here"),
+            kind @ (Intake::Remote | Intake::Error) => {
+                let what = if kind == Intake::Remote { "remote" } else { "error" };
+                if a.json {
+                    serde_json::json!({"t": t, "id": f.id, what: true}).to_string()
+                } else {
+                    format!("{t:10.6} {:03X} {} frame", f.id, what.to_uppercase())
+                }
+            }
             Intake::Unknown => {
                 if a.json {
                     serde_json::json!({"t": t, "id": f.id, "unknown": true, "data": hex(&f.data)}).to_string()

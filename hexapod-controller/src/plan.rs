@@ -152,17 +152,21 @@ impl Planner {
         lifted_off
     }
 
+    /// The joint-angle references the gait plans for time t (with the height offset, without
+    /// the touchdown heights): what the rates and accelerations are differences of.
+    fn planned_angles(&self, t: f64, offset: f64) -> [LegAngles; LEGS] {
+        let mut st = self.gait.state(t);
+        st.body.z += offset;
+        self.gait.joint_references_for(&st.body, &st.feet_world).0
+    }
+
     /// Accelerations of the joint-angle references at time t: the second central difference of
     /// the planned references over one sample period (0 in the first period).
     fn reference_accelerations(&self, t: f64, offset: f64, period: f64) -> [LegAngles; LEGS] {
         if t < period {
             return [[0.0; 3]; LEGS];
         }
-        let q = |t: f64| {
-            let mut st = self.gait.state(t);
-            st.body.z += offset;
-            self.gait.joint_references_for(&st.body, &st.feet_world).0
-        };
+        let q = |t| self.planned_angles(t, offset);
         let (ahead, now, behind) = (q(t + period), q(t), q(t - period));
         std::array::from_fn(|leg| {
             std::array::from_fn(|j| (ahead[leg][j] - 2.0 * now[leg][j] + behind[leg][j]) / (period * period))
@@ -175,12 +179,8 @@ impl Planner {
     fn reference_rates(&self, t: f64, offset: f64, period: f64) -> ([LegAngles; LEGS], [f64; 3]) {
         let gait = &self.gait;
         let half = 0.5 * period;
-        let lifted = |t: f64| {
-            let mut st = gait.state(t);
-            st.body.z += offset;
-            gait.joint_references_for(&st.body, &st.feet_world).0
-        };
-        let (q_ahead, q_behind) = (lifted(t + half), lifted((t - half).max(0.0)));
+        let (q_ahead, q_behind) =
+            (self.planned_angles(t + half, offset), self.planned_angles((t - half).max(0.0), offset));
         let span = if t - half < 0.0 { t + half } else { period };
         let angle_rates: [LegAngles; LEGS] = std::array::from_fn(|leg| {
             std::array::from_fn(|j| if span > 0.0 { (q_ahead[leg][j] - q_behind[leg][j]) / span } else { 0.0 })

@@ -50,7 +50,7 @@ impl Role for ControllerRole {
         // not used (the inputs keep their values), as the robot treats such a command set.
         if rx.synchronous && robot_cycle.is_some_and(|c| c as u64 != (k & 0xFFFF_FFFF)) {
             self.cycle_mismatches += 1;
-            inputs.feed(&RxSet { data: vec![None; rx.data.len()], ..rx.clone() });
+            inputs.hold();
             return;
         }
         if let Some(rc) = robot_cycle {

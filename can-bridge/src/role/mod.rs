@@ -51,6 +51,11 @@ impl Inputs {
         }
     }
 
+    /// No input is set this cycle: each keeps its value.
+    pub fn hold(&mut self) {
+        self.fresh.fill(false);
+    }
+
     /// Every input gets a value from `values`.
     pub fn set_all(&mut self, values: &[f64]) {
         self.values.copy_from_slice(values);
