@@ -144,13 +144,21 @@ pub enum Layout {
     Classic,
     /// The messages that are CAN FD frames.
     Fd,
+    /// The sensor messages beside CANopen drives (`--drives canopen`): named with the
+    /// [`CANOPEN_PREFIX`]; the drives' own frames are their PDOs ([`crate::canopen`]).
+    #[serde(rename = "canopen")]
+    CanOpen,
 }
+
+/// The name prefix of the messages of [`Layout::CanOpen`].
+pub const CANOPEN_PREFIX: &str = "CO_";
 
 impl fmt::Display for Layout {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(match self {
             Layout::Classic => "classic",
             Layout::Fd => "fd",
+            Layout::CanOpen => "canopen",
         })
     }
 }
@@ -359,7 +367,12 @@ impl Database {
 
     /// Indices of the messages of a layout.
     pub fn layout(&self, layout: Layout) -> Vec<usize> {
-        (0..self.messages.len()).filter(|&i| self.messages[i].fd == (layout == Layout::Fd)).collect()
+        let of = |m: &MessageDef| match (m.fd, m.name.starts_with(CANOPEN_PREFIX)) {
+            (true, _) => Layout::Fd,
+            (false, true) => Layout::CanOpen,
+            (false, false) => Layout::Classic,
+        };
+        (0..self.messages.len()).filter(|&i| of(&self.messages[i]) == layout).collect()
     }
 
     /// Find a signal among `messages`: `"Message.signal"` or a bare signal name that only one of
@@ -417,6 +430,16 @@ mod tests {
         let fd = db.layout(Layout::Fd);
         assert_eq!(classic.len(), 19);
         assert_eq!(fd.len(), 3);
+        // the CANopen layout's identifiers are outside every COB-ID the 18 drives use
+        let co = db.layout(Layout::CanOpen);
+        assert_eq!(co.len(), 6);
+        for &m in &co {
+            let id = db.messages[m].id;
+            let drive_cobs =
+                (1..=18u32).flat_map(|n| [0x80 + n, 0x180 + n, 0x200 + n, 0x280 + n, 0x580 + n, 0x600 + n, 0x700 + n]);
+            assert!(id > 0x80 && !drive_cobs.clone().any(|c| c == id), "{}", db.messages[m].name);
+            assert_eq!(db.messages[m].cycle_time, Some(0.01));
+        }
         assert_eq!(db.nodes, ["Controller", "Robot"]);
         for &m in &classic {
             assert_eq!(db.messages[m].len, 8);

@@ -3,7 +3,7 @@
 use std::path::Path;
 
 use crate::busload::{Bitrates, BusLoad};
-use crate::dbc::{Database, Layout};
+use crate::dbc::{Database, Layout, MessageDef};
 use crate::fmu::Fmu;
 use crate::mapping::{Mapping, Resolved};
 
@@ -20,15 +20,31 @@ pub struct Prepared {
 }
 
 /// The control period of a layout: the shortest DBC cycle time of the messages `node` sends
-/// (all messages when `node` is `None`).
+/// (all messages when `node` is `None`, or when it sends none of the layout: the CANopen master,
+/// whose frames are the PDOs).
 pub fn layout_period(db: &Database, layout: Layout, node: Option<&str>) -> Result<f64, String> {
-    db.layout(layout)
+    let msgs: Vec<&MessageDef> = db.layout(layout).into_iter().map(|m| &db.messages[m]).collect();
+    let own: Vec<&MessageDef> = msgs.iter().copied().filter(|m| node.is_none_or(|n| m.transmitter == n)).collect();
+    (if own.is_empty() { msgs } else { own })
         .into_iter()
-        .map(|m| &db.messages[m])
-        .filter(|m| node.is_none_or(|n| m.transmitter == n))
         .filter_map(|m| m.cycle_time)
         .reduce(f64::min)
         .ok_or_else(|| "the DBC gives no GenMsgCycleTime: pass --period".to_string())
+}
+
+/// The frames of one period for the bus-load budget: the layout's DBC messages and, with
+/// CANopen drives (their node IDs), the drives' PDOs, SYNC and heartbeats.
+pub fn budget(db: &Database, layout: Layout, drives: Option<&[u8]>, period: f64) -> Vec<MessageDef> {
+    let mut msgs: Vec<MessageDef> = db.layout(layout).into_iter().map(|m| db.messages[m].clone()).collect();
+    if let Some(ids) = drives {
+        msgs.extend(crate::canopen::port::period_frames(ids, period));
+    }
+    msgs
+}
+
+/// The node IDs of a mapping's CANopen drives.
+pub fn drive_ids(mapping: &Mapping) -> Option<Vec<u8>> {
+    mapping.drives.as_ref().map(|d| (0..d.joints.len()).map(|i| d.first_node_id + i as u8).collect())
 }
 
 /// Load the FMU, resolve the mapping and set the start values (mapping `[parameters]`, then
@@ -53,7 +69,8 @@ pub fn prepare(
     if !(period.is_finite() && period > 0.0) {
         return Err(format!("the period must be a positive number of seconds, got {period}"));
     }
-    let msgs: Vec<_> = db.layout(mapping.layout).into_iter().map(|m| &db.messages[m]).collect();
+    let owned = budget(db, mapping.layout, drive_ids(mapping).as_deref(), period);
+    let msgs: Vec<&MessageDef> = owned.iter().collect();
     let warning = BusLoad::of(&msgs, period, rates).verdict().map_err(|e| format!("refusing to start: {e}"))?;
     let fmu = Fmu::load(fmu_path, instance, fmu_logging)?;
     let resolved = Resolved::new(mapping, db, &|name, dir| fmu.variable(name, dir))?;

@@ -51,27 +51,18 @@ enum Command {
     /// mapping format: other tools (hexapod_cosim's bus quantisation) read this output.
     Mapping(MappingArgs),
     /// Write the EDS (CiA 306) of one motor driver as a CiA 402 drive, generated from the one
-    /// object dictionary (can-bridge/src/canopen.rs); the shipped copy is can-bridge/eds/.
+    /// object dictionary (can-bridge/src/canopen/od.rs); the shipped copy is can-bridge/eds/.
     Eds(EdsArgs),
-    /// Run motor drivers as CANopen nodes on a bus (in progress: NMT slave, heartbeat producer
-    /// and SDO server on the CiA 402 dictionary; no PDOs and no drive state machine yet).
-    Drives(DrivesArgs),
 }
 
-#[derive(Args)]
-struct DrivesArgs {
-    /// The bus: a SocketCAN interface (vcan0) or `udp_multicast[:GROUP[:PORT]]`.
-    #[arg(long)]
-    bus: String,
-    /// Node IDs, first-last (1..=127).
-    #[arg(long, default_value = "1-18")]
-    nodes: String,
-    /// The motors' torque constant, N m/A.
-    #[arg(long, default_value_t = 1.0)]
-    kt: f64,
-    /// Stop after this many seconds (default: run until interrupted).
-    #[arg(long)]
-    duration: Option<f64>,
+/// How the controller talks to the motor drivers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum DrivesProtocol {
+    /// The DBC protocol: heartbeat, motor command and driver status frames (E2E protected).
+    Dbc,
+    /// CANopen CiA 402 drives: NMT, SYNC, PDOs, SDO, EMCY (can-bridge/eds/HexapodDrive.eds);
+    /// the other sensors on the DBC's CO_ messages.
+    Canopen,
 }
 
 #[derive(Args)]
@@ -79,6 +70,9 @@ struct EdsArgs {
     /// The motor's torque constant K_t, N m/A (the rated torque 0x6076 is K_t x 10 A).
     #[arg(long, default_value_t = 1.0)]
     kt: f64,
+    /// The driver's current limit, A (the max torque 0x6072; at most the rated 10 A).
+    #[arg(long, default_value_t = 10.0)]
+    current_limit: f64,
     /// Write to this file instead of standard output.
     #[arg(long)]
     out: Option<PathBuf>,
@@ -124,6 +118,9 @@ struct RunArgs {
     /// Use the CAN FD layout (default mapping and bus-load check).
     #[arg(long)]
     fd: bool,
+    /// The motor drivers' protocol (selects the shipped mapping; a --mapping must agree).
+    #[arg(long, value_enum, default_value = "dbc")]
+    drives: DrivesProtocol,
     /// Nominal bit rate of the bus, bit/s (for the bus-load check).
     #[arg(long, default_value_t = 1_000_000.0)]
     bitrate: f64,
@@ -151,6 +148,10 @@ struct BusloadArgs {
     /// The CAN FD layout.
     #[arg(long)]
     fd: bool,
+    /// The drivers' protocol: with canopen, the CO_ messages and the drives' PDOs, SYNC and
+    /// heartbeats (node IDs of the shipped mapping).
+    #[arg(long, value_enum, default_value = "dbc")]
+    drives: DrivesProtocol,
     #[arg(long)]
     dbc: Option<PathBuf>,
     /// Print JSON instead of a table.
@@ -187,6 +188,9 @@ struct MappingArgs {
     /// The CAN FD layout's shipped mapping.
     #[arg(long)]
     fd: bool,
+    /// The drivers' protocol (the shipped CANopen mapping with canopen).
+    #[arg(long, value_enum, default_value = "dbc")]
+    drives: DrivesProtocol,
     #[arg(long)]
     dbc: Option<PathBuf>,
     /// Check the variables against this FMU as well.
@@ -214,17 +218,39 @@ fn positive(name: &str, v: f64) -> Result<f64, String> {
     if v.is_finite() && v > 0.0 { Ok(v) } else { Err(format!("--{name} must be a positive number, got {v}")) }
 }
 
-/// The mapping a command uses: `--mapping FILE`, else the role's shipped one (FD with `--fd`),
-/// checked to be of the role and layout asked for.
-fn choose_mapping(kind: &str, file: &Option<PathBuf>, fd: bool) -> Result<Mapping, String> {
-    let mapping = match (file, kind, fd) {
-        (Some(p), _, _) => Mapping::load(p)?,
-        (None, "controller", false) => Mapping::parse(mapping::CONTROLLER_MAPPING, "mappings/controller.toml")?,
-        (None, "controller", true) => Mapping::parse(mapping::CONTROLLER_FD_MAPPING, "mappings/controller-fd.toml")?,
-        (None, "robot", false) => Mapping::parse(mapping::ROBOT_MAPPING, "mappings/robot.toml")?,
-        (None, "robot", true) => Mapping::parse(mapping::ROBOT_FD_MAPPING, "mappings/robot-fd.toml")?,
-        (None, _, _) => return Err("gateway needs --mapping FILE".into()),
+/// The mapping a command uses: `--mapping FILE`, else the role's shipped one (FD with `--fd`,
+/// CANopen with `--drives canopen`), checked to be of the role, layout and protocol asked for.
+fn choose_mapping(kind: &str, file: &Option<PathBuf>, fd: bool, drives: DrivesProtocol) -> Result<Mapping, String> {
+    use DrivesProtocol::{Canopen, Dbc};
+    let mapping = match (file, kind, fd, drives) {
+        (Some(p), _, _, _) => Mapping::load(p)?,
+        (None, _, true, Canopen) => {
+            return Err("--fd and --drives canopen do not go together: the CANopen layout is classic CAN".into());
+        }
+        (None, "controller", false, Dbc) => Mapping::parse(mapping::CONTROLLER_MAPPING, "mappings/controller.toml")?,
+        (None, "controller", true, _) => Mapping::parse(mapping::CONTROLLER_FD_MAPPING, "mappings/controller-fd.toml")?,
+        (None, "controller", false, Canopen) => {
+            Mapping::parse(mapping::CONTROLLER_CANOPEN_MAPPING, "mappings/controller-canopen.toml")?
+        }
+        (None, "robot", false, Dbc) => Mapping::parse(mapping::ROBOT_MAPPING, "mappings/robot.toml")?,
+        (None, "robot", true, _) => Mapping::parse(mapping::ROBOT_FD_MAPPING, "mappings/robot-fd.toml")?,
+        (None, "robot", false, Canopen) => {
+            Mapping::parse(mapping::ROBOT_CANOPEN_MAPPING, "mappings/robot-canopen.toml")?
+        }
+        (None, _, _, _) => return Err("gateway needs --mapping FILE".into()),
     };
+    if mapping.drives.is_some() != (drives == Canopen) {
+        return Err(format!(
+            "{}: {} but --drives is {}",
+            mapping.source,
+            if mapping.drives.is_some() {
+                "the mapping has CANopen [drives]"
+            } else {
+                "the mapping has no CANopen [drives]"
+            },
+            if drives == Canopen { "canopen" } else { "dbc (the default)" }
+        ));
+    }
     let expected_role = match kind {
         "controller" => Some(RoleKind::Controller),
         "robot" => Some(RoleKind::Robot),
@@ -246,7 +272,7 @@ fn choose_mapping(kind: &str, file: &Option<PathBuf>, fd: bool) -> Result<Mappin
 
 fn run(kind: &str, a: RunArgs) -> Result<(), String> {
     let db = load_db(&a.dbc)?;
-    let mapping = choose_mapping(kind, &a.mapping, a.fd)?;
+    let mapping = choose_mapping(kind, &a.mapping, a.fd, a.drives)?;
     let rates = Bitrates { nominal: positive("bitrate", a.bitrate)?, data: positive("data-bitrate", a.data_bitrate)? };
     let p = launch::prepare(&db, &mapping, &a.fmu, kind, &a.set, a.period, a.duration, rates, a.fmu_logging)?;
     if let Some(w) = &p.warning {
@@ -318,12 +344,21 @@ fn stop_on_signals() -> &'static AtomicBool {
 
 fn busload(a: BusloadArgs) -> Result<(), String> {
     let db = load_db(&a.dbc)?;
-    let layout = if a.fd { Layout::Fd } else { Layout::Classic };
+    let (layout, ids) = match (a.fd, a.drives) {
+        (true, DrivesProtocol::Canopen) => return Err("--fd and --drives canopen do not go together".into()),
+        (true, _) => (Layout::Fd, None),
+        (false, DrivesProtocol::Dbc) => (Layout::Classic, None),
+        (false, DrivesProtocol::Canopen) => {
+            let m = Mapping::parse(mapping::ROBOT_CANOPEN_MAPPING, "mappings/robot-canopen.toml")?;
+            (Layout::CanOpen, launch::drive_ids(&m))
+        }
+    };
     let period = match a.period {
         Some(p) => positive("period", p)?,
         None => launch::layout_period(&db, layout, None)?,
     };
-    let msgs: Vec<_> = db.layout(layout).into_iter().map(|m| &db.messages[m]).collect();
+    let owned = launch::budget(&db, layout, ids.as_deref(), period);
+    let msgs: Vec<_> = owned.iter().collect();
     let load = BusLoad::of(
         &msgs,
         period,
@@ -344,66 +379,14 @@ fn busload(a: BusloadArgs) -> Result<(), String> {
     }
 }
 
-fn drives(a: DrivesArgs) -> Result<(), String> {
-    use can_bridge::canopen::{DriveNode, dictionary};
-    let (first, last) = a
-        .nodes
-        .split_once('-')
-        .and_then(|(f, l)| Some((f.trim().parse::<u8>().ok()?, l.trim().parse::<u8>().ok()?)))
-        .or_else(|| a.nodes.trim().parse::<u8>().ok().map(|n| (n, n)))
-        .filter(|&(f, l)| (1..=127).contains(&f) && (f..=127).contains(&l))
-        .ok_or_else(|| format!("--nodes {}: expected FIRST-LAST (or one ID) within 1..=127", a.nodes))?;
-    if !(a.kt.is_finite() && a.kt > 0.0 && a.kt <= 100.0) {
-        return Err(format!("--kt {}: the torque constant must be in (0, 100] N m/A", a.kt));
-    }
-    let od = dictionary(a.kt);
-    let mut nodes: Vec<DriveNode> = (first..=last).map(|id| DriveNode::new(&od, id)).collect();
-    let mut bus = bus::open(&a.bus).map_err(|e| e.to_string())?;
-    let send = |bus: &mut Box<dyn bus::Bus>, (cob, data): (u32, Vec<u8>)| {
-        bus.send(&bus::Frame { id: cob, extended: false, fd: false, data }).map_err(|e| e.to_string())
-    };
-    let start = Instant::now();
-    let end = a.duration.map(|d| start + Duration::from_secs_f64(d.max(0.0)));
-    let mut next_beat: Vec<Instant> = Vec::with_capacity(nodes.len());
-    for n in &mut nodes {
-        send(&mut bus, n.boot())?;
-        next_beat.push(start + Duration::from_secs_f64(n.heartbeat_period()));
-    }
-    let stop = stop_on_signals();
-    while !stop.load(Ordering::Relaxed) && end.is_none_or(|e| Instant::now() < e) {
-        let now = Instant::now();
-        for (n, due) in nodes.iter().zip(next_beat.iter_mut()) {
-            let period = n.heartbeat_period();
-            if period > 0.0 && now >= *due {
-                send(&mut bus, n.heartbeat())?;
-                *due = now + Duration::from_secs_f64(period);
-            }
-        }
-        let wait = next_beat.iter().min().map_or(Duration::from_millis(100), |d| d.saturating_duration_since(now));
-        let Some(r) = bus.recv(Some(wait.min(Duration::from_millis(100)))).map_err(|e| e.to_string())? else {
-            continue;
-        };
-        if r.kind != bus::Kind::Data || r.frame.extended {
-            continue;
-        }
-        for i in 0..nodes.len() {
-            let before = nodes[i].heartbeat_period();
-            for out in nodes[i].on_frame(r.frame.id, &r.frame.data) {
-                send(&mut bus, out)?;
-            }
-            if nodes[i].heartbeat_period() != before {
-                next_beat[i] = Instant::now();
-            }
-        }
-    }
-    Ok(())
-}
-
 fn write_eds(a: EdsArgs) -> Result<(), String> {
     if !(a.kt.is_finite() && a.kt > 0.0 && a.kt <= 100.0) {
         return Err(format!("--kt {}: the torque constant must be in (0, 100] N m/A", a.kt));
     }
-    let text = can_bridge::canopen::eds(&can_bridge::canopen::dictionary(a.kt));
+    if !(a.current_limit.is_finite() && a.current_limit > 0.0 && a.current_limit <= 10.0) {
+        return Err(format!("--current-limit {}: must be in (0, 10] A (the rated current)", a.current_limit));
+    }
+    let text = can_bridge::canopen::eds(&can_bridge::canopen::dictionary(a.kt, a.current_limit));
     match a.out {
         Some(path) => std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display())),
         None => {
@@ -505,7 +488,7 @@ fn hex(d: &[u8]) -> String {
 
 fn print_mapping(a: MappingArgs) -> Result<(), String> {
     let db = load_db(&a.dbc)?;
-    let mapping = choose_mapping(&a.role, &a.mapping, a.fd)?;
+    let mapping = choose_mapping(&a.role, &a.mapping, a.fd, a.drives)?;
     let resolved = match &a.fmu {
         Some(path) => {
             let fmu = Fmu::load(path, &a.role, false)?;
@@ -543,7 +526,29 @@ fn print_mapping(a: MappingArgs) -> Result<(), String> {
             })
             .collect()
     };
-    let (rx, tx) = (links(&resolved.rx), links(&resolved.tx));
+    let (mut rx, mut tx) = (links(&resolved.rx), links(&resolved.tx));
+    // the CANopen drives' links: the PDO objects' scaling, as the signals' above
+    if let Some(d) = &resolved.drives {
+        use can_bridge::canopen::port::object_scaling;
+        let link = |v: &mapping::Variable, pdo: &str, node: u8, index: u16| {
+            let (factor, min, max, unit) = object_scaling(index);
+            serde_json::json!({
+                "variable": v.name, "message": format!("{pdo}_{node}"), "signal": format!("0x{index:04X}"),
+                "factor": factor, "offset": 0.0, "min": min, "max": max, "unit": unit, "node_id": node,
+            })
+        };
+        for l in &d.links {
+            let n = l.node_id;
+            if resolved.role == RoleKind::Robot {
+                rx.push(link(&l.current, "RPDO1", n, 0x6071));
+                tx.push(link(&l.angle, "TPDO1", n, 0x6064));
+                tx.extend(l.rate.as_ref().map(|r| link(r, "TPDO2", n, 0x606C)));
+            } else {
+                rx.push(link(&l.angle, "TPDO1", n, 0x6064));
+                tx.push(link(&l.current, "RPDO1", n, 0x6071));
+            }
+        }
+    }
     if a.json {
         let out = serde_json::json!({
             "source": mapping.source,
@@ -553,6 +558,7 @@ fn print_mapping(a: MappingArgs) -> Result<(), String> {
             "period_parameter": mapping.period_parameter,
             "parameters": mapping.parameters.iter().cloned().collect::<std::collections::BTreeMap<_, _>>(),
             "driver": mapping.driver,
+            "drives": resolved.drives.as_ref().map(|d| serde_json::json!({"kt": d.kt, "node_ids": d.links.iter().map(|l| l.node_id).collect::<Vec<_>>()})),
             "rx": rx,
             "tx": tx,
         });
@@ -629,7 +635,6 @@ fn main() {
         Command::Busload(a) => busload(a),
         Command::Decode(a) => decode(a),
         Command::Eds(a) => write_eds(a),
-        Command::Drives(a) => drives(a),
         Command::Frames(a) => frames(a),
         Command::Mapping(a) => print_mapping(a),
     };

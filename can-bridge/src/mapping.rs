@@ -24,6 +24,19 @@
 //! watchdog_periods = 2           # periods without a valid command set -> zero current + fault
 //! ```
 //!
+//! With CANopen drives (`layout = "canopen"`, `--drives canopen`), a `[drives]` table names
+//! the drives; the DBC then carries only the sensor messages of that layout:
+//!
+//! ```toml
+//! [drives]                       # one CiA 402 drive per expansion, node IDs counting up
+//! first_node_id = 1
+//! current = "leg[{i}].{joint}.current"   # robot: FMU input (target torque 0x6071); controller: output
+//! angle = "leg[{i}].{joint}.angle"       # robot: FMU output (position actual 0x6064); controller: input
+//! rate = "leg[{i}].{joint}.rate"         # robot only, optional: FMU output (velocity actual 0x606C)
+//! foreach = { i = [1, 2, 3, 4, 5, 6], joint = ["rotating", "thigh", "shank"] }
+//! kt = 1.0                       # optional: the motors' torque constant (N m/A, 0x6076), default 1
+//! ```
+//!
 //! `foreach` expands an entry over the cartesian product of its lists, replacing `{key}`.
 //! Everything is checked at start-up against the DBC and the FMU's model description: unknown
 //! signals or variables, a signal of the wrong direction, a variable of the wrong causality, a
@@ -42,6 +55,8 @@ pub const CONTROLLER_MAPPING: &str = include_str!("../mappings/controller.toml")
 pub const ROBOT_MAPPING: &str = include_str!("../mappings/robot.toml");
 pub const CONTROLLER_FD_MAPPING: &str = include_str!("../mappings/controller-fd.toml");
 pub const ROBOT_FD_MAPPING: &str = include_str!("../mappings/robot-fd.toml");
+pub const CONTROLLER_CANOPEN_MAPPING: &str = include_str!("../mappings/controller-canopen.toml");
+pub const ROBOT_CANOPEN_MAPPING: &str = include_str!("../mappings/robot-canopen.toml");
 
 /// Motor-driver settings (role robot).
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize, serde::Serialize)]
@@ -65,6 +80,28 @@ struct EntryFile {
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
+struct DrivesFile {
+    first_node_id: u8,
+    current: String,
+    angle: String,
+    rate: Option<String>,
+    #[serde(default)]
+    foreach: BTreeMap<String, Vec<toml::Value>>,
+    kt: Option<f64>,
+}
+
+/// The CANopen drives of a mapping, expanded.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DrivesSpec {
+    pub first_node_id: u8,
+    /// N m/A.
+    pub kt: f64,
+    /// Per drive: the variables of its current, angle and rate.
+    pub joints: Vec<(String, String, Option<String>)>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
 struct MappingFile {
     node: String,
     #[serde(default = "default_layout")]
@@ -79,6 +116,7 @@ struct MappingFile {
     #[serde(default)]
     tx: Vec<EntryFile>,
     driver: Option<DriverConfig>,
+    drives: Option<DrivesFile>,
 }
 
 fn default_layout() -> Layout {
@@ -103,6 +141,7 @@ pub struct Mapping {
     pub rx: Vec<(String, String)>,
     pub tx: Vec<(String, String)>,
     pub driver: Option<DriverConfig>,
+    pub drives: Option<DrivesSpec>,
 }
 
 fn value_text(v: &toml::Value) -> Result<String, String> {
@@ -115,39 +154,76 @@ fn value_text(v: &toml::Value) -> Result<String, String> {
     })
 }
 
+/// Expand templates over the cartesian product of `foreach`'s lists, replacing `{key}`: one
+/// row of expanded texts per combination, the first key varying slowest (as written). The one
+/// expansion of the mapping format.
+fn expand_templates(
+    templates: &[&str],
+    foreach: &BTreeMap<String, Vec<toml::Value>>,
+    what: &str,
+    source: &str,
+) -> Result<Vec<Vec<String>>, String> {
+    let keys: Vec<&String> = foreach.keys().collect();
+    let lists: Vec<Vec<String>> = foreach
+        .values()
+        .map(|l| l.iter().map(value_text).collect::<Result<Vec<_>, _>>())
+        .collect::<Result<_, _>>()
+        .map_err(|m| format!("{source}: [[{what}]] foreach: {m}"))?;
+    if lists.iter().any(Vec::is_empty) {
+        return Err(format!("{source}: [[{what}]] {}: a foreach list is empty", templates[0]));
+    }
+    let total: usize = lists.iter().map(Vec::len).product();
+    let mut out = Vec::with_capacity(total);
+    for n in 0..total {
+        let mut rest = n;
+        let mut row: Vec<String> = templates.iter().map(|t| t.to_string()).collect();
+        for (k, list) in keys.iter().zip(&lists).rev() {
+            let v = &list[rest % list.len()];
+            rest /= list.len();
+            for text in &mut row {
+                *text = text.replace(&format!("{{{k}}}"), v);
+            }
+        }
+        if let Some(text) = row.iter().find(|t| t.contains('{') || t.contains('}')) {
+            return Err(format!("{source}: [[{what}]] '{text}': a {{placeholder}} has no foreach list"));
+        }
+        out.push(row);
+    }
+    Ok(out)
+}
+
 fn expand(entries: &[EntryFile], what: &str, source: &str) -> Result<Vec<(String, String)>, String> {
     let mut out = Vec::new();
     for e in entries {
-        let keys: Vec<&String> = e.foreach.keys().collect();
-        let lists: Vec<Vec<String>> = e
-            .foreach
-            .values()
-            .map(|l| l.iter().map(value_text).collect::<Result<Vec<_>, _>>())
-            .collect::<Result<_, _>>()
-            .map_err(|m| format!("{source}: [[{what}]] foreach: {m}"))?;
-        if lists.iter().any(Vec::is_empty) {
-            return Err(format!("{source}: [[{what}]] {}: a foreach list is empty", e.signal));
-        }
-        let total: usize = lists.iter().map(Vec::len).product();
-        for n in 0..total {
-            let mut rest = n;
-            let (mut sig, mut var) = (e.signal.clone(), e.variable.clone());
-            for (k, list) in keys.iter().zip(&lists).rev() {
-                let v = &list[rest % list.len()];
-                rest /= list.len();
-                sig = sig.replace(&format!("{{{k}}}"), v);
-                var = var.replace(&format!("{{{k}}}"), v);
-            }
-            for text in [&sig, &var] {
-                if text.contains('{') || text.contains('}') {
-                    return Err(format!("{source}: [[{what}]] '{text}': a {{placeholder}} has no foreach list"));
-                }
-            }
+        for row in expand_templates(&[&e.signal, &e.variable], &e.foreach, what, source)? {
+            let [sig, var]: [String; 2] = row.try_into().expect("two templates");
             out.push((sig, var));
         }
     }
-    // product order: the first key varies slowest, as written
     Ok(out)
+}
+
+fn expand_drives(d: &DrivesFile, source: &str) -> Result<DrivesSpec, String> {
+    let mut templates = vec![d.current.as_str(), d.angle.as_str()];
+    templates.extend(d.rate.as_deref());
+    let joints: Vec<(String, String, Option<String>)> = expand_templates(&templates, &d.foreach, "drives", source)?
+        .into_iter()
+        .map(|mut row| {
+            let rate = (row.len() == 3).then(|| row.pop().unwrap_or_default());
+            let angle = row.pop().unwrap_or_default();
+            let current = row.pop().unwrap_or_default();
+            (current, angle, rate)
+        })
+        .collect();
+    let last = usize::from(d.first_node_id) + joints.len() - 1;
+    if d.first_node_id == 0 || last > 127 {
+        return Err(format!("{source}: [drives]: node IDs {}..={last} are not all within 1..=127", d.first_node_id));
+    }
+    let kt = d.kt.unwrap_or(1.0);
+    if !(kt.is_finite() && kt > 0.0 && kt <= 100.0) {
+        return Err(format!("{source}: [drives] kt = {kt}: the torque constant must be in (0, 100] N m/A"));
+    }
+    Ok(DrivesSpec { first_node_id: d.first_node_id, kt, joints })
 }
 
 impl Mapping {
@@ -164,6 +240,21 @@ impl Mapping {
         if f.role != RoleKind::Robot && f.driver.is_some() {
             return Err(format!("{source}: [driver] is only for role \"robot\""));
         }
+        match (&f.drives, f.layout == Layout::CanOpen) {
+            (Some(_), false) => {
+                return Err(format!("{source}: [drives] (CANopen drives) needs layout = \"canopen\""));
+            }
+            (None, true) if f.role != RoleKind::Plain => {
+                return Err(format!("{source}: layout \"canopen\" needs a [drives] table (the CANopen drives)"));
+            }
+            (Some(_), true) if f.role == RoleKind::Plain => {
+                return Err(format!("{source}: [drives] is for the roles \"robot\" and \"controller\""));
+            }
+            (Some(d), true) if f.role == RoleKind::Controller && d.rate.is_some() => {
+                return Err(format!("{source}: [drives] rate is the robot's (velocity actual), not the controller's"));
+            }
+            _ => {}
+        }
         if let Some(d) = f.driver
             && !(d.current_limit.is_finite() && d.current_limit > 0.0 && d.watchdog_periods >= 1)
         {
@@ -179,6 +270,7 @@ impl Mapping {
             rx: expand(&f.rx, "rx", source)?,
             tx: expand(&f.tx, "tx", source)?,
             driver: f.driver,
+            drives: f.drives.as_ref().map(|d| expand_drives(d, source)).transpose()?,
         })
     }
 
@@ -219,6 +311,22 @@ pub struct Link {
     pub variable: Variable,
 }
 
+/// One CANopen drive of a resolved mapping: its node ID and FMU variables.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DriveLink {
+    pub node_id: u8,
+    pub current: Variable,
+    pub angle: Variable,
+    pub rate: Option<Variable>,
+}
+
+/// The CANopen drives of a resolved mapping.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ResolvedDrives {
+    pub kt: f64,
+    pub links: Vec<DriveLink>,
+}
+
 /// A mapping checked against a DBC and an FMU.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Resolved {
@@ -234,9 +342,33 @@ pub struct Resolved {
     /// layout.
     pub role_tx: HashMap<&'static str, (usize, usize)>,
     pub role_rx: HashMap<&'static str, (usize, usize)>,
+    /// `--drives canopen`: the drives (their frames are the PDOs, not DBC messages).
+    pub drives: Option<ResolvedDrives>,
 }
 
 impl Resolved {
+    /// The FMU inputs the CANopen side feeds, in its order: the robot's currents, the
+    /// controller's angles ([`crate::canopen::port`]).
+    pub fn port_inputs(&self) -> Vec<Variable> {
+        let Some(d) = &self.drives else { return Vec::new() };
+        match self.role {
+            RoleKind::Robot => d.links.iter().map(|l| l.current.clone()).collect(),
+            _ => d.links.iter().map(|l| l.angle.clone()).collect(),
+        }
+    }
+
+    /// The FMU outputs the CANopen side reads, in its order: the robot's angle and rate of each
+    /// drive, the controller's currents.
+    pub fn port_outputs(&self) -> Vec<Variable> {
+        let Some(d) = &self.drives else { return Vec::new() };
+        match self.role {
+            RoleKind::Robot => {
+                d.links.iter().flat_map(|l| std::iter::once(l.angle.clone()).chain(l.rate.clone())).collect()
+            }
+            _ => d.links.iter().map(|l| l.current.clone()).collect(),
+        }
+    }
+
     /// Check `mapping` against the DBC and the FMU's variables (`lookup(name, direction)` returns
     /// the variable or why it does not fit).
     pub fn new(
@@ -258,7 +390,7 @@ impl Resolved {
             layout.iter().copied().filter(|&m| db.messages[m].transmitter == mapping.node).collect();
         let rx_messages: Vec<usize> =
             layout.iter().copied().filter(|&m| db.messages[m].transmitter != mapping.node).collect();
-        if tx_messages.is_empty() {
+        if tx_messages.is_empty() && mapping.drives.is_none() {
             return Err(format!("{src}: node {} sends no message of the {} layout", mapping.node, mapping.layout));
         }
         let mut errors = Vec::new();
@@ -302,7 +434,8 @@ impl Resolved {
         let tx = link(&mapping.tx, &tx_messages, Direction::Output, "tx");
         let role = mapping.role;
         let mut role_tx = HashMap::new();
-        for sig in role.sends() {
+        let canopen = mapping.drives.is_some();
+        for sig in role.sends(canopen) {
             match db.find_signal(&tx_messages, sig.name) {
                 Ok(ms) => {
                     role_tx.insert(sig.name, ms);
@@ -314,7 +447,7 @@ impl Resolved {
             }
         }
         let mut role_rx = HashMap::new();
-        for sig in role.reads() {
+        for sig in role.reads(canopen) {
             match db.find_signal(&rx_messages, sig.name) {
                 Ok(ms) => {
                     role_rx.insert(sig.name, ms);
@@ -347,6 +480,39 @@ impl Resolved {
                 }
             }
         }
+        let drives = mapping.drives.as_ref().map(|spec| {
+            let robot = role == RoleKind::Robot;
+            let (cur_dir, angle_dir) =
+                if robot { (Direction::Input, Direction::Output) } else { (Direction::Output, Direction::Input) };
+            let mut var = |name: &str, dir| lookup(name, dir).map_err(|e| errors.push(format!("[drives] {e}"))).ok();
+            let links = spec
+                .joints
+                .iter()
+                .enumerate()
+                .filter_map(|(i, (c, a, r))| {
+                    let (current, angle) = (var(c, cur_dir), var(a, angle_dir));
+                    let rate = r.as_ref().map(|r| var(r, Direction::Output));
+                    Some(DriveLink {
+                        node_id: spec.first_node_id + i as u8,
+                        current: current?,
+                        angle: angle?,
+                        rate: rate.map(|r| r.ok_or(())).transpose().ok()?,
+                    })
+                })
+                .collect();
+            ResolvedDrives { kt: spec.kt, links }
+        });
+        if let Some(d) = &drives {
+            let mut seen = HashSet::new();
+            for l in &d.links {
+                let inputs = if role == RoleKind::Robot { vec![&l.current] } else { vec![&l.angle] };
+                for v in inputs {
+                    if !seen.insert(v.vr) || rx.iter().any(|x| x.variable.vr == v.vr) {
+                        errors.push(format!("[drives] input '{}' is fed twice", v.name));
+                    }
+                }
+            }
+        }
         if !errors.is_empty() {
             return Err(format!("{src} does not fit {} and the FMU: {}", db.source, errors.join("; ")));
         }
@@ -359,6 +525,7 @@ impl Resolved {
             tx,
             role_tx,
             role_rx,
+            drives,
         })
     }
 }
@@ -415,9 +582,12 @@ mod tests {
             (ROBOT_MAPPING, "robot"),
             (CONTROLLER_FD_MAPPING, "controller-fd"),
             (ROBOT_FD_MAPPING, "robot-fd"),
+            (CONTROLLER_CANOPEN_MAPPING, "controller-canopen"),
+            (ROBOT_CANOPEN_MAPPING, "robot-canopen"),
         ] {
             let m = Mapping::parse(text, name).unwrap();
-            assert!(!m.rx.is_empty() && !m.tx.is_empty(), "{name}");
+            let drives = m.drives.as_ref().map_or(0, |d| d.joints.len());
+            assert!(m.rx.len() + m.tx.len() + 2 * drives == 48 && drives.is_multiple_of(18), "{name}");
         }
     }
 }

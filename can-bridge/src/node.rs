@@ -18,6 +18,7 @@ use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 use crate::bus::Bus;
+use crate::canopen::port::Port;
 use crate::dbc::Database;
 use crate::fmu::Fmu;
 use crate::log::CsvLog;
@@ -77,7 +78,8 @@ impl<'a> Node<'a> {
         driver: Option<DriverConfig>,
     ) -> Result<Node<'a>, String> {
         let pacing = pacing::new(cfg.mode, cfg.period, cfg.timeout, cfg.stop);
-        let transport = Transport::new(db, &res, bus, pacing.freshness())?;
+        let port = Port::new(&res, driver);
+        let transport = Transport::new(db, &res, bus, pacing.freshness(), port)?;
         let unplaceable = transport.inbox.unplaceable_senders();
         if pacing.freshness() == Freshness::Realtime && !unplaceable.is_empty() {
             return Err(format!(
@@ -97,8 +99,8 @@ impl<'a> Node<'a> {
         let role = role::new(&res, driver)?;
         Ok(Node {
             node: res.node.clone(),
-            out_vars: res.tx.iter().map(|l| l.variable.clone()).collect(),
-            in_vars: res.rx.iter().map(|l| l.variable.clone()).collect(),
+            out_vars: res.tx.iter().map(|l| l.variable.clone()).chain(res.port_outputs()).collect(),
+            in_vars: res.rx.iter().map(|l| l.variable.clone()).chain(res.port_inputs()).collect(),
             record_vars,
             fmu,
             transport,
@@ -150,6 +152,7 @@ impl<'a> Node<'a> {
             role: Vec::new(),
         };
         self.read_outputs(&mut v)?;
+        self.transport.start(self.cfg.timeout)?;
         let wall0 = Instant::now();
         self.pacing.start(wall0);
         let mut summary = Summary {
@@ -165,7 +168,7 @@ impl<'a> Node<'a> {
         result?;
         self.fmu.terminate()?;
         summary.wall_time_s = wall0.elapsed().as_secs_f64();
-        self.transport.inbox.summarize(&mut summary);
+        self.transport.summarize(&mut summary);
         self.pacing.summarize(&mut summary);
         self.role.summarize(&mut summary);
         Ok(summary)

@@ -93,7 +93,7 @@ pub fn new(mode: Mode, period: f64, timeout: Duration, stop: StopFlag) -> Box<dy
 
 /// Send this node's messages of cycle `k`: the mapped outputs, then the role's signals.
 fn send(k: u64, outputs: &[f64], peer_seen: bool, tp: &mut Transport, role: &mut dyn Role) -> Result<(), String> {
-    tp.put_outputs(outputs);
+    tp.put_outputs(outputs)?;
     role.fill(k, peer_seen, &mut tp.outbox);
     tp.send(k)?;
     role.sent(k, Instant::now());
@@ -127,7 +127,7 @@ impl Lockstep {
         let limit = if self.peer_lost { Duration::from_secs_f64(self.period) } else { self.timeout };
         let deadline = Instant::now() + limit;
         let mut next_repeat = Instant::now() + STARTUP_REPEAT;
-        while !tp.inbox.all_queued() {
+        while !tp.complete() {
             if stopping(self.stop) {
                 return Ok(false);
             }
@@ -146,7 +146,7 @@ impl Lockstep {
             if tp.receive(wait)? || Instant::now() < deadline {
                 continue;
             }
-            let missing = tp.inbox.missing();
+            let missing = tp.missing();
             let m = MissingSet { cycle: k, waited: limit, messages: &missing, first: !self.peer_lost };
             if role.ride_out(&m) {
                 self.peer_lost = true;
@@ -178,14 +178,14 @@ impl Pacing for Lockstep {
         role: &mut dyn Role,
     ) -> Result<Option<RxSet>, String> {
         // the set of cycle k is complete by construction: the peer is always there
-        tp.inbox.set_cycle(k);
+        tp.set_cycle(k);
         send(k, outputs, true, tp, role)?;
         let complete = self.wait_for_set(k, tp, role)?;
         if stopping(self.stop) {
             return Ok(None);
         }
         let slots = tp.inbox.take_oldest(complete);
-        Ok(Some(tp.rx_set(slots, complete, true, None)))
+        Ok(Some(tp.rx_set(slots, complete, true, None)?))
     }
 
     fn flush_row(&self, k: u64) -> bool {
@@ -245,14 +245,14 @@ impl Pacing for Realtime {
         tp.drain()?;
         if role.awaits_late_set() {
             let grace = self.at(k as f64 * self.period + 0.5 * self.period);
-            while !tp.inbox.all_queued() && Instant::now() < grace {
+            while !tp.complete() && Instant::now() < grace {
                 if !tp.receive(now_to(grace))? {
                     break;
                 }
             }
         }
         let (slots, fresh, newest_arrival) = tp.inbox.take_newest();
-        Ok(Some(tp.rx_set(slots, fresh, false, newest_arrival)))
+        Ok(Some(tp.rx_set(slots, fresh, false, newest_arrival)?))
     }
 
     fn after_step(&mut self, k: u64, outputs: &[f64], tp: &mut Transport, role: &mut dyn Role) -> Result<(), String> {

@@ -69,23 +69,30 @@ const ROBOT_SENDS: &[RoleSignal] = &[
     optional(MISSED_PERIODS),
 ];
 const ROBOT_READS: &[RoleSignal] = &[required(CYCLE), required(ENABLE), optional(SENSOR_CYCLE)];
+/// With CANopen drives the heartbeat and the driver status are the drives' (NMT, SYNC,
+/// controlword, statusword): the DBC side keeps only the robot's cycle, the sensor frames'
+/// freshness reference.
+const CANOPEN_CONTROLLER_READS: &[RoleSignal] = &[optional(ROBOT_CYCLE)];
+const CANOPEN_ROBOT_SENDS: &[RoleSignal] = &[required(ROBOT_CYCLE)];
 
 impl RoleKind {
-    /// The transmitted signals the role fills itself.
-    pub fn sends(self) -> &'static [RoleSignal] {
-        match self {
-            RoleKind::Plain => &[],
-            RoleKind::Controller => CONTROLLER_SENDS,
-            RoleKind::Robot => ROBOT_SENDS,
+    /// The transmitted signals the role fills itself (`canopen`: beside CANopen drives).
+    pub fn sends(self, canopen: bool) -> &'static [RoleSignal] {
+        match (self, canopen) {
+            (RoleKind::Plain, _) | (RoleKind::Controller, true) => &[],
+            (RoleKind::Controller, false) => CONTROLLER_SENDS,
+            (RoleKind::Robot, false) => ROBOT_SENDS,
+            (RoleKind::Robot, true) => CANOPEN_ROBOT_SENDS,
         }
     }
 
     /// The received signals the role reads.
-    pub fn reads(self) -> &'static [RoleSignal] {
-        match self {
-            RoleKind::Plain => &[],
-            RoleKind::Controller => CONTROLLER_READS,
-            RoleKind::Robot => ROBOT_READS,
+    pub fn reads(self, canopen: bool) -> &'static [RoleSignal] {
+        match (self, canopen) {
+            (RoleKind::Plain, _) | (RoleKind::Robot, true) => &[],
+            (RoleKind::Controller, false) => CONTROLLER_READS,
+            (RoleKind::Controller, true) => CANOPEN_CONTROLLER_READS,
+            (RoleKind::Robot, false) => ROBOT_READS,
         }
     }
 
@@ -115,19 +122,22 @@ mod tests {
     #[test]
     fn what_one_role_sends_the_other_reads() {
         let names = |l: &[RoleSignal]| l.iter().map(|s| s.name).collect::<Vec<_>>();
-        assert_eq!(names(RoleKind::Controller.sends()), names(RoleKind::Robot.reads()));
-        let status = names(RoleKind::Robot.sends());
-        assert!(names(RoleKind::Controller.reads()).iter().all(|n| status.contains(n)));
+        for canopen in [false, true] {
+            assert_eq!(names(RoleKind::Controller.sends(canopen)), names(RoleKind::Robot.reads(canopen)));
+            let status = names(RoleKind::Robot.sends(canopen));
+            assert!(names(RoleKind::Controller.reads(canopen)).iter().all(|n| status.contains(n)));
+        }
     }
 
     #[test]
     fn every_role_signal_is_in_the_shipped_dbc() {
         use crate::dbc::{Database, Layout};
         let db = Database::hexapod();
-        for layout in [Layout::Classic, Layout::Fd] {
+        for layout in [Layout::Classic, Layout::Fd, Layout::CanOpen] {
             let msgs = db.layout(layout);
+            let canopen = layout == Layout::CanOpen;
             for kind in [RoleKind::Plain, RoleKind::Controller, RoleKind::Robot] {
-                for s in kind.sends().iter().chain(kind.reads()) {
+                for s in kind.sends(canopen).iter().chain(kind.reads(canopen)) {
                     assert!(db.find_signal(&msgs, s.name).is_ok(), "{layout}: {}", s.name);
                 }
             }

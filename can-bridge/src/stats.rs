@@ -37,6 +37,24 @@ impl MessageStats {
     }
 }
 
+/// The CANopen side's counts (`--drives canopen`).
+#[derive(Debug, Clone, Default, serde::Serialize)]
+pub struct CanOpenStats {
+    /// SYNCs taken (robot) and those of another cycle or a second one in a cycle (lockstep).
+    pub syncs: u64,
+    pub stale_syncs: u64,
+    /// Robot: periods that ended without a SYNC.
+    pub missed_syncs: u64,
+    pub rpdos: u64,
+    pub sdo_requests: u64,
+    pub nmt_commands: u64,
+    /// EMCY messages sent (robot) or received (controller).
+    pub emergencies: u64,
+    /// Controller: TPDO1s whose statusword showed a fault; PDOs of a wrong length.
+    pub fault_statuswords: u64,
+    pub bad_pdo_length: u64,
+}
+
 /// Timing figures (realtime mode), in seconds.
 #[derive(Debug, Clone, Default, serde::Serialize)]
 pub struct Timing {
@@ -79,6 +97,8 @@ pub struct Summary {
     pub current_limited_periods: u64,
     /// Controller: status frames from the drivers that reported a watchdog fault.
     pub drivers_reported_fault: u64,
+    /// `--drives canopen`: the CANopen side's counts.
+    pub canopen: Option<CanOpenStats>,
     /// The run was ended early by a signal (SIGINT/SIGTERM) after `cycles` cycles.
     pub stopped_early: bool,
 }

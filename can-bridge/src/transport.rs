@@ -9,6 +9,7 @@ use std::collections::{HashMap, VecDeque};
 use std::time::{Duration, Instant};
 
 use crate::bus::{Bus, Frame, Kind, Received};
+use crate::canopen::port::{DrivesStatus, Port};
 use crate::codec::{self, Reject};
 use crate::dbc::Database;
 use crate::e2e;
@@ -307,6 +308,8 @@ pub struct RxSet {
     pub synchronous: bool,
     /// Real time: arrival of the newest frame used.
     pub newest_arrival: Option<Instant>,
+    /// `--drives canopen`, robot: what the drives did this period.
+    pub drives: Option<DrivesStatus>,
 }
 
 impl RxSet {
@@ -378,12 +381,16 @@ impl Outbox {
     }
 }
 
-/// The bus with this node's inbox and outbox, and the mapping's links to the FMU variables.
+/// The bus with this node's inbox and outbox, the CANopen side (`--drives canopen`), and the
+/// mapping's links to the FMU variables.
 pub struct Transport<'a> {
     db: &'a Database,
     bus: Box<dyn Bus>,
     pub inbox: Inbox<'a>,
     pub outbox: Outbox,
+    pub port: Option<Port>,
+    /// Frames the port answered, to be sent.
+    answers: Vec<Frame>,
     /// Per rx link: where its signal is received.
     rx_links: Vec<RxSignal>,
     /// Per tx link: where its signal is sent.
@@ -396,6 +403,7 @@ impl<'a> Transport<'a> {
         res: &Resolved,
         bus: Box<dyn Bus>,
         freshness: Freshness,
+        port: Option<Port>,
     ) -> Result<Transport<'a>, String> {
         let outside = |what: &str, l: &Link| {
             format!("{what} link of '{}': its message is not in the node's {what} set", l.variable.name)
@@ -415,21 +423,69 @@ impl<'a> Transport<'a> {
             bus,
             inbox: Inbox::new(db, &res.rx_messages, freshness),
             outbox: Outbox::new(db, &res.tx_messages),
+            port,
+            answers: Vec::new(),
             rx_links,
             tx_links,
         })
     }
 
-    /// Put the mapped FMU outputs (one per tx link) into the outgoing messages.
-    pub fn put_outputs(&mut self, outputs: &[f64]) {
-        for (&at, &v) in self.tx_links.iter().zip(outputs) {
-            self.outbox.set(at, v);
+    /// Before the first cycle: the CANopen side's start-up (the drives' boot-up messages; the
+    /// master's NMT and SDO sequence, waiting at most `timeout`).
+    pub fn start(&mut self, timeout: Duration) -> Result<(), String> {
+        match &mut self.port {
+            Some(p) => p.start(self.bus.as_mut(), timeout),
+            None => Ok(()),
         }
     }
 
-    /// Encode and send this node's messages for cycle `k`.
+    /// Lockstep: from now on take the frames of cycle `k` only.
+    pub fn set_cycle(&mut self, k: u64) {
+        self.inbox.set_cycle(k);
+        if let Some(p) = &mut self.port {
+            p.set_cycle(k);
+        }
+    }
+
+    /// Has the whole receive set of the cycle come (DBC messages and the CANopen side's)?
+    pub fn complete(&self) -> bool {
+        self.inbox.all_queued() && self.port.as_ref().is_none_or(Port::complete)
+    }
+
+    /// What of the receive set has not come.
+    pub fn missing(&self) -> Vec<String> {
+        let mut m: Vec<String> = self.inbox.missing().into_iter().map(str::to_owned).collect();
+        m.extend(self.port.iter().flat_map(Port::missing));
+        m
+    }
+
+    /// Put the FMU outputs into the outgoing messages: one per tx link, then the CANopen
+    /// side's ([`crate::mapping::Resolved::port_outputs`]).
+    pub fn put_outputs(&mut self, outputs: &[f64]) -> Result<(), String> {
+        let (mapped, port) = outputs.split_at(self.tx_links.len().min(outputs.len()));
+        for (&at, &v) in self.tx_links.iter().zip(mapped) {
+            self.outbox.set(at, v);
+        }
+        match &mut self.port {
+            Some(p) => p.put_outputs(port),
+            None => Ok(()),
+        }
+    }
+
+    /// Encode and send this node's messages for cycle `k`, then the CANopen side's frames.
     pub fn send(&mut self, k: u64) -> Result<(), String> {
-        self.outbox.send(self.db, self.bus.as_mut(), k)
+        self.outbox.send(self.db, self.bus.as_mut(), k)?;
+        if let Some(p) = &self.port {
+            p.frames(k, &mut self.answers);
+        }
+        self.flush_answers()
+    }
+
+    fn flush_answers(&mut self) -> Result<(), String> {
+        for f in self.answers.drain(..) {
+            self.bus.send(&f).map_err(|e| e.to_string())?;
+        }
+        Ok(())
     }
 
     /// Send the frames of this cycle (and of the previous one) again.
@@ -437,11 +493,24 @@ impl<'a> Transport<'a> {
         self.outbox.resend(self.bus.as_mut(), with_previous)
     }
 
-    /// Wait at most `wait` for one frame and take it in. Returns whether one came.
+    /// Wait at most `wait` for one frame and take it in (a frame of the CANopen side goes to
+    /// it, and its answers out). Returns whether one came.
     pub fn receive(&mut self, wait: Duration) -> Result<bool, String> {
+        if let Some(p) = &mut self.port {
+            p.poll(&mut self.answers);
+            self.flush_answers()?;
+        }
         match self.bus.recv(Some(wait)).map_err(|e| e.to_string())? {
             Some(r) => {
-                self.inbox.intake(r);
+                match &mut self.port {
+                    Some(p) if r.kind == Kind::Data && !r.frame.extended && !r.frame.fd && p.claims(r.frame.id) => {
+                        p.intake(&r.frame, &mut self.answers);
+                        self.flush_answers()?;
+                    }
+                    _ => {
+                        self.inbox.intake(r);
+                    }
+                }
                 Ok(true)
             }
             None => Ok(false),
@@ -454,20 +523,34 @@ impl<'a> Transport<'a> {
         Ok(())
     }
 
-    /// A cycle's set from the slots' values.
+    /// A cycle's set from the slots' values and the CANopen side's (one value per rx link,
+    /// then the port's inputs, [`crate::mapping::Resolved::port_inputs`]).
     pub fn rx_set(
-        &self,
+        &mut self,
         slots: Vec<Option<Vec<f64>>>,
         valid: bool,
         synchronous: bool,
         newest_arrival: Option<Instant>,
-    ) -> RxSet {
-        let data = self
+    ) -> Result<RxSet, String> {
+        let mut data: Vec<Option<f64>> = self
             .rx_links
             .iter()
             .map(|at| slots.get(at.slot).and_then(|v| v.as_ref()).and_then(|v| v.get(at.signal)).copied())
             .collect();
-        RxSet { slots, data, valid, synchronous, newest_arrival }
+        let mut drives = None;
+        if let Some(p) = &mut self.port {
+            let (values, status) = p.take(synchronous, &mut self.answers);
+            data.extend(values);
+            drives = status;
+            self.flush_answers()?;
+        }
+        Ok(RxSet { slots, data, valid, synchronous, newest_arrival, drives })
+    }
+
+    /// The CANopen side's counts into the summary.
+    pub fn summarize(&self, s: &mut Summary) {
+        self.inbox.summarize(s);
+        s.canopen = self.port.as_ref().map(|p| p.stats().clone());
     }
 
     pub fn bus_name(&self) -> &str {

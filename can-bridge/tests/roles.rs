@@ -30,7 +30,7 @@ fn take(tp: &mut Transport, k: u64) -> RxSet {
     tp.drain().unwrap();
     let complete = tp.inbox.all_queued();
     let slots = tp.inbox.take_oldest(complete);
-    tp.rx_set(slots, complete, true, None)
+    tp.rx_set(slots, complete, true, None).unwrap()
 }
 
 /// The two roles on one in-process bus, lockstep; the drivers' limit 10 A.
@@ -41,8 +41,8 @@ fn pair<'a>(
     watchdog_periods: u32,
 ) -> (Transport<'a>, Transport<'a>, ControllerRole, RobotRole) {
     let hub = InProcessHub::new();
-    let c_tp = Transport::new(db, c_res, Box::new(hub.endpoint("c")), Freshness::Lockstep).unwrap();
-    let r_tp = Transport::new(db, r_res, Box::new(hub.endpoint("r")), Freshness::Lockstep).unwrap();
+    let c_tp = Transport::new(db, c_res, Box::new(hub.endpoint("c")), Freshness::Lockstep, None).unwrap();
+    let r_tp = Transport::new(db, r_res, Box::new(hub.endpoint("r")), Freshness::Lockstep, None).unwrap();
     let c = ControllerRole::new(c_res).unwrap();
     let r = RobotRole::new(r_res, DriverConfig { current_limit: 10.0, watchdog_periods }).unwrap();
     (c_tp, r_tp, c, r)
@@ -58,10 +58,10 @@ fn heartbeat_drivers_and_status_between_the_roles() {
     // cycle 0..3: the controller commands 12 A on every joint (above the limit), the robot
     // sends encoder values 0.25 rad
     for k in 0..3 {
-        c_tp.put_outputs(&vec![12.0; c_res.tx.len()]);
+        c_tp.put_outputs(&vec![12.0; c_res.tx.len()]).unwrap();
         c.fill(k, true, &mut c_tp.outbox);
         c_tp.send(k).unwrap();
-        r_tp.put_outputs(&vec![0.25; r_res.tx.len()]);
+        r_tp.put_outputs(&vec![0.25; r_res.tx.len()]).unwrap();
         r.fill(k, true, &mut r_tp.outbox);
         r_tp.send(k).unwrap();
 
@@ -87,7 +87,7 @@ fn heartbeat_drivers_and_status_between_the_roles() {
 
     // the controller is gone: the robot rides out the missing sets and the watchdog trips on the
     // second missed period
-    let missing = MissingSet { cycle: 3, waited: Duration::ZERO, messages: &["Heartbeat"], first: true };
+    let missing = MissingSet { cycle: 3, waited: Duration::ZERO, messages: &["Heartbeat".to_string()], first: true };
     assert!(r.ride_out(&missing));
     for k in 3..5 {
         let rx = take(&mut r_tp, k);
@@ -105,7 +105,7 @@ fn heartbeat_drivers_and_status_between_the_roles() {
     assert_eq!(r.log_columns().len(), logged.len());
 
     // the next status frames report the fault to the controller
-    r_tp.put_outputs(&vec![0.25; r_res.tx.len()]);
+    r_tp.put_outputs(&vec![0.25; r_res.tx.len()]).unwrap();
     r.fill(5, true, &mut r_tp.outbox);
     r_tp.send(5).unwrap();
     let rx = take(&mut c_tp, 5);
@@ -136,7 +136,7 @@ fn lockstep_resynchronises_after_a_controller_that_sends_one_cycle_late() {
     let (mut c_tp, mut r_tp, mut c, mut r) = pair(&db, &c_res, &r_res, 3);
     let mut r_in = Inputs::new(r_res.rx.len());
     let mut send_commands = |k: u64, amps: f64| {
-        c_tp.put_outputs(&vec![amps; c_res.tx.len()]);
+        c_tp.put_outputs(&vec![amps; c_res.tx.len()]).unwrap();
         c.fill(k, true, &mut c_tp.outbox);
         c_tp.send(k).unwrap();
     };

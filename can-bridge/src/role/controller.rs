@@ -1,4 +1,6 @@
 //! The controller's role: the heartbeat and sync signals, and the drivers' status read back.
+//! Beside CANopen drives the transport's port is their master; the role checks the robot's
+//! cycle of the sensor frames as it does with the DBC protocol.
 
 use super::{Inputs, Role, needed};
 use crate::mapping::Resolved;
@@ -6,10 +8,16 @@ use crate::protocol::{self, NO_SENSOR_CYCLE};
 use crate::stats::Summary;
 use crate::transport::{Outbox, RxSet, RxSignal, TxSignal};
 
-pub struct ControllerRole {
+/// The heartbeat's signals (none beside CANopen drives: the master's NMT, SYNC and controlword
+/// do their work).
+struct Heartbeat {
     cycle: TxSignal,
     enable: TxSignal,
     sensor_cycle: TxSignal,
+}
+
+pub struct ControllerRole {
+    heartbeat: Option<Heartbeat>,
     robot_cycle: Option<RxSignal>,
     watchdog_fault: Option<RxSignal>,
     /// `robot_cycle` of the last sensor set used.
@@ -23,10 +31,16 @@ pub struct ControllerRole {
 impl ControllerRole {
     pub fn new(res: &Resolved) -> Result<ControllerRole, String> {
         let tx = |name| needed(TxSignal::role(res, name), res, name);
+        let heartbeat = match res.drives {
+            Some(_) => None,
+            None => Some(Heartbeat {
+                cycle: tx(protocol::CYCLE)?,
+                enable: tx(protocol::ENABLE)?,
+                sensor_cycle: tx(protocol::SENSOR_CYCLE)?,
+            }),
+        };
         Ok(ControllerRole {
-            cycle: tx(protocol::CYCLE)?,
-            enable: tx(protocol::ENABLE)?,
-            sensor_cycle: tx(protocol::SENSOR_CYCLE)?,
+            heartbeat,
             robot_cycle: RxSignal::role(res, protocol::ROBOT_CYCLE),
             watchdog_fault: RxSignal::role(res, protocol::WATCHDOG_FAULT),
             last_sensor_cycle: None,
@@ -38,10 +52,11 @@ impl ControllerRole {
 
 impl Role for ControllerRole {
     fn fill(&mut self, k: u64, peer_seen: bool, tx: &mut Outbox) {
-        tx.set(self.cycle, (k & 0xFFFF_FFFF) as f64);
+        let Some(h) = &self.heartbeat else { return };
+        tx.set(h.cycle, (k & 0xFFFF_FFFF) as f64);
         // enable the drivers only once every sensor message has been received
-        tx.set(self.enable, f64::from(u8::from(peer_seen)));
-        tx.set(self.sensor_cycle, self.last_sensor_cycle.map_or(NO_SENSOR_CYCLE, |c| (c & 0xFFFF) as f64));
+        tx.set(h.enable, f64::from(u8::from(peer_seen)));
+        tx.set(h.sensor_cycle, self.last_sensor_cycle.map_or(NO_SENSOR_CYCLE, |c| (c & 0xFFFF) as f64));
     }
 
     fn apply(&mut self, k: u64, rx: &RxSet, inputs: &mut Inputs) {

@@ -86,7 +86,7 @@ pub struct MissingSet<'a> {
     /// How long the node waited.
     pub waited: Duration,
     /// The messages that did not come.
-    pub messages: &'a [&'a str],
+    pub messages: &'a [String],
     /// The peer was there in the cycle before (the first of a run of missing sets).
     pub first: bool,
 }
@@ -156,6 +156,7 @@ mod tests {
             valid: true,
             synchronous: true,
             newest_arrival: None,
+            drives: None,
         };
         i.feed(&rx(vec![Some(1.0), None, Some(3.0)]));
         assert_eq!(i.fresh().collect::<Vec<_>>(), [0, 2]);

@@ -1,6 +1,7 @@
 //! The robot's role: the 18 motor drivers between the command frames and the plant, the driver
 //! status they send, the heartbeat checks, and the end-to-end latency (real time: from sending a
-//! sensor set to receiving the commands computed from it).
+//! sensor set to receiving the commands computed from it). With CANopen drives the transport's
+//! port runs the drives; the role applies their currents and logs their status.
 
 use std::collections::HashMap;
 use std::time::Instant;
@@ -25,21 +26,27 @@ fn status_values(s: DriverStatus) -> [f64; 4] {
     ]
 }
 
-/// Where the status signals go (the last three are optional in a layout).
+/// Where the status signals go (all optional in a layout).
 struct StatusSignals {
-    robot_cycle: TxSignal,
     watchdog_fault: TxSignal,
     disabled: Option<TxSignal>,
     current_limited: Option<TxSignal>,
     missed_periods: Option<TxSignal>,
 }
 
+/// Where the motor drivers are.
+enum DriverSide {
+    /// The DBC protocol: the heartbeat and the commands come as DBC signals, the drivers'
+    /// logic ([`Drivers`]) is here, the status goes out as DBC signals.
+    Dbc { drivers: Drivers, status: StatusSignals, cycle: RxSignal, enable: RxSignal, sensor_cycle: Option<RxSignal> },
+    /// CANopen drives (`--drives canopen`): the transport's port runs them; the role takes the
+    /// currents they apply and their status.
+    CanOpen { status: DriverStatus },
+}
+
 pub struct RobotRole {
-    drivers: Drivers,
-    status: StatusSignals,
-    cycle: RxSignal,
-    enable: RxSignal,
-    sensor_cycle: Option<RxSignal>,
+    side: DriverSide,
+    robot_cycle: TxSignal,
     /// Send time of each sensor set by its cycle's low 16 bits.
     sensor_sent: HashMap<u16, Instant>,
     latencies: Samples,
@@ -55,32 +62,47 @@ impl RobotRole {
     pub fn new(res: &Resolved, driver: DriverConfig) -> Result<RobotRole, String> {
         let tx = |name| needed(TxSignal::role(res, name), res, name);
         let rx = |name| needed(RxSignal::role(res, name), res, name);
+        let side = if res.drives.is_some() {
+            DriverSide::CanOpen { status: DriverStatus { disabled: true, ..DriverStatus::default() } }
+        } else {
+            DriverSide::Dbc {
+                drivers: Drivers::new(driver, res.rx.len()),
+                status: StatusSignals {
+                    watchdog_fault: tx(protocol::WATCHDOG_FAULT)?,
+                    disabled: TxSignal::role(res, protocol::DISABLED),
+                    current_limited: TxSignal::role(res, protocol::CURRENT_LIMITED),
+                    missed_periods: TxSignal::role(res, protocol::MISSED_PERIODS),
+                },
+                cycle: rx(protocol::CYCLE)?,
+                enable: rx(protocol::ENABLE)?,
+                sensor_cycle: RxSignal::role(res, protocol::SENSOR_CYCLE),
+            }
+        };
         Ok(RobotRole {
-            drivers: Drivers::new(driver, res.rx.len()),
-            status: StatusSignals {
-                robot_cycle: tx(protocol::ROBOT_CYCLE)?,
-                watchdog_fault: tx(protocol::WATCHDOG_FAULT)?,
-                disabled: TxSignal::role(res, protocol::DISABLED),
-                current_limited: TxSignal::role(res, protocol::CURRENT_LIMITED),
-                missed_periods: TxSignal::role(res, protocol::MISSED_PERIODS),
-            },
-            cycle: rx(protocol::CYCLE)?,
-            enable: rx(protocol::ENABLE)?,
-            sensor_cycle: RxSignal::role(res, protocol::SENSOR_CYCLE),
+            side,
+            robot_cycle: tx(protocol::ROBOT_CYCLE)?,
             sensor_sent: HashMap::new(),
             latencies: Samples::default(),
             cycle_mismatches: 0,
             watchdog_fault_periods: 0,
             first_watchdog_fault_cycle: None,
             current_limited_periods: 0,
-            commands: vec![0.0; res.rx.len()],
+            commands: vec![0.0; res.rx.len() + res.port_inputs().len()],
         })
+    }
+
+    /// The drivers' status this period.
+    fn status(&self) -> DriverStatus {
+        match &self.side {
+            DriverSide::Dbc { drivers, .. } => drivers.status(),
+            DriverSide::CanOpen { status } => *status,
+        }
     }
 
     /// Real time: the latency of the command set `rx` (arrival of its newest frame minus the
     /// send time of the sensor set it was computed from).
-    fn measure_latency(&mut self, rx: &RxSet) {
-        if let Some(sc) = self.sensor_cycle.and_then(|at| rx.get(at))
+    fn measure_latency(&mut self, rx: &RxSet, sensor_cycle: Option<RxSignal>) {
+        if let Some(sc) = sensor_cycle.and_then(|at| rx.get(at))
             && sc < NO_SENSOR_CYCLE
             && let Some(sent) = self.sensor_sent.get(&(sc as u16))
         {
@@ -88,13 +110,39 @@ impl RobotRole {
             self.latencies.push(arrival.saturating_duration_since(*sent).as_secs_f64());
         }
     }
+
+    /// The DBC protocol's drivers: one period on the received set; their currents become the
+    /// plant's inputs.
+    fn dbc_period(&mut self, k: u64, rx: &RxSet, inputs: &mut Inputs) {
+        let DriverSide::Dbc { cycle, enable, sensor_cycle, .. } = &self.side else { unreachable!("DBC side") };
+        let (cycle, enable, sensor_cycle) = (*cycle, *enable, *sensor_cycle);
+        // Lockstep: a command set whose heartbeat names another cycle is not this cycle's: the
+        // drivers treat it as missing (their watchdog counts the period), never apply it late.
+        let mut valid = rx.valid;
+        if rx.valid {
+            if rx.synchronous {
+                if rx.get(cycle).is_some_and(|c| c as u64 != (k & 0xFFFF_FFFF)) {
+                    self.cycle_mismatches += 1;
+                    valid = false;
+                }
+            } else {
+                self.measure_latency(rx, sensor_cycle);
+            }
+        }
+        let enable = rx.get(enable).is_some_and(|e| e != 0.0);
+        for (c, v) in self.commands.iter_mut().zip(&rx.data) {
+            *c = v.unwrap_or(0.0);
+        }
+        let DriverSide::Dbc { drivers, .. } = &mut self.side else { unreachable!("DBC side") };
+        inputs.set_all(drivers.period(if valid { Some((&self.commands, enable)) } else { None }));
+    }
 }
 
 impl Role for RobotRole {
     fn fill(&mut self, k: u64, _peer_seen: bool, tx: &mut Outbox) {
-        let s = self.drivers.status();
-        let st = &self.status;
-        tx.set(st.robot_cycle, (k & 0xFFFF_FFFF) as f64);
+        tx.set(self.robot_cycle, (k & 0xFFFF_FFFF) as f64);
+        let DriverSide::Dbc { drivers, status: st, .. } = &self.side else { return };
+        let s = drivers.status();
         tx.set(st.watchdog_fault, f64::from(u8::from(s.watchdog_fault)));
         for (at, v) in [
             (st.disabled, f64::from(u8::from(s.disabled))),
@@ -116,25 +164,25 @@ impl Role for RobotRole {
     }
 
     fn apply(&mut self, k: u64, rx: &RxSet, inputs: &mut Inputs) {
-        // Lockstep: a command set whose heartbeat names another cycle is not this cycle's: the
-        // drivers treat it as missing (their watchdog counts the period), never apply it late.
-        let mut valid = rx.valid;
-        if rx.valid {
-            if rx.synchronous {
-                if rx.get(self.cycle).is_some_and(|c| c as u64 != (k & 0xFFFF_FFFF)) {
-                    self.cycle_mismatches += 1;
-                    valid = false;
+        match &mut self.side {
+            DriverSide::Dbc { .. } => self.dbc_period(k, rx, inputs),
+            DriverSide::CanOpen { status } => {
+                // the drives ran at the SYNC (or counted a period without one): their currents
+                if let Some(d) = rx.drives {
+                    *status = DriverStatus {
+                        watchdog_fault: d.fault,
+                        disabled: d.disabled,
+                        current_limited: d.limited,
+                        missed_periods: d.missed_periods,
+                    };
                 }
-            } else {
-                self.measure_latency(rx);
+                for (c, v) in self.commands.iter_mut().zip(&rx.data) {
+                    *c = v.unwrap_or(0.0);
+                }
+                inputs.set_all(&self.commands);
             }
         }
-        let enable = rx.get(self.enable).is_some_and(|e| e != 0.0);
-        for (c, v) in self.commands.iter_mut().zip(&rx.data) {
-            *c = v.unwrap_or(0.0);
-        }
-        inputs.set_all(self.drivers.period(if valid { Some((&self.commands, enable)) } else { None }));
-        let status = self.drivers.status();
+        let status = self.status();
         if status.watchdog_fault {
             self.watchdog_fault_periods += 1;
             self.first_watchdog_fault_cycle.get_or_insert(k);
@@ -165,7 +213,7 @@ impl Role for RobotRole {
     }
 
     fn log_values(&self, out: &mut Vec<f64>) {
-        out.extend(status_values(self.drivers.status()));
+        out.extend(status_values(self.status()));
     }
 
     fn summarize(&self, s: &mut Summary) {

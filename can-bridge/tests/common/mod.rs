@@ -44,10 +44,24 @@ pub fn run_node(
     duration: f64,
     dir: &Path,
 ) -> Result<Run, String> {
-    let (text, file) = match role {
-        "controller" => (mapping::CONTROLLER_MAPPING, "HexapodController.fmu"),
-        _ => (mapping::ROBOT_MAPPING, "HexapodPlant.fmu"),
+    let text = match role {
+        "controller" => mapping::CONTROLLER_MAPPING,
+        _ => mapping::ROBOT_MAPPING,
     };
+    run_node_with(db, role, text, bus, mode, duration, dir)
+}
+
+/// [`run_node`] with the mapping `text` (e.g. the CANopen ones).
+pub fn run_node_with(
+    db: &Database,
+    role: &str,
+    text: &str,
+    bus: InProcessBus,
+    mode: Mode,
+    duration: f64,
+    dir: &Path,
+) -> Result<Run, String> {
+    let file = if role == "controller" { "HexapodController.fmu" } else { "HexapodPlant.fmu" };
     let m = Mapping::parse(text, role)?;
     let p = prepare(db, &m, &fmu(file), role, &sets(role), None, Some(duration), RATES, false)?;
     let log = dir.join(format!("{role}.csv"));

@@ -1,0 +1,567 @@
+//! The CANopen side of a bridge node with `--drives canopen`: the frames the DBC does not
+//! describe. The [`crate::transport::Transport`] hands every frame whose COB-ID the port
+//! [claims](Port::claims) to it, and sends what it answers.
+//!
+//! - [`Drives`] (robot): the drives of the mapping, one [`DriveNode`] each. A SYNC ends a period:
+//!   every drive takes its RPDO, applies its current and sends its TPDOs. In lockstep only the
+//!   SYNC of the node's cycle k counts (its counter (k mod 240) + 1 when the drives check
+//!   counters, 0x1019 = 240); the set of a cycle is complete with it.
+//! - [`Master`] (controller): at start-up NMT reset communication until every drive has booted,
+//!   by SDO the SYNC counter (0x1019 = 240), the mode (0x6060 = cyclic synchronous torque) and the
+//!   enable sequence through the controlword (shutdown, switch on, enable operation, each
+//!   confirmed by the statusword), then NMT start. Each cycle: the RPDOs (controlword enable
+//!   operation, target torque = the FMU's current) and then the SYNC; the TPDOs that come after
+//!   that SYNC are the cycle's (lockstep: the set is complete when every drive's two TPDOs have
+//!   come).
+//!
+//! Values (the FMU's side) are in the order of the mapping's drives: the robot's outputs are
+//! each drive's angle then its rate (when mapped), its inputs the drives' currents; the
+//! controller's outputs are the currents, its inputs the angles.
+
+use std::time::{Duration, Instant};
+
+use super::cia402::{self, State};
+use super::drive::{CoFrame, DriveNode, DriveReport, HEARTBEAT_COB, NMT_COB, SDO_RX_COB, SDO_TX_COB, SYNC_COB};
+use super::od::{AMPS_PER_MILLE, MODE_CST, RAD_PER_INC, dictionary};
+use super::sdo::{Response, download_request, parse_response, upload_request};
+use crate::bus::{Bus, Frame};
+use crate::dbc::MessageDef;
+use crate::mapping::{DriverConfig, Resolved};
+use crate::protocol::RoleKind;
+use crate::stats::CanOpenStats;
+
+/// The SYNC counter's overflow value the master configures (CiA 301: 2..=240).
+pub const SYNC_OVERFLOW: u8 = 240;
+
+/// The SYNC counter of cycle k.
+pub fn sync_counter(k: u64) -> u8 {
+    (k % u64::from(SYNC_OVERFLOW)) as u8 + 1
+}
+
+/// What the drives need from the mapping.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DriveSetup {
+    pub node_ids: Vec<u8>,
+    /// Each drive's rate is an output of the FMU too (0x606C velocity actual).
+    pub rates: bool,
+    pub kt: f64,
+    pub current_limit: f64,
+    pub watchdog_periods: u32,
+}
+
+fn frame((id, data): CoFrame) -> Frame {
+    Frame { id, extended: false, fd: false, data }
+}
+
+/// The aggregate of the drives' reports (the DBC protocol's driver status).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct DrivesStatus {
+    pub fault: bool,
+    pub disabled: bool,
+    pub limited: bool,
+    pub missed_periods: u32,
+}
+
+impl DrivesStatus {
+    fn of(reports: impl Iterator<Item = DriveReport>) -> DrivesStatus {
+        reports.fold(DrivesStatus::default(), |a, r| DrivesStatus {
+            fault: a.fault || r.fault,
+            disabled: a.disabled || !r.enabled,
+            limited: a.limited || r.limited,
+            missed_periods: a.missed_periods.max(r.missed_periods),
+        })
+    }
+}
+
+/// The robot's drives.
+pub struct Drives {
+    nodes: Vec<DriveNode>,
+    rates: bool,
+    /// Lockstep: the cycle whose SYNC is awaited; `None`: real time (every SYNC counts).
+    cycle: Option<u64>,
+    /// A SYNC of the awaited cycle (lockstep), or any SYNC since the last take (real time).
+    synced: bool,
+    next_heartbeat: Vec<Instant>,
+    stats: CanOpenStats,
+}
+
+impl Drives {
+    pub fn new(setup: &DriveSetup) -> Drives {
+        let od = dictionary(setup.kt, setup.current_limit);
+        Drives {
+            nodes: setup.node_ids.iter().map(|&id| DriveNode::new(&od, id, setup.watchdog_periods)).collect(),
+            rates: setup.rates,
+            cycle: None,
+            synced: false,
+            next_heartbeat: Vec::new(),
+            stats: CanOpenStats::default(),
+        }
+    }
+
+    /// Power-on: every drive's boot-up message.
+    fn boot(&mut self, out: &mut Vec<Frame>) {
+        let now = Instant::now();
+        self.next_heartbeat = self.nodes.iter().map(|n| now + Duration::from_secs_f64(n.heartbeat_period())).collect();
+        for n in &mut self.nodes {
+            out.push(frame(n.boot()));
+        }
+    }
+
+    fn heartbeats(&mut self, out: &mut Vec<Frame>) {
+        let now = Instant::now();
+        for (n, due) in self.nodes.iter().zip(self.next_heartbeat.iter_mut()) {
+            let period = n.heartbeat_period();
+            if period > 0.0 && now >= *due {
+                out.push(frame(n.heartbeat()));
+                *due = now + Duration::from_secs_f64(period);
+            }
+        }
+    }
+
+    fn claims(&self, cob: u32) -> bool {
+        cob == NMT_COB
+            || cob == SYNC_COB
+            || self.nodes.iter().any(|n| cob == SDO_RX_COB + u32::from(n.id) || cob == rpdo_cob(n))
+    }
+
+    fn intake(&mut self, f: &Frame, out: &mut Vec<Frame>) {
+        if f.id == SYNC_COB {
+            self.on_sync(&f.data, out);
+            return;
+        }
+        for (n, due) in self.nodes.iter_mut().zip(self.next_heartbeat.iter_mut()) {
+            let before = n.heartbeat_period();
+            let answers = n.on_frame(f.id, &f.data);
+            self.stats.emergencies += answers.iter().filter(|(id, _)| is_emcy(*id)).count() as u64;
+            out.extend(answers.into_iter().map(frame));
+            if n.heartbeat_period() != before {
+                *due = Instant::now(); // a new producer heartbeat time starts now
+            }
+        }
+        if f.id == NMT_COB {
+            self.stats.nmt_commands += 1;
+        } else if (SDO_RX_COB + 1..=SDO_RX_COB + 127).contains(&f.id) {
+            self.stats.sdo_requests += 1;
+        } else {
+            self.stats.rpdos += 1;
+        }
+    }
+
+    fn on_sync(&mut self, data: &[u8], out: &mut Vec<Frame>) {
+        // lockstep: the SYNC of cycle k only (by its counter, when it carries one); a node
+        // that is already synced for k takes no second one
+        if let Some(k) = self.cycle {
+            let expected = data.first().is_none_or(|&c| c == sync_counter(k));
+            if self.synced || !expected {
+                self.stats.stale_syncs += 1;
+                return;
+            }
+        }
+        self.stats.syncs += 1;
+        self.synced = true;
+        for n in &mut self.nodes {
+            let frames = n.sync(data);
+            self.stats.emergencies += frames.iter().filter(|(id, _)| is_emcy(*id)).count() as u64;
+            out.extend(frames.into_iter().map(frame));
+        }
+    }
+
+    /// The plant's outputs: per drive its angle, then its rate when mapped.
+    fn put_outputs(&mut self, values: &[f64]) {
+        let per = if self.rates { 2 } else { 1 };
+        for (n, v) in self.nodes.iter_mut().zip(values.chunks(per)) {
+            n.set_actual(v[0], if self.rates { v[1] } else { 0.0 });
+        }
+    }
+
+    /// The currents of this period (after the SYNC; without one, the watchdog counts it).
+    fn take(&mut self, out: &mut Vec<Frame>) -> (Vec<Option<f64>>, DrivesStatus) {
+        if !self.synced {
+            self.stats.missed_syncs += 1;
+            for n in &mut self.nodes {
+                let frames = n.missed_sync();
+                self.stats.emergencies += frames.len() as u64;
+                out.extend(frames.into_iter().map(frame));
+            }
+        }
+        self.synced = false;
+        let currents = self.nodes.iter().map(|n| Some(n.current())).collect();
+        (currents, DrivesStatus::of(self.nodes.iter().map(DriveNode::report)))
+    }
+}
+
+/// The RPDO1 COB-ID a drive listens on (its 0x1400 sub 1; none when bit 31 says not valid).
+fn rpdo_cob(n: &DriveNode) -> u32 {
+    let v = n.sdo.get_u32(0x1400, 1);
+    if v & 0x8000_0000 != 0 { u32::MAX } else { v & 0x7FF }
+}
+
+fn is_emcy(cob: u32) -> bool {
+    (0x081..=0x0FF).contains(&cob)
+}
+
+/// The controller as the drives' master.
+pub struct Master {
+    ids: Vec<u8>,
+    /// Per drive: the target torque (per mille) of the next RPDO.
+    targets: Vec<i16>,
+    /// Per drive: TPDO1 and TPDO2 of this cycle came.
+    tpdo1: Vec<bool>,
+    tpdo2: Vec<bool>,
+    /// Per drive: the newest position actual (rad), statusword and NMT state by heartbeat.
+    angles: Vec<Option<f64>>,
+    statuswords: Vec<u16>,
+    stats: CanOpenStats,
+}
+
+impl Master {
+    pub fn new(setup: &DriveSetup) -> Master {
+        let n = setup.node_ids.len();
+        Master {
+            ids: setup.node_ids.clone(),
+            targets: vec![0; n],
+            tpdo1: vec![false; n],
+            tpdo2: vec![false; n],
+            angles: vec![None; n],
+            statuswords: vec![0; n],
+            stats: CanOpenStats::default(),
+        }
+    }
+
+    fn index_of(&self, cob: u32, base: u32) -> Option<usize> {
+        cob.checked_sub(base).and_then(|id| self.ids.iter().position(|&n| u32::from(n) == id))
+    }
+
+    fn claims(&self, cob: u32) -> bool {
+        [0x180, 0x280, HEARTBEAT_COB, 0x080, SDO_TX_COB].iter().any(|&b| self.index_of(cob, b).is_some())
+    }
+
+    fn intake(&mut self, f: &Frame) {
+        let d = &f.data;
+        if let Some(i) = self.index_of(f.id, 0x180) {
+            if d.len() == 8 {
+                self.statuswords[i] = u16::from_le_bytes([d[0], d[1]]);
+                self.angles[i] = Some(f64::from(i32::from_le_bytes([d[2], d[3], d[4], d[5]])) * RAD_PER_INC);
+                self.tpdo1[i] = true;
+                if State::of_statusword(self.statuswords[i]) == Some(State::Fault) {
+                    self.stats.fault_statuswords += 1;
+                }
+            } else {
+                self.stats.bad_pdo_length += 1;
+            }
+        } else if let Some(i) = self.index_of(f.id, 0x280) {
+            if d.len() == 6 {
+                self.tpdo2[i] = true;
+            } else {
+                self.stats.bad_pdo_length += 1;
+            }
+        } else if self.index_of(f.id, 0x080).is_some() {
+            self.stats.emergencies += 1;
+            if d.len() >= 2 && u16::from_le_bytes([d[0], d[1]]) != 0 {
+                let code = u16::from_le_bytes([d[0], d[1]]);
+                eprintln!("can-bridge: EMCY from node {}: error code {code:#06x}", f.id - 0x080);
+            }
+        }
+        // heartbeats and late SDO answers: nothing to do in the cycles
+    }
+
+    /// Start-up: every drive booted, configured and enabled, then NMT start. Every frame that
+    /// is not an answer is dropped here (the robot repeats its DBC frames while it waits).
+    pub fn start(&mut self, bus: &mut dyn Bus, timeout: Duration) -> Result<(), String> {
+        let deadline = Instant::now() + timeout;
+        let send = |bus: &mut dyn Bus, id: u32, data: Vec<u8>| {
+            bus.send(&Frame { id, extended: false, fd: false, data }).map_err(|e| e.to_string())
+        };
+        // 1. reset communication (all nodes) until every drive has sent its boot-up message
+        let mut booted = vec![false; self.ids.len()];
+        while !booted.iter().all(|&b| b) {
+            send(bus, NMT_COB, vec![0x82, 0])?;
+            self.stats.nmt_commands += 1;
+            let round = Instant::now() + Duration::from_millis(500);
+            while Instant::now() < round.min(deadline) && !booted.iter().all(|&b| b) {
+                if let Some(r) = bus.recv(Some(Duration::from_millis(50))).map_err(|e| e.to_string())?
+                    && let Some(i) = self.index_of(r.frame.id, HEARTBEAT_COB)
+                    && r.frame.data == [0]
+                {
+                    booted[i] = true;
+                }
+            }
+            if Instant::now() >= deadline {
+                let missing: Vec<String> =
+                    self.ids.iter().zip(&booted).filter(|(_, b)| !**b).map(|(id, _)| id.to_string()).collect();
+                return Err(format!(
+                    "CANopen start-up: no boot-up message from drive(s) {} within {:.1} s (is the robot running with \
+                     --drives canopen on {}?)",
+                    missing.join(", "),
+                    timeout.as_secs_f64(),
+                    bus.name()
+                ));
+            }
+        }
+        // 2. configure and enable each drive by SDO
+        for i in 0..self.ids.len() {
+            let id = self.ids[i];
+            let mut sdo = |index: u16, sub: u8, req: [u8; 8]| -> Result<Response, String> {
+                send(bus, SDO_RX_COB + u32::from(id), req.to_vec())?;
+                self.stats.sdo_requests += 1;
+                loop {
+                    let left = deadline.saturating_duration_since(Instant::now());
+                    if left.is_zero() {
+                        return Err(format!(
+                            "CANopen start-up: drive {id} did not answer the SDO request on {index:#06x}"
+                        ));
+                    }
+                    if let Some(r) = bus.recv(Some(left)).map_err(|e| e.to_string())?
+                        && r.frame.id == SDO_TX_COB + u32::from(id)
+                        && let Some(resp) = parse_response(&r.frame.data, index, sub)
+                    {
+                        return match resp {
+                            Response::Aborted(code) => Err(format!(
+                                "CANopen start-up: drive {id} aborted the SDO transfer of {index:#06x}/{sub} with \
+                                 {code:#010x}"
+                            )),
+                            r => Ok(r),
+                        };
+                    }
+                }
+            };
+            sdo(0x1019, 0, download_request(0x1019, 0, &[SYNC_OVERFLOW]))?;
+            sdo(0x6060, 0, download_request(0x6060, 0, &[MODE_CST as u8]))?;
+            for (cw, state) in [
+                (cia402::CW_SHUTDOWN, State::ReadyToSwitchOn),
+                (cia402::CW_SWITCH_ON, State::SwitchedOn),
+                (cia402::CW_ENABLE_OPERATION, State::OperationEnabled),
+            ] {
+                sdo(0x6040, 0, download_request(0x6040, 0, &cw.to_le_bytes()))?;
+                let Response::Value(sw) = sdo(0x6041, 0, upload_request(0x6041, 0))? else {
+                    return Err(format!("CANopen start-up: drive {id}: no statusword"));
+                };
+                if State::of_statusword(sw as u16) != Some(state) {
+                    return Err(format!(
+                        "CANopen start-up: drive {id}: controlword {cw:#06x} gave statusword {sw:#06x}, not {state:?}"
+                    ));
+                }
+            }
+        }
+        // 3. operational: the PDOs run
+        send(bus, NMT_COB, vec![0x01, 0])?;
+        self.stats.nmt_commands += 1;
+        Ok(())
+    }
+
+    /// The FMU's currents (A) for the next RPDOs.
+    fn put_outputs(&mut self, currents: &[f64]) -> Result<(), String> {
+        for (t, &c) in self.targets.iter_mut().zip(currents) {
+            if !c.is_finite() {
+                return Err(format!("target current {c} is not finite (an FMU output)"));
+            }
+            let x = c / AMPS_PER_MILLE;
+            *t = (x.signum() * (x.abs() + 0.5).floor()).clamp(f64::from(i16::MIN), f64::from(i16::MAX)) as i16;
+        }
+        Ok(())
+    }
+
+    /// Cycle k's frames: every drive's RPDO1, then the SYNC.
+    fn frames(&self, k: u64, out: &mut Vec<Frame>) {
+        for (&id, &t) in self.ids.iter().zip(&self.targets) {
+            let cw = cia402::CW_ENABLE_OPERATION.to_le_bytes();
+            let t = t.to_le_bytes();
+            out.push(Frame {
+                id: 0x200 + u32::from(id),
+                extended: false,
+                fd: false,
+                data: vec![cw[0], cw[1], t[0], t[1]],
+            });
+        }
+        out.push(Frame { id: SYNC_COB, extended: false, fd: false, data: vec![sync_counter(k)] });
+    }
+
+    fn complete(&self) -> bool {
+        self.tpdo1.iter().chain(&self.tpdo2).all(|&b| b)
+    }
+
+    fn missing(&self) -> Vec<String> {
+        let mut m = Vec::new();
+        for (i, &id) in self.ids.iter().enumerate() {
+            if !self.tpdo1[i] {
+                m.push(format!("TPDO1 of drive {id}"));
+            }
+            if !self.tpdo2[i] {
+                m.push(format!("TPDO2 of drive {id}"));
+            }
+        }
+        m
+    }
+
+    /// The angles of this cycle: lockstep, only a complete set is used.
+    fn take(&mut self, lockstep: bool) -> Vec<Option<f64>> {
+        let complete = self.complete();
+        self.tpdo1.fill(false);
+        self.tpdo2.fill(false);
+        if lockstep && !complete { vec![None; self.ids.len()] } else { self.angles.clone() }
+    }
+}
+
+/// The scaling of a drive object the mapping links to an FMU variable: (factor, min, max,
+/// unit) of its physical value (`mapping --json`, and through it the master's bus quantisation).
+pub fn object_scaling(index: u16) -> (f64, f64, f64, &'static str) {
+    match index {
+        0x6071 => (AMPS_PER_MILLE, f64::from(i16::MIN) * AMPS_PER_MILLE, f64::from(i16::MAX) * AMPS_PER_MILLE, "A"),
+        0x6064 => (RAD_PER_INC, f64::from(i32::MIN) * RAD_PER_INC, f64::from(i32::MAX) * RAD_PER_INC, "rad"),
+        0x606C => (RAD_PER_INC, f64::from(i32::MIN) * RAD_PER_INC, f64::from(i32::MAX) * RAD_PER_INC, "rad/s"),
+        _ => (1.0, f64::NEG_INFINITY, f64::INFINITY, ""),
+    }
+}
+
+/// The CANopen frames of one control period for the bus-load budget: the SYNC, each drive's
+/// RPDO1, TPDO1 and TPDO2, and its heartbeat (an upper bound: the heartbeat's 100 ms counted
+/// once per period). EMCY and SDO are not periodic and left out.
+pub fn period_frames(node_ids: &[u8], period: f64) -> Vec<MessageDef> {
+    let def = |name: String, id: u32, len: usize, transmitter: &str| MessageDef {
+        name,
+        id,
+        extended: false,
+        fd: false,
+        len,
+        transmitter: transmitter.to_owned(),
+        signals: Vec::new(),
+        counter: 0,
+        crc: 0,
+        cycle_time: Some(period),
+        comment: None,
+    };
+    let mut out = vec![def("SYNC".into(), SYNC_COB, 1, "Controller")];
+    for &n in node_ids {
+        let id = u32::from(n);
+        out.push(def(format!("RPDO1_{n}"), 0x200 + id, 4, "Controller"));
+        out.push(def(format!("TPDO1_{n}"), 0x180 + id, 8, "Robot"));
+        out.push(def(format!("TPDO2_{n}"), 0x280 + id, 6, "Robot"));
+        out.push(def(format!("Heartbeat_{n}"), HEARTBEAT_COB + id, 1, "Robot"));
+    }
+    out
+}
+
+/// The CANopen side of a node.
+pub enum Port {
+    Drives(Drives),
+    Master(Master),
+}
+
+impl Port {
+    /// The port a resolved mapping asks for (none without `[drives]`): the robot's drives, with
+    /// the driver settings' limit and watchdog, or the controller's master.
+    pub fn new(res: &Resolved, driver: Option<DriverConfig>) -> Option<Port> {
+        let d = res.drives.as_ref()?;
+        let setup = DriveSetup {
+            node_ids: d.links.iter().map(|l| l.node_id).collect(),
+            rates: d.links.iter().any(|l| l.rate.is_some()),
+            kt: d.kt,
+            current_limit: driver.map_or(super::od::RATED_CURRENT_A, |c| c.current_limit),
+            watchdog_periods: driver.map_or(2, |c| c.watchdog_periods),
+        };
+        Some(match res.role {
+            RoleKind::Robot => Port::Drives(Drives::new(&setup)),
+            _ => Port::Master(Master::new(&setup)),
+        })
+    }
+
+    /// Is a frame with this (standard) identifier the port's?
+    pub fn claims(&self, cob: u32) -> bool {
+        match self {
+            Port::Drives(d) => d.claims(cob),
+            Port::Master(m) => m.claims(cob),
+        }
+    }
+
+    /// Before the first cycle: the drives boot; the master starts them.
+    pub fn start(&mut self, bus: &mut dyn Bus, timeout: Duration) -> Result<(), String> {
+        match self {
+            Port::Drives(d) => {
+                let mut out = Vec::new();
+                d.boot(&mut out);
+                out.iter().try_for_each(|f| bus.send(f)).map_err(|e| e.to_string())
+            }
+            Port::Master(m) => m.start(bus, timeout),
+        }
+    }
+
+    /// Take in a claimed frame; what the port answers goes into `out`.
+    pub fn intake(&mut self, f: &Frame, out: &mut Vec<Frame>) {
+        match self {
+            Port::Drives(d) => d.intake(f, out),
+            Port::Master(m) => m.intake(f),
+        }
+    }
+
+    /// Frames due by the wall clock (the drives' heartbeats).
+    pub fn poll(&mut self, out: &mut Vec<Frame>) {
+        if let Port::Drives(d) = self {
+            d.heartbeats(out);
+        }
+    }
+
+    /// Lockstep: from now on the frames of cycle k.
+    pub fn set_cycle(&mut self, k: u64) {
+        match self {
+            Port::Drives(d) => {
+                d.cycle = Some(k);
+            }
+            Port::Master(m) => {
+                m.tpdo1.fill(false);
+                m.tpdo2.fill(false);
+            }
+        }
+    }
+
+    /// The FMU's outputs of the port (see the module's doc for the order).
+    pub fn put_outputs(&mut self, values: &[f64]) -> Result<(), String> {
+        match self {
+            Port::Drives(d) => {
+                d.put_outputs(values);
+                Ok(())
+            }
+            Port::Master(m) => m.put_outputs(values),
+        }
+    }
+
+    /// The frames the node sends in cycle k (the master's RPDOs and SYNC).
+    pub fn frames(&self, k: u64, out: &mut Vec<Frame>) {
+        if let Port::Master(m) = self {
+            m.frames(k, out);
+        }
+    }
+
+    /// Lockstep: has everything of the cycle come?
+    pub fn complete(&self) -> bool {
+        match self {
+            Port::Drives(d) => d.synced,
+            Port::Master(m) => m.complete(),
+        }
+    }
+
+    pub fn missing(&self) -> Vec<String> {
+        match self {
+            Port::Drives(d) if !d.synced => vec!["SYNC".into()],
+            Port::Drives(_) => Vec::new(),
+            Port::Master(m) => m.missing(),
+        }
+    }
+
+    /// The FMU's inputs from the port this cycle, and (robot) the drives' status.
+    pub fn take(&mut self, lockstep: bool, out: &mut Vec<Frame>) -> (Vec<Option<f64>>, Option<DrivesStatus>) {
+        match self {
+            Port::Drives(d) => {
+                let (v, s) = d.take(out);
+                (v, Some(s))
+            }
+            Port::Master(m) => (m.take(lockstep), None),
+        }
+    }
+
+    pub fn stats(&self) -> &CanOpenStats {
+        match self {
+            Port::Drives(d) => &d.stats,
+            Port::Master(m) => &m.stats,
+        }
+    }
+}
