@@ -1,6 +1,14 @@
-"""The drives as CANopen nodes (issue 14 §3, in progress: NMT slave, heartbeat producer and SDO
-server; no PDOs yet), checked by an independent CANopen master: python-canopen over python-can's
-udp_multicast bus, in a private network namespace (as tests/test_udp_multicast.py)."""
+"""The robot's motor drivers as CiA 402 drives (`can-bridge robot --drives canopen`), checked by an
+independent CANopen master: python-canopen over python-can's udp_multicast bus, in a private
+network namespace (as tests/test_udp_multicast.py). The robot runs the plant in lockstep: it steps
+once per SYNC of python-canopen's SYNC producer.
+
+What python-canopen does here, with our EDS as the dictionary: NMT (boot-up, operational,
+stopped, reset node), SDO reads and writes with the abort cases (a segmented upload among them),
+the PDO configuration read by SDO, the CiA 402 state transitions through the controlword in
+RPDO1 (its ``BaseNode402``), torque commands by RPDO, the actual values by TPDO, quick stop, the
+watchdog's fault with its EMCY when the RPDOs stop, and the fault reset.
+"""
 
 from __future__ import annotations
 
@@ -20,17 +28,23 @@ GROUP, PORT = "239.74.163.9", 43119
 CLIENT = r"""
 import json, sys, time
 import canopen
+from canopen.profiles.p402 import BaseNode402
 net = canopen.Network()
 net.connect(interface="udp_multicast", channel=sys.argv[1], port=int(sys.argv[2]), receive_own_messages=False)
-node = canopen.RemoteNode(5, sys.argv[3])
+eds = sys.argv[3]
+node = canopen.RemoteNode(5, eds)      # leg 2 thigh
+drive = BaseNode402(6, eds)            # leg 2 shank
 net.add_node(node)
+net.add_node(drive)
 out = {}
+node.nmt.wait_for_bootup(30)           # the robot boots its drives once its FMU is ready
 out["first_state"] = node.nmt.wait_for_heartbeat(3)
 out["device_type"] = node.sdo[0x1000].raw
 out["name"] = node.sdo[0x1008].raw
 out["rpdo1_cob"] = node.sdo[0x1400][1].raw
-node.sdo[0x6040].raw = 6
-out["controlword"] = node.sdo[0x6040].raw
+out["max_torque"] = node.sdo[0x6072].raw
+out["rated_torque"] = node.sdo[0x6076].raw
+out["mode"] = node.sdo[0x6061].raw
 def abort(f):
     try:
         f()
@@ -40,52 +54,141 @@ def abort(f):
 out["abort_read_only"] = abort(lambda: setattr(node.sdo[0x6041], "raw", 1))
 out["abort_no_object"] = abort(lambda: node.sdo.upload(0x2000, 0))
 out["abort_no_sub"] = abort(lambda: node.sdo.upload(0x1018, 9))
-node.nmt.state = "OPERATIONAL"
-time.sleep(0.3)
+out["abort_length"] = abort(lambda: node.sdo.download(0x6040, 0, b"\x01\x00\x00\x00"))
+node.sdo[0x6040].raw = 6               # shutdown by SDO: processed at once
+out["state_after_sdo_shutdown"] = node.sdo[0x6041].raw & 0x6F
+node.sdo[0x6040].raw = 0
+
+# CiA 402 through PDOs: python-canopen reads the PDO configuration by SDO, then SYNC every 10 ms
+drive.setup_402_state_machine()
+net.sync.start(0.01)
+net.nmt.state = "OPERATIONAL"          # broadcast: every drive
+time.sleep(0.2)
 out["operational"] = node.nmt.wait_for_heartbeat(3)
-node.nmt.state = "STOPPED"
+rpdo = drive.rpdo[1]
+rpdo["Target torque"].raw = 0
+rpdo.start(0.005)                      # the RPDO every 5 ms: each SYNC period has one
+out["states"] = []
+for target in ("READY TO SWITCH ON", "SWITCHED ON", "OPERATION ENABLED"):
+    drive.state = target
+    out["states"].append(drive.state)
+rpdo["Target torque"].raw = 250        # 250 per mille of 10 A
+rpdo.update()
+time.sleep(0.3)
+tpdo1, tpdo2 = drive.tpdo[1], drive.tpdo[2]
+tpdo1.wait_for_reception(1)
+out["torque_actual"] = tpdo1["Torque actual value"].raw
+out["position_actual"] = tpdo1["Position actual value"].raw
+tpdo2.wait_for_reception(1)
+out["current_actual"] = tpdo2["Current actual value"].raw
+drive.state = "QUICK STOP ACTIVE"
+time.sleep(0.1)
+tpdo1.wait_for_reception(1)
+out["quick_stop_torque"] = tpdo1["Torque actual value"].raw
+drive.state = "OPERATION ENABLED"
+out["after_quick_stop"] = drive.state
+# the RPDOs stop: after two SYNC periods the drive faults with an EMCY
+drive.emcy.reset()
+rpdo.stop()
+emcy = drive.emcy.wait(0x8250, 2)
+out["emcy"] = None if emcy is None else [emcy.code, emcy.register]
+time.sleep(0.1)
+drive.check_statusword()
+out["fault_state"] = drive.state
+tpdo1.wait_for_reception(1)
+out["fault_torque"] = tpdo1["Torque actual value"].raw
+rpdo.start(0.005)
+drive.reset_from_fault()
+out["after_reset_from_fault"] = drive.state
+out["other_drive_state"] = node.sdo[0x6041].raw & 0x6F   # never enabled: switch on disabled
+net.nmt.state = "STOPPED"
 time.sleep(0.3)
 out["stopped"] = node.nmt.wait_for_heartbeat(3)
-# a raw upload request of 0x1000 (python-canopen's client retries without end here)
+rpdo.stop()
+net.sync.stop()
 answers = []
 def on_answer(cob, data, ts):
     answers.append(bytes(data))
 net.subscribe(0x585, on_answer)
-net.send_message(0x605, bytes([0x40, 0x00, 0x10, 0, 0, 0, 0, 0]))
+net.send_message(0x605, bytes([0x40, 0x00, 0x10, 0, 0, 0, 0, 0]))  # python-canopen's client would retry forever
 time.sleep(0.5)
 out["sdo_when_stopped"] = "answered" if answers else "no answer"
 net.unsubscribe(0x585, on_answer)
 node.nmt.send_command(0x81)  # reset node: boot-up, pre-operational, defaults
 time.sleep(0.3)
 out["after_reset"] = node.nmt.wait_for_heartbeat(3)
-out["controlword_after_reset"] = node.sdo[0x6040].raw
 net.disconnect()
 print(json.dumps(out))
 """
 
 
-def test_python_canopen_drives_the_nodes_nmt_heartbeat_and_sdo(tmp_path):
+@pytest.fixture(scope="module")
+def session(tmp_path_factory, fmus):
     if not BRIDGE.is_file():
         pytest.fail(f"{BRIDGE} is missing: `cargo build --release -p can-bridge` (make test does)", pytrace=False)
     if shutil.which("unshare") is None:
         pytest.fail("unshare (util-linux) is needed for a private network namespace", pytrace=False)
-    (tmp_path / "client.py").write_text(CLIENT)
-    drives = [str(BRIDGE), "drives", "--bus", f"udp_multicast:{GROUP}:{PORT}", "--nodes", "4-6", "--duration", "30"]
+    out = tmp_path_factory.mktemp("canopen")
+    (out / "client.py").write_text(CLIENT)
+    robot = [
+        str(BRIDGE), "robot", "--drives", "canopen", "--fmu", str(fmus["plant"]),
+        "--bus", f"udp_multicast:{GROUP}:{PORT}", "--mode", "lockstep", "--duration", "600", "--timeout", "60",
+        "--set", "terrain.bump.enabled=false", "--log", str(out / "robot.csv"), "--summary", str(out / "robot.json"),
+    ]  # fmt: skip
     q = lambda args: " ".join(f"'{a}'" for a in args)  # noqa: E731
+    # the master listens first (it waits for the boot-up messages); the robot ends by SIGTERM
+    # (log and summary written) when the master is done, whatever the master's exit status
     script = (
-        "set -e; ip link set lo up; ip route add 224.0.0.0/4 dev lo; "
-        f"{q(drives)} 2> {tmp_path}/drives.err & d=$!; sleep 0.5; "
-        f"{q([sys.executable, str(tmp_path / 'client.py'), GROUP, str(PORT), str(EDS)])}; kill $d; wait $d || true"
+        "ip link set lo up && ip route add 224.0.0.0/4 dev lo || exit 1; "
+        f"{q([sys.executable, str(out / 'client.py'), GROUP, str(PORT), str(EDS)])} & c=$!; sleep 1; "
+        f"{q(robot)} 2> {out}/robot.err & r=$!; "
+        "wait $c; rc=$?; kill -TERM $r; wait $r || rc=1; exit $rc"
     )
-    p = subprocess.run(["unshare", "--net", "sh", "-c", script], capture_output=True, text=True, timeout=120)
-    assert p.returncode == 0, f"{p.stdout}\n{p.stderr}\n{(tmp_path / 'drives.err').read_text()}"
-    out = json.loads(p.stdout.strip().splitlines()[-1])
+    p = subprocess.run(["unshare", "--net", "sh", "-c", script], capture_output=True, text=True, timeout=180)
+    err = (out / "robot.err").read_text() if (out / "robot.err").exists() else ""
+    assert p.returncode == 0, f"{p.stdout}\n{p.stderr}\n{err}"
+    return {
+        "client": json.loads(p.stdout.strip().splitlines()[-1]),
+        "summary": json.loads((out / "robot.json").read_text()),
+        "err": err,
+    }
+
+
+def test_nmt_and_sdo_with_the_abort_cases(session):
+    out = session["client"]
     assert out["first_state"] == "PRE-OPERATIONAL"
     assert out["device_type"] == 0x00020192
     assert out["name"] == "hexapod-fmu drive"  # a segmented upload
     assert out["rpdo1_cob"] == 0x205
-    assert out["controlword"] == 6
-    assert (out["abort_read_only"], out["abort_no_object"], out["abort_no_sub"]) == (0x06010002, 0x06020000, 0x06090011)
+    assert (out["max_torque"], out["rated_torque"], out["mode"]) == (1000, 10000, 10)
+    assert (out["abort_read_only"], out["abort_no_object"], out["abort_no_sub"], out["abort_length"]) == (
+        0x06010002,
+        0x06020000,
+        0x06090011,
+        0x06070010,
+    )
+    assert out["state_after_sdo_shutdown"] == 0x21  # ready to switch on
     assert (out["operational"], out["stopped"]) == ("OPERATIONAL", "STOPPED")
     assert out["sdo_when_stopped"] == "no answer"
-    assert out["after_reset"] == "PRE-OPERATIONAL" and out["controlword_after_reset"] == 0
+    assert out["after_reset"] == "PRE-OPERATIONAL"
+
+
+def test_cia402_transitions_torque_and_actual_values_through_pdos(session):
+    out = session["client"]
+    assert out["states"] == ["READY TO SWITCH ON", "SWITCHED ON", "OPERATION ENABLED"]
+    # 250 per mille of the rated torque = 2.5 A: within the 10 A limit, applied as it is
+    assert out["torque_actual"] == 250 and out["current_actual"] == 250
+    # leg 2's shank stands at a bent knee: its angle in 1e-5 rad is far from 0
+    assert abs(out["position_actual"]) > 1000
+    assert out["quick_stop_torque"] == 0 and out["after_quick_stop"] == "OPERATION ENABLED"
+    assert out["other_drive_state"] == 0x40  # switch on disabled: never enabled
+
+
+def test_missing_rpdos_fault_the_drive_with_an_emcy_and_a_fault_reset_recovers(session):
+    out = session["client"]
+    assert out["emcy"] == [0x8250, 0x11]  # RPDO timeout; error register: generic + communication
+    assert out["fault_state"] == "FAULT" and out["fault_torque"] == 0
+    assert out["after_reset_from_fault"] == "OPERATION ENABLED"
+    s = session["summary"]
+    assert s["canopen"]["syncs"] > 50 and s["canopen"]["emergencies"] >= 2
+    assert s["watchdog_fault_periods"] >= 1

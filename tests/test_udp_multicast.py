@@ -5,6 +5,11 @@ namespace for it (``unshare --net``, as root), so it sends nothing onto a real n
 both roles run in lockstep for 20 s of walking with the plant's default physics step, and a
 python-can ``udp_multicast`` client decodes frames with cantools. On the same CPU as the direct
 co-simulation with the bus's quantisation, the two agree bit for bit (asserted: <= 1e-9).
+
+Both drive protocols: the DBC protocol, and CANopen CiA 402 drives (``--drives canopen``), whose
+run equals the direct co-simulation with the drive objects' quantisation (currents in 10 mA,
+joint angles in 1e-5 rad) as bit for bit: the two protocols' results differ by exactly their
+quantisations and nothing else.
 """
 
 from __future__ import annotations
@@ -29,8 +34,12 @@ PLANT = {"terrain.bump.enabled": False}
 LISTENER = r"""
 import can, cantools, sys, time
 db = cantools.database.load_file(sys.argv[1])
+# a bus carries one layout: beside CANopen drives the CO_ messages (the others' identifiers are
+# the drives' PDOs there)
+canopen = sys.argv[3] == "canopen"
+layout = {m.frame_id for m in db.messages if m.name.startswith("CO_") == canopen}
 bus = can.Bus(interface="udp_multicast", channel="239.74.163.2", receive_own_messages=False)
-ok = n = 0
+ok = n = pdo = 0
 t_end = time.time() + float(sys.argv[2])
 last = time.time()
 while time.time() < t_end and not (n and time.time() - last > 2.0):  # ends 2 s after the run
@@ -39,10 +48,14 @@ while time.time() < t_end and not (n and time.time() - last > 2.0):  # ends 2 s 
         continue
     last = time.time()
     n += 1
-    d = db.decode_message(m.arbitration_id, m.data)
+    cob = m.arbitration_id
+    if cob not in layout:  # a CANopen frame of the 18 drives (SYNC, PDO, NMT, SDO, heartbeat)?
+        pdo += cob in (0x000, 0x080) or any(b + 1 <= cob <= b + 18 for b in (0x180, 0x200, 0x280, 0x580, 0x600, 0x700))
+        continue
+    d = db.decode_message(cob, m.data)
     ok += "CRC" in d and "Counter" in d
 bus.shutdown()
-print(n, ok)
+print(n, ok, pdo)
 """
 
 
@@ -50,15 +63,16 @@ def sets(values):
     return [a for k, v in values.items() for a in ("--set", f"{k}={str(v).lower() if isinstance(v, bool) else v}")]
 
 
-@pytest.fixture(scope="module")
-def pair(tmp_path_factory, fmus):
+@pytest.fixture(scope="module", params=["dbc", "canopen"])
+def pair(request, tmp_path_factory, fmus):
+    drives = request.param
     if not BRIDGE.is_file():
         pytest.fail(f"{BRIDGE} is missing: `cargo build --release -p can-bridge` (make test does)", pytrace=False)
     if shutil.which("unshare") is None:
         pytest.fail("unshare (util-linux) is needed for a private network namespace", pytrace=False)
     out = tmp_path_factory.mktemp("udp")
     (out / "listen.py").write_text(LISTENER)
-    common = ["--bus", "udp_multicast", "--mode", "lockstep", "--duration", str(DURATION)]
+    common = ["--bus", "udp_multicast", "--mode", "lockstep", "--duration", str(DURATION), "--drives", drives]
     robot = [
         str(BRIDGE),
         "robot",
@@ -86,7 +100,7 @@ def pair(tmp_path_factory, fmus):
     q = lambda args: " ".join(f"'{a}'" for a in args)  # noqa: E731
     script = (
         "set -e; ip link set lo up; ip route add 224.0.0.0/4 dev lo; "
-        f"{q([sys.executable, str(out / 'listen.py'), str(REPO / 'can-bridge' / 'hexapod.dbc'), '30'])} > {out}/listen.txt & l=$!; "
+        f"{q([sys.executable, str(out / 'listen.py'), str(REPO / 'can-bridge' / 'hexapod.dbc'), '30', drives])} > {out}/listen.txt & l=$!; "
         "sleep 1; "
         f"{q(robot)} 2> {out}/robot.err & r=$!; "
         f"{q(ctrl)} 2> {out}/controller.err; wait $r; wait $l"
@@ -102,6 +116,7 @@ def pair(tmp_path_factory, fmus):
         "rs": json.loads((out / "robot.json").read_text()),
         "cs": json.loads((out / "controller.json").read_text()),
         "listen": (out / "listen.txt").read_text(),
+        "drives": drives,
     }
 
 
@@ -114,7 +129,7 @@ def test_the_pair_over_udp_multicast_equals_the_quantised_direct_cosimulation(pa
         fmus,
         stop_time=DURATION,
         parameters={"controller": CTRL, "plant": PLANT},
-        quantize=bus_quantization(),
+        quantize=bus_quantization(drives=pair["drives"]),
         progress=False,
     ).data
     worst, compared = 0.0, 0
@@ -123,12 +138,17 @@ def test_the_pair_over_udp_multicast_equals_the_quantised_direct_cosimulation(pa
             if f"{role}.{name}" in ref.dtype.names:
                 worst = max(worst, float(np.max(np.abs(values - ref[f"{role}.{name}"]))))
                 compared += 1
-    assert compared == 48 and worst <= 1e-9, worst
+    # 48 exchanged values; beside CANopen drives the robot logs the 18 joint rates it sends as
+    # velocity actual too
+    assert compared == (48 if pair["drives"] == "dbc" else 66) and worst <= 1e-9, (compared, worst)
     assert 0.15 < pair["robot"]["body.y"][-1] < 0.25
 
 
 def test_a_python_can_udp_multicast_client_decodes_the_frames(pair):
     # UDP has no flow control: a slow Python reader may miss some of the ~38000 frames, but what
     # it gets is the bridge's wire format, decoded by cantools
-    n, ok = map(int, pair["listen"].split())
-    assert n > 1000 and ok == n, pair["listen"]
+    n, ok, pdo = map(int, pair["listen"].split())
+    if pair["drives"] == "dbc":
+        assert n > 1000 and ok == n and pdo == 0, pair["listen"]
+    else:  # every frame is either a CO_ message of the DBC or a CANopen frame of the 18 drives
+        assert n > 1000 and ok + pdo == n and 0 < ok < pdo, pair["listen"]

@@ -51,8 +51,10 @@ pub struct FrameLoad {
     pub bytes: usize,
     /// Worst-case bit times (nominal + data phase for FD).
     pub bits: u64,
-    /// Worst-case time on the wire, s.
+    /// Worst-case time on the wire per period, s (the frame's time times its share).
     pub time_s: f64,
+    /// Frames per period: 1, or period / cycle time for a message sent less often.
+    pub share: f64,
 }
 
 /// The budget of a set of messages, each sent once per period.
@@ -70,9 +72,16 @@ pub struct BusLoad {
 
 impl BusLoad {
     pub fn of(messages: &[&MessageDef], period_s: f64, rates: Bitrates) -> BusLoad {
+        let all: Vec<(&MessageDef, f64)> = messages.iter().map(|&m| (m, 1.0)).collect();
+        BusLoad::of_shares(&all, period_s, rates)
+    }
+
+    /// The budget of messages each sent `share` times per period (1: every period, as the
+    /// bridge sends the DBC messages; 0.1: every tenth).
+    pub fn of_shares(messages: &[(&MessageDef, f64)], period_s: f64, rates: Bitrates) -> BusLoad {
         let frames: Vec<FrameLoad> = messages
             .iter()
-            .map(|m| {
+            .map(|&(m, share)| {
                 let (bits, time_s) = if m.fd {
                     let (n, d) = fd_frame_bits(m.len, m.extended);
                     (n + d, n as f64 / rates.nominal + d as f64 / rates.data)
@@ -80,7 +89,15 @@ impl BusLoad {
                     let b = classic_frame_bits(m.len, m.extended);
                     (b, b as f64 / rates.nominal)
                 };
-                FrameLoad { name: m.name.clone(), id: m.id, fd: m.fd, bytes: m.len, bits, time_s }
+                FrameLoad {
+                    name: m.name.clone(),
+                    id: m.id,
+                    fd: m.fd,
+                    bytes: m.len,
+                    bits,
+                    time_s: time_s * share,
+                    share,
+                }
             })
             .collect();
         let busy_s = frames.iter().map(|f| f.time_s).sum::<f64>();
@@ -98,14 +115,17 @@ impl BusLoad {
     pub fn to_markdown(&self) -> String {
         let fd = self.frames.iter().any(|f| f.fd);
         let mut s = String::new();
-        s.push_str("| message | ID | bytes | worst-case bits | time (µs) |\n|---|---|---:|---:|---:|\n");
+        s.push_str(
+            "| message | ID | bytes | worst-case bits | per period | time (µs) |\n|---|---|---:|---:|---:|---:|\n",
+        );
         for f in &self.frames {
             s.push_str(&format!(
-                "| {} | 0x{:03X} | {} | {} | {:.1} |\n",
+                "| {} | 0x{:03X} | {} | {} | {:.2} | {:.1} |\n",
                 f.name,
                 f.id,
                 f.bytes,
                 f.bits,
+                f.share,
                 f.time_s * 1e6
             ));
         }
@@ -175,5 +195,14 @@ mod tests {
         assert!(fd.load < 0.5, "{}", fd.load);
         let fd2 = BusLoad::of(&msgs(Layout::Fd), 0.001, Bitrates { nominal: 1e6, data: 2e6 });
         assert!(matches!(fd2.verdict(), Ok(Some(_))), "{}", fd2.load);
+        // CANopen drives: 6 CO_ frames (810 bits), the SYNC (65), per drive RPDO1 (4 bytes, 95)
+        // and TPDO1 (135) every period, TPDO2 (6 bytes, 115) and the heartbeat (65) a tenth:
+        // 5339 bits per 10 ms
+        let ids: Vec<u8> = (1..=18).collect();
+        let owned = crate::launch::budget(&db, Layout::CanOpen, Some(&ids), 0.01);
+        let shares: Vec<_> = owned.iter().map(|(m, s)| (m, *s)).collect();
+        let co = BusLoad::of_shares(&shares, 0.01, Bitrates { nominal: 1e6, data: 1e6 });
+        assert_eq!(co.frames.len(), 6 + 1 + 4 * 18);
+        assert!((co.load - 0.5339).abs() < 1e-9, "{}", co.load);
     }
 }

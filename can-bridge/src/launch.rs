@@ -32,10 +32,12 @@ pub fn layout_period(db: &Database, layout: Layout, node: Option<&str>) -> Resul
         .ok_or_else(|| "the DBC gives no GenMsgCycleTime: pass --period".to_string())
 }
 
-/// The frames of one period for the bus-load budget: the layout's DBC messages and, with
-/// CANopen drives (their node IDs), the drives' PDOs, SYNC and heartbeats.
-pub fn budget(db: &Database, layout: Layout, drives: Option<&[u8]>, period: f64) -> Vec<MessageDef> {
-    let mut msgs: Vec<MessageDef> = db.layout(layout).into_iter().map(|m| db.messages[m].clone()).collect();
+/// The frames of one period for the bus-load budget, each with its share of the periods: the
+/// layout's DBC messages (every period) and, with CANopen drives (their node IDs), the drives'
+/// PDOs, SYNC and heartbeats.
+pub fn budget(db: &Database, layout: Layout, drives: Option<&[u8]>, period: f64) -> Vec<(MessageDef, f64)> {
+    let mut msgs: Vec<(MessageDef, f64)> =
+        db.layout(layout).into_iter().map(|m| (db.messages[m].clone(), 1.0)).collect();
     if let Some(ids) = drives {
         msgs.extend(crate::canopen::port::period_frames(ids, period));
     }
@@ -70,8 +72,8 @@ pub fn prepare(
         return Err(format!("the period must be a positive number of seconds, got {period}"));
     }
     let owned = budget(db, mapping.layout, drive_ids(mapping).as_deref(), period);
-    let msgs: Vec<&MessageDef> = owned.iter().collect();
-    let warning = BusLoad::of(&msgs, period, rates).verdict().map_err(|e| format!("refusing to start: {e}"))?;
+    let msgs: Vec<(&MessageDef, f64)> = owned.iter().map(|(m, s)| (m, *s)).collect();
+    let warning = BusLoad::of_shares(&msgs, period, rates).verdict().map_err(|e| format!("refusing to start: {e}"))?;
     let fmu = Fmu::load(fmu_path, instance, fmu_logging)?;
     let resolved = Resolved::new(mapping, db, &|name, dir| fmu.variable(name, dir))?;
     for (name, value) in &mapping.parameters {

@@ -358,8 +358,8 @@ fn busload(a: BusloadArgs) -> Result<(), String> {
         None => launch::layout_period(&db, layout, None)?,
     };
     let owned = launch::budget(&db, layout, ids.as_deref(), period);
-    let msgs: Vec<_> = owned.iter().collect();
-    let load = BusLoad::of(
+    let msgs: Vec<_> = owned.iter().map(|(m, s)| (m, *s)).collect();
+    let load = BusLoad::of_shares(
         &msgs,
         period,
         Bitrates { nominal: positive("bitrate", a.bitrate)?, data: positive("data-bitrate", a.data_bitrate)? },

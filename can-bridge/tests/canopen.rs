@@ -122,13 +122,9 @@ impl TestMaster {
         }
         self.send(0x080, &[]);
         let mut sw = vec![0u16; 18];
-        let mut seen = 0;
-        while seen < 36 {
-            let f = self.expect(|id| (0x181..=0x192).contains(&id) || (0x281..=0x292).contains(&id));
-            if f.id < 0x200 {
-                sw[(f.id - 0x181) as usize] = u16::from_le_bytes([f.data[0], f.data[1]]);
-            }
-            seen += 1;
+        for _ in 0..18 {
+            let f = self.expect(|id| (0x181..=0x192).contains(&id));
+            sw[(f.id - 0x181) as usize] = u16::from_le_bytes([f.data[0], f.data[1]]);
         }
         sw
     }

@@ -6,7 +6,7 @@ mappings of the bridge pair into a quantisation specification for the master
 (:mod:`hexapod_cosim.quantize`): with it, a direct co-simulation exchanges exactly the values the
 bridge pair exchanges in lockstep mode.
 
-For each mapped signal: ``resolution`` = the DBC factor, ``offset`` = the DBC offset, ``min``/``max``
+For each mapped signal (or CANopen drive object): ``resolution`` = the DBC factor (the object's unit), ``offset`` = the DBC offset, ``min``/``max``
 = the DBC physical range; for the plant's current inputs also the driver's ``current_limit``.
 
 The mapping format (a small TOML with ``foreach`` templates, ``can-bridge/src/mapping.rs``) is
@@ -32,11 +32,14 @@ def bridge_binary() -> Path:
     return rust_binary("can-bridge", BRIDGE_ENV, "make bridge")
 
 
-def resolved_mapping(role: str, mapping: Path | str | None = None, dbc: Path | str | None = None) -> dict[str, Any]:
-    """The mapping of ``role`` (the shipped one, or ``mapping``) as the bridge expands and resolves
-    it: ``{"node", "layout", "role", "driver", "rx": [{"variable", "message", "signal", "factor",
-    "offset", "min", "max", "unit"}, ...], "tx": [...]}``."""
-    cmd = [str(bridge_binary()), "mapping", role, "--json"]
+def resolved_mapping(
+    role: str, mapping: Path | str | None = None, dbc: Path | str | None = None, drives: str = "dbc"
+) -> dict[str, Any]:
+    """The mapping of ``role`` (the shipped one of the drives' protocol ``drives``, ``dbc`` or
+    ``canopen``, or ``mapping``) as the bridge expands and resolves it: ``{"node", "layout",
+    "role", "driver", "drives", "rx": [{"variable", "message", "signal", "factor", "offset", "min",
+    "max", "unit"}, ...], "tx": [...]}`` (with CANopen drives the links of the PDO objects too)."""
+    cmd = [str(bridge_binary()), "mapping", role, "--json", "--drives", drives]
     if mapping is not None:
         cmd += ["--mapping", str(mapping)]
     if dbc is not None:
@@ -61,13 +64,15 @@ def bus_quantization(
     dbc: Path | str | None = None,
     controller_mapping: Path | str | None = None,
     robot_mapping: Path | str | None = None,
+    drives: str = "dbc",
 ) -> dict[str, dict[str, float]]:
     """Quantisation specification (destination selector -> table) of the bridge pair; the
-    shipped DBC and mappings unless others are given."""
+    shipped DBC and mappings of the drives' protocol (``dbc`` or ``canopen``: then the target
+    torque's 10 mA and the position actual's 1e-5 rad) unless others are given."""
     spec: dict[str, dict[str, float]] = {}
-    for link in resolved_mapping("controller", controller_mapping, dbc)["rx"]:
+    for link in resolved_mapping("controller", controller_mapping, dbc, drives)["rx"]:
         spec[f"controller.{link['variable']}"] = _spec(link)
-    robot = resolved_mapping("robot", robot_mapping, dbc)
+    robot = resolved_mapping("robot", robot_mapping, dbc, drives)
     limit = float(robot["driver"]["current_limit"])
     for link in robot["rx"]:
         spec[f"plant.{link['variable']}"] = _spec(link, limit)

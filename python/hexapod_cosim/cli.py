@@ -79,9 +79,12 @@ def build_parser() -> argparse.ArgumentParser:
     )
     run.add_argument(
         "--bus-quantization",
-        action="store_true",
+        nargs="?",
+        const="dbc",
+        choices=["dbc", "canopen"],
         help="quantise every exchanged value as can-bridge's DBC and motor drivers do "
-        "(the direct counterpart of a lockstep run over the CAN bus)",
+        "(the direct counterpart of a lockstep run over the CAN bus); canopen: as with "
+        "--drives canopen (the drive objects' units)",
     )
     run.add_argument(
         "--scheme", choices=["jacobi", "gauss-seidel"], default="jacobi", help="coupling scheme (default jacobi)"
@@ -220,7 +223,7 @@ def _cmd_run(args) -> int:
     if args.bus_quantization:
         from .canbus import bus_quantization
 
-        quantize.update(bus_quantization())
+        quantize.update(bus_quantization(drives=args.bus_quantization))
     quantize.update(dict(args.quantize))
 
     result = run_cosimulation(

@@ -5,7 +5,8 @@
 //! - RPDO1 (controlword, target torque) is synchronous (transmission type 1): what arrives is
 //!   taken at the next SYNC, the controlword processed and the target applied there;
 //! - at each SYNC the drive samples its actual values and sends TPDO1 (statusword, position
-//!   actual, torque actual) and TPDO2 (velocity actual, current actual);
+//!   actual, torque actual), at every tenth TPDO2 (velocity actual, current actual: their
+//!   transmission types, 0x1800/0x1801 sub 2, counted from the NMT start);
 //! - the watchdog: in operation enabled, a period without RPDO (a SYNC without an RPDO before
 //!   it, or no SYNC at all, [`DriveNode::missed_sync`]) is counted; the target stays what it
 //!   was (as a driver holds its last command); after `watchdog_periods` such periods the drive
@@ -79,6 +80,8 @@ pub struct DriveNode {
     limited: bool,
     /// The current applied this period, A.
     applied: f64,
+    /// SYNCs since the NMT start (for the TPDOs sent with every n-th).
+    syncs: u64,
 }
 
 fn le16(b: &[u8]) -> u16 {
@@ -100,6 +103,7 @@ impl DriveNode {
             missed: 0,
             limited: false,
             applied: 0.0,
+            syncs: 0,
         }
     }
 
@@ -237,8 +241,12 @@ impl DriveNode {
         self.apply();
         if self.state == NmtState::Operational {
             use super::od::{TPDO1, TPDO2};
+            self.syncs += 1;
             for (index, map) in [(0x1800, &TPDO1[..]), (0x1801, &TPDO2[..])] {
-                if let Some(cob) = self.pdo_cob(index) {
+                let every = u64::from(self.sdo.get_u32(index, 2).max(1));
+                if let Some(cob) = self.pdo_cob(index)
+                    && self.syncs.is_multiple_of(every)
+                {
                     out.push((cob, self.pdo_bytes(map)));
                 }
             }
@@ -266,7 +274,12 @@ impl DriveNode {
         let mut out = Vec::new();
         if cob == NMT_COB && data.len() == 2 && (data[1] == 0 || data[1] == self.id) {
             match data[0] {
-                0x01 => self.state = NmtState::Operational,
+                0x01 => {
+                    if self.state != NmtState::Operational {
+                        self.syncs = 0;
+                    }
+                    self.state = NmtState::Operational;
+                }
                 0x02 => self.state = NmtState::Stopped,
                 0x80 => self.state = NmtState::PreOperational,
                 // reset node: the whole device back to power-on
@@ -370,9 +383,13 @@ mod tests {
         n.set_actual(0.123456, -0.5);
         assert!(n.on_frame(0x205, &rpdo(CW_ENABLE_OPERATION, 250)).is_empty());
         assert_eq!(n.current(), 0.0, "a synchronous RPDO acts at the SYNC");
+        for _ in 0..9 {
+            n.on_frame(0x205, &rpdo(CW_ENABLE_OPERATION, 250));
+            assert_eq!(n.sync(&[]).len(), 1, "TPDO1 only");
+        }
         let out = n.sync(&[]);
         assert_eq!(n.current(), 2.5);
-        assert_eq!(out.len(), 2);
+        assert_eq!(out.len(), 2, "the tenth SYNC: TPDO1 and TPDO2");
         let (cob, d) = &out[0];
         assert_eq!(*cob, 0x185);
         assert_eq!(u16::from_le_bytes([d[0], d[1]]) & 0x6F, 0x27, "operation enabled");
@@ -456,7 +473,6 @@ mod tests {
         // a PDO disabled through its COB-ID's bit 31 is neither taken nor sent
         n.on_frame(0x605, &download_request(0x1800, 1, &(0x8000_0185u32).to_le_bytes()));
         n.on_frame(0x205, &rpdo(CW_ENABLE_OPERATION, 1));
-        let out = n.sync(&[1]);
-        assert_eq!(out.iter().map(|(c, _)| *c).collect::<Vec<_>>(), [0x285]);
+        assert!(n.sync(&[1]).is_empty(), "no TPDO1 (and TPDO2 only with the tenth SYNC)");
     }
 }

@@ -120,14 +120,20 @@ pub const TPDO1: [(u16, u8, DataType); 3] =
     [(0x6041, 0, DataType::Unsigned16), (0x6064, 0, DataType::Integer32), (0x6077, 0, DataType::Integer16)];
 pub const TPDO2: [(u16, u8, DataType); 2] = [(0x606C, 0, DataType::Integer32), (0x6078, 0, DataType::Integer16)];
 
-fn pdo_communication(cob: &str) -> Vec<Entry> {
+/// TPDO2 (velocity and current actual, read by no FMU input) goes with every tenth SYNC.
+pub const TPDO2_EVERY: u8 = 10;
+/// The producer heartbeat time 0x1017, s.
+pub const HEARTBEAT_TIME_S: f64 = 0.1;
+
+/// A PDO's communication parameter: its COB-ID and its transmission type, synchronous with
+/// every `every`-th SYNC (CiA 301: types 1..=240; the drive implements only these).
+fn pdo_communication(cob: &str, every: u8) -> Vec<Entry> {
     use Access::*;
     use DataType::*;
     vec![
         // bit 31 set: the PDO is not valid (not sent, not taken)
         entry("COB-ID", Unsigned32, Rw, cob),
-        // 1: synchronous, every SYNC (the control period); the only type the drive implements
-        entry("Transmission type", Unsigned8, Ro, 1),
+        entry("Transmission type", Unsigned8, Ro, every),
     ]
 }
 
@@ -163,7 +169,7 @@ pub fn dictionary(kt: f64, current_limit: f64) -> Vec<Object> {
         Object::var(0x1000, entry("Device type", Unsigned32, Ro, format!("0x{DEVICE_TYPE:08X}"))),
         Object::var(0x1001, entry("Error register", Unsigned8, Ro, 0)),
         Object::var(0x1008, entry("Manufacturer device name", VisibleString, Const, "hexapod-fmu drive")),
-        Object::var(0x1017, entry("Producer heartbeat time", Unsigned16, Rw, 100)),
+        Object::var(0x1017, entry("Producer heartbeat time", Unsigned16, Rw, (HEARTBEAT_TIME_S * 1e3) as u16)),
         // 0: SYNC without a counter; 2..=240: the SYNC carries a counter 1..=value, checked
         Object::var(0x1019, entry("Synchronous counter overflow value", Unsigned8, Rw, 0)),
         Object::record(
@@ -176,10 +182,10 @@ pub fn dictionary(kt: f64, current_limit: f64) -> Vec<Object> {
                 entry("Serial number", Unsigned32, Ro, 0),
             ],
         ),
-        Object::record(0x1400, "RPDO1 communication parameter", pdo_communication("$NODEID+0x200")),
+        Object::record(0x1400, "RPDO1 communication parameter", pdo_communication("$NODEID+0x200", 1)),
         Object::record(0x1600, "RPDO1 mapping parameter", pdo_mapping(&RPDO1)),
-        Object::record(0x1800, "TPDO1 communication parameter", pdo_communication("$NODEID+0x180")),
-        Object::record(0x1801, "TPDO2 communication parameter", pdo_communication("$NODEID+0x280")),
+        Object::record(0x1800, "TPDO1 communication parameter", pdo_communication("$NODEID+0x180", 1)),
+        Object::record(0x1801, "TPDO2 communication parameter", pdo_communication("$NODEID+0x280", TPDO2_EVERY)),
         Object::record(0x1A00, "TPDO1 mapping parameter", pdo_mapping(&TPDO1)),
         Object::record(0x1A01, "TPDO2 mapping parameter", pdo_mapping(&TPDO2)),
         Object::var(0x603F, mappable(entry("Error code", Unsigned16, Ro, 0))),

@@ -10,9 +10,8 @@
 //!   by SDO the SYNC counter (0x1019 = 240), the mode (0x6060 = cyclic synchronous torque) and the
 //!   enable sequence through the controlword (shutdown, switch on, enable operation, each
 //!   confirmed by the statusword), then NMT start. Each cycle: the RPDOs (controlword enable
-//!   operation, target torque = the FMU's current) and then the SYNC; the TPDOs that come after
-//!   that SYNC are the cycle's (lockstep: the set is complete when every drive's two TPDOs have
-//!   come).
+//!   operation, target torque = the FMU's current) and then the SYNC; the TPDO1s that come after
+//!   that SYNC are the cycle's (lockstep: the set is complete when every drive's has come).
 //!
 //! Values (the FMU's side) are in the order of the mapping's drives: the robot's outputs are
 //! each drive's angle then its rate (when mapped), its inputs the drives' currents; the
@@ -22,7 +21,7 @@ use std::time::{Duration, Instant};
 
 use super::cia402::{self, State};
 use super::drive::{CoFrame, DriveNode, DriveReport, HEARTBEAT_COB, NMT_COB, SDO_RX_COB, SDO_TX_COB, SYNC_COB};
-use super::od::{AMPS_PER_MILLE, MODE_CST, RAD_PER_INC, dictionary};
+use super::od::{AMPS_PER_MILLE, HEARTBEAT_TIME_S, MODE_CST, RAD_PER_INC, TPDO2_EVERY, dictionary};
 use super::sdo::{Response, download_request, parse_response, upload_request};
 use crate::bus::{Bus, Frame};
 use crate::dbc::MessageDef;
@@ -205,9 +204,8 @@ pub struct Master {
     ids: Vec<u8>,
     /// Per drive: the target torque (per mille) of the next RPDO.
     targets: Vec<i16>,
-    /// Per drive: TPDO1 and TPDO2 of this cycle came.
+    /// Per drive: TPDO1 of this cycle came.
     tpdo1: Vec<bool>,
-    tpdo2: Vec<bool>,
     /// Per drive: the newest position actual (rad), statusword and NMT state by heartbeat.
     angles: Vec<Option<f64>>,
     statuswords: Vec<u16>,
@@ -221,7 +219,6 @@ impl Master {
             ids: setup.node_ids.clone(),
             targets: vec![0; n],
             tpdo1: vec![false; n],
-            tpdo2: vec![false; n],
             angles: vec![None; n],
             statuswords: vec![0; n],
             stats: CanOpenStats::default(),
@@ -249,10 +246,8 @@ impl Master {
             } else {
                 self.stats.bad_pdo_length += 1;
             }
-        } else if let Some(i) = self.index_of(f.id, 0x280) {
-            if d.len() == 6 {
-                self.tpdo2[i] = true;
-            } else {
+        } else if self.index_of(f.id, 0x280).is_some() {
+            if d.len() != 6 {
                 self.stats.bad_pdo_length += 1;
             }
         } else if self.index_of(f.id, 0x080).is_some() {
@@ -376,28 +371,19 @@ impl Master {
         out.push(Frame { id: SYNC_COB, extended: false, fd: false, data: vec![sync_counter(k)] });
     }
 
+    /// Every drive's TPDO1 of the cycle has come (TPDO2, every tenth SYNC, feeds no input).
     fn complete(&self) -> bool {
-        self.tpdo1.iter().chain(&self.tpdo2).all(|&b| b)
+        self.tpdo1.iter().all(|&b| b)
     }
 
     fn missing(&self) -> Vec<String> {
-        let mut m = Vec::new();
-        for (i, &id) in self.ids.iter().enumerate() {
-            if !self.tpdo1[i] {
-                m.push(format!("TPDO1 of drive {id}"));
-            }
-            if !self.tpdo2[i] {
-                m.push(format!("TPDO2 of drive {id}"));
-            }
-        }
-        m
+        self.ids.iter().zip(&self.tpdo1).filter(|(_, b)| !**b).map(|(id, _)| format!("TPDO1 of drive {id}")).collect()
     }
 
     /// The angles of this cycle: lockstep, only a complete set is used.
     fn take(&mut self, lockstep: bool) -> Vec<Option<f64>> {
         let complete = self.complete();
         self.tpdo1.fill(false);
-        self.tpdo2.fill(false);
         if lockstep && !complete { vec![None; self.ids.len()] } else { self.angles.clone() }
     }
 }
@@ -414,29 +400,33 @@ pub fn object_scaling(index: u16) -> (f64, f64, f64, &'static str) {
 }
 
 /// The CANopen frames of one control period for the bus-load budget: the SYNC, each drive's
-/// RPDO1, TPDO1 and TPDO2, and its heartbeat (an upper bound: the heartbeat's 100 ms counted
-/// once per period). EMCY and SDO are not periodic and left out.
-pub fn period_frames(node_ids: &[u8], period: f64) -> Vec<MessageDef> {
-    let def = |name: String, id: u32, len: usize, transmitter: &str| MessageDef {
-        name,
-        id,
-        extended: false,
-        fd: false,
-        len,
-        transmitter: transmitter.to_owned(),
-        signals: Vec::new(),
-        counter: 0,
-        crc: 0,
-        cycle_time: Some(period),
-        comment: None,
+/// RPDO1 and TPDO1, and its TPDO2 and heartbeat at their share (every tenth SYNC; 0x1017's
+/// 100 ms). EMCY and SDO are not periodic and left out.
+pub fn period_frames(node_ids: &[u8], period: f64) -> Vec<(MessageDef, f64)> {
+    let def = |name: String, id: u32, len: usize, transmitter: &str, every: f64| {
+        let m = MessageDef {
+            name,
+            id,
+            extended: false,
+            fd: false,
+            len,
+            transmitter: transmitter.to_owned(),
+            signals: Vec::new(),
+            counter: 0,
+            crc: 0,
+            cycle_time: Some(every),
+            comment: None,
+        };
+        (m, (period / every).min(1.0))
     };
-    let mut out = vec![def("SYNC".into(), SYNC_COB, 1, "Controller")];
+    let mut out = vec![def("SYNC".into(), SYNC_COB, 1, "Controller", period)];
+    let tpdo2 = period * f64::from(TPDO2_EVERY);
     for &n in node_ids {
         let id = u32::from(n);
-        out.push(def(format!("RPDO1_{n}"), 0x200 + id, 4, "Controller"));
-        out.push(def(format!("TPDO1_{n}"), 0x180 + id, 8, "Robot"));
-        out.push(def(format!("TPDO2_{n}"), 0x280 + id, 6, "Robot"));
-        out.push(def(format!("Heartbeat_{n}"), HEARTBEAT_COB + id, 1, "Robot"));
+        out.push(def(format!("RPDO1_{n}"), 0x200 + id, 4, "Controller", period));
+        out.push(def(format!("TPDO1_{n}"), 0x180 + id, 8, "Robot", period));
+        out.push(def(format!("TPDO2_{n}"), 0x280 + id, 6, "Robot", tpdo2));
+        out.push(def(format!("Heartbeat_{n}"), HEARTBEAT_COB + id, 1, "Robot", HEARTBEAT_TIME_S.max(period)));
     }
     out
 }
@@ -506,10 +496,7 @@ impl Port {
             Port::Drives(d) => {
                 d.cycle = Some(k);
             }
-            Port::Master(m) => {
-                m.tpdo1.fill(false);
-                m.tpdo2.fill(false);
-            }
+            Port::Master(m) => m.tpdo1.fill(false),
         }
     }
 
