@@ -30,8 +30,15 @@ import json, sys, time
 import canopen
 from canopen.profiles.p402 import BaseNode402
 net = canopen.Network()
-net.connect(interface="udp_multicast", channel=sys.argv[1], port=int(sys.argv[2]), receive_own_messages=False)
-eds = sys.argv[3]
+interface, channel, eds, port, period = sys.argv[1:6]
+period = float(period)                 # the SYNC period, s (the emulated vcan guest is slow)
+if interface == "udp_multicast":
+    net.connect(interface=interface, channel=channel, port=int(port), receive_own_messages=False)
+else:
+    net.connect(interface=interface, channel=channel)
+BaseNode402.TIMEOUT_SWITCH_STATE_SINGLE = max(0.4, 40 * period)
+BaseNode402.TIMEOUT_SWITCH_STATE_FINAL = max(0.8, 80 * period)
+BaseNode402.TIMEOUT_CHECK_TPDO = max(0.2, 20 * period)
 node = canopen.RemoteNode(5, eds)      # leg 2 thigh
 drive = BaseNode402(6, eds)            # leg 2 shank
 net.add_node(node)
@@ -61,28 +68,28 @@ node.sdo[0x6040].raw = 0
 
 # CiA 402 through PDOs: python-canopen reads the PDO configuration by SDO, then SYNC every 10 ms
 drive.setup_402_state_machine()
-net.sync.start(0.01)
+net.sync.start(period)
 net.nmt.state = "OPERATIONAL"          # broadcast: every drive
 time.sleep(0.2)
 out["operational"] = node.nmt.wait_for_heartbeat(3)
 rpdo = drive.rpdo[1]
 rpdo["Target torque"].raw = 0
-rpdo.start(0.005)                      # the RPDO every 5 ms: each SYNC period has one
+rpdo.start(period / 2)                 # the RPDO twice per SYNC period: each period has one
 out["states"] = []
 for target in ("READY TO SWITCH ON", "SWITCHED ON", "OPERATION ENABLED"):
     drive.state = target
     out["states"].append(drive.state)
 rpdo["Target torque"].raw = 250        # 250 per mille of 10 A
 rpdo.update()
-time.sleep(0.3)
+time.sleep(30 * period)
 tpdo1, tpdo2 = drive.tpdo[1], drive.tpdo[2]
 tpdo1.wait_for_reception(1)
 out["torque_actual"] = tpdo1["Torque actual value"].raw
 out["position_actual"] = tpdo1["Position actual value"].raw
-tpdo2.wait_for_reception(1)
+tpdo2.wait_for_reception(40 * period)  # every tenth SYNC
 out["current_actual"] = tpdo2["Current actual value"].raw
 drive.state = "QUICK STOP ACTIVE"
-time.sleep(0.1)
+time.sleep(10 * period)
 tpdo1.wait_for_reception(1)
 out["quick_stop_torque"] = tpdo1["Torque actual value"].raw
 drive.state = "OPERATION ENABLED"
@@ -90,14 +97,14 @@ out["after_quick_stop"] = drive.state
 # the RPDOs stop: after two SYNC periods the drive faults with an EMCY
 drive.emcy.reset()
 rpdo.stop()
-emcy = drive.emcy.wait(0x8250, 2)
+emcy = drive.emcy.wait(0x8250, max(2, 100 * period))
 out["emcy"] = None if emcy is None else [emcy.code, emcy.register]
-time.sleep(0.1)
+time.sleep(10 * period)
 drive.check_statusword()
 out["fault_state"] = drive.state
 tpdo1.wait_for_reception(1)
 out["fault_torque"] = tpdo1["Torque actual value"].raw
-rpdo.start(0.005)
+rpdo.start(period / 2)
 drive.reset_from_fault()
 out["after_reset_from_fault"] = drive.state
 out["other_drive_state"] = node.sdo[0x6041].raw & 0x6F   # never enabled: switch on disabled
@@ -140,7 +147,7 @@ def session(tmp_path_factory, fmus):
     # (log and summary written) when the master is done, whatever the master's exit status
     script = (
         "ip link set lo up && ip route add 224.0.0.0/4 dev lo || exit 1; "
-        f"{q([sys.executable, str(out / 'client.py'), GROUP, str(PORT), str(EDS)])} & c=$!; sleep 1; "
+        f"{q([sys.executable, str(out / 'client.py'), 'udp_multicast', GROUP, str(EDS), str(PORT), '0.01'])} & c=$!; sleep 1; "
         f"{q(robot)} 2> {out}/robot.err & r=$!; "
         "wait $c; rc=$?; kill -TERM $r; wait $r || rc=1; exit $rc"
     )
@@ -154,8 +161,7 @@ def session(tmp_path_factory, fmus):
     }
 
 
-def test_nmt_and_sdo_with_the_abort_cases(session):
-    out = session["client"]
+def check_nmt_and_sdo(out):
     assert out["first_state"] == "PRE-OPERATIONAL"
     assert out["device_type"] == 0x00020192
     assert out["name"] == "hexapod-fmu drive"  # a segmented upload
@@ -173,8 +179,7 @@ def test_nmt_and_sdo_with_the_abort_cases(session):
     assert out["after_reset"] == "PRE-OPERATIONAL"
 
 
-def test_cia402_transitions_torque_and_actual_values_through_pdos(session):
-    out = session["client"]
+def check_cia402_through_pdos(out):
     assert out["states"] == ["READY TO SWITCH ON", "SWITCHED ON", "OPERATION ENABLED"]
     # 250 per mille of the rated torque = 2.5 A: within the 10 A limit, applied as it is
     assert out["torque_actual"] == 250 and out["current_actual"] == 250
@@ -184,11 +189,24 @@ def test_cia402_transitions_torque_and_actual_values_through_pdos(session):
     assert out["other_drive_state"] == 0x40  # switch on disabled: never enabled
 
 
-def test_missing_rpdos_fault_the_drive_with_an_emcy_and_a_fault_reset_recovers(session):
-    out = session["client"]
+def check_fault_and_reset(out, s):
     assert out["emcy"] == [0x8250, 0x11]  # RPDO timeout; error register: generic + communication
     assert out["fault_state"] == "FAULT" and out["fault_torque"] == 0
     assert out["after_reset_from_fault"] == "OPERATION ENABLED"
-    s = session["summary"]
     assert s["canopen"]["syncs"] > 50 and s["canopen"]["emergencies"] >= 2
     assert s["watchdog_fault_periods"] >= 1
+
+
+# the checks, shared with the same session on a real vcan bus (tests/vcan/test_bridge_vcan.py)
+
+
+def test_nmt_and_sdo_with_the_abort_cases(session):
+    check_nmt_and_sdo(session["client"])
+
+
+def test_cia402_transitions_torque_and_actual_values_through_pdos(session):
+    check_cia402_through_pdos(session["client"])
+
+
+def test_missing_rpdos_fault_the_drive_with_an_emcy_and_a_fault_reset_recovers(session):
+    check_fault_and_reset(session["client"], session["summary"])
