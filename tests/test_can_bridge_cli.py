@@ -40,9 +40,14 @@ def test_the_readme_frame_table_is_the_dbc(bridge):
 
 def test_the_readme_bus_load_tables_are_current(bridge):
     classic, fd = run(bridge, "busload"), run(bridge, "busload", "--fd")
-    assert classic.returncode == 0 and fd.returncode == 0
+    co = run(bridge, "busload", "--drives", "canopen")
+    assert classic.returncode == 0 and fd.returncode == 0 and co.returncode == 0
     assert readme_block("busload") == classic.stdout.strip() + "\n\n" + fd.stdout.strip()
+    assert readme_block("busload-canopen") == co.stdout.strip()
     assert "bus load 25.7 %" in classic.stdout and "bus load 36.7 %" in fd.stdout
+    # 18 drives at 10 ms: RPDO1 and TPDO1 each period, TPDO2 and the heartbeats a tenth of it
+    assert "79 frames per period" in co.stdout and "bus load 53.4 %" in co.stdout
+    assert "above 50 %" in co.stderr
 
 
 def test_busload_refuses_above_100_and_warns_above_50_percent(bridge):

@@ -30,7 +30,7 @@ import json, sys, time
 import canopen
 from canopen.profiles.p402 import BaseNode402
 net = canopen.Network()
-interface, channel, eds, port, period = sys.argv[1:6]
+interface, channel, eds, port, period, ready = sys.argv[1:7]
 period = float(period)                 # the SYNC period, s (the emulated vcan guest is slow)
 if interface == "udp_multicast":
     net.connect(interface=interface, channel=channel, port=int(port), receive_own_messages=False)
@@ -43,6 +43,7 @@ node = canopen.RemoteNode(5, eds)      # leg 2 thigh
 drive = BaseNode402(6, eds)            # leg 2 shank
 net.add_node(node)
 net.add_node(drive)
+open(ready, "w").close()               # listening: the robot may start
 out = {}
 node.nmt.wait_for_bootup(30)           # the robot boots its drives once its FMU is ready
 out["first_state"] = node.nmt.wait_for_heartbeat(3)
@@ -147,7 +148,8 @@ def session(tmp_path_factory, fmus):
     # (log and summary written) when the master is done, whatever the master's exit status
     script = (
         "ip link set lo up && ip route add 224.0.0.0/4 dev lo || exit 1; "
-        f"{q([sys.executable, str(out / 'client.py'), 'udp_multicast', GROUP, str(EDS), str(PORT), '0.01'])} & c=$!; sleep 1; "
+        f"{q([sys.executable, str(out / 'client.py'), 'udp_multicast', GROUP, str(EDS), str(PORT), '0.01', str(out / 'ready')])} & c=$!; "
+        f"while [ ! -e {out}/ready ] && kill -0 $c 2>/dev/null; do sleep 0.1; done; "
         f"{q(robot)} 2> {out}/robot.err & r=$!; "
         "wait $c; rc=$?; kill -TERM $r; wait $r || rc=1; exit $rc"
     )

@@ -50,9 +50,10 @@ def test_the_rated_torque_is_kt_times_the_driver_limit(od):
 
 
 def test_the_pdos_use_the_predefined_connection_set_and_fit_a_frame(od):
-    # CiA 301's predefined connection set for node NODE, synchronous transmission (type 1)
-    for comm, cob in ((0x1400, 0x200), (0x1800, 0x180), (0x1801, 0x280)):
-        assert od[comm][1].default == cob + NODE and od[comm][2].default == 1
+    # CiA 301's predefined connection set for node NODE, synchronous transmission: RPDO1 and
+    # TPDO1 with every SYNC (type 1), TPDO2 with every tenth (type 10)
+    for comm, cob, every in ((0x1400, 0x200, 1), (0x1800, 0x180, 1), (0x1801, 0x280, 10)):
+        assert od[comm][1].default == cob + NODE and od[comm][2].default == every
     for mapping in (0x1600, 0x1A00, 0x1A01):
         n = od[mapping][0].default
         entries = [od[mapping][s].default for s in range(1, n + 1)]

@@ -8,7 +8,8 @@
 //! [`role`] what each kind of node does with its frames, [`pacing`] lockstep and real time,
 //! [`transport`] a node's receive checks and outgoing frames, [`log`] the CSV log, [`stats`] the
 //! counts and the run summary, and [`node`] the cycle loop that puts them together. [`canopen`]
-//! is the drives' CiA 402 object dictionary and its EDS (the CANopen node is not built yet).
+//! is `--drives canopen`: the CiA 402 drives (dictionary, EDS, SDO, state machine, PDOs, EMCY,
+//! watchdog) and the controller as their master, the transport's CANopen side.
 
 pub mod bus;
 pub mod busload;

@@ -9,7 +9,7 @@ use clap::{Args, Parser, Subcommand};
 
 use can_bridge::bus;
 use can_bridge::busload::{Bitrates, BusLoad};
-use can_bridge::dbc::{Database, Layout};
+use can_bridge::dbc::{CANOPEN_PREFIX, Database, Layout};
 use can_bridge::fmu::Fmu;
 use can_bridge::launch;
 use can_bridge::mapping::{self, Mapping, Resolved};
@@ -175,6 +175,10 @@ struct DecodeArgs {
     /// One JSON object per line.
     #[arg(long)]
     json: bool,
+    /// The drivers' protocol on the bus: with canopen, the CO_ messages through the DBC and the
+    /// CANopen frames (NMT, SYNC, PDOs, EMCY, SDO, heartbeats) by their COB-IDs.
+    #[arg(long, value_enum, default_value = "dbc")]
+    drives: DrivesProtocol,
 }
 
 #[derive(Args)]
@@ -401,7 +405,14 @@ fn write_eds(a: EdsArgs) -> Result<(), String> {
 /// the sender's cycle, placed by its heartbeat or status frames (`e2e`).
 fn decode(a: DecodeArgs) -> Result<(), String> {
     let db = load_db(&a.dbc)?;
-    let all: Vec<usize> = (0..db.messages.len()).collect();
+    // a bus carries one layout of identifiers: beside CANopen drives the CO_ messages (the
+    // classic ones' identifiers are the drives' PDOs there)
+    let all: Vec<usize> = match a.drives {
+        DrivesProtocol::Dbc => {
+            (0..db.messages.len()).filter(|&m| !db.messages[m].name.starts_with(CANOPEN_PREFIX)).collect()
+        }
+        DrivesProtocol::Canopen => db.layout(Layout::CanOpen),
+    };
     let mut inbox = Inbox::new(&db, &all, Freshness::Realtime);
     let mut bus = bus::open(&a.bus).map_err(|e| e.to_string())?;
     let start = Instant::now();
@@ -421,6 +432,23 @@ fn decode(a: DecodeArgs) -> Result<(), String> {
         n += 1;
         let t = r.at.saturating_duration_since(start).as_secs_f64();
         let f = &r.frame;
+        if a.drives == DrivesProtocol::Canopen
+            && !f.extended
+            && let Some((text, fields)) = can_bridge::canopen::port::describe(f.id, &f.data)
+        {
+            let line = if a.json {
+                let mut v = fields;
+                v["t"] = serde_json::json!(t);
+                v["id"] = serde_json::json!(f.id);
+                v.to_string()
+            } else {
+                format!("{t:10.6} {:03X} {text}", f.id)
+            };
+            if writeln!(out, "{line}").is_err() {
+                break;
+            }
+            continue;
+        }
         let line = match inbox.intake(r.clone()) {
             kind @ (Intake::Remote | Intake::Error) => {
                 let what = if kind == Intake::Remote { "remote" } else { "error" };

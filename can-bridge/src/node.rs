@@ -5,7 +5,7 @@
 //! [`Pacing`] (lockstep or real time), the [`CsvLog`] and the [`Summary`]. Cycle k, at
 //! t_k = k * period:
 //!
-//! 1. the pacing waits for the cycle's start ([`Pacing::tick`]);
+//! 1. the pacing waits for the cycle's start ([`Pacing::tick`]), taking frames in meanwhile;
 //! 2. it exchanges the frames of the cycle and hands back the set the step runs on
 //!    ([`Pacing::before_step`]);
 //! 3. the role turns the set into the FMU's inputs ([`Role::apply`]), which are set;
@@ -182,7 +182,7 @@ impl<'a> Node<'a> {
                 s.stopped_early = true;
                 break;
             }
-            self.pacing.tick(k);
+            self.pacing.tick(k, &mut self.transport)?;
             let t = k as f64 * h;
             if k == n {
                 v.inputs.clear();

@@ -7,8 +7,8 @@
 //!   DBC's quantisation. Only frames of cycle k are taken (their freshness value, [`crate::e2e`]),
 //!   so nothing replayed, late or out of order is used: a set that does not come is missing, and
 //!   the next cycle takes its own set again (resynchronisation).
-//! - [`Realtime`]: wake at each tick of the wall clock, take the newest valid frame of each
-//!   message (holding older values; a role may wait up to half a period for a set that is late
+//! - [`Realtime`]: wake at each tick of the wall clock (receiving while it waits), take the newest
+//!   valid frame of each message (holding older values; a role may wait up to half a period for a set that is late
 //!   because the two clocks are out of phase), step, send the outputs. Deadline misses and the
 //!   wake-up jitter are measured.
 //!
@@ -52,8 +52,10 @@ pub trait Pacing {
     /// The run starts at `wall0` (after the FMU's initialisation).
     fn start(&mut self, _wall0: Instant) {}
 
-    /// Wait for the start of cycle `k`.
-    fn tick(&mut self, _k: u64) {}
+    /// Wait for the start of cycle `k` (taking in the frames that come meanwhile).
+    fn tick(&mut self, _k: u64, _tp: &mut Transport) -> Result<(), String> {
+        Ok(())
+    }
 
     /// The frames exchanged before the step of cycle `k` (`outputs`: the FMU's at t_k), and the
     /// set the step runs on; `None` when a stop was asked while waiting.
@@ -227,10 +229,11 @@ impl Pacing for Realtime {
         self.wall0 = wall0;
     }
 
-    fn tick(&mut self, k: u64) {
+    fn tick(&mut self, k: u64, tp: &mut Transport) -> Result<(), String> {
         let tick = self.at(k as f64 * self.period);
-        sleep_until(tick);
+        wait_until(tick, tp)?;
         self.jitter.push(Instant::now().saturating_duration_since(tick).as_secs_f64());
+        Ok(())
     }
 
     /// The newest frame of each message at the tick. A role that [awaits a late
@@ -281,15 +284,16 @@ impl Pacing for Realtime {
     }
 }
 
-/// Sleep until `deadline`: the OS sleep to about 1 ms before, then a short spin.
-fn sleep_until(deadline: Instant) {
+/// Wait until `deadline`: receiving frames (the checks file them; the CANopen side answers at
+/// once, as a drive answers an SDO request or a SYNC) until about 1 ms before, then a short spin.
+fn wait_until(deadline: Instant, tp: &mut Transport) -> Result<(), String> {
     loop {
         let left = deadline.saturating_duration_since(Instant::now());
         if left.is_zero() {
-            return;
+            return Ok(());
         }
         if left > Duration::from_millis(1) {
-            std::thread::sleep(left - Duration::from_millis(1));
+            tp.receive(left - Duration::from_millis(1))?;
         } else {
             std::thread::yield_now();
         }

@@ -26,20 +26,40 @@ def co_walk(bridge, real_fmus):
     out = ARTEFACTS / "canopen-walk"
     out.mkdir(parents=True, exist_ok=True)
     dump = subprocess.Popen(["candump", "-L", BUS], stdout=open(out / "candump.log", "w"), stderr=subprocess.DEVNULL)
-    time.sleep(0.3)
+    decode = subprocess.Popen(
+        [str(bridge), "decode", "--bus", BUS, "--drives", "canopen", "--json"],
+        stdout=open(out / "decode.jsonl", "w"),
+        stderr=subprocess.DEVNULL,
+    )
+    time.sleep(1.0)
     common = ["--mode", "lockstep", "--duration", str(DURATION), "--drives", "canopen"]
     robot = start(bridge, "robot", real_fmus["plant"], out, *common, *sets(PLANT_SETS))
     ctrl = start(bridge, "controller", real_fmus["controller"], out, *common, *sets(CTRL_SETS))
     rs, cs = finish(robot, out, "robot"), finish(ctrl, out, "controller")
-    time.sleep(0.5)
-    dump.send_signal(signal.SIGINT)
-    dump.wait(30)
+    # the emulated guest's decode lags behind the bus: stop it once its output rests for 2 s
+    size, still = -1, 0.0
+    while still < 2.0:
+        time.sleep(0.25)
+        now = (out / "decode.jsonl").stat().st_size
+        still = still + 0.25 if now == size else 0.0
+        size = now
+    for p in (dump, decode):
+        p.send_signal(signal.SIGINT)
+        p.wait(30)
     frames = []
     for line in (out / "candump.log").read_text().splitlines():
         _, _, frame = line.split()
         cob, data = frame.split("#")
         frames.append((int(cob, 16), bytes.fromhex(data)))
-    return {"robot": read_log(out / "robot.csv"), "ctrl": read_log(out / "controller.csv"), "rs": rs, "cs": cs, "frames": frames}
+    decoded = [json.loads(line) for line in (out / "decode.jsonl").read_text().splitlines() if line.strip()]
+    return {
+        "robot": read_log(out / "robot.csv"),
+        "ctrl": read_log(out / "controller.csv"),
+        "rs": rs,
+        "cs": cs,
+        "frames": frames,
+        "decoded": decoded,
+    }
 
 
 def test_the_canopen_pair_over_vcan_equals_the_quantised_direct_cosimulation(co_walk, real_fmus):
@@ -86,16 +106,35 @@ def test_candump_sees_the_cia402_cycle_on_the_bus(co_walk):
         assert all(len(d) == 8 and int.from_bytes(d[:2], "little") & 0x6F == 0x27 for _, d in after), k
 
 
+def test_can_bridge_decode_reads_both_the_canopen_frames_and_the_co_messages(co_walk):
+    d = co_walk["decoded"]
+    syncs = [x["fields"]["counter"] for x in d if x.get("canopen") == "SYNC"]
+    assert syncs == [k % 240 + 1 for k in range(CYCLES)]
+    tpdo1 = [x["fields"] for x in d if x.get("canopen") == "TPDO1"]
+    assert len(tpdo1) == 18 * CYCLES and all(t["state"] == "OperationEnabled" for t in tpdo1)
+    co = [x for x in d if "message" in x]
+    # every cycle's CO_ frames checked good; rejected only the robot's start-up repeats
+    assert [x["cycle"] for x in co if x["message"] == "CO_SensorSync" and "cycle" in x] == list(range(CYCLES))
+    assert {x["rejected"] for x in co if "rejected" in x} <= {"repeated_counter", "stale_counter"}
+    assert {x["message"] for x in co} == {
+        "CO_SensorSync", "CO_Posture", "CO_Ultrasonic", "CO_LaserRange", "CO_FootForce_A", "CO_FootForce_B",
+    }  # fmt: skip
+    assert not [x for x in d if x.get("unknown")], "no frame outside the two layouts"
+
+
 def test_python_canopen_as_master_drives_the_robot_over_vcan(bridge, real_fmus, tmp_path):
     (tmp_path / "client.py").write_text(CLIENT)
     client = subprocess.Popen(
         # SYNC every 50 ms: the emulated guest steps the plant about in real time
-        [sys.executable, str(tmp_path / "client.py"), "socketcan", BUS, str(EDS), "0", "0.05"],
+        [sys.executable, str(tmp_path / "client.py"), "socketcan", BUS, str(EDS), "0", "0.05", str(tmp_path / "ready")],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
     )
-    time.sleep(5.0)  # python-canopen's import is slow in the emulated guest: listen first
+    deadline = time.time() + 120  # the master listens first (its import is slow when emulated)
+    while not (tmp_path / "ready").exists():
+        assert client.poll() is None and time.time() < deadline, client.communicate()[1][-3000:]
+        time.sleep(0.1)
     robot = start(
         bridge, "robot", real_fmus["plant"], tmp_path, "--drives", "canopen", "--mode", "lockstep",
         "--duration", "600", "--timeout", "120", *sets(PLANT_SETS),

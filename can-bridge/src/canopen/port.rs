@@ -388,6 +388,53 @@ impl Master {
     }
 }
 
+/// A CANopen frame of the drives' protocol in words (`can-bridge decode --drives canopen`), with
+/// its fields as JSON; `None` for an identifier that is not one of the predefined connection set.
+pub fn describe(cob: u32, d: &[u8]) -> Option<(String, serde_json::Value)> {
+    let u16_at = |i: usize| d.get(i..i + 2).map(|b| u16::from_le_bytes([b[0], b[1]]));
+    let i32_at = |i: usize| d.get(i..i + 4).map(|b| i32::from_le_bytes([b[0], b[1], b[2], b[3]]));
+    let node = cob & 0x7F;
+    let (kind, fields) = match cob & !0x7F {
+        _ if cob == NMT_COB => ("NMT", serde_json::json!({"command": d.first(), "node": d.get(1)})),
+        _ if cob == SYNC_COB => ("SYNC", serde_json::json!({"counter": d.first()})),
+        0x080 => ("EMCY", serde_json::json!({"node": node, "code": u16_at(0), "register": d.get(2)})),
+        0x180 => (
+            "TPDO1",
+            serde_json::json!({
+                "node": node, "statusword": u16_at(0),
+                "state": u16_at(0).and_then(State::of_statusword).map(|s| format!("{s:?}")),
+                "position_rad": i32_at(2).map(|p| f64::from(p) * RAD_PER_INC),
+                "torque_per_mille": u16_at(6).map(|t| t as i16),
+            }),
+        ),
+        0x200 => (
+            "RPDO1",
+            serde_json::json!({
+                "node": node, "controlword": u16_at(0),
+                "target_current_a": u16_at(2).map(|t| f64::from(t as i16) * AMPS_PER_MILLE),
+            }),
+        ),
+        0x280 => (
+            "TPDO2",
+            serde_json::json!({
+                "node": node, "velocity_rad_s": i32_at(0).map(|v| f64::from(v) * RAD_PER_INC),
+                "current_a": u16_at(4).map(|c| f64::from(c as i16) * AMPS_PER_MILLE),
+            }),
+        ),
+        0x580 | 0x600 => (
+            if cob & !0x7F == 0x580 { "SDO response" } else { "SDO request" },
+            serde_json::json!({"node": node, "command": d.first(), "index": u16_at(1), "sub": d.get(3)}),
+        ),
+        0x700 => ("Heartbeat", serde_json::json!({"node": node, "state": d.first()})),
+        _ => return None,
+    };
+    let words = match fields.as_object() {
+        Some(o) => o.iter().filter(|(_, v)| !v.is_null()).map(|(k, v)| format!("{k}={v}")).collect::<Vec<_>>(),
+        None => Vec::new(),
+    };
+    Some((format!("{kind} {}", words.join(" ")), serde_json::json!({"canopen": kind, "fields": fields})))
+}
+
 /// The scaling of a drive object the mapping links to an FMU variable: (factor, min, max,
 /// unit) of its physical value (`mapping --json`, and through it the master's bus quantisation).
 pub fn object_scaling(index: u16) -> (f64, f64, f64, &'static str) {
@@ -550,5 +597,70 @@ impl Port {
             Port::Drives(d) => &d.stats,
             Port::Master(m) => &m.stats,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn setup() -> DriveSetup {
+        DriveSetup { node_ids: vec![1, 2], rates: true, kt: 1.0, current_limit: 10.0, watchdog_periods: 2 }
+    }
+
+    fn f(id: u32, data: &[u8]) -> Frame {
+        Frame { id, extended: false, fd: false, data: data.to_vec() }
+    }
+
+    #[test]
+    fn the_sync_counter_runs_from_1_to_240() {
+        assert_eq!((sync_counter(0), sync_counter(239), sync_counter(240), sync_counter(241)), (1, 240, 1, 2));
+    }
+
+    #[test]
+    fn lockstep_drives_take_only_their_cycle_s_sync() {
+        let mut d = Drives::new(&setup());
+        let mut out = Vec::new();
+        d.cycle = Some(5);
+        d.intake(&f(SYNC_COB, &[sync_counter(4)]), &mut out);
+        assert!(!d.synced && d.stats.stale_syncs == 1, "another cycle's SYNC");
+        d.intake(&f(SYNC_COB, &[sync_counter(5)]), &mut out);
+        d.intake(&f(SYNC_COB, &[sync_counter(5)]), &mut out);
+        assert!(d.synced && d.stats.syncs == 1 && d.stats.stale_syncs == 2, "a second SYNC in a cycle");
+        let (currents, status) = d.take(&mut out);
+        assert_eq!(currents, [Some(0.0), Some(0.0)]);
+        assert!(status.disabled && !status.fault);
+        // a period without its SYNC is counted
+        d.take(&mut out);
+        assert_eq!(d.stats.missed_syncs, 1);
+    }
+
+    #[test]
+    fn the_master_rounds_currents_to_the_object_and_refuses_non_finite_ones() {
+        let mut m = Master::new(&setup());
+        m.put_outputs(&[1.234_9, -0.005]).unwrap();
+        assert_eq!(m.targets, [123, -1], "10 mA, half away from zero");
+        m.put_outputs(&[400.0, -400.0]).unwrap();
+        assert_eq!(m.targets, [i16::MAX, i16::MIN], "saturated to the object");
+        assert!(m.put_outputs(&[f64::NAN, 0.0]).unwrap_err().contains("not finite"));
+        let mut out = Vec::new();
+        m.put_outputs(&[1.0, 2.0]).unwrap();
+        m.frames(241, &mut out);
+        assert_eq!(
+            out.iter().map(|f| (f.id, f.data.clone())).collect::<Vec<_>>(),
+            [(0x201, vec![0x0F, 0, 100, 0]), (0x202, vec![0x0F, 0, 200, 0]), (SYNC_COB, vec![2]),]
+        );
+    }
+
+    #[test]
+    fn frames_are_described_by_their_cob_ids() {
+        let (text, v) = describe(0x185, &[0x37, 0x02, 0x39, 0x30, 0, 0, 0xFA, 0]).unwrap();
+        assert!(text.starts_with("TPDO1 "), "{text}");
+        assert_eq!(v["fields"]["state"], "OperationEnabled");
+        assert_eq!(v["fields"]["torque_per_mille"], 250);
+        assert!((v["fields"]["position_rad"].as_f64().unwrap() - 0.12345).abs() < 1e-12);
+        assert_eq!(describe(0x080, &[7]).unwrap().1["fields"]["counter"], 7);
+        assert_eq!(describe(0x085, &[0x50, 0x82, 0x11]).unwrap().1["fields"]["code"], 0x8250);
+        assert!(describe(0x3A0, &[0; 8]).is_none(), "a CO_ sensor frame is the DBC's");
     }
 }
