@@ -13,15 +13,14 @@ watchdog's fault with its EMCY when the RPDOs stop, and the fault reset.
 from __future__ import annotations
 
 import json
-import shutil
-import subprocess
 import sys
 from pathlib import Path
 
 import pytest
+from netns import BRIDGE, quote, require_bridge_and_unshare, run_in_netns
 
 REPO = Path(__file__).resolve().parents[1]
-BRIDGE = REPO / "target" / "release" / "can-bridge"
+
 EDS = REPO / "can-bridge" / "eds" / "HexapodDrive.eds"
 GROUP, PORT = "239.74.163.9", 43119
 
@@ -132,10 +131,7 @@ print(json.dumps(out))
 
 @pytest.fixture(scope="module")
 def session(tmp_path_factory, fmus):
-    if not BRIDGE.is_file():
-        pytest.fail(f"{BRIDGE} is missing: `cargo build --release -p can-bridge` (make test does)", pytrace=False)
-    if shutil.which("unshare") is None:
-        pytest.fail("unshare (util-linux) is needed for a private network namespace", pytrace=False)
+    require_bridge_and_unshare()
     out = tmp_path_factory.mktemp("canopen")
     (out / "client.py").write_text(CLIENT)
     robot = [
@@ -143,17 +139,15 @@ def session(tmp_path_factory, fmus):
         "--bus", f"udp_multicast:{GROUP}:{PORT}", "--mode", "lockstep", "--duration", "600", "--timeout", "60",
         "--set", "terrain.bump.enabled=false", "--log", str(out / "robot.csv"), "--summary", str(out / "robot.json"),
     ]  # fmt: skip
-    q = lambda args: " ".join(f"'{a}'" for a in args)  # noqa: E731
     # the master listens first (it waits for the boot-up messages); the robot ends by SIGTERM
     # (log and summary written) when the master is done, whatever the master's exit status
     script = (
-        "ip link set lo up && ip route add 224.0.0.0/4 dev lo || exit 1; "
-        f"{q([sys.executable, str(out / 'client.py'), 'udp_multicast', GROUP, str(EDS), str(PORT), '0.01', str(out / 'ready')])} & c=$!; "
+        f"{quote([sys.executable, str(out / 'client.py'), 'udp_multicast', GROUP, str(EDS), str(PORT), '0.01', str(out / 'ready')])} & c=$!; "
         f"while [ ! -e {out}/ready ] && kill -0 $c 2>/dev/null; do sleep 0.1; done; "
-        f"{q(robot)} 2> {out}/robot.err & r=$!; "
+        f"{quote(robot)} 2> {out}/robot.err & r=$!; "
         "wait $c; rc=$?; kill -TERM $r; wait $r || rc=1; exit $rc"
     )
-    p = subprocess.run(["unshare", "--net", "sh", "-c", script], capture_output=True, text=True, timeout=180)
+    p = run_in_netns(script, timeout=180)
     err = (out / "robot.err").read_text() if (out / "robot.err").exists() else ""
     assert p.returncode == 0, f"{p.stdout}\n{p.stderr}\n{err}"
     return {

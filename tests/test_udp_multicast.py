@@ -15,16 +15,14 @@ quantisations and nothing else.
 from __future__ import annotations
 
 import json
-import shutil
-import subprocess
 import sys
 from pathlib import Path
 
-import numpy as np
 import pytest
+from netns import BRIDGE, quote, require_bridge_and_unshare, run_in_netns
 
 REPO = Path(__file__).resolve().parents[1]
-BRIDGE = REPO / "target" / "release" / "can-bridge"
+
 sys.path.insert(0, str(REPO / "tests" / "vcan"))
 
 DURATION = 20.0
@@ -66,10 +64,7 @@ def sets(values):
 @pytest.fixture(scope="module", params=["dbc", "canopen"])
 def pair(request, tmp_path_factory, fmus):
     drives = request.param
-    if not BRIDGE.is_file():
-        pytest.fail(f"{BRIDGE} is missing: `cargo build --release -p can-bridge` (make test does)", pytrace=False)
-    if shutil.which("unshare") is None:
-        pytest.fail("unshare (util-linux) is needed for a private network namespace", pytrace=False)
+    require_bridge_and_unshare()
     out = tmp_path_factory.mktemp("udp")
     (out / "listen.py").write_text(LISTENER)
     common = ["--bus", "udp_multicast", "--mode", "lockstep", "--duration", str(DURATION), "--drives", drives]
@@ -97,15 +92,14 @@ def pair(request, tmp_path_factory, fmus):
         str(out / "controller.json"),
         *sets(CTRL),
     ]
-    q = lambda args: " ".join(f"'{a}'" for a in args)  # noqa: E731
     script = (
-        "set -e; ip link set lo up; ip route add 224.0.0.0/4 dev lo; "
-        f"{q([sys.executable, str(out / 'listen.py'), str(REPO / 'can-bridge' / 'hexapod.dbc'), '30', drives])} > {out}/listen.txt & l=$!; "
+        "set -e; "
+        f"{quote([sys.executable, str(out / 'listen.py'), str(REPO / 'can-bridge' / 'hexapod.dbc'), '30', drives])} > {out}/listen.txt & l=$!; "
         "sleep 1; "
-        f"{q(robot)} 2> {out}/robot.err & r=$!; "
-        f"{q(ctrl)} 2> {out}/controller.err; wait $r; wait $l"
+        f"{quote(robot)} 2> {out}/robot.err & r=$!; "
+        f"{quote(ctrl)} 2> {out}/controller.err; wait $r; wait $l"
     )
-    p = subprocess.run(["unshare", "--net", "sh", "-c", script], capture_output=True, text=True, timeout=600)
+    p = run_in_netns(script, timeout=600)
     errs = "".join((out / f).read_text() for f in ("robot.err", "controller.err") if (out / f).exists())
     assert p.returncode == 0, f"{p.stderr}\n{errs}"
     from canhelp import read_log
@@ -132,12 +126,9 @@ def test_the_pair_over_udp_multicast_equals_the_quantised_direct_cosimulation(pa
         quantize=bus_quantization(drives=pair["drives"]),
         progress=False,
     ).data
-    worst, compared = 0.0, 0
-    for role, log in (("plant", pair["robot"]), ("controller", pair["controller"])):
-        for name, values in log.items():
-            if f"{role}.{name}" in ref.dtype.names:
-                worst = max(worst, float(np.max(np.abs(values - ref[f"{role}.{name}"]))))
-                compared += 1
+    from canhelp import worst_difference
+
+    worst, compared = worst_difference({"plant": pair["robot"], "controller": pair["controller"]}, ref)
     # 48 exchanged values; beside CANopen drives the robot logs the 18 joint rates it sends as
     # velocity actual too
     assert compared == (48 if pair["drives"] == "dbc" else 66) and worst <= 1e-9, (compared, worst)

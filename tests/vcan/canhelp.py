@@ -17,6 +17,12 @@ REPO = Path(__file__).resolve().parents[2]
 DBC = REPO / "can-bridge" / "hexapod.dbc"
 
 
+def classic_messages(db) -> list:
+    """The classic layout's messages of a cantools database (not FD, not the CO_ messages of the
+    layout beside CANopen drives): what a bus with the DBC protocol carries."""
+    return [m for m in db.messages if not m.is_fd and not m.name.startswith("CO_")]
+
+
 def crc8_j1850(data: bytes) -> int:
     crc = 0xFF
     for b in data:
@@ -124,6 +130,20 @@ def read_log(path: Path) -> dict[str, np.ndarray]:
         rows = [[float(x) if x else np.nan for x in row] for row in r]
     data = np.array(rows)
     return {n: data[:, i] for i, n in enumerate(head)}
+
+
+def worst_difference(logs: dict[str, dict[str, np.ndarray]], ref) -> tuple[float, int]:
+    """The largest difference between the bridge nodes' logs (``{"plant": robot log,
+    "controller": controller log}``) and a direct co-simulation's result ``ref`` over every
+    column the two share (the FMUs' outputs; a log also holds the inputs), and how many
+    columns that was."""
+    worst, compared = 0.0, 0
+    for role, log in logs.items():
+        for name, values in log.items():
+            if f"{role}.{name}" in ref.dtype.names:
+                worst = max(worst, float(np.max(np.abs(values - ref[f"{role}.{name}"]))))
+                compared += 1
+    return worst, compared
 
 
 def unique_frames(frames, frame_id: int) -> list:

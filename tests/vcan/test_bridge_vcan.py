@@ -23,7 +23,18 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
-from canhelp import DBC, Listener, crc_ok, finish, flip_one_bit, read_log, start, unique_frames
+from canhelp import (
+    DBC,
+    Listener,
+    classic_messages,
+    crc_ok,
+    finish,
+    flip_one_bit,
+    read_log,
+    start,
+    unique_frames,
+    worst_difference,
+)
 from conftest import BUS, REPO
 
 ARTEFACTS = Path(os.environ.get("HEXAPOD_VCAN_ARTEFACTS", REPO / "build" / "vcan"))
@@ -125,13 +136,7 @@ def test_lockstep_over_vcan_equals_the_quantised_direct_cosimulation(walk, real_
 
     ref = master(real_fmus, bus_quantization())
     assert ref.shape[0] == CYCLES + 1 == walk.robot["time"].shape[0]
-    worst, compared = 0.0, 0
-    for role, log in (("plant", walk.robot), ("controller", walk.ctrl)):
-        for name, values in log.items():
-            col = f"{role}.{name}"
-            if col in ref.dtype.names:  # the FMU's outputs (the log also holds its inputs)
-                worst = max(worst, float(np.max(np.abs(values - ref[col]))))
-                compared += 1
+    worst, compared = worst_difference({"plant": walk.robot, "controller": walk.ctrl}, ref)
     assert compared == 48  # 30 sensor outputs of the plant, 18 currents of the controller
     assert worst <= 1e-9, worst
 
@@ -151,7 +156,7 @@ def expected_value(walk, msg_name: str, sig: str, k: int) -> float:
 
 def test_python_can_and_cantools_decode_the_live_frames_to_the_exchanged_values(walk, db):
     checked = 0
-    for msg in [m for m in db.messages if not m.is_fd]:
+    for msg in classic_messages(db):
         frames = unique_frames(walk.frames, msg.frame_id)
         assert len(frames) == CYCLES, f"{msg.name}: {len(frames)} frames"
         for k in range(0, CYCLES, 7):
@@ -193,11 +198,9 @@ def test_a_candump_log_of_the_run_decodes_with_cantools(walk, db):
     import can
 
     frames = [can.Message(arbitration_id=i, data=d) for i, d in parse_candump(walk.out / "candump.log")]
-    by_id = {m.frame_id: [bytes(f.data) for f in unique_frames(frames, m.frame_id)] for m in db.messages if not m.is_fd}
-    live = {
-        m.frame_id: [bytes(f.data) for f in unique_frames(walk.frames, m.frame_id)] for m in db.messages if not m.is_fd
-    }
-    for msg in [m for m in db.messages if not m.is_fd]:
+    by_id = {m.frame_id: [bytes(f.data) for f in unique_frames(frames, m.frame_id)] for m in classic_messages(db)}
+    live = {m.frame_id: [bytes(f.data) for f in unique_frames(walk.frames, m.frame_id)] for m in classic_messages(db)}
+    for msg in classic_messages(db):
         assert by_id.get(msg.frame_id) == live[msg.frame_id], msg.name
         last = msg.decode(by_id[msg.frame_id][-1])
         assert last["Counter"] == (CYCLES - 1) % 16
@@ -216,7 +219,7 @@ def flood_with(kinds_sent: dict):
     import cantools
 
     db = cantools.database.load_file(str(DBC))
-    msgs = [m for m in db.messages if not m.is_fd]
+    msgs = classic_messages(db)
 
     def begin(done):
         bus = can.Bus(interface="socketcan", channel=BUS, receive_own_messages=False)
@@ -342,7 +345,7 @@ def replay_with(capture, counts: dict):
     import cantools
 
     db = cantools.database.load_file(str(DBC))
-    classic = {m.frame_id: m for m in db.messages if not m.is_fd}
+    classic = {m.frame_id: m for m in classic_messages(db)}
     late = [bytes(f.data) for f in capture]  # aligned with ids below
     ids = [f.arbitration_id for f in capture]
     loop = [(i, d) for i, d in zip(ids, late, strict=True) if i in classic]

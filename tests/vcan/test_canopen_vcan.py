@@ -10,9 +10,8 @@ import subprocess
 import sys
 import time
 
-import numpy as np
 import pytest
-from canhelp import finish, read_log, start
+from canhelp import finish, read_log, start, worst_difference
 from conftest import BUS, REPO
 from test_bridge_vcan import ARTEFACTS, CTRL_SETS, PERIOD, PLANT_SETS, sets
 from test_canopen_drives import CLIENT, EDS, check_cia402_through_pdos, check_fault_and_reset, check_nmt_and_sdo
@@ -75,12 +74,7 @@ def test_the_canopen_pair_over_vcan_equals_the_quantised_direct_cosimulation(co_
         quantize=bus_quantization(drives="canopen"),
         progress=False,
     ).data
-    worst, compared = 0.0, 0
-    for role, log in (("plant", co_walk["robot"]), ("controller", co_walk["ctrl"])):
-        for name, values in log.items():
-            if f"{role}.{name}" in ref.dtype.names:
-                worst = max(worst, float(np.max(np.abs(values - ref[f"{role}.{name}"]))))
-                compared += 1
+    worst, compared = worst_difference({"plant": co_walk["robot"], "controller": co_walk["ctrl"]}, ref)
     assert compared == 66 and worst <= 1e-9, (compared, worst)
 
 

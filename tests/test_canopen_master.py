@@ -1,0 +1,170 @@
+"""The controller role as the CANopen master (`can-bridge controller --drives canopen`) against 18
+drives played by python-canopen's ``LocalNode`` (its NMT slave, SDO server and PDO maps built from
+our EDS) over python-can's udp_multicast bus, in a private network namespace.
+
+python-canopen has no CiA 402 drive and no SYNC-triggered TPDOs for a local node, so the script
+below adds the least that a drive needs: the statusword that answers a controlword, the boot-up
+message after a reset, and TPDO1 sent on each SYNC. What is independent is the rest: the SDO
+server that answers our master's requests, and the PDO maps that decode our RPDOs and encode the
+TPDOs our master decodes.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from netns import BRIDGE, quote, require_bridge_and_unshare, run_in_netns
+
+REPO = Path(__file__).resolve().parents[1]
+
+EDS = REPO / "can-bridge" / "eds" / "HexapodDrive.eds"
+GROUP, PORT = "239.74.163.11", 43121
+sys.path.insert(0, str(REPO / "tests" / "vcan"))
+DURATION = 2.0
+
+DRIVES = r"""
+import json, struct, sys, threading, time
+import canopen
+group, port, eds, ready, out_path = sys.argv[1:6]
+net = canopen.Network()
+net.connect(interface="udp_multicast", channel=group, port=int(port), receive_own_messages=False)
+SW = {0x06: 0x21, 0x07: 0x23, 0x0F: 0x27}  # the CiA 402 state each controlword leads to
+log = {"sdo": {}, "nmt": [], "syncs": [], "rpdo": {}}
+last_sync = [time.time()]
+lock = threading.Lock()
+nodes = {}
+for nid in range(1, 19):
+    node = canopen.LocalNode(nid, eds)
+    net.add_node(node)
+    def on_write(index, subindex, od, data, nid=nid, node=node):
+        with lock:
+            log["sdo"].setdefault(str(nid), []).append([index, subindex, int.from_bytes(data, "little")])
+        if index == 0x6040:
+            cw = int.from_bytes(data, "little")
+            if cw in SW:
+                node.data_store.setdefault(0x6041, {})[0] = struct.pack("<H", SW[cw])
+    node.add_write_callback(on_write)
+    node.data_store.setdefault(0x6041, {})[0] = struct.pack("<H", 0x40)  # switch on disabled
+    node.tpdo.read(from_od=True)
+    node.rpdo.read(from_od=True)
+    def on_rpdo(pdo, nid=nid):
+        with lock:
+            log["rpdo"].setdefault(str(nid), []).append([pdo["Controlword"].raw, pdo["Target torque"].raw])
+    node.rpdo[1].add_callback(on_rpdo)
+    nodes[nid] = node
+
+def boot_ups():
+    for nid in nodes:
+        net.send_message(0x700 + nid, [0])
+
+def on_nmt(cob, data, ts):
+    with lock:
+        log["nmt"].append(list(data))
+    if data[0] in (0x81, 0x82):  # reset: the drives boot again
+        boot_ups()
+
+def on_sync(cob, data, ts):
+    last_sync[0] = time.time()
+    with lock:
+        log["syncs"].append(data[0] if data else None)
+    for nid, node in nodes.items():
+        if node.nmt.state != "OPERATIONAL":
+            continue
+        t = node.tpdo[1]
+        t["Statusword"].raw = struct.unpack("<H", node.data_store[0x6041][0])[0]
+        t["Position actual value"].raw = 1000 * nid
+        t["Torque actual value"].raw = 0
+        t.transmit()
+
+net.subscribe(0x000, on_nmt)
+net.subscribe(0x080, on_sync)
+boot_ups()  # power-on
+open(ready, "w").close()
+t0 = time.time()
+while time.time() - last_sync[0] < 1.5 or (not log["syncs"] and time.time() - t0 < 60):
+    time.sleep(0.1)
+net.disconnect()
+json.dump(log, open(out_path, "w"))
+"""
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory, fmus):
+    require_bridge_and_unshare()
+    out = tmp_path_factory.mktemp("master")
+    (out / "drives.py").write_text(DRIVES)
+    ctrl = [
+        str(BRIDGE), "controller", "--drives", "canopen", "--fmu", str(fmus["controller"]),
+        "--bus", f"udp_multicast:{GROUP}:{PORT}", "--mode", "realtime", "--duration", str(DURATION),
+        "--log", str(out / "controller.csv"), "--summary", str(out / "controller.json"),
+    ]  # fmt: skip
+    drives = [
+        sys.executable,
+        str(out / "drives.py"),
+        GROUP,
+        str(PORT),
+        str(EDS),
+        str(out / "ready"),
+        str(out / "log.json"),
+    ]
+    script = (
+        f"{quote(drives)} & d=$!; "
+        f"while [ ! -e {out}/ready ] && kill -0 $d 2>/dev/null; do sleep 0.1; done; "
+        f"{quote(ctrl)} 2> {out}/controller.err; rc=$?; wait $d || rc=1; exit $rc"
+    )
+    p = run_in_netns(script, timeout=180)
+    err = (out / "controller.err").read_text() if (out / "controller.err").exists() else ""
+    assert p.returncode == 0, f"{p.stdout}\n{p.stderr}\n{err}"
+    from canhelp import read_log
+
+    return {
+        "log": json.loads((out / "log.json").read_text()),
+        "ctrl": read_log(out / "controller.csv"),
+        "summary": json.loads((out / "controller.json").read_text()),
+    }
+
+
+def test_the_master_starts_every_drive_by_nmt_and_sdo(run):
+    log = run["log"]
+    # a reset of communication (answered by boot-ups), then the start of all nodes
+    assert log["nmt"][0] == [0x82, 0] and log["nmt"][-1] == [0x01, 0]
+    for nid in range(1, 19):
+        # python-canopen's SDO server took: the SYNC counter, the mode, the enable sequence
+        assert log["sdo"][str(nid)] == [
+            [0x1019, 0, 240],
+            [0x6060, 0, 10],
+            [0x6040, 0, 6],
+            [0x6040, 0, 7],
+            [0x6040, 0, 15],
+        ]
+    assert run["summary"]["canopen"]["sdo_requests"] == 18 * 8
+
+
+def test_each_cycle_is_the_rpdos_then_a_counted_sync(run):
+    syncs = run["log"]["syncs"]
+    cycles = run["summary"]["cycles"]
+    assert cycles == round(DURATION / 0.01)
+    assert syncs == [k % 240 + 1 for k in range(len(syncs))] and len(syncs) >= cycles - 1
+    # python-canopen's RPDO map decodes ours: controlword enable operation, and as target torque
+    # the controller's current commands in 10 mA, in the order the controller computed them
+    currents = run["ctrl"]["leg[1].thigh.current"]
+    for nid in (1, 2, 18):
+        rpdo = run["log"]["rpdo"][str(nid)]
+        assert {cw for cw, _ in rpdo} == {0x0F}
+        assert len(rpdo) == len(syncs)
+    targets = [t for _, t in run["log"]["rpdo"]["2"]]
+    expected = [int(np.sign(c) * np.floor(abs(c) / 0.01 + 0.5)) for c in currents[1 : 1 + len(targets)]]
+    assert targets == expected
+
+
+def test_the_master_decodes_the_tpdos_of_python_canopen(run):
+    # TPDO1 position actual 1000 * node ID increments of 1e-5 rad: node n's joint at n * 0.01 rad
+    names = [f"leg[{i}].{j}.angle" for i in range(1, 7) for j in ("rotating", "thigh", "shank")]
+    for nid, name in enumerate(names, start=1):
+        assert run["ctrl"][name][-2] == pytest.approx(nid * 0.01, abs=1e-12), name
+    s = run["summary"]["canopen"]
+    assert s["fault_statuswords"] == 0 and s["bad_pdo_length"] == 0
