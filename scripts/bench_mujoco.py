@@ -222,8 +222,9 @@ class MuJoCo:
         self.reset(label)
         n_chunks = len(slopes)
         z = np.empty(n_chunks + 1)
+        x = np.empty(n_chunks + 1)
         rot = np.empty((n_chunks + 1, 3))
-        z[0], rot[0] = d.qpos[2], 2.0 * d.qpos[4:7] * np.sign(d.qpos[3])
+        z[0], x[0], rot[0] = d.qpos[2], d.qpos[0], 2.0 * d.qpos[4:7] * np.sign(d.qpos[3])
         spent = 0.0
         err = 0.0
         probe = None
@@ -239,10 +240,11 @@ class MuJoCo:
             spent += clock() - t0
             err = max(err, float(np.abs(qpos[7:] - angles[k + 1]).max()))
             z[k + 1] = qpos[2]
+            x[k + 1] = qpos[0]
             rot[k + 1] = 2.0 * qpos[4:7] * np.sign(qpos[3])
             if k + 1 == probe_chunk:
                 probe = self.contacts_now(label)
-        return {"time": spent, "error": err, "probe": probe, "qpos": qpos.copy(), "z": z, "rot": rot}
+        return {"time": spent, "error": err, "probe": probe, "qpos": qpos.copy(), "z": z, "x": x, "rot": rot}
 
     def tracking_error(self, angles: np.ndarray) -> tuple[float, float]:
         """Untimed: one physics step at a time; (max, rms) of q - target over all steps and
@@ -441,6 +443,14 @@ def main() -> int:
         f"mm RMS); pitch {rms(rot[:, 0] - b['pitch']):.1e} rad, roll "
         f"{rms(-rot[:, 1] - b['roll']):.1e} rad RMS apart (plant's vary by "
         f"{b['pitch'].std():.1e}, {b['roll'].std():.1e} rad RMS)"
+    )
+    # the open-loop PD walk's drift (what tests/test_engines.py's walk_pd compares between the
+    # plant's engines, where nothing corrects x and yaw): a third engine's value beside ours
+    print(
+        f"  open-loop drift (nothing corrects x and yaw in the PD walk): RMS x - x0 MuJoCo "
+        f"{rms(walk_out['x'] - walk_out['x'][0]) * 1e3:.2f} mm vs plant {rms(b['x'] - b['x'][0]) * 1e3:.2f} mm; "
+        f"RMS yaw MuJoCo {rms(rot[:, 2] - rot[0, 2]) * 1e3:.2f} mrad vs plant "
+        f"{rms(b['yaw'] - b['yaw'][0]) * 1e3:.2f} mrad"
     )
 
     # 4. ratio and sanity

@@ -21,6 +21,9 @@ def bridge() -> Path:
     return BRIDGE
 
 
+ROBOT_TOML = REPO / "can-bridge" / "mappings" / "robot.toml"
+
+
 def run(bridge, *args):
     return subprocess.run([str(bridge), *args], capture_output=True, text=True, timeout=120)
 
@@ -71,6 +74,25 @@ def test_bad_input_gives_one_line_and_a_non_zero_exit(bridge, tmp_path, controll
         ),
         (["gateway", "--fmu", str(controller_fmu), "--bus", "vcan0"], "needs --mapping"),
         (["decode", "--bus", "vcan0"], "vcan0"),  # no CAN in this kernel (or no vcan0)
+        (
+            ["robot", "--fmu", str(controller_fmu), "--bus", "vcan0", "--drives", "canopen", "--fd"],
+            "do not go together",
+        ),
+        (
+            [
+                "robot",
+                "--fmu",
+                str(controller_fmu),
+                "--bus",
+                "vcan0",
+                "--drives",
+                "canopen",
+                "--mapping",
+                str(ROBOT_TOML),
+            ],
+            "no CANopen [drives] but --drives is canopen",
+        ),
+        (["busload", "--fd", "--drives", "canopen"], "do not go together"),
     ]
     for args, expected in cases:
         r = run(bridge, *args)
@@ -91,16 +113,18 @@ def resolved(bridge, role, *args):
     return json.loads(r.stdout)
 
 
-def test_the_bridge_pair_carries_exactly_the_master_s_connections(bridge, plant_fmu, controller_fmu):
+@pytest.mark.parametrize("drives", ["dbc", "canopen"])
+def test_the_bridge_pair_carries_exactly_the_master_s_connections(bridge, plant_fmu, controller_fmu, drives):
     """`can-bridge mapping` is the one expansion of the mapping files (hexapod_cosim.canbus reads
     it). Checked against the FMUs, the robot's sent signals received by the controller and the
     controller's sent signals received by the robot form the same 48 connections as the master's
-    table: the bridge and the direct co-simulation wire the same variables."""
+    table: the bridge and the direct co-simulation wire the same variables, with either drive
+    protocol (with CANopen drives the PDO objects are links too)."""
     from hexapod_cosim.connections import load_table
 
     m = {
-        "controller": resolved(bridge, "controller", "--fmu", str(controller_fmu)),
-        "robot": resolved(bridge, "robot", "--fmu", str(plant_fmu)),
+        "controller": resolved(bridge, "controller", "--fmu", str(controller_fmu), "--drives", drives),
+        "robot": resolved(bridge, "robot", "--fmu", str(plant_fmu), "--drives", drives),
     }
     roles = {"controller": "controller", "robot": "plant"}
     pair = set()
