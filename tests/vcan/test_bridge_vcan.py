@@ -206,6 +206,41 @@ def test_a_candump_log_of_the_run_decodes_with_cantools(walk, db):
         assert last["Counter"] == (CYCLES - 1) % 16
 
 
+def send(bus, frame) -> bool:
+    """Send one frame; a full transmit queue drops it (after a millisecond's pause)."""
+    import can
+
+    try:
+        bus.send(frame)
+    except can.CanError:
+        time.sleep(0.001)
+        return False
+    return True
+
+
+def third_node(run, summary):
+    """A third node on the bus beside the pair, for ``run_pair(flood=...)``: ``begin(done)``
+    opens a python-can bus and runs ``run(bus, finished)`` in a thread until ``done()`` (or the
+    end); the returned ``end()`` stops it and gives ``summary()``."""
+    import can
+
+    def begin(done):
+        bus = can.Bus(interface="socketcan", channel=BUS, receive_own_messages=False)
+        stop = threading.Event()
+        t = threading.Thread(target=run, args=(bus, lambda: stop.is_set() or done()), daemon=True)
+        t.start()
+
+        def end():
+            stop.set()
+            t.join()
+            bus.shutdown()
+            return summary()
+
+        return end
+
+    return begin
+
+
 def flood_with(kinds_sent: dict):
     """A flooder: unrelated IDs, bad checksums, wrong lengths, remote (RTR) frames and replayed
     (stale or repeated counter) frames, as fast as python-can goes, until ``done()``.
@@ -220,68 +255,51 @@ def flood_with(kinds_sent: dict):
 
     db = cantools.database.load_file(str(DBC))
     msgs = classic_messages(db)
+    recent: dict[int, list[bytes]] = {}
+    active: set[int] = set()
+    windows: dict[str, set[int]] = {}
 
-    def begin(done):
-        bus = can.Bus(interface="socketcan", channel=BUS, receive_own_messages=False)
-        stop = threading.Event()
-        recent: dict[int, list[bytes]] = {}
-
-        active: set[int] = set()
-        windows: dict[str, set[int]] = {}
-
-        def run():
-            rng = random.Random(7)
-            while not stop.is_set() and not done():
-                window = int(time.monotonic() / FLOOD_WINDOW)
-                while (m := bus.recv(0)) is not None:
-                    active.add(window)
-                    lst = recent.setdefault(m.arbitration_id, [])
-                    lst.append(bytes(m.data))
-                    del lst[:-8]
-                msg = rng.choice(msgs)
-                kind = rng.choice(FLOOD_KINDS)
-                if kind == "unknown":
-                    frame = can.Message(arbitration_id=rng.randrange(0x700, 0x7FF), data=bytes(8), is_extended_id=False)
-                elif kind == "checksum":  # a frame of the bus with one bit flipped
-                    old = recent.get(msg.frame_id)
-                    if not old:
-                        continue
-                    data = flip_one_bit(rng.choice(old), rng)
-                    frame = can.Message(arbitration_id=msg.frame_id, data=data, is_extended_id=False)
-                elif kind == "remote":  # an RTR frame of a message of the layout
-                    frame = can.Message(arbitration_id=msg.frame_id, is_remote_frame=True, dlc=8, is_extended_id=False)
-                elif kind == "length":
-                    frame = can.Message(
-                        arbitration_id=msg.frame_id, data=rng.randbytes(rng.randrange(0, 8)), is_extended_id=False
-                    )
-                else:
-                    old = recent.get(msg.frame_id)
-                    if not old:
-                        continue
-                    frame = can.Message(arbitration_id=msg.frame_id, data=rng.choice(old), is_extended_id=False)
-                try:
-                    bus.send(frame)
-                except can.CanError:
-                    time.sleep(0.001)
+    def run(bus, finished):
+        rng = random.Random(7)
+        while not finished():
+            window = int(time.monotonic() / FLOOD_WINDOW)
+            while (m := bus.recv(0)) is not None:
+                active.add(window)
+                lst = recent.setdefault(m.arbitration_id, [])
+                lst.append(bytes(m.data))
+                del lst[:-8]
+            msg = rng.choice(msgs)
+            kind = rng.choice(FLOOD_KINDS)
+            if kind == "unknown":
+                frame = can.Message(arbitration_id=rng.randrange(0x700, 0x7FF), data=bytes(8), is_extended_id=False)
+            elif kind == "checksum":  # a frame of the bus with one bit flipped
+                old = recent.get(msg.frame_id)
+                if not old:
                     continue
+                data = flip_one_bit(rng.choice(old), rng)
+                frame = can.Message(arbitration_id=msg.frame_id, data=data, is_extended_id=False)
+            elif kind == "remote":  # an RTR frame of a message of the layout
+                frame = can.Message(arbitration_id=msg.frame_id, is_remote_frame=True, dlc=8, is_extended_id=False)
+            elif kind == "length":
+                frame = can.Message(
+                    arbitration_id=msg.frame_id, data=rng.randbytes(rng.randrange(0, 8)), is_extended_id=False
+                )
+            else:
+                old = recent.get(msg.frame_id)
+                if not old:
+                    continue
+                frame = can.Message(arbitration_id=msg.frame_id, data=rng.choice(old), is_extended_id=False)
+            if send(bus, frame):
                 kinds_sent[kind] = kinds_sent.get(kind, 0) + 1
                 windows.setdefault(kind, set()).add(window)
 
-        t = threading.Thread(target=run, daemon=True)
-        t.start()
+    def summary():
+        total = sum(kinds_sent.values())
+        kinds_sent["_active"] = active
+        kinds_sent["_windows"] = windows
+        return total
 
-        def end():
-            stop.set()
-            t.join()
-            bus.shutdown()
-            total = sum(kinds_sent.values())
-            kinds_sent["_active"] = active
-            kinds_sent["_windows"] = windows
-            return total
-
-        return end
-
-    return begin
+    return third_node(run, summary)
 
 
 def test_a_flood_of_corrupted_and_unrelated_frames_changes_nothing_and_is_counted(walk, bridge, real_fmus, tmp_path):
@@ -353,46 +371,28 @@ def replay_with(capture, counts: dict):
     loop = [(i, per_id[i][k]) for k in range(1000, min(len(v) for v in per_id.values())) for i in classic]
     assert loop, "the clean walk's capture is too short to replay cycles 1000 on"
 
-    def begin(done):
-        bus = can.Bus(interface="socketcan", channel=BUS, receive_own_messages=False)
-        stop = threading.Event()
-        cycle5: dict[int, bytes] = {}
+    cycle5: dict[int, bytes] = {}
 
-        def run():
-            n = 0
-            while not stop.is_set() and not done():
-                while len(cycle5) < len(classic) and (m := bus.recv(0)) is not None:
-                    msg = classic.get(m.arbitration_id)
-                    if msg is not None and m.arbitration_id not in cycle5 and len(m.data) == msg.length:
-                        if msg.decode(bytes(m.data), scaling=False, decode_choices=False)["Counter"] == 5:
-                            cycle5[m.arbitration_id] = bytes(m.data)
-                frames = []
-                if len(cycle5) == len(classic):
-                    i = list(cycle5)[n % len(cycle5)]
-                    frames.append(("cycle5", i, cycle5[i]))
-                i, d = loop[n % len(loop)]
-                frames.append(("capture", i, d))
-                n += 1
-                for kind, i, d in frames:
-                    try:
-                        bus.send(can.Message(arbitration_id=i, data=d, is_extended_id=False))
-                    except can.CanError:
-                        time.sleep(0.001)
-                        continue
+    def run(bus, finished):
+        n = 0
+        while not finished():
+            while len(cycle5) < len(classic) and (m := bus.recv(0)) is not None:
+                msg = classic.get(m.arbitration_id)
+                if msg is not None and m.arbitration_id not in cycle5 and len(m.data) == msg.length:
+                    if msg.decode(bytes(m.data), scaling=False, decode_choices=False)["Counter"] == 5:
+                        cycle5[m.arbitration_id] = bytes(m.data)
+            frames = []
+            if len(cycle5) == len(classic):
+                i = list(cycle5)[n % len(cycle5)]
+                frames.append(("cycle5", i, cycle5[i]))
+            i, d = loop[n % len(loop)]
+            frames.append(("capture", i, d))
+            n += 1
+            for kind, i, d in frames:
+                if send(bus, can.Message(arbitration_id=i, data=d, is_extended_id=False)):
                     counts[kind] = counts.get(kind, 0) + 1
 
-        t = threading.Thread(target=run, daemon=True)
-        t.start()
-
-        def end():
-            stop.set()
-            t.join()
-            bus.shutdown()
-            return sum(counts.values())
-
-        return end
-
-    return begin
+    return third_node(run, lambda: sum(counts.values()))
 
 
 def test_replayed_old_frames_change_nothing_and_are_rejected(walk, bridge, real_fmus, tmp_path):
