@@ -185,24 +185,14 @@ fn lockstep_exchanges_exactly_the_dbc_quantised_values() {
         let (m, s) = db.find_signal(&classic, sig).unwrap();
         codec::quantize(&db.messages[m].signals[s], x).unwrap()
     };
-    for k in 0..200 {
-        for i in 1..=6 {
-            for j in ["rotating", "thigh", "shank"] {
-                let name = format!("leg[{i}].{j}.current");
-                assert_eq!(
-                    r.log.col(&name)[k],
-                    q(&format!("leg{i}_{j}_current"), c.log.col(&name)[k]),
-                    "{name} row {k}"
-                );
-                let name = format!("leg[{i}].{j}.angle");
-                assert_eq!(c.log.col(&name)[k], q(&format!("leg{i}_{j}_angle"), r.log.col(&name)[k]), "{name} row {k}");
-            }
-        }
-        for s in ["pitch", "roll", "height", "x", "y", "yaw"] {
-            let name = format!("body.{s}");
-            assert_eq!(c.log.col(&name)[k], q(s, r.log.col(&name)[k]), "{name} row {k}");
-        }
-    }
+    common::assert_exchanged(
+        &c,
+        &r,
+        200,
+        |i, j, x| q(&format!("leg{i}_{j}_current"), x),
+        |i, j, x| q(&format!("leg{i}_{j}_angle"), x),
+        q,
+    );
     // the robot did something: the feet carry the body and the currents are not all zero
     let force: f64 = (1..=6).map(|i| r.log.col(&format!("leg[{i}].foot.force"))[150]).sum();
     assert!((force - 24.9 * 9.81).abs() < 30.0, "total foot force {force} N");

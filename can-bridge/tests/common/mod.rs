@@ -104,3 +104,30 @@ impl Table {
         self.cols.get(n).unwrap_or_else(|| panic!("no column {n}"))
     }
 }
+
+/// The pair's exchange, every cycle of `cycles`: the robot's currents are the controller's through
+/// `current(leg, joint, x)`, the controller's angles the robot's through `angle(leg, joint, x)`,
+/// its body sensors the robot's through `sensor(name, x)`; bit for bit.
+pub fn assert_exchanged(
+    c: &Run,
+    r: &Run,
+    cycles: usize,
+    current: impl Fn(usize, &str, f64) -> f64,
+    angle: impl Fn(usize, &str, f64) -> f64,
+    sensor: impl Fn(&str, f64) -> f64,
+) {
+    for k in 0..cycles {
+        for i in 1..=6 {
+            for j in ["rotating", "thigh", "shank"] {
+                let name = format!("leg[{i}].{j}.current");
+                assert_eq!(r.log.col(&name)[k], current(i, j, c.log.col(&name)[k]), "{name} row {k}");
+                let name = format!("leg[{i}].{j}.angle");
+                assert_eq!(c.log.col(&name)[k], angle(i, j, r.log.col(&name)[k]), "{name} row {k}");
+            }
+        }
+        for s in ["pitch", "roll", "height", "x", "y", "yaw"] {
+            let name = format!("body.{s}");
+            assert_eq!(c.log.col(&name)[k], sensor(s, r.log.col(&name)[k]), "{name} row {k}");
+        }
+    }
+}
