@@ -491,13 +491,12 @@ impl Resolved {
                 .enumerate()
                 .filter_map(|(i, (c, a, r))| {
                     let (current, angle) = (var(c, cur_dir), var(a, angle_dir));
-                    let rate = r.as_ref().map(|r| var(r, Direction::Output));
-                    Some(DriveLink {
-                        node_id: spec.first_node_id + i as u8,
-                        current: current?,
-                        angle: angle?,
-                        rate: rate.map(|r| r.ok_or(())).transpose().ok()?,
-                    })
+                    // a rate template whose variable is not found drops the link (its error is kept)
+                    let rate = match r.as_ref().map(|r| var(r, Direction::Output)) {
+                        None => None,
+                        Some(found) => Some(found?),
+                    };
+                    Some(DriveLink { node_id: spec.first_node_id + i as u8, current: current?, angle: angle?, rate })
                 })
                 .collect();
             ResolvedDrives { kt: spec.kt, links }
@@ -573,6 +572,46 @@ mod tests {
         assert!(err.contains("no variable 'body.rol'"), "{err}");
         assert!(err.contains("signal 'pitch' is sent by another node"), "{err}");
         assert!(err.contains("MotorCmd_L1.leg1_rotating_current is sent but nothing fills it"), "{err}");
+    }
+
+    #[test]
+    fn drives_tables_are_checked() {
+        let drives = |extra: &str| {
+            format!(
+                "node = \"Robot\"\nrole = \"robot\"\nlayout = \"canopen\"\n[driver]\ncurrent_limit = 10.0\nwatchdog_periods = 2\n\
+                 [drives]\nfirst_node_id = 1\ncurrent = \"j{{n}}.current\"\nangle = \"j{{n}}.angle\"\nforeach = {{ n = [1, 2] }}\n{extra}"
+            )
+        };
+        let m = Mapping::parse(&drives(""), "t.toml").unwrap();
+        let d = m.drives.unwrap();
+        assert_eq!((d.first_node_id, d.kt, d.joints.len()), (1, 1.0, 2));
+        assert_eq!(d.joints[1], ("j2.current".into(), "j2.angle".into(), None));
+        let err = |text: &str| Mapping::parse(text, "t.toml").unwrap_err();
+        assert!(err(&drives("kt = -1.0")).contains("torque constant"));
+        assert!(err(&drives("").replace("first_node_id = 1", "first_node_id = 127")).contains("within 1..=127"));
+        assert!(err(&drives("").replace("layout = \"canopen\"", "layout = \"classic\"")).contains("needs layout"));
+        assert!(err("node = \"Robot\"\nrole = \"robot\"\nlayout = \"canopen\"\n[driver]\ncurrent_limit = 1.0\nwatchdog_periods = 1\n")
+            .contains("needs a [drives] table"));
+        let ctrl = drives("rate = \"j{n}.rate\"").replace("role = \"robot\"", "role = \"controller\"");
+        let ctrl = ctrl.replace("[driver]\ncurrent_limit = 10.0\nwatchdog_periods = 2\n", "");
+        assert!(err(&ctrl).contains("rate is the robot's"));
+        // resolved (the shipped robot mapping, every name a variable): the port's order
+        let db = Database::hexapod();
+        let m = Mapping::parse(ROBOT_CANOPEN_MAPPING, "robot-canopen").unwrap();
+        let vr = std::cell::Cell::new(0);
+        let any = |name: &str, _: Direction| {
+            vr.set(vr.get() + 1);
+            Ok(Variable { name: name.to_owned(), vr: vr.get(), kind: VarKind::Real })
+        };
+        let r = Resolved::new(&m, &db, &any).unwrap();
+        let names = |v: Vec<Variable>| v.into_iter().map(|v| v.name).collect::<Vec<_>>();
+        assert_eq!(names(r.port_inputs())[..2], ["leg[1].rotating.current", "leg[1].thigh.current"]);
+        assert_eq!(
+            names(r.port_outputs())[..3],
+            ["leg[1].rotating.angle", "leg[1].rotating.rate", "leg[1].thigh.angle"]
+        );
+        assert_eq!(r.drives.as_ref().unwrap().links[17].node_id, 18);
+        assert!(r.rx.is_empty() && r.tx.len() == 12);
     }
 
     #[test]
