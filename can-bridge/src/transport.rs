@@ -547,7 +547,7 @@ impl<'a> Transport<'a> {
         Ok(RxSet { slots, data, valid, synchronous, newest_arrival, drives })
     }
 
-    /// The CANopen side's counts into the summary.
+    /// The reception counts and the CANopen side's into the summary.
     pub fn summarize(&self, s: &mut Summary) {
         self.inbox.summarize(s);
         s.canopen = self.port.as_ref().map(|p| p.stats().clone());
