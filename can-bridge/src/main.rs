@@ -9,7 +9,7 @@ use clap::{Args, Parser, Subcommand};
 
 use can_bridge::bus;
 use can_bridge::busload::{Bitrates, BusLoad};
-use can_bridge::dbc::{CANOPEN_PREFIX, Database, Layout};
+use can_bridge::dbc::{Database, Layout};
 use can_bridge::fmu::Fmu;
 use can_bridge::launch;
 use can_bridge::mapping::{self, Mapping, Resolved};
@@ -408,9 +408,7 @@ fn decode(a: DecodeArgs) -> Result<(), String> {
     // a bus carries one layout of identifiers: beside CANopen drives the CO_ messages (the
     // classic ones' identifiers are the drives' PDOs there)
     let all: Vec<usize> = match a.drives {
-        DrivesProtocol::Dbc => {
-            (0..db.messages.len()).filter(|&m| !db.messages[m].name.starts_with(CANOPEN_PREFIX)).collect()
-        }
+        DrivesProtocol::Dbc => [db.layout(Layout::Classic), db.layout(Layout::Fd)].concat(),
         DrivesProtocol::Canopen => db.layout(Layout::CanOpen),
     };
     let mut inbox = Inbox::new(&db, &all, Freshness::Realtime);

@@ -80,41 +80,63 @@ pub struct Drives {
     cycle: Option<u64>,
     /// A SYNC of the awaited cycle (lockstep), or any SYNC since the last take (real time).
     synced: bool,
+    /// Per drive its next heartbeat, and the earliest of them (the frame loop's quick test).
     next_heartbeat: Vec<Instant>,
+    earliest_heartbeat: Instant,
     stats: CanOpenStats,
 }
 
 impl Drives {
     pub fn new(setup: &DriveSetup) -> Drives {
         let od = dictionary(setup.kt, setup.current_limit);
-        Drives {
+        let mut d = Drives {
             nodes: setup.node_ids.iter().map(|&id| DriveNode::new(&od, id, setup.watchdog_periods)).collect(),
             rates: setup.rates,
             cycle: None,
             synced: false,
             next_heartbeat: Vec::new(),
+            earliest_heartbeat: Instant::now(),
             stats: CanOpenStats::default(),
-        }
+        };
+        d.schedule_heartbeats();
+        d
+    }
+
+    /// Every drive's next heartbeat one producer time from now.
+    fn schedule_heartbeats(&mut self) {
+        let now = Instant::now();
+        self.next_heartbeat = self.nodes.iter().map(|n| now + Duration::from_secs_f64(n.heartbeat_period())).collect();
+        self.earliest_heartbeat = self.next_heartbeat.iter().copied().min().unwrap_or(now);
     }
 
     /// Power-on: every drive's boot-up message.
     fn boot(&mut self, out: &mut Vec<Frame>) {
-        let now = Instant::now();
-        self.next_heartbeat = self.nodes.iter().map(|n| now + Duration::from_secs_f64(n.heartbeat_period())).collect();
+        self.schedule_heartbeats();
         for n in &mut self.nodes {
             out.push(frame(n.boot()));
         }
     }
 
+    /// The heartbeats that are due (called for every received frame: nothing to do until the
+    /// earliest is due).
     fn heartbeats(&mut self, out: &mut Vec<Frame>) {
         let now = Instant::now();
+        if now < self.earliest_heartbeat {
+            return;
+        }
+        // a drive without a heartbeat (0x1017 = 0) is looked at again in a second
+        let mut earliest = now + Duration::from_secs(1);
         for (n, due) in self.nodes.iter().zip(self.next_heartbeat.iter_mut()) {
             let period = n.heartbeat_period();
             if period > 0.0 && now >= *due {
                 out.push(frame(n.heartbeat()));
                 *due = now + Duration::from_secs_f64(period);
             }
+            if period > 0.0 {
+                earliest = earliest.min(*due);
+            }
         }
+        self.earliest_heartbeat = earliest;
     }
 
     fn claims(&self, cob: u32) -> bool {
@@ -134,7 +156,9 @@ impl Drives {
             self.stats.emergencies += answers.iter().filter(|(id, _)| is_emcy(*id)).count() as u64;
             out.extend(answers.into_iter().map(frame));
             if n.heartbeat_period() != before {
-                *due = Instant::now(); // a new producer heartbeat time starts now
+                // a new producer heartbeat time starts now
+                *due = Instant::now();
+                self.earliest_heartbeat = *due;
             }
         }
         if f.id == NMT_COB {
@@ -179,7 +203,7 @@ impl Drives {
             self.stats.missed_syncs += 1;
             for n in &mut self.nodes {
                 let frames = n.missed_sync();
-                self.stats.emergencies += frames.len() as u64;
+                self.stats.emergencies += frames.iter().filter(|(id, _)| is_emcy(*id)).count() as u64;
                 out.extend(frames.into_iter().map(frame));
             }
         }
