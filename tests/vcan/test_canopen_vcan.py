@@ -24,7 +24,10 @@ CYCLES = round(DURATION / PERIOD)
 def co_walk(bridge, real_fmus):
     out = ARTEFACTS / "canopen-walk"
     out.mkdir(parents=True, exist_ok=True)
-    dump = subprocess.Popen(["candump", "-L", BUS], stdout=open(out / "candump.log", "w"), stderr=subprocess.DEVNULL)
+    # a 16 MiB receive buffer: the emulated guest's candump must not drop frames behind the bridges
+    dump = subprocess.Popen(
+        ["candump", "-L", "-r", str(16 << 20), BUS], stdout=open(out / "candump.log", "w"), stderr=subprocess.DEVNULL
+    )
     decode = subprocess.Popen(
         [str(bridge), "decode", "--bus", BUS, "--drives", "canopen", "--json"],
         stdout=open(out / "decode.jsonl", "w"),
