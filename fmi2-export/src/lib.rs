@@ -42,7 +42,8 @@ pub use grid::Grid;
 pub use instance::{Instance, State};
 pub use logger::Logger;
 pub use model::{
-    DefaultExperiment, Dependencies, Environment, Log, LogLevel, Model, ModelError, ModelInfo, ModelResult, Severity,
+    DefaultExperiment, Dependencies, Environment, Log, LogLevel, Model, ModelError, ModelInfo, ModelResult, Package,
+    Severity,
 };
 pub use variables::{Access, Causality, Initial, VarBuilder, VarType, Variability, Variable, VariableTable};
 pub use xml::{guid, model_description};

@@ -51,23 +51,43 @@ pub struct DefaultExperiment {
     pub step_size: f64,
 }
 
-/// Static facts about a model that go into `modelDescription.xml`.
+/// Static facts about a model that go into `modelDescription.xml`. The `generationTool`
+/// attribute is this layer's own name and version.
 #[derive(Debug, Clone)]
 pub struct ModelInfo {
     pub model_name: &'static str,
     /// Also the name of the shared library in `binaries/<platform>/`.
     pub model_identifier: &'static str,
     pub description: &'static str,
-    pub author: &'static str,
-    pub version: &'static str,
-    pub copyright: &'static str,
-    pub license: &'static str,
-    pub generation_tool: &'static str,
+    /// The model's package: its version, authors and license ([`package!`](crate::package)).
+    pub package: Package,
     pub default_experiment: Option<DefaultExperiment>,
     /// `canHandleVariableCommunicationStepSize`.
     pub variable_step_size: bool,
     /// What the outputs depend on (`dependencies` of `<ModelStructure>`).
     pub dependencies: Dependencies,
+}
+
+/// A model's package facts: `version`, `author` (also the `copyright` holder) and `license`
+/// of `modelDescription.xml`, usually the model crate's own from its Cargo.toml
+/// ([`package!`](crate::package)).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Package {
+    pub version: &'static str,
+    pub authors: &'static str,
+    pub license: &'static str,
+}
+
+/// The calling crate's [`Package`]: `version`, `authors` and `license` from its Cargo.toml.
+#[macro_export]
+macro_rules! package {
+    () => {
+        $crate::Package {
+            version: env!("CARGO_PKG_VERSION"),
+            authors: env!("CARGO_PKG_AUTHORS"),
+            license: env!("CARGO_PKG_LICENSE"),
+        }
+    };
 }
 
 /// What the outputs depend on, declared in `<ModelStructure>` so that an importer need not

@@ -2,8 +2,8 @@
 #![allow(dead_code)]
 
 use crate::{
-    DefaultExperiment, Dependencies, Environment, Log, Model, ModelError, ModelInfo, ModelResult, VariableTable,
-    Variables, checks, state,
+    DefaultExperiment, Dependencies, Environment, Log, Model, ModelError, ModelInfo, ModelResult, Package,
+    VariableTable, Variables, checks, state,
 };
 
 include!("../tests/common/toy.rs");

@@ -192,11 +192,9 @@ impl Description {
             ("modelName", info.model_name),
             ("modelIdentifier", info.model_identifier),
             ("description", info.description),
-            ("author", info.author),
-            ("version", info.version),
-            ("copyright", info.copyright),
-            ("license", info.license),
-            ("generationTool", info.generation_tool),
+            ("author", info.package.authors),
+            ("version", info.package.version),
+            ("license", info.package.license),
         ] {
             if let Err(e) = check_text(what, text) {
                 p(e);
@@ -293,16 +291,11 @@ impl Description {
         opt(&mut x, "modelName", info.model_name);
         opt(&mut x, "guid", guid);
         opt(&mut x, "description", info.description);
-        opt(&mut x, "author", info.author);
-        opt(&mut x, "version", info.version);
-        opt(&mut x, "copyright", info.copyright);
-        opt(&mut x, "license", info.license);
-        let tool = if info.generation_tool.is_empty() {
-            concat!("fmi2-export ", env!("CARGO_PKG_VERSION"))
-        } else {
-            info.generation_tool
-        };
-        opt(&mut x, "generationTool", tool);
+        opt(&mut x, "author", info.package.authors);
+        opt(&mut x, "version", info.package.version);
+        opt(&mut x, "copyright", info.package.authors);
+        opt(&mut x, "license", info.package.license);
+        opt(&mut x, "generationTool", concat!("fmi2-export ", env!("CARGO_PKG_VERSION")));
         x.push_str("\n  variableNamingConvention=\"structured\"\n  numberOfEventIndicators=\"0\">\n");
 
         let _ = writeln!(

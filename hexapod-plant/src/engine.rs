@@ -4,8 +4,8 @@
 
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
-use hexapod_model::bodies::POINTS;
-use hexapod_model::params::{JOINTS, LEGS};
+use hexapod_model::bodies::{POINTS, Payload};
+use hexapod_model::params::{Geometry, JOINTS, LEGS};
 
 use crate::terrain::Terrain;
 
@@ -39,6 +39,19 @@ pub struct InitialPose {
     pub y: f64,
     pub yaw: f64,
     pub angles: [[f64; JOINTS]; LEGS],
+}
+
+/// What an engine is built from: the robot, where it starts, the contact model, the ground
+/// and the physics step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Setup {
+    pub geometry: Geometry,
+    pub payload: Payload,
+    pub pose: InitialPose,
+    pub contact: ContactParams,
+    pub terrain: Terrain,
+    /// Physics step, s.
+    pub step: f64,
 }
 
 /// One sole point after a step.

@@ -23,7 +23,7 @@ use hexapod_model::params::{ACTUATORS, Geometry, JOINT_LIMITS, JOINT_NAMES, JOIN
 use nalgebra::Vector3;
 
 use actuator::JointActuator;
-pub use engine::{ContactParams, Engine, InitialPose};
+pub use engine::{ContactParams, Engine, InitialPose, Setup};
 use terrain::{Bump, Terrain};
 
 /// Which engine moves the robot (`physics.engine`).
@@ -163,6 +163,20 @@ impl Default for PlantParams {
     }
 }
 
+impl PlantParams {
+    /// What the engine is built from.
+    pub fn setup(&self) -> Setup {
+        Setup {
+            geometry: self.geometry,
+            payload: self.payload,
+            pose: self.initial,
+            contact: self.contact,
+            terrain: Terrain { bump: self.bump_enabled.then_some(self.bump) },
+            step: self.step,
+        }
+    }
+}
+
 /// Everything the plant outputs, refreshed after initialisation and after every step.
 #[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize, Variables)]
 pub struct PlantOutputs {
@@ -266,24 +280,10 @@ impl Plant {
 
     fn build(&mut self) {
         let p = &self.params;
-        let terrain = Terrain { bump: p.bump_enabled.then_some(p.bump) };
+        let setup = p.setup();
         self.world = Some(match p.engine {
-            EngineKind::Reduced => Physics::Reduced(Box::new(reduced::Reduced::new(
-                &p.geometry,
-                &p.payload,
-                &p.initial,
-                p.contact,
-                terrain,
-                p.step,
-            ))),
-            EngineKind::Rapier => Physics::Rapier(Box::new(rapier::World::new(
-                &p.geometry,
-                &p.payload,
-                &p.initial,
-                p.contact,
-                terrain,
-                p.step,
-            ))),
+            EngineKind::Reduced => Physics::Reduced(Box::new(reduced::Reduced::new(&setup))),
+            EngineKind::Rapier => Physics::Rapier(Box::new(rapier::World::new(&setup))),
         });
         for leg in 0..LEGS {
             for j in 0..JOINTS {
@@ -384,12 +384,8 @@ impl Model for Plant {
         ModelInfo {
             model_name: "HexapodPlant",
             model_identifier: "HexapodPlant",
-            description: "Six-legged robot of the 6-DoF control paper (24.9 kg, 18 worm-gear joints, G(s) = b/(s(s+a))) simulated in rapier3d, with spring-damper foot contacts and Coulomb friction",
-            author: "hexapod-fmu developers",
-            version: env!("CARGO_PKG_VERSION"),
-            copyright: "hexapod-fmu developers",
-            license: "Apache-2.0",
-            generation_tool: concat!("fmi2-export ", env!("CARGO_PKG_VERSION")),
+            description: "Six-legged robot of the 6-DoF control paper (24.9 kg, 18 worm-gear joints, G(s) = b/(s(s+a))) moved by a reduced floating-base engine (the default) or rapier3d, with spring-damper foot contacts and Coulomb friction",
+            package: fmi2_export::package!(),
             default_experiment: Some(DefaultExperiment { start_time: 0.0, stop_time: 10.0, step_size: 0.01 }),
             variable_step_size: true,
             dependencies: Dependencies::NONE,

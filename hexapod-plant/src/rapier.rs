@@ -14,15 +14,15 @@
 //! tangential axes carry velocity motors with target 0 whose force is capped at μ F_n, in
 //! the direction of the previous step's friction force: stick below the cap, slip at it.
 
-use hexapod_model::bodies::{self, POINTS, Payload, sole_points};
+use hexapod_model::bodies::{self, POINTS, sole_points};
 use hexapod_model::kinematics::joint_axes;
-use hexapod_model::params::{self, Geometry, JOINTS, LEGS};
+use hexapod_model::params::{self, JOINTS, LEGS};
 use nalgebra::{Isometry3, Rotation3, UnitQuaternion, Vector3};
 use rapier3d_f64::dynamics::MultibodyJointHandle;
 use rapier3d_f64::math::{Pose, Rotation as GRot, Vector as GVec};
 use rapier3d_f64::prelude::*;
 
-use crate::engine::{ContactParams, Engine, InitialPose, JointTargets, PointContact};
+use crate::engine::{ContactParams, Engine, JointTargets, PointContact, Setup};
 use crate::terrain::Terrain;
 
 pub(crate) fn gv(v: &Vector3<f64>) -> GVec {
@@ -121,14 +121,8 @@ pub const PGS_ITERATIONS: usize = 16;
 impl World {
     /// Builds the robot standing on the terrain at `pose`, its body lowered so that the
     /// contact springs carry the weight (static sinking weight / Σk).
-    pub fn new(
-        g: &Geometry,
-        payload: &Payload,
-        pose: &InitialPose,
-        contact: ContactParams,
-        terrain: Terrain,
-        step: f64,
-    ) -> Self {
+    pub fn new(setup: &Setup) -> Self {
+        let Setup { geometry: ref g, ref payload, ref pose, contact, terrain, step } = *setup;
         let mut integration = IntegrationParameters { dt: step, ..Default::default() };
         // The 24 soft contacts are coupled through the robot; too few PGS sweeps leave them
         // too soft (4 sweeps: static sinking 45 % off). One substep with 16 sweeps carries the

@@ -30,7 +30,7 @@ use hexapod_model::bodies::{self, LegMotion, LinkSpec, MassProps, POINTS, Payloa
 use hexapod_model::kinematics::LegAngles;
 use hexapod_model::params::{self, Geometry, JOINTS, LEGS};
 
-use crate::engine::{ContactParams, Engine, InitialPose, JointTargets, PointContact};
+use crate::engine::{ContactParams, Engine, JointTargets, PointContact, Setup};
 use crate::terrain::Terrain;
 
 /// Points up to this far above the surface are candidates of a step (m): a contact that closes
@@ -217,14 +217,8 @@ pub struct Reduced {
 impl Reduced {
     /// The robot standing on the terrain at `pose`, at rest, its body lowered so that the
     /// contact springs carry the weight (static sinking weight / Σk).
-    pub fn new(
-        g: &Geometry,
-        payload: &Payload,
-        pose: &InitialPose,
-        contact: ContactParams,
-        terrain: Terrain,
-        step: f64,
-    ) -> Self {
+    pub fn new(setup: &Setup) -> Self {
+        let Setup { geometry: ref g, ref payload, ref pose, contact, terrain, step } = *setup;
         let robot = Robot::new(g, payload);
         let q = pose.angles;
         let qd = [[0.0; JOINTS]; LEGS];

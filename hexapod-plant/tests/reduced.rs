@@ -2,7 +2,7 @@
 //! standing carries the weight with the paper's springs exactly.
 
 use hexapod_model::params::{GRAVITY, JOINTS, LEGS, TOTAL_MASS};
-use hexapod_plant::engine::{ContactParams, Engine, InitialPose};
+use hexapod_plant::engine::{Engine, InitialPose, Setup};
 use hexapod_plant::reduced::Reduced;
 use hexapod_plant::terrain::Terrain;
 use hexapod_plant::{EngineKind, Plant, PlantParams};
@@ -15,7 +15,7 @@ fn flat() -> Terrain {
 /// The robot 100 m above the ground, so nothing touches during the test.
 fn flying(h: f64) -> Reduced {
     let pose = InitialPose { x: 0.0, y: 0.0, yaw: 0.2, angles: PlantParams::default().initial.angles };
-    let mut w = Reduced::new(&Default::default(), &Default::default(), &pose, ContactParams::default(), flat(), h);
+    let mut w = Reduced::new(&Setup { pose, terrain: flat(), step: h, ..PlantParams::default().setup() });
     w.translate(Vector3::new(0.0, 0.0, 100.0));
     w
 }
