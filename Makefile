@@ -7,7 +7,7 @@
 
 PY := .venv/bin/python
 
-.PHONY: demo report report-all test check test-vcan bridge fmus mocks scene ssp venv bench clean
+.PHONY: demo report report-all test check test-vcan bridge fmus mocks scene ssp robot venv bench clean
 
 venv:
 	scripts/bootstrap.sh
@@ -19,6 +19,11 @@ fmus:
 # the report's pictures, `python -m hexapod_cosim animate` and `run --rerun`.
 scene:
 	cargo build --release -p hexapod-scene
+
+# The robot as JSON (bodies, joints, sole points, contact): the one description the MuJoCo model
+# of tests/test_engines_mujoco.py and of the benchmark is generated from.
+robot:
+	mkdir -p build && cargo xtask robot > build/robot.json.tmp && mv build/robot.json.tmp build/robot.json
 
 # The tests' mock FMUs (crate fmu-mocks, built with fmi2-export) into build/fmu-mock/.
 mocks:
@@ -61,17 +66,15 @@ check: venv
 	.venv/bin/ruff check python tests scripts
 	.venv/bin/ruff format --check python tests scripts
 
-test: venv check fmus mocks scene ssp
+test: venv check fmus mocks scene ssp robot
 	cargo test --workspace --release --no-fail-fast
 	cargo xtask check-model-descriptions
 	$(MAKE) test-vcan
 	$(PY) -m pytest tests -q
 
-bench: venv fmus bridge
-	.venv/bin/pip install -q -r requirements-bench.txt
+bench: venv fmus bridge robot
 	cargo xtask bench
 	$(PY) scripts/bench_cosim.py
-	mkdir -p build && cargo xtask robot > build/robot.json.tmp && mv build/robot.json.tmp build/robot.json
 	$(PY) scripts/bench_mujoco.py
 	cargo bench -p can-bridge --bench codec
 	scripts/vcan-vm/run.sh -- scripts/bench_can.sh

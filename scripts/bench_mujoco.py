@@ -282,7 +282,7 @@ def main() -> int:
     try:
         import mujoco
     except ImportError:
-        print("error: mujoco is not installed (.venv/bin/pip install -r requirements-bench.txt)", file=sys.stderr)
+        print("error: mujoco is not installed (make venv installs it from requirements.txt)", file=sys.stderr)
         return 1
     import fmpy
 

@@ -31,7 +31,7 @@ if ! log="$("$venv/bin/python" -m pip install --quiet --disable-pip-version-chec
     echo "$log" >&2
     exit 1
 fi
-"$venv/bin/python" -c "import fmpy, numpy, scipy, matplotlib, tqdm, can, cantools, canopen, distributed, rerun, hexapod_cosim"
+"$venv/bin/python" -c "import fmpy, numpy, scipy, matplotlib, tqdm, can, cantools, canopen, distributed, rerun, mujoco, hexapod_cosim"
 
 echo "$hash" > "$stamp"
 echo "bootstrap: $venv ready ($("$venv/bin/python" --version))"

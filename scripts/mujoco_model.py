@@ -297,7 +297,7 @@ def main() -> int:
     try:
         _, xml, _ = build_model(robot, stick_damping=args.stick_damping, impedance=args.impedance, literal=args.literal)
     except ImportError:
-        print("error: mujoco is not installed (.venv/bin/pip install -r requirements-bench.txt)", file=sys.stderr)
+        print("error: mujoco is not installed (make venv installs it from requirements.txt)", file=sys.stderr)
         return 1
     if args.output:
         args.output.write_text(xml)

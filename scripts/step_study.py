@@ -8,7 +8,7 @@ per cycle, RMS x / yaw / pitch / roll errors, the 99th percentile of the loaded 
 and the median slip per support phase. Prints a Markdown table; asserts nothing.
 
     .venv/bin/python scripts/step_study.py [--engines reduced,rapier] [--steps 0.25,0.5,1,2,5]
-        [--scenarios stand,walk_pd,even_b,bump_6dof] [--replicates 1]
+        [--scenarios stand,walk_pd,even_b,bump_6dof] [--replicates 1] [--set plant.NAME=VALUE ...]
 """
 
 from __future__ import annotations
@@ -53,7 +53,16 @@ def main() -> int:
     p.add_argument("--scenarios", default="bump_6dof,even_b,walk_pd,stand")
     p.add_argument("--replicates", type=int, default=1)
     p.add_argument("--workers", type=int, default=2)
+    p.add_argument(
+        "--set", action="append", default=[], metavar="plant.NAME=VALUE", help="a further override of every run"
+    )
     a = p.parse_args()
+    extra = []
+    for item in a.set:
+        name, eq, value = item.partition("=")
+        if not eq:
+            p.error(f"--set takes plant.NAME=VALUE, got '{item}'")
+        extra.append((name, float(value)))
     members = ens.members(a.replicates)
     jobs = []
     for engine in a.engines.split(","):
@@ -61,7 +70,7 @@ def main() -> int:
             for job in ens.jobs(
                 a.scenarios.split(","),
                 members,
-                [("plant.physics.engine", ENGINES[engine]), ("plant.physics.step", float(ms) * 1e-3)],
+                [("plant.physics.engine", ENGINES[engine]), ("plant.physics.step", float(ms) * 1e-3), *extra],
             ):
                 job.name = f"{engine}|{ms}|{job.name}"
                 jobs.append(job)

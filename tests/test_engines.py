@@ -92,8 +92,9 @@ APART = {
     "walk_pd": "PD walking has no feedback on x and yaw, so their drift is the contact's open-loop "
     "response: RMS x error reduced 1.5 mm vs rapier 3.3-3.7 mm, RMS yaw 2.5-2.6 vs 7.4-10.3 mrad over the three "
     "coupling schemes (2026-12-20; docs/decisions.md, 'Plant engines': rapier's friction law and its unconverged "
-    "PGS, each measured; MuJoCo on the same trajectories drifts 1.1 mm / 1.6 mrad, beside the reduced engine); "
-    "the closed-loop run even_b and standing agree",
+    "PGS, each measured; its walk_pd moves by more than the tolerances with its own solver settings, 2026-12-24); "
+    "MuJoCo, with an exact friction cone, overlaps the reduced engine on the same trajectories "
+    "(tests/test_engines_mujoco.py); the closed-loop run even_b and standing agree",
 }
 
 

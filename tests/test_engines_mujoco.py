@@ -1,0 +1,97 @@
+"""The open-loop PD walk beside a third engine: MuJoCo, with an exact (elliptic) friction cone.
+
+``tests/test_engines.py`` cross-validates the plant's two engines by ensembles. On walk_pd (PD
+joint control only: nothing corrects x and yaw, so their drift is the contacts' open-loop
+response to the gait) the reduced engine and rapier disagree, a strict xfail there
+(docs/decisions.md, "Plant engines"). This test asks the same question of an engine whose
+friction law is exact: MuJoCo (requirements.txt) on the model of ``scripts/mujoco_model.py``,
+generated from ``cargo xtask robot``'s description of our robot (``build/robot.json``), its
+joints driven along the joint trajectories of each ensemble member's plant run by servos that
+follow them within 1e-4 rad (the issue's bound; checked here), exactly as
+``scripts/bench_mujoco.py`` drives it.
+
+Criterion (ours, the same as tests/test_engines.py's, written before this test was first run):
+over the three coupling schemes (unperturbed members), the ranges of RMS (x - x(0)) and of
+RMS (yaw - yaw(0)) over the 40 s walk, each widened by 1 mm and 1 mrad, overlap between the
+reduced engine and MuJoCo. Both engines at the plant's default physics step (MuJoCo's timestep
+is robot.json's physics_step).
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hexapod_cosim import ensemble as ens
+from hexapod_cosim.runner import run_jobs
+
+REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO / "scripts"))
+
+import bench_mujoco  # noqa: E402  (scripts/bench_mujoco.py: the MuJoCo driver of the benchmark)
+import mujoco_model  # noqa: E402  (scripts/mujoco_model.py: the model)
+
+ROBOT_JSON = REPO / "build" / "robot.json"
+MEMBERS = ens.members(1)
+MM, MRAD = 1e-3, 1e-3
+#: the issue's bound on the servos' tracking of the trajectories, rad
+TRACKING = 1e-4
+
+
+def _rms(x: np.ndarray) -> float:
+    return float(np.sqrt(np.mean(np.square(x))))
+
+
+@pytest.fixture(scope="module")
+def robot() -> dict:
+    if not ROBOT_JSON.is_file():
+        pytest.fail(f"{ROBOT_JSON} is missing: make robot (cargo xtask robot) writes it", pytrace=False)
+    return mujoco_model.load_robot(ROBOT_JSON)
+
+
+@pytest.fixture(scope="module")
+def walks(fmus, robot) -> dict[str, dict]:
+    """Per member: the reduced engine's walk_pd (joint angles every 10 ms, body x and yaw) and
+    MuJoCo's walk along the same joint angles."""
+    overrides = [("plant.physics.engine", 1), ("plant.physics.step", robot["physics_step"])]
+    outcomes = run_jobs(ens.jobs(["walk_pd"], MEMBERS, overrides, fmus=fmus), workers=2)
+    failed = {k: o.error for k, o in outcomes.items() if not o.ok}
+    assert not failed, f"runs failed: {failed}"
+    sim = bench_mujoco.MuJoCo(robot)
+    label = "sparse Jacobian"
+    out = {}
+    for member in MEMBERS:
+        d = outcomes[ens.job_name("walk_pd", member)].data
+        t = np.asarray(d["time"], dtype=float)
+        assert np.allclose(np.diff(t), bench_mujoco.STEP), "the walk is not on the 10 ms grid MuJoCo replays"
+        angles = np.stack(
+            [d[f"plant.leg[{i}].{j}.angle"] for i in range(1, 7) for j in bench_mujoco.JOINTS], axis=1
+        ).astype(float)
+        mj = sim.run(label, angles)
+        out[member.label] = {
+            "reduced": (
+                _rms(d["plant.body.x"] - d["plant.body.x"][0]),
+                _rms(d["plant.body.yaw"] - d["plant.body.yaw"][0]),
+            ),
+            "mujoco": (_rms(mj["x"] - mj["x"][0]), _rms(mj["rot"][:, 2] - mj["rot"][0, 2])),
+            "tracking": mj["error"],
+        }
+    return out
+
+
+def test_mujoco_follows_the_plant_s_joint_trajectories(walks):
+    worst = max(w["tracking"] for w in walks.values())
+    assert worst < TRACKING, f"MuJoCo's servos miss the joint angles by {worst:.2e} rad (bound {TRACKING:g} rad)"
+
+
+def test_the_reduced_engine_s_open_loop_drift_overlaps_mujoco_s(walks):
+    apart = []
+    for k, (name, tol) in enumerate([("RMS x - x(0)", MM), ("RMS yaw - yaw(0)", MRAD)]):
+        a = np.array([w["reduced"][k] for w in walks.values()])
+        b = np.array([w["mujoco"][k] for w in walks.values()])
+        gap = max(a.min(), b.min()) - min(a.max(), b.max())
+        if gap > tol:
+            apart.append(f"{name}: reduced [{a.min():.4g}, {a.max():.4g}], MuJoCo [{b.min():.4g}, {b.max():.4g}]")
+    assert not apart, "walk_pd: the reduced engine's and MuJoCo's ensembles do not overlap in " + "; ".join(apart)
