@@ -179,12 +179,13 @@ class MuJoCo:
     """The MuJoCo model of scripts/mujoco_model.py; `variants`: label -> MjModel (the same model
     with another solver option)."""
 
-    def __init__(self, robot: dict):
+    def __init__(self, robot: dict, **options):
+        """`options`: further arguments of mujoco_model.build_model (e.g. stick_damping)."""
         import mujoco
 
         self.mj = mujoco
         self.gains = mujoco_model.servo_gains(robot)
-        self.model, self.xml, self.contacts = mujoco_model.build_model(robot, gains=self.gains)
+        self.model, self.xml, self.contacts = mujoco_model.build_model(robot, gains=self.gains, **options)
         self.variants = {
             "sparse Jacobian": self.model,
             "dense Jacobian": mujoco.MjModel.from_xml_string(self.xml.replace('jacobian="sparse"', 'jacobian="dense"')),

@@ -10,10 +10,16 @@ joints driven along the joint trajectories of each ensemble member's plant run b
 follow them within 1e-4 rad (the issue's bound; checked here), exactly as
 ``scripts/bench_mujoco.py`` drives it.
 
+MuJoCo's friction rows have a damper but no spring: a sticking point is held by a tangential
+damper. The model's default takes MuJoCo's impratio 1 (the damper is the normal one, c); the
+variant "stick damper" sets impratio = stick_damping / c, which gives the plant's stick damper
+(``contact.stick_damping``). The paper gives neither, so both are tested, which shows the
+sensitivity to that choice.
+
 Criterion (ours, the same as tests/test_engines.py's, written before this test was first run):
 over the three coupling schemes (unperturbed members), the ranges of RMS (x - x(0)) and of
 RMS (yaw - yaw(0)) over the 40 s walk, each widened by 1 mm and 1 mrad, overlap between the
-reduced engine and MuJoCo. Both engines at the plant's default physics step (MuJoCo's timestep
+reduced engine and each MuJoCo variant. Both engines at the plant's default physics step (MuJoCo's timestep
 is robot.json's physics_step).
 """
 
@@ -51,26 +57,37 @@ def robot() -> dict:
     return mujoco_model.load_robot(ROBOT_JSON)
 
 
+#: MuJoCo variants: label -> the model's options (mujoco_model.build_model) from robot.json
+VARIANTS = {
+    "impratio 1": lambda robot: {},
+    "stick damper": lambda robot: {"stick_damping": robot["contact"]["stick_damping_per_point"]},
+}
+
+
 @pytest.fixture(scope="module")
-def walks(fmus, robot) -> dict[str, dict]:
-    """Per member: the reduced engine's walk_pd (joint angles every 10 ms, body x and yaw) and
-    MuJoCo's walk along the same joint angles."""
+def plant_walks(fmus, robot) -> dict[str, np.ndarray]:
+    """Per member: the reduced engine's walk_pd at robot.json's physics step."""
     overrides = [("plant.physics.engine", 1), ("plant.physics.step", robot["physics_step"])]
     outcomes = run_jobs(ens.jobs(["walk_pd"], MEMBERS, overrides, fmus=fmus), workers=2)
     failed = {k: o.error for k, o in outcomes.items() if not o.ok}
     assert not failed, f"runs failed: {failed}"
-    sim = bench_mujoco.MuJoCo(robot)
-    label = "sparse Jacobian"
+    return {m.label: outcomes[ens.job_name("walk_pd", m)].data for m in MEMBERS}
+
+
+@pytest.fixture(scope="module", params=list(VARIANTS))
+def walks(request, plant_walks, robot) -> dict[str, dict]:
+    """Per member: the reduced engine's drift, MuJoCo's along the same joint angles (every
+    10 ms) and MuJoCo's tracking error of them."""
+    sim = bench_mujoco.MuJoCo(robot, **VARIANTS[request.param](robot))
     out = {}
-    for member in MEMBERS:
-        d = outcomes[ens.job_name("walk_pd", member)].data
+    for label, d in plant_walks.items():
         t = np.asarray(d["time"], dtype=float)
         assert np.allclose(np.diff(t), bench_mujoco.STEP), "the walk is not on the 10 ms grid MuJoCo replays"
         angles = np.stack(
             [d[f"plant.leg[{i}].{j}.angle"] for i in range(1, 7) for j in bench_mujoco.JOINTS], axis=1
         ).astype(float)
-        mj = sim.run(label, angles)
-        out[member.label] = {
+        mj = sim.run("sparse Jacobian", angles)
+        out[label] = {
             "reduced": (
                 _rms(d["plant.body.x"] - d["plant.body.x"][0]),
                 _rms(d["plant.body.yaw"] - d["plant.body.yaw"][0]),

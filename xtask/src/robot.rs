@@ -54,6 +54,7 @@ pub fn document() -> Value {
             "stiffness_per_point": p.contact.stiffness,
             "damping_per_point": p.contact.damping,
             "friction": p.contact.friction,
+            "stick_damping_per_point": p.contact.stick_damping,
             "points": LEGS * POINTS,
         },
         "actuators": params::ACTUATORS.iter().zip(JOINT_NAMES).map(|(a, n)| json!({"joint": n, "a": a.a, "b": a.b})).collect::<Vec<_>>(),
