@@ -20,6 +20,19 @@ DURATION = 5.0  # s: the emulated guest is slow; the host's udp_multicast test w
 CYCLES = round(DURATION / PERIOD)
 
 
+def _dumped_all(log) -> bool:
+    """Whether candump's log holds all CYCLES SYNCs and the 18 TPDO1s after the last one."""
+    cobs = [int(line.split()[2].split("#")[0], 16) for line in log.read_text().splitlines() if line.count(" ") == 2]
+    syncs = [i for i, c in enumerate(cobs) if c == 0x080]
+    return len(syncs) == CYCLES and len({c for c in cobs[syncs[-1] + 1 :] if 0x181 <= c <= 0x192}) == 18
+
+
+def _decoded_all(jsonl) -> bool:
+    """Whether decode's output holds 18 TPDO1s per cycle (complete lines only)."""
+    lines = jsonl.read_text().split("\n")[:-1]  # the last piece may be half written
+    return sum('"TPDO1"' in line for line in lines) >= 18 * CYCLES
+
+
 @pytest.fixture(scope="module")
 def co_walk(bridge, real_fmus):
     out = ARTEFACTS / "canopen-walk"
@@ -38,13 +51,11 @@ def co_walk(bridge, real_fmus):
     robot = start(bridge, "robot", real_fmus["plant"], out, *common, *sets(PLANT_SETS))
     ctrl = start(bridge, "controller", real_fmus["controller"], out, *common, *sets(CTRL_SETS))
     rs, cs = finish(robot, out, "robot"), finish(ctrl, out, "controller")
-    # the emulated guest's decode lags behind the bus: stop it once its output rests for 2 s
-    size, still = -1, 0.0
-    while still < 2.0:
+    # the emulated guest's candump and decode lag behind the bus: stop them once each has
+    # written the last cycle's 18 TPDO1s (or after 120 s; the tests then say what is missing)
+    deadline = time.time() + 120
+    while time.time() < deadline and not (_dumped_all(out / "candump.log") and _decoded_all(out / "decode.jsonl")):
         time.sleep(0.25)
-        now = (out / "decode.jsonl").stat().st_size
-        still = still + 0.25 if now == size else 0.0
-        size = now
     for p in (dump, decode):
         p.send_signal(signal.SIGINT)
         p.wait(30)
