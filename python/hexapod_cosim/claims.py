@@ -359,25 +359,14 @@ def _larger(run: str, other: str, dof: str) -> Callable:
     return measure
 
 
-def _touchdown(run: str) -> Callable:
+def _touchdown(run: str, force: float = m.LANDED_FORCE, event: str = "landing") -> Callable:
+    """The latest of the swings' `event`s (the sole carrying `force`) against the switching interval."""
+
     def measure(data):
-        d = m.touchdown_delays(data[run])
+        d = m.touchdown_delays(data[run], force=force)
         late = float(d.max()) if d.size else float("nan")
         return (
-            f"{d.size} swings: landing {np.median(d):+.2f} s after the swing phase (median), latest {late:+.2f} s",
-            bool(d.size) and late < m.SWITCH_INTERVAL,
-            late,
-        )
-
-    return measure
-
-
-def _touches_down(run: str) -> Callable:
-    def measure(data):
-        d = m.touchdown_delays(data[run], force=m.TOUCH_FORCE)
-        late = float(d.max()) if d.size else float("nan")
-        return (
-            f"{d.size} swings: first contact {np.median(d):+.2f} s after the swing phase (median), latest {late:+.2f} s",
+            f"{d.size} swings: {event} {np.median(d):+.2f} s after the swing phase (median), latest {late:+.2f} s",
             bool(d.size) and late < m.SWITCH_INTERVAL,
             late,
         )
@@ -678,7 +667,7 @@ def _claims() -> list[Claim]:
                 f"the first contact) less than {m.SWITCH_INTERVAL:g} s after its swing phase ends (the paper's "
                 "switching interval)",
                 (run,),
-                _touches_down(run),
+                _touchdown(run, m.TOUCH_FORCE, "first contact"),
             )
         )
         claims.append(
