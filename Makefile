@@ -7,7 +7,7 @@
 
 PY := .venv/bin/python
 
-.PHONY: demo report report-all test check test-vcan bridge fmus mocks scene ssp robot venv bench clean
+.PHONY: demo report report-all test check test-vcan cross-validate bridge fmus mocks scene ssp robot venv bench clean
 
 venv:
 	scripts/bootstrap.sh
@@ -71,6 +71,11 @@ test: venv check fmus mocks scene ssp robot
 	cargo xtask check-model-descriptions
 	$(MAKE) test-vcan
 	$(PY) -m pytest tests -q
+
+# The engines' cross-validation with the issue's ensemble size (18 members; the suite runs the
+# three unperturbed ones), about 5 minutes on this machine.
+cross-validate: venv fmus
+	HEXAPOD_ENGINES_REPLICATES=6 $(PY) -m pytest tests/test_engines.py -q
 
 bench: venv fmus bridge robot
 	cargo xtask bench

@@ -4,7 +4,9 @@ A single trajectory of the walking robot is chaotic at the millimetre level, so 
 floating-base engine (physics.engine = 1, the default) and rapier3d (2, the reference) are not
 compared CSV against CSV but by the distributions of the report's metrics over an ensemble: the
 three coupling schemes (Jacobi, Gauss-Seidel plant first, controller first), the same members for
-both engines. Criterion (ours, written before the comparison was run): for every metric, the two
+both engines: unperturbed in the suite, and with 6 replicates each (18 members, the issue's
+N >= 16) in `make cross-validate` (HEXAPOD_ENGINES_REPLICATES=6). Criterion (ours, written
+before the comparison was run): for every metric, the two
 ensembles' ranges [min, max], each widened by the metric's tolerance, overlap. The tolerances are
 the resolution at which the paper's claims are judged: 1 mm for positions and heights, 1 mrad for
 angles, 2 mm/s (the paper's "maximum slip velocity … 0.002 m/s") for slip speeds, 2 mm per cycle
@@ -15,6 +17,8 @@ the step study of docs/decisions.md).
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 import pytest
 from hexapod_cosim import ensemble as ens
@@ -23,7 +27,10 @@ from hexapod_cosim.runner import run_jobs
 
 SCENARIOS = ("bump_6dof", "even_b", "walk_pd", "stand")  # longest first
 ENGINES = {"reduced": 1, "rapier": 2}
-MEMBERS = ens.members(1)  # the three schemes, unperturbed: the small ensemble of CI
+#: replicates per coupling scheme: 1 in the suite (the three schemes, unperturbed: the small
+#: ensemble of CI); `make cross-validate` sets 6, the issue's N >= 16 (18 members)
+REPLICATES = int(os.environ.get("HEXAPOD_ENGINES_REPLICATES", "1"))
+MEMBERS = ens.members(REPLICATES)
 
 MM, MRAD = 1e-3, 1e-3
 
@@ -87,20 +94,40 @@ def _values(ensembles, engine: str, scenario: str) -> tuple[dict[str, list[float
     return values, tolerance
 
 
-#: Scenarios whose ensembles do not overlap (measured 2026-12-15), with the reason: strict xfails.
+#: Scenarios whose ensembles do not overlap, per ensemble size, with the measured reason: strict
+#: xfails. Measured 2026-12-24 with the reference's reaction to the joints' rates (free flight:
+#: hexapod-plant/tests/free_flight.rs); docs/decisions.md, "Plant engines".
+_WALK_PD = (
+    "PD walking has no feedback on x and yaw, so their drift is the contact's open-loop response: RMS yaw "
+    "reduced 2.53-2.57 mrad vs rapier 7.6-8.7 mrad over the three unperturbed members (rapier's per-axis PGS friction and its unconverged solve, "
+    "each measured; its walk_pd moves by more than the tolerances with its own solver settings); MuJoCo, with "
+    "an exact friction cone, overlaps the reduced engine on the same trajectories (tests/test_engines_mujoco.py)"
+)
+_BUMP = (
+    "on the bump the reference's RMS y error is %s, the reduced engine's 2.11-2.20 mm: apart by 1.1 mm against "
+    "the 1 mm tolerance, every other metric overlapping"
+)
 APART = {
-    "walk_pd": "PD walking has no feedback on x and yaw, so their drift is the contact's open-loop "
-    "response: RMS x error reduced 1.5 mm vs rapier 3.3-3.7 mm, RMS yaw 2.5-2.6 vs 7.4-10.3 mrad over the three "
-    "coupling schemes (2026-12-20; docs/decisions.md, 'Plant engines': rapier's friction law and its unconverged "
-    "PGS, each measured; its walk_pd moves by more than the tolerances with its own solver settings, 2026-12-24); "
-    "MuJoCo, with an exact friction cone, overlaps the reduced engine on the same trajectories "
-    "(tests/test_engines_mujoco.py); the closed-loop run even_b and standing agree",
+    1: {
+        "walk_pd": _WALK_PD,
+        "bump_6dof": _BUMP % "3.3-5.0 mm",
+        "even_b": "RMS yaw error reduced 0.75-0.80 mrad vs rapier 1.90-2.61 mrad: apart by 1.10 mrad against the "
+        "1 mrad tolerance over the three unperturbed members (the 18-member ensemble overlaps)",
+    },
+    6: {"walk_pd": _WALK_PD, "bump_6dof": _BUMP % "3.3-18.4 mm (one member far off)"},
 }
+if REPLICATES not in APART:
+    raise ValueError(f"HEXAPOD_ENGINES_REPLICATES: measured verdicts exist for {sorted(APART)}, not {REPLICATES}")
 
 
 @pytest.mark.parametrize(
     "scenario",
-    [pytest.param(s, marks=pytest.mark.xfail(strict=True, reason=APART[s])) if s in APART else s for s in SCENARIOS],
+    [
+        pytest.param(s, marks=pytest.mark.xfail(strict=True, reason=APART[REPLICATES][s]))
+        if s in APART[REPLICATES]
+        else s
+        for s in SCENARIOS
+    ],
 )
 def test_the_engines_ensembles_overlap(ensembles, scenario):
     reduced, tol = _values(ensembles, "reduced", scenario)

@@ -78,6 +78,9 @@ pub struct World {
     links: [[RigidBodyHandle; JOINTS]; LEGS],
     /// Index of each leg joint's degree of freedom in the multibody's generalized coordinates.
     dofs: [[usize; JOINTS]; LEGS],
+    /// Each leg joint's axis in its link's frame (the body's orientation at the zero
+    /// configuration).
+    axes: [[Vector3<f64>; JOINTS]; LEGS],
     multibody_handle: MultibodyJointHandle,
     contacts: Vec<[ContactPoint; POINTS]>,
     /// What the engine reports of each point after a step.
@@ -105,6 +108,7 @@ impl Clone for World {
             body: self.body,
             links: self.links,
             dofs: self.dofs,
+            axes: self.axes,
             multibody_handle: self.multibody_handle,
             contacts: self.contacts.clone(),
             points: self.points,
@@ -153,6 +157,7 @@ impl World {
         );
 
         let mut links = [[body; JOINTS]; LEGS];
+        let mut axes = [[Vector3::zeros(); JOINTS]; LEGS];
         let mut multibody = MultibodyJointSet::new();
         let mut joint_handles = [[None; JOINTS]; LEGS];
         let mut contacts = Vec::with_capacity(LEGS);
@@ -178,6 +183,7 @@ impl World {
                 // (the actuator model) does.
                 joint_handles[leg][j] = multibody.insert_kinematic(parent, handle, joint, true);
                 links[leg][j] = handle;
+                axes[leg][j] = spec.axis;
                 parent = handle;
                 parent_origin = spec.joint;
             }
@@ -219,6 +225,14 @@ impl World {
             mb.update_rigid_bodies(&mut bodies, true);
         }
 
+        // The mass properties now, not at the first step (the first step's reaction to the
+        // joints' rates needs them).
+        let colliders = ColliderSet::new();
+        let handles: Vec<_> = bodies.iter().map(|(h, _)| h).collect();
+        for h in handles {
+            bodies[h].recompute_mass_properties_from_colliders(&colliders);
+        }
+
         let mut world = Self {
             pipeline: PhysicsPipeline::new(),
             integration,
@@ -226,7 +240,7 @@ impl World {
             broad_phase: DefaultBroadPhase::default(),
             narrow_phase: NarrowPhase::new(),
             bodies,
-            colliders: ColliderSet::new(),
+            colliders,
             joints,
             multibody,
             soft_bodies: SoftBodySet::new(),
@@ -235,6 +249,7 @@ impl World {
             body,
             links,
             dofs,
+            axes,
             multibody_handle,
             contacts,
             points: [[PointContact::default(); POINTS]; LEGS],
@@ -276,6 +291,48 @@ impl World {
         q
     }
 
+    /// Moves the whole robot by `d` (m), for tests (e.g. into free flight).
+    pub fn translate(&mut self, d: Vector3<f64>) {
+        let p = nv(self.bodies[self.body].translation()) + d;
+        self.bodies[self.body].set_translation(gv(&p), true);
+        if let Some((mb, _)) = self.multibody.get_mut(self.multibody_handle) {
+            mb.forward_kinematics(&self.bodies, true);
+            mb.update_rigid_bodies(&mut self.bodies, true);
+        }
+        self.measure_at_rest();
+    }
+
+    /// Each of the 19 bodies' mass (kg), world CoM (m) and world inertia about its CoM (kg m²).
+    fn mass_parts(&self) -> Vec<(RigidBodyHandle, f64, Vector3<f64>, nalgebra::Matrix3<f64>)> {
+        std::iter::once(self.body)
+            .chain(self.links.iter().flatten().copied())
+            .map(|h| {
+                let rb = &self.bodies[h];
+                let mp = rb.mass_properties().local_mprops;
+                let com = nv(rb.position().transform_point(mp.local_com));
+                let r = (nq(rb.rotation()) * nq(&mp.principal_inertia_local_frame)).to_rotation_matrix();
+                let own =
+                    r.matrix() * nalgebra::Matrix3::from_diagonal(&nv(mp.principal_inertia())) * r.matrix().transpose();
+                (h, mp.mass(), com, own)
+            })
+            .collect()
+    }
+
+    /// The whole robot's linear momentum (N s) and angular momentum about its CoM (N m s), world.
+    pub fn momenta(&self) -> (Vector3<f64>, Vector3<f64>) {
+        let parts = self.mass_parts();
+        let mass: f64 = parts.iter().map(|p| p.1).sum();
+        let com = parts.iter().map(|p| p.1 * p.2).sum::<Vector3<f64>>() / mass;
+        let (mut lin, mut ang) = (Vector3::zeros(), Vector3::zeros());
+        for (h, m, c, own) in &parts {
+            let rb = &self.bodies[*h];
+            let v = nv(rb.velocity_at_point(gv(c)));
+            lin += *m * v;
+            ang += (c - com).cross(&(*m * v)) + own * nv(rb.angvel());
+        }
+        (lin, ang)
+    }
+
     /// The physics step, s.
     pub fn step_size(&self) -> f64 {
         self.integration.dt
@@ -286,13 +343,21 @@ impl World {
     fn advance(&mut self, targets: &JointTargets) {
         let h = self.integration.dt;
         let current = self.joint_coordinates();
+        // Reach the actuator's angle exactly at the end of the step.
+        let rates: [[f64; JOINTS]; LEGS] =
+            std::array::from_fn(|leg| std::array::from_fn(|j| (targets[leg][j].0 - current[leg][j]) / h));
+        let (dv, dw) = self.reaction_to_rates(&rates);
         if let Some((mb, _)) = self.multibody.get_mut(self.multibody_handle) {
             let mut v = mb.generalized_velocity_mut();
             for leg in 0..LEGS {
                 for j in 0..JOINTS {
-                    // Reach the actuator's angle exactly at the end of the step.
-                    v[self.dofs[leg][j]] = (targets[leg][j].0 - current[leg][j]) / h;
+                    v[self.dofs[leg][j]] = rates[leg][j];
                 }
+            }
+            // The free root's velocity: its CoM's linear velocity, then its angular velocity (world).
+            for k in 0..3 {
+                v[k] += dv[k];
+                v[3 + k] += dw[k];
             }
         }
         self.update_contacts();
@@ -312,6 +377,53 @@ impl World {
             &(),
         );
         self.measure_contacts();
+    }
+
+    /// The change of the free body's velocity (of its CoM, and angular; world) that keeps the
+    /// whole robot's momentum when the joints' rates change to `rates` at the start of a step.
+    ///
+    /// Setting a kinematic joint's velocity in rapier changes the links' velocities and nothing
+    /// else: the reaction on the floating body, which the worm gear's torque gives in the real
+    /// robot, is missing, and in free flight the robot's momentum would jump at every change of
+    /// rate. Here the legs' change of momentum, from rapier's own link poses and masses, is
+    /// cancelled by a rigid change of the whole robot's velocity: with δP and δH_c (about the
+    /// robot's CoM c) the legs' change, Δω = −I_c⁻¹ δH_c and Δv_o = −δP / M − Δω × (c − o) at
+    /// the body's CoM o.
+    fn reaction_to_rates(&self, rates: &[[f64; JOINTS]; LEGS]) -> (Vector3<f64>, Vector3<f64>) {
+        let Some((mb, _)) = self.multibody.get(self.multibody_handle) else {
+            return (Vector3::zeros(), Vector3::zeros());
+        };
+        let old = mb.generalized_velocity();
+        let parts = self.mass_parts();
+        let mass: f64 = parts.iter().map(|p| p.1).sum();
+        let com = parts.iter().map(|p| p.1 * p.2).sum::<Vector3<f64>>() / mass;
+        let (mut dp, mut dh) = (Vector3::zeros(), Vector3::zeros());
+        for leg in 0..LEGS {
+            // Each joint's world axis and position (the link frame's origin is at its joint).
+            let joints: [(Vector3<f64>, Vector3<f64>); JOINTS] = std::array::from_fn(|j| {
+                let rb = &self.bodies[self.links[leg][j]];
+                (nq(rb.rotation()) * self.axes[leg][j], nv(rb.translation()))
+            });
+            for i in 0..JOINTS {
+                let (_, m, c, own) = &parts[1 + leg * JOINTS + i];
+                let (mut v, mut w) = (Vector3::zeros(), Vector3::zeros());
+                for (j, (axis, at)) in joints.iter().enumerate().take(i + 1) {
+                    let d = rates[leg][j] - old[self.dofs[leg][j]];
+                    w += axis * d;
+                    v += axis.cross(&(c - at)) * d;
+                }
+                dp += *m * v;
+                dh += (c - com).cross(&(*m * v)) + own * w;
+            }
+        }
+        let mut inertia = nalgebra::Matrix3::zeros();
+        for (_, m, c, own) in &parts {
+            let d = c - com;
+            inertia += own + *m * (d.dot(&d) * nalgebra::Matrix3::identity() - d * d.transpose());
+        }
+        let dw = -inertia.cholesky().map(|ch| ch.solve(&dh)).unwrap_or_else(Vector3::zeros);
+        let root = nv(self.bodies[self.body].center_of_mass());
+        (-dp / mass - dw.cross(&(com - root)), dw)
     }
 
     /// World position and velocity of a contact point.
@@ -475,24 +587,11 @@ impl Engine for World {
     /// current configuration, from the links' mass properties (valid after the first step).
     fn total_inertia(&self) -> (f64, nalgebra::Matrix3<f64>) {
         let (_, rot) = self.body_pose();
-        let handles: Vec<_> = std::iter::once(self.body).chain(self.links.iter().flatten().copied()).collect();
-        let parts: Vec<_> = handles
-            .iter()
-            .map(|&h| {
-                let rb = &self.bodies[h];
-                let mp = rb.mass_properties().local_mprops;
-                let com = nv(rb.position().transform_point(mp.local_com));
-                let frame = nq(rb.rotation()) * nq(&mp.principal_inertia_local_frame);
-                let r = frame.to_rotation_matrix();
-                let own =
-                    r.matrix() * nalgebra::Matrix3::from_diagonal(&nv(mp.principal_inertia())) * r.matrix().transpose();
-                (mp.mass(), com, own)
-            })
-            .collect();
-        let mass: f64 = parts.iter().map(|p| p.0).sum();
-        let com = parts.iter().map(|p| p.0 * p.1).sum::<Vector3<f64>>() / mass;
+        let parts = self.mass_parts();
+        let mass: f64 = parts.iter().map(|p| p.1).sum();
+        let com = parts.iter().map(|p| p.1 * p.2).sum::<Vector3<f64>>() / mass;
         let mut inertia = nalgebra::Matrix3::zeros();
-        for (m, c, own) in &parts {
+        for (_, m, c, own) in &parts {
             let d = c - com;
             inertia += own + *m * (d.dot(&d) * nalgebra::Matrix3::identity() - d * d.transpose());
         }
