@@ -118,6 +118,9 @@ impl Clone for World {
     }
 }
 
+/// The whole robot's mass (kg), CoM (m, world) and inertia about it (kg m², world).
+type CompositeMass = (f64, Vector3<f64>, nalgebra::Matrix3<f64>);
+
 /// Solver substeps per physics step and PGS sweeps per substep.
 pub const SUBSTEPS: usize = 1;
 pub const PGS_ITERATIONS: usize = 16;
@@ -318,19 +321,17 @@ impl World {
             .collect()
     }
 
-    /// The whole robot's linear momentum (N s) and angular momentum about its CoM (N m s), world.
-    pub fn momenta(&self) -> (Vector3<f64>, Vector3<f64>) {
-        let parts = self.mass_parts();
+    /// The whole robot's mass (kg), CoM (m) and inertia about it (kg m²), world, from
+    /// [`Self::mass_parts`].
+    fn composite(parts: &[(RigidBodyHandle, f64, Vector3<f64>, nalgebra::Matrix3<f64>)]) -> CompositeMass {
         let mass: f64 = parts.iter().map(|p| p.1).sum();
         let com = parts.iter().map(|p| p.1 * p.2).sum::<Vector3<f64>>() / mass;
-        let (mut lin, mut ang) = (Vector3::zeros(), Vector3::zeros());
-        for (h, m, c, own) in &parts {
-            let rb = &self.bodies[*h];
-            let v = nv(rb.velocity_at_point(gv(c)));
-            lin += *m * v;
-            ang += (c - com).cross(&(*m * v)) + own * nv(rb.angvel());
+        let mut inertia = nalgebra::Matrix3::zeros();
+        for (_, m, c, own) in parts {
+            let d = c - com;
+            inertia += own + *m * (d.dot(&d) * nalgebra::Matrix3::identity() - d * d.transpose());
         }
-        (lin, ang)
+        (mass, com, inertia)
     }
 
     /// The physics step, s.
@@ -395,8 +396,7 @@ impl World {
         };
         let old = mb.generalized_velocity();
         let parts = self.mass_parts();
-        let mass: f64 = parts.iter().map(|p| p.1).sum();
-        let com = parts.iter().map(|p| p.1 * p.2).sum::<Vector3<f64>>() / mass;
+        let (mass, com, inertia) = Self::composite(&parts);
         let (mut dp, mut dh) = (Vector3::zeros(), Vector3::zeros());
         for leg in 0..LEGS {
             // Each joint's world axis and position (the link frame's origin is at its joint).
@@ -415,11 +415,6 @@ impl World {
                 dp += *m * v;
                 dh += (c - com).cross(&(*m * v)) + own * w;
             }
-        }
-        let mut inertia = nalgebra::Matrix3::zeros();
-        for (_, m, c, own) in &parts {
-            let d = c - com;
-            inertia += own + *m * (d.dot(&d) * nalgebra::Matrix3::identity() - d * d.transpose());
         }
         let dw = -inertia.cholesky().map(|ch| ch.solve(&dh)).unwrap_or_else(Vector3::zeros);
         let root = nv(self.bodies[self.body].center_of_mass());
@@ -584,17 +579,10 @@ impl Engine for World {
     }
 
     /// Whole-robot mass (kg) and inertia about the CoG in the body frame (kg m²) at the
-    /// current configuration, from the links' mass properties (valid after the first step).
+    /// current configuration, from the links' mass properties.
     fn total_inertia(&self) -> (f64, nalgebra::Matrix3<f64>) {
         let (_, rot) = self.body_pose();
-        let parts = self.mass_parts();
-        let mass: f64 = parts.iter().map(|p| p.1).sum();
-        let com = parts.iter().map(|p| p.1 * p.2).sum::<Vector3<f64>>() / mass;
-        let mut inertia = nalgebra::Matrix3::zeros();
-        for (_, m, c, own) in &parts {
-            let d = c - com;
-            inertia += own + *m * (d.dot(&d) * nalgebra::Matrix3::identity() - d * d.transpose());
-        }
+        let (mass, _, inertia) = Self::composite(&self.mass_parts());
         (mass, rot.matrix().transpose() * inertia * rot.matrix())
     }
 }
