@@ -3,7 +3,9 @@
 //!
 //! Joints: the angle of each revolute joint is driven to the state of its actuator
 //! (Eq. 1, [`crate::actuator`]) kinematically (the multibody never changes their velocities),
-//! which is what a self-locking worm gear does: the load never back-drives it.
+//! which is what a self-locking worm gear does: the load never back-drives it. The floating
+//! body gets the reaction of each change of the joints' rates (`World::reaction_to_rates`),
+//! which rapier does not apply to a kinematic joint.
 //!
 //! Contacts: four points under each sole, each a spring (k, N/m) and damper (c, N s/m)
 //! along the surface normal and Coulomb friction μ, as in Sec. 2. An explicit penalty force
