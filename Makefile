@@ -73,7 +73,7 @@ test: venv check fmus mocks scene ssp robot
 	$(PY) -m pytest tests -q
 
 # The engines' cross-validation with the issue's ensemble size (18 members; the suite runs the
-# three unperturbed ones), about 5 minutes on this machine.
+# three unperturbed ones), about 4 minutes on this machine.
 cross-validate: venv fmus
 	HEXAPOD_ENGINES_REPLICATES=6 $(PY) -m pytest tests/test_engines.py -q
 
