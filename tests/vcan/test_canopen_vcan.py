@@ -22,7 +22,8 @@ CYCLES = round(DURATION / PERIOD)
 
 def _dumped_all(log) -> bool:
     """Whether candump's log holds all CYCLES SYNCs and the 18 TPDO1s after the last one."""
-    cobs = [int(line.split()[2].split("#")[0], 16) for line in log.read_text().splitlines() if line.count(" ") == 2]
+    lines = log.read_text().split("\n")[:-1]  # the last piece may be half written
+    cobs = [int(p[2].split("#")[0], 16) for p in map(str.split, lines) if len(p) == 3 and "#" in p[2]]
     syncs = [i for i, c in enumerate(cobs) if c == 0x080]
     return len(syncs) == CYCLES and len({c for c in cobs[syncs[-1] + 1 :] if 0x181 <= c <= 0x192}) == 18
 
