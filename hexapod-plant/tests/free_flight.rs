@@ -10,24 +10,15 @@
 //! taken from this test's result): over 1 s of free flight the two engines' body orientations
 //! differ by less than 1 mrad, at 1 ms and at 0.25 ms.
 
-use hexapod_model::params::{JOINTS, LEGS};
+mod common;
+use common::swinging;
+
 use hexapod_plant::PlantParams;
 use hexapod_plant::engine::{Engine, InitialPose, Setup};
 use hexapod_plant::rapier::World;
 use hexapod_plant::reduced::Reduced;
 use hexapod_plant::terrain::Terrain;
 use nalgebra::Vector3;
-
-/// Joint targets of legs swinging through sinusoids (rad, rad/s) at time t.
-fn swinging(t: f64, base: &[[f64; JOINTS]; LEGS]) -> [[(f64, f64); JOINTS]; LEGS] {
-    std::array::from_fn(|leg| {
-        std::array::from_fn(|j| {
-            let w = 2.0 + leg as f64 + 0.7 * j as f64;
-            let a = 0.2;
-            (base[leg][j] + a * (w * t).sin(), a * w * (w * t).cos())
-        })
-    })
-}
 
 /// Largest angle between the two engines' body orientations (rad) and largest |ω| (rad/s)
 /// over 1 s of free flight at the step `h`.

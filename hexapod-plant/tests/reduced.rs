@@ -1,6 +1,9 @@
 //! The reduced floating-base engine against mechanics: free flight conserves what it must,
 //! standing carries the weight with the paper's springs exactly.
 
+mod common;
+use common::swinging;
+
 use hexapod_model::params::{GRAVITY, JOINTS, LEGS, TOTAL_MASS};
 use hexapod_plant::engine::{Engine, InitialPose, Setup};
 use hexapod_plant::reduced::Reduced;
@@ -18,17 +21,6 @@ fn flying(h: f64) -> Reduced {
     let mut w = Reduced::new(&Setup { pose, terrain: flat(), step: h, ..PlantParams::default().setup() });
     w.translate(Vector3::new(0.0, 0.0, 100.0));
     w
-}
-
-/// Joint targets of legs swinging through sinusoids (rad, rad/s) at time t.
-fn swinging(t: f64, base: &[[f64; JOINTS]; LEGS]) -> [[(f64, f64); JOINTS]; LEGS] {
-    std::array::from_fn(|leg| {
-        std::array::from_fn(|j| {
-            let w = 2.0 + leg as f64 + 0.7 * j as f64;
-            let a = 0.2;
-            (base[leg][j] + a * (w * t).sin(), a * w * (w * t).cos())
-        })
-    })
 }
 
 #[test]
