@@ -135,8 +135,7 @@ def test_the_engines_ensembles_overlap(ensembles, scenario):
     apart = []
     for k in reduced:
         a, b = np.array(reduced[k]), np.array(rapier[k])
-        gap = max(a.min(), b.min()) - min(a.max(), b.max())  # > 0: the ranges do not overlap
-        if gap > tol[k]:
+        if ens.range_gap(a, b) > tol[k]:
             apart.append(
                 f"{k}: reduced [{a.min():.4g}, {a.max():.4g}], rapier [{b.min():.4g}, {b.max():.4g}] (tolerance {tol[k]:g})"
             )

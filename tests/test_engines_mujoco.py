@@ -108,7 +108,6 @@ def test_the_reduced_engine_s_open_loop_drift_overlaps_mujoco_s(walks):
     for k, (name, tol) in enumerate([("RMS x - x(0)", MM), ("RMS yaw - yaw(0)", MRAD)]):
         a = np.array([w["reduced"][k] for w in walks.values()])
         b = np.array([w["mujoco"][k] for w in walks.values()])
-        gap = max(a.min(), b.min()) - min(a.max(), b.max())
-        if gap > tol:
+        if ens.range_gap(a, b) > tol:
             apart.append(f"{name}: reduced [{a.min():.4g}, {a.max():.4g}], MuJoCo [{b.min():.4g}, {b.max():.4g}]")
     assert not apart, "walk_pd: the reduced engine's and MuJoCo's ensembles do not overlap in " + "; ".join(apart)

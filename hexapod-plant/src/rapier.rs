@@ -120,8 +120,8 @@ impl Clone for World {
     }
 }
 
-/// The whole robot's mass (kg), CoM (m, world) and inertia about it (kg m², world).
-type CompositeMass = (f64, Vector3<f64>, nalgebra::Matrix3<f64>);
+/// One body's, or the whole robot's, mass (kg), CoM (m, world) and inertia about it (kg m², world).
+type MassPart = (f64, Vector3<f64>, nalgebra::Matrix3<f64>);
 
 /// Solver substeps per physics step and PGS sweeps per substep.
 pub const SUBSTEPS: usize = 1;
@@ -307,29 +307,28 @@ impl World {
         self.measure_at_rest();
     }
 
-    /// Each of the 19 bodies' mass (kg), world CoM (m) and world inertia about its CoM (kg m²).
-    fn mass_parts(&self) -> Vec<(RigidBodyHandle, f64, Vector3<f64>, nalgebra::Matrix3<f64>)> {
-        std::iter::once(self.body)
-            .chain(self.links.iter().flatten().copied())
-            .map(|h| {
-                let rb = &self.bodies[h];
-                let mp = rb.mass_properties().local_mprops;
-                let com = nv(rb.position().transform_point(mp.local_com));
-                let r = (nq(rb.rotation()) * nq(&mp.principal_inertia_local_frame)).to_rotation_matrix();
-                let own =
-                    r.matrix() * nalgebra::Matrix3::from_diagonal(&nv(mp.principal_inertia())) * r.matrix().transpose();
-                (h, mp.mass(), com, own)
-            })
-            .collect()
+    /// Each of the 19 bodies' mass (kg), world CoM (m) and world inertia about its CoM (kg m²):
+    /// the body, then leg 1's rotating link, thigh and shank, leg 2's, ...
+    fn mass_parts(&self) -> [MassPart; 1 + LEGS * JOINTS] {
+        std::array::from_fn(|k| {
+            let h = if k == 0 { self.body } else { self.links[(k - 1) / JOINTS][(k - 1) % JOINTS] };
+            let rb = &self.bodies[h];
+            let mp = rb.mass_properties().local_mprops;
+            let com = nv(rb.position().transform_point(mp.local_com));
+            let r = (nq(rb.rotation()) * nq(&mp.principal_inertia_local_frame)).to_rotation_matrix();
+            let own =
+                r.matrix() * nalgebra::Matrix3::from_diagonal(&nv(mp.principal_inertia())) * r.matrix().transpose();
+            (mp.mass(), com, own)
+        })
     }
 
     /// The whole robot's mass (kg), CoM (m) and inertia about it (kg m²), world, from
     /// [`Self::mass_parts`].
-    fn composite(parts: &[(RigidBodyHandle, f64, Vector3<f64>, nalgebra::Matrix3<f64>)]) -> CompositeMass {
-        let mass: f64 = parts.iter().map(|p| p.1).sum();
-        let com = parts.iter().map(|p| p.1 * p.2).sum::<Vector3<f64>>() / mass;
+    fn composite(parts: &[MassPart]) -> MassPart {
+        let mass: f64 = parts.iter().map(|p| p.0).sum();
+        let com = parts.iter().map(|p| p.0 * p.1).sum::<Vector3<f64>>() / mass;
         let mut inertia = nalgebra::Matrix3::zeros();
-        for (_, m, c, own) in parts {
+        for (m, c, own) in parts {
             let d = c - com;
             inertia += own + *m * (d.dot(&d) * nalgebra::Matrix3::identity() - d * d.transpose());
         }
@@ -407,7 +406,7 @@ impl World {
                 (nq(rb.rotation()) * self.axes[leg][j], nv(rb.translation()))
             });
             for i in 0..JOINTS {
-                let (_, m, c, own) = &parts[1 + leg * JOINTS + i];
+                let (m, c, own) = &parts[1 + leg * JOINTS + i];
                 let (mut v, mut w) = (Vector3::zeros(), Vector3::zeros());
                 for (j, (axis, at)) in joints.iter().enumerate().take(i + 1) {
                     let d = rates[leg][j] - old[self.dofs[leg][j]];

@@ -160,6 +160,14 @@ class Spread:
         return f"{self.median:.3g}{u} [{self.p05:.3g}, {self.p95:.3g}]"
 
 
+def range_gap(a: Sequence[float], b: Sequence[float]) -> float:
+    """How far apart two ensembles' ranges [min, max] of a metric are: > 0 when they do not
+    overlap, the distance between them; <= 0 when they do. The engines' cross-validation
+    (tests/test_engines*.py) calls two ensembles apart when this exceeds the metric's tolerance."""
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    return float(max(a.min(), b.min()) - min(a.max(), b.max()))
+
+
 def status(n_met: int, n: int) -> str:
     """'met', 'fragile' or 'not met' from the number of members a claim holds in."""
     if n == 0:
