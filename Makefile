@@ -73,9 +73,9 @@ test: venv check fmus mocks scene ssp robot
 	$(PY) -m pytest tests -q
 
 # The engines' cross-validation with the issue's ensemble size (18 members; the suite runs the
-# three unperturbed ones), about 4 minutes on this machine.
-cross-validate: venv fmus
-	HEXAPOD_ENGINES_REPLICATES=6 $(PY) -m pytest tests/test_engines.py -q
+# three unperturbed ones), reduced against rapier and against MuJoCo's body, about 15 minutes here.
+cross-validate: venv fmus robot
+	HEXAPOD_ENGINES_REPLICATES=6 $(PY) -m pytest tests/test_engines.py tests/test_engines_mujoco.py -q
 
 bench: venv fmus bridge robot
 	cargo xtask bench

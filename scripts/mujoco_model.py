@@ -13,7 +13,9 @@ and the body at `initial.body_z` (the soles then sink by the static sinking, as 
 
 Contacts. The 4 sole points of each leg are spheres of radius SOLE_RADIUS on the shank, the
 centre raised by the radius so that the sphere's lowest point is the sole point, against a
-ground plane. Only sole-vs-floor pairs collide (contype/conaffinity), never link-vs-link.
+ground plane and, when asked, the plant's box bump (a box geom of the same size and place). Only
+sole-vs-ground pairs collide (contype/conaffinity), never link-vs-link. A site per shank marks
+the sole centre (the mean of its points), where the plant measures leg[i].foot.x/y/z.
 
 Contact law: the paper's spring k and damper c per point (N/m, N s/m), written in MuJoCo's
 *direct* solref form, solref = "-stiffness -damping" (negative numbers; MuJoCo documentation,
@@ -175,10 +177,12 @@ def build_mjcf(
     *,
     gains: ServoGains | None = None,
     stick_damping: float | None = None,
+    bump: dict | None = None,
 ) -> str:
     """The MJCF text. `contacts`: shank name -> its SoleContact (see `build_model`); None writes
     placeholders (for the first compile). `stick_damping` (N s/m): impratio = stick_damping / c;
-    None: impratio 1."""
+    None: impratio 1. `bump`: the plant's box bump (keys height, start_y, length, width, m;
+    hexapod-plant/src/terrain.rs) as a box on the floor, None: the floor alone."""
     gains = gains or servo_gains(robot)
     contact = robot["contact"]
     mu = contact["friction"]
@@ -206,6 +210,15 @@ def build_mjcf(
         "  <worldbody>",
         f'    <geom name="floor" type="plane" size="0 0 1" contype="0" conaffinity="1" '
         f'priority="0" condim="3" friction="{mu!r} 0 0"/>',
+    ]
+    if bump is not None:
+        half = [0.5 * bump["width"], 0.5 * bump["length"], 0.5 * bump["height"]]
+        centre = [0.0, bump["start_y"] + half[1], half[2]]
+        lines.append(
+            f'    <geom name="bump" type="box" pos="{_v(centre)}" size="{_v(half)}" contype="0" '
+            f'conaffinity="1" priority="0" condim="3" friction="{mu!r} 0 0"/>'
+        )
+    lines += [
         f'    <body name="body" pos="0 0 {robot["initial"]["body_z"]!r}">',
         '      <freejoint name="root"/>',
         f'      <inertial pos="{_v(body["com"])}" mass="{body["mass"]!r}" diaginertia="{_v(body["inertia"])}"/>',
@@ -226,9 +239,13 @@ def build_mjcf(
             if j == len(leg["links"]) - 1:  # the shank carries the sole points (from the knee)
                 sole = contacts[name] if contacts else None
                 params = f'solref="{sole.solref}" solimp="{sole.solimp}"' if sole else ""
-                for p, point in enumerate(leg["sole_points_from_knee"]):
+                points = leg["sole_points_from_knee"]
+                for p, point in enumerate(points):
                     centre = [point[0], point[1], point[2] + SOLE_RADIUS]
                     lines.append(f'{indent}  <geom name="{name}_sole{p + 1}" pos="{_v(centre)}" {params}/>')
+                # the sole centre (the plant's leg[i].foot.x/y/z: the mean of the points)
+                mean = [sum(c) / len(points) for c in zip(*points)]
+                lines.append(f'{indent}  <site name="{name}_sole" pos="{_v(mean)}"/>')
             parent_origin = link["joint"]
             indent += "  "
         for _ in leg["links"]:
@@ -271,6 +288,7 @@ def build_model(
     stick_damping: float | None = None,
     impedance: float | None = None,
     literal: bool = False,
+    bump: dict | None = None,
 ):
     """(mujoco.MjModel, MJCF text, {shank: SoleContact}). Compiled twice: the first model gives
     the shanks' inverse weights (they depend on the masses and the armature, not on the
@@ -279,7 +297,7 @@ def build_model(
 
     first = mujoco.MjModel.from_xml_string(build_mjcf(robot, None, gains=gains, stick_damping=stick_damping))
     contacts = {s: sole_contact(robot, a, impedance, literal) for s, a in shank_inverse_weights(robot, first).items()}
-    xml = build_mjcf(robot, contacts, gains=gains, stick_damping=stick_damping)
+    xml = build_mjcf(robot, contacts, gains=gains, stick_damping=stick_damping, bump=bump)
     return mujoco.MjModel.from_xml_string(xml), xml, contacts
 
 

@@ -76,3 +76,19 @@ def pytest_terminal_summary(terminalreporter):
 # The vcan suite needs a kernel with SocketCAN: it runs on its own, inside the QEMU guest
 # (`make test-vcan`, part of `make test`) or as `pytest tests/vcan` where vcan0 exists.
 collect_ignore = ["vcan"]
+
+
+@pytest.fixture(scope="session")
+def engine_ensembles(fmus):
+    """engine name -> its cross-validation ensemble (``crossval.plant_ensemble``), each run
+    once per session (the reduced one is shared by test_engines and test_engines_mujoco)."""
+    import crossval
+
+    cache: dict[str, dict] = {}
+
+    def get(engine: str) -> dict:
+        if engine not in cache:
+            cache[engine] = crossval.plant_ensemble(engine, fmus)
+        return cache[engine]
+
+    return get

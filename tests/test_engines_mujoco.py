@@ -1,4 +1,9 @@
-"""The open-loop PD walk beside a third engine: MuJoCo, with an exact (elliptic) friction cone.
+"""The reduced engine beside a third engine: MuJoCo, with an exact (elliptic) friction cone.
+
+Two checks: the open-loop PD walk (MuJoCo along the plant's joint trajectories), and the closed
+loop (MuJoCo's body under the controller in every scenario of the cross-validation).
+
+The open loop.
 
 ``tests/test_engines.py`` cross-validates the plant's two engines by ensembles. On walk_pd (PD
 joint control only: nothing corrects x and yaw, so their drift is the contacts' open-loop
@@ -21,6 +26,15 @@ over the three coupling schemes (unperturbed members), the ranges of RMS (x - x(
 RMS (yaw - yaw(0)) over the 40 s walk, each widened by 1 mm and 1 mrad, overlap between the
 reduced engine and each MuJoCo variant. Both engines at the plant's default physics step (MuJoCo's timestep
 is robot.json's physics_step).
+
+The closed loop. ``scripts/mujoco_plant.py`` is HexapodPlant.fmu under the master with MuJoCo
+moving the body: the FMU's actuators (Eq. 1) give the joint angles, MuJoCo's servos follow them
+(within 1e-4 rad, checked) and every output that depends on the body is MuJoCo's. The
+controller FMU closes the loop as with the plant's own engines. The ensembles are those of
+``tests/test_engines.py`` (the same scenarios, members, physics step of 1 ms and metrics), and
+the criterion is its own (``crossval.py``, written before the comparison with rapier was first
+run, and before this one): for each MuJoCo variant and scenario, every metric's widened ranges
+overlap between the reduced engine and MuJoCo.
 """
 
 from __future__ import annotations
@@ -28,6 +42,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+import crossval as cv
 import numpy as np
 import pytest
 from hexapod_cosim import ensemble as ens
@@ -111,3 +126,61 @@ def test_the_reduced_engine_s_open_loop_drift_overlaps_mujoco_s(walks):
         if ens.range_gap(a, b) > tol:
             apart.append(f"{name}: reduced [{a.min():.4g}, {a.max():.4g}], MuJoCo [{b.min():.4g}, {b.max():.4g}]")
     assert not apart, "walk_pd: the reduced engine's and MuJoCo's ensembles do not overlap in " + "; ".join(apart)
+
+
+# --- the closed loop: MuJoCo's body under the controller ----------------------------------------
+
+#: (variant, scenario) pairs whose ensembles do not overlap, per ensemble size, with the measured
+#: reason: strict xfails. Measured 2026-12-24 (docs/decisions.md, "Plant engines", the table of
+#: scripts/engines_table.py).
+_BUMP_SLIP = (
+    "on the bump the loaded soles' slip speed p99 is 34.1-34.6 mm/s with the reduced engine (rapier, the same "
+    "contact law: 30.6-35.0) and %s with MuJoCo's soft contact: apart by about 9 mm/s against 2 mm/s; "
+    "the slips are of loaded feet (median 61 N) on the floor and the bump's top alike, not at its edges%s"
+)
+CLOSED_APART: dict[int, dict[tuple[str, str], str]] = {
+    1: {
+        ("impratio 1", "bump_6dof"): _BUMP_SLIP
+        % ("22.2-23.1 mm/s", "; and RMS x 4.95-5.09 mm against 3.45-3.50 mm (with the stick damper it overlaps)"),
+        ("stick damper", "bump_6dof"): _BUMP_SLIP % ("22.6-23.2 mm/s", "; every other metric overlaps"),
+    },
+}
+if cv.REPLICATES not in CLOSED_APART:
+    raise ValueError(
+        f"HEXAPOD_ENGINES_REPLICATES: measured verdicts exist for {sorted(CLOSED_APART)}, not {cv.REPLICATES}"
+    )
+
+
+@pytest.fixture(scope="module")
+def mujoco_closed(fmus, robot):
+    """variant -> (its ensemble, the largest servo error), each run once."""
+    cache: dict[str, tuple[dict, float]] = {}
+
+    def get(variant: str):
+        if variant not in cache:
+            cache[variant] = cv.mujoco_ensemble(fmus, stick_damping=variant == "stick damper")
+        return cache[variant]
+
+    return get
+
+
+CLOSED = [
+    pytest.param(v, s, marks=pytest.mark.xfail(strict=True, reason=CLOSED_APART[cv.REPLICATES][v, s]))
+    if (v, s) in CLOSED_APART[cv.REPLICATES]
+    else (v, s)
+    for v in VARIANTS
+    for s in cv.SCENARIOS
+]
+
+
+@pytest.mark.parametrize("variant", list(VARIANTS))
+def test_mujoco_follows_the_closed_loop_s_joint_angles(mujoco_closed, variant):
+    _, worst = mujoco_closed(variant)
+    assert worst < TRACKING, f"MuJoCo's servos miss the FMU's joint angles by {worst:.2e} rad (bound {TRACKING:g} rad)"
+
+
+@pytest.mark.parametrize(("variant", "scenario"), CLOSED)
+def test_the_reduced_engine_s_closed_loop_overlaps_mujoco_s(mujoco_closed, engine_ensembles, variant, scenario):
+    mujoco, _ = mujoco_closed(variant)
+    apart = cv.apart(scenario, ("reduced", engine_ensembles("reduced")), (f"MuJoCo ({variant})", mujoco))
+    assert not apart, f"{scenario}: the reduced engine's and MuJoCo's ensembles do not overlap in " + "; ".join(apart)

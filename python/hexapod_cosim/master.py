@@ -157,7 +157,9 @@ class Master:
     """The co-simulation of several FMUs joined by a connection table.
 
     Args:
-        fmus: role -> path of the ``.fmu`` (e.g. ``{"plant": ..., "controller": ...}``); the FMUs
+        fmus: role -> path of the ``.fmu`` (e.g. ``{"plant": ..., "controller": ...}``), or an
+            :class:`~hexapod_cosim.fmu.Fmu` loaded for that role (a subclass may change what a
+            call does, e.g. ``scripts/mujoco_plant.py``); the master owns and closes it. The FMUs
             are stepped in this order (irrelevant for the result, see the module doc).
         connections: a :class:`~hexapod_cosim.connections.ConnectionTable`, a path to one, or
             ``None`` for the hexapod table shipped with the package.
@@ -172,7 +174,7 @@ class Master:
 
     def __init__(
         self,
-        fmus: Mapping[str, str | Path],
+        fmus: Mapping[str, str | Path | Fmu],
         connections: _conn.ConnectionTable | str | Path | None = None,
         parameters: Mapping[str, Any] | None = None,
         quantize: Mapping[str, Any] | None = None,
@@ -182,8 +184,13 @@ class Master:
         self.table = connections if isinstance(connections, _conn.ConnectionTable) else _conn.load_table(connections)
         self.fmus: dict[str, Fmu] = {}
         try:
-            for role, path in fmus.items():
-                self.fmus[role] = Fmu(path, role)
+            for role, fmu in fmus.items():
+                if isinstance(fmu, Fmu):
+                    if fmu.role != role:
+                        raise ConfigError(f"the {fmu.label} FMU was given for the role '{role}'")
+                    self.fmus[role] = fmu
+                else:
+                    self.fmus[role] = Fmu(fmu, role)
             _conn.validate(self.table, self.fmus)
             self.parameters = self._check_parameters(normalize_parameters(parameters, self.fmus))
             self._build_exchange(quantize)
@@ -530,7 +537,7 @@ def _write_times(rows: np.ndarray, start_time: float, h: float) -> None:
 
 
 def run_cosimulation(
-    fmus: Mapping[str, str | Path],
+    fmus: Mapping[str, str | Path | Fmu],
     stop_time: float,
     step: float | None = None,
     start_time: float = 0.0,
