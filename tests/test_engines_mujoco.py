@@ -39,6 +39,7 @@ overlap between the reduced engine and MuJoCo.
 
 from __future__ import annotations
 
+import re
 import sys
 from pathlib import Path
 
@@ -53,6 +54,8 @@ sys.path.insert(0, str(REPO / "scripts"))
 
 import bench_mujoco  # noqa: E402  (scripts/bench_mujoco.py: the MuJoCo driver of the benchmark)
 import mujoco_model  # noqa: E402  (scripts/mujoco_model.py: the model)
+import mujoco_plant  # noqa: E402  (scripts/mujoco_plant.py: the plant FMU with MuJoCo's body)
+from hexapod_cosim import ConfigError, CosimError, run_cosimulation  # noqa: E402
 
 ROBOT_JSON = REPO / "build" / "robot.json"
 MEMBERS = ens.members(1)
@@ -134,15 +137,21 @@ def test_the_reduced_engine_s_open_loop_drift_overlaps_mujoco_s(walks):
 #: reason: strict xfails. Measured 2026-12-24 (docs/decisions.md, "Plant engines", the table of
 #: scripts/engines_table.py).
 _BUMP_SLIP = (
-    "on the bump the loaded soles' slip speed p99 is 34.1-34.6 mm/s with the reduced engine (rapier, the same "
-    "contact law: 30.6-35.0) and %s with MuJoCo's soft contact: apart by about 9 mm/s against 2 mm/s; "
-    "the slips are of loaded feet (median 61 N) on the floor and the bump's top alike, not at its edges%s"
+    "on the bump the loaded soles' slip speed p99 is %s with the reduced engine (rapier, the same contact law: "
+    "%s) and %s with MuJoCo's soft contact, at every MuJoCo step (22.5-22.9 mm/s at 1, 0.5 and 0.25 ms): "
+    "apart by about 9 mm/s against 2 mm/s; the slips are of loaded feet (median 61 N) on the floor and the "
+    "bump's top alike, not at its edges%s"
 )
+_RMS_X = "; and RMS x %s against 3.45-3.50 mm (with the stick damper it overlaps)"
+_REST = "; every other metric overlaps"
 CLOSED_APART: dict[int, dict[tuple[str, str], str]] = {
     1: {
-        ("impratio 1", "bump_6dof"): _BUMP_SLIP
-        % ("22.2-23.1 mm/s", "; and RMS x 4.95-5.09 mm against 3.45-3.50 mm (with the stick damper it overlaps)"),
-        ("stick damper", "bump_6dof"): _BUMP_SLIP % ("22.6-23.2 mm/s", "; every other metric overlaps"),
+        ("impratio 1", "bump_6dof"): _BUMP_SLIP % ("34.1-34.6", "30.6-35.0", "22.2-23.1", _RMS_X % "4.95-5.09 mm"),
+        ("stick damper", "bump_6dof"): _BUMP_SLIP % ("34.1-34.6", "30.6-35.0", "22.6-23.2", _REST),
+    },
+    6: {
+        ("impratio 1", "bump_6dof"): _BUMP_SLIP % ("34.1-35.1", "27.1-65.1", "22.2-23.1", _RMS_X % "4.93-5.40 mm"),
+        ("stick damper", "bump_6dof"): _BUMP_SLIP % ("34.1-35.1", "27.1-65.1", "22.6-23.2", _REST),
     },
 }
 if cv.REPLICATES not in CLOSED_APART:
@@ -184,3 +193,57 @@ def test_the_reduced_engine_s_closed_loop_overlaps_mujoco_s(mujoco_closed, engin
     mujoco, _ = mujoco_closed(variant)
     apart = cv.apart(scenario, ("reduced", engine_ensembles("reduced")), (f"MuJoCo ({variant})", mujoco))
     assert not apart, f"{scenario}: the reduced engine's and MuJoCo's ensembles do not overlap in " + "; ".join(apart)
+
+
+# --- the MuJoCo plant itself -----------------------------------------------------------------
+
+#: the outputs the MuJoCo plant takes from MuJoCo that are fixed by the pose (not by the forces)
+POSE_OUTPUTS = ["body.x", "body.y", "body.z", "body.yaw", "body.pitch", "body.roll"] + [
+    f"leg[{i}].foot.{c}" for i in range(1, 7) for c in ("x", "y", "z", "penetration")
+]
+
+
+def _one_step(plant, fmus, parameters, stop=0.01, step=0.01):
+    return run_cosimulation(
+        {"plant": plant, "controller": fmus["controller"]},
+        stop_time=stop,
+        step=step,
+        parameters=parameters,
+        progress=False,
+    )
+
+
+def test_the_mujoco_plant_starts_where_the_plant_starts(fmus, robot):
+    """A start moved and turned (initial.x, y, yaw): at t = 0 MuJoCo's body pose and soles are
+    the plant's own to 1e-9 m / rad (the conventions of docs/conventions.md, the same robot)."""
+    parameters = {
+        "plant": {"initial.x": 0.2, "initial.y": -0.1, "initial.yaw": 0.3, "physics.step": 1e-3},
+        "controller": {"control.mode": 1, "gait.cycles": 0},
+    }
+    own = _one_step(fmus["plant"], fmus, parameters)
+    mj = _one_step(mujoco_plant.MuJoCoPlant(fmus["plant"], robot), fmus, parameters)
+    off = {n: abs(mj[f"plant.{n}"][0] - own[f"plant.{n}"][0]) for n in POSE_OUTPUTS}
+    worst = max(off, key=off.get)
+    assert off[worst] < 1e-9, f"{worst}: MuJoCo {mj[f'plant.{worst}'][0]!r}, the plant {own[f'plant.{worst}'][0]!r}"
+    assert mj["plant.body.yaw"][0] == pytest.approx(0.3, abs=1e-12)
+
+
+@pytest.mark.parametrize(
+    ("parameter", "value"),
+    [
+        ("payload.mass", 2.0),
+        ("actuator.rotating_load", True),
+        ("geometry.l1", 0.09),
+        ("leg[1].thigh.initial_angle", 0.1),
+    ],
+)
+def test_the_mujoco_plant_refuses_what_it_does_not_model(fmus, robot, parameter, value):
+    plant = mujoco_plant.MuJoCoPlant(fmus["plant"], robot)
+    with pytest.raises(ConfigError, match=re.escape(f"'{parameter}' = ") + ".* is not modelled by MuJoCo"):
+        _one_step(plant, fmus, {"plant": {parameter: value}})
+
+
+def test_the_mujoco_plant_refuses_a_step_off_its_physics_grid(fmus, robot):
+    plant = mujoco_plant.MuJoCoPlant(fmus["plant"], robot)
+    with pytest.raises(CosimError, match="not a multiple of 0.001 s"):
+        _one_step(plant, fmus, {"plant": {"physics.step": 1e-3}}, stop=0.021, step=0.0105)

@@ -74,6 +74,36 @@ def test_gauss_seidel_exchange(mock_pair, order):
     assert np.allclose(result.time, np.arange(21) * H)
 
 
+class _DoubledHeight(Fmu):
+    """A mock plant whose body.height the master reads doubled: a subclass changes what a call
+    does, as scripts/mujoco_plant.py does."""
+
+    def reader(self, buf: ValueBuffer):
+        inner = super().reader(buf)
+        where = [k for k, vr in enumerate(buf.vr) if vr == self.variables["body.height"].valueReference]
+
+        def call() -> None:
+            inner()
+            buf.values[where] *= 2.0
+
+        return call
+
+
+def test_the_master_takes_a_loaded_fmu_for_a_role(mock_pair):
+    plain = run_cosimulation(mock_pair, stop_time=0.05, progress=False)
+    doubled = run_cosimulation(
+        {"plant": _DoubledHeight(mock_pair["plant"], "plant"), "controller": mock_pair["controller"]},
+        stop_time=0.05,
+        progress=False,
+    )
+    assert np.array_equal(doubled["plant.body.height"], 2.0 * plain["plant.body.height"])
+    assert np.array_equal(doubled["plant.leg[1].thigh.angle"], plain["plant.leg[1].thigh.angle"])
+    wrong = Fmu(mock_pair["plant"], "plant")
+    with pytest.raises(ConfigError, match="given for the role 'controller'"):
+        Master({"plant": mock_pair["plant"], "controller": wrong})
+    assert wrong.slave is None  # the master closed it with the rest
+
+
 def test_unknown_scheme_or_order_is_refused(mock_pair):
     with pytest.raises(ConfigError, match="unknown coupling scheme"):
         run_cosimulation(mock_pair, stop_time=0.1, progress=False, scheme="newton")
