@@ -24,10 +24,12 @@ model generated from `cargo xtask robot`'s robot.json). What each part does:
 - The parameters, read from the FMU after its initialisation (as set by the master, else their
   start values), so that a scenario means the same run: physics.step (MuJoCo's timestep),
   contact.stiffness / damping / friction (and contact.stick_damping in the variant that uses
-  it), terrain.bump.* and initial.x / y / yaw. Those MuJoCo does not model are refused with a
-  ConfigError unless at their start values: actuator.rotating_load (the contact's load on the
-  rotating joints), payload.*, geometry.* and the initial joint angles (the model is built from
-  robot.json, i.e. from the defaults). physics.engine chooses the FMU's own (unused) body.
+  it) and terrain.bump.*; MuJoCo's body starts where the FMU's engine starts it (its pose at
+  t = 0, from initial.x / y / yaw, at rest on the ground). Those MuJoCo does not model are
+  refused with a ConfigError unless at their start values: actuator.rotating_load (the
+  contact's load on the rotating joints), payload.*, geometry.* and the initial joint angles
+  (the model is built from robot.json, i.e. from the defaults). physics.engine chooses the
+  FMU's own (unused) body.
 
     .venv/bin/python scripts/mujoco_plant.py SCENARIO [--scheme jacobi|gs-plant-first|
         gs-controller-first] [--stick-damping] [--set role.name=value ...] [-o run.csv]
@@ -64,6 +66,22 @@ def angles_of(r: np.ndarray) -> tuple[float, float, float]:
     (docs/conventions.md; the plant's hexapod_model::gait::BodyPose::angles_of)."""
     pitch = math.asin(min(1.0, max(-1.0, r[2, 1])))
     return math.atan2(-r[0, 1], r[1, 1]), pitch, math.atan2(r[2, 0], r[2, 2])
+
+
+def rotation(yaw: float, pitch: float, roll: float) -> np.ndarray:
+    """R = Rz(yaw) Rx(pitch) Ry(-roll), the inverse of :func:`angles_of`."""
+    cy, sy, cp, sp, cr, sr = (
+        math.cos(yaw),
+        math.sin(yaw),
+        math.cos(pitch),
+        math.sin(pitch),
+        math.cos(roll),
+        math.sin(roll),
+    )
+    rz = np.array([[cy, -sy, 0.0], [sy, cy, 0.0], [0.0, 0.0, 1.0]])
+    rx = np.array([[1.0, 0.0, 0.0], [0.0, cp, -sp], [0.0, sp, cp]])
+    ry = np.array([[cr, 0.0, -sr], [0.0, 1.0, 0.0], [sr, 0.0, cr]])  # Ry(-roll)
+    return rz @ rx @ ry
 
 
 class MuJoCoPlant(Fmu):
@@ -137,10 +155,13 @@ class MuJoCoPlant(Fmu):
         m = self.model
         self.data = d = mujoco.MjData(m)
         mujoco.mj_resetDataKeyframe(m, d, mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_KEY, "initial"))
-        yaw = self._parameter("initial.yaw")
-        d.qpos[0] = self._parameter("initial.x")
-        d.qpos[1] = self._parameter("initial.y")
-        d.qpos[3:7] = [math.cos(0.5 * yaw), 0.0, 0.0, math.sin(0.5 * yaw)]
+        # the start: the plant's own (its engine places the robot at rest on the ground from
+        # initial.x, y, yaw and the contact's parameters); MuJoCo's free joint holds the body
+        # frame, the plant reports the body link's CoM
+        start = self.get([f"body.{c}" for c in ("x", "y", "z", "yaw", "pitch", "roll")])
+        rot = rotation(start["body.yaw"], start["body.pitch"], start["body.roll"])
+        d.qpos[0:3] = np.array([start["body.x"], start["body.y"], start["body.z"]]) - rot @ robot["body"]["com"]
+        mujoco.mju_mat2Quat(d.qpos[3:7], rot.flatten())
         self.dt = robot["physics_step"]
         self.nj = len(self.angle_names)
         self.body_id = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "body")

@@ -214,10 +214,17 @@ def _one_step(plant, fmus, parameters, stop=0.01, step=0.01):
 
 
 def test_the_mujoco_plant_starts_where_the_plant_starts(fmus, robot):
-    """A start moved and turned (initial.x, y, yaw): at t = 0 MuJoCo's body pose and soles are
-    the plant's own to 1e-9 m / rad (the conventions of docs/conventions.md, the same robot)."""
+    """A start moved and turned (initial.x, y, yaw) on a softer ground: at t = 0 MuJoCo's body
+    pose, soles and sinkings are the plant's own to 1e-9 m / rad (the conventions of
+    docs/conventions.md, the same robot, MuJoCo's contacts where the plant's are)."""
     parameters = {
-        "plant": {"initial.x": 0.2, "initial.y": -0.1, "initial.yaw": 0.3, "physics.step": 1e-3},
+        "plant": {
+            "initial.x": 0.2,
+            "initial.y": -0.1,
+            "initial.yaw": 0.3,
+            "physics.step": 1e-3,
+            "contact.stiffness": 5e4,
+        },
         "controller": {"control.mode": 1, "gait.cycles": 0},
     }
     own = _one_step(fmus["plant"], fmus, parameters)
