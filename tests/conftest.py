@@ -73,11 +73,6 @@ def pytest_terminal_summary(terminalreporter):
         )
 
 
-# The vcan suite needs a kernel with SocketCAN: it runs on its own, inside the QEMU guest
-# (`make test-vcan`, part of `make test`) or as `pytest tests/vcan` where vcan0 exists.
-collect_ignore = ["vcan"]
-
-
 @pytest.fixture(scope="session")
 def engine_ensembles(fmus):
     """engine name -> its cross-validation ensemble (``crossval.plant_ensemble``), each run
@@ -92,3 +87,8 @@ def engine_ensembles(fmus):
         return cache[engine]
 
     return get
+
+
+# The vcan suite needs a kernel with SocketCAN: it runs on its own, inside the QEMU guest
+# (`make test-vcan`, part of `make test`) or as `pytest tests/vcan` where vcan0 exists.
+collect_ignore = ["vcan"]
