@@ -61,6 +61,13 @@ UNMODELLED = ("actuator.rotating_load", "payload.mass", "payload.x", "payload.y"
 UNMODELLED_PREFIXES = ("geometry.",)
 
 
+def _warnings():
+    import mujoco
+
+    w = mujoco.mjtWarning
+    return (w.mjWARN_BADQACC, w.mjWARN_BADQVEL, w.mjWARN_BADQPOS, w.mjWARN_CONTACTFULL, w.mjWARN_CNSTRFULL)
+
+
 def angles_of(r: np.ndarray) -> tuple[float, float, float]:
     """(yaw, pitch, roll) of a rotation matrix, R = Rz(yaw) Rx(pitch) Ry(-roll)
     (docs/conventions.md; the plant's hexapod_model::gait::BodyPose::angles_of)."""
@@ -185,6 +192,7 @@ class MuJoCoPlant(Fmu):
         read_angles = super().reader(self._angles)
         angles = self._angles.values
         mj, m, d, dt = self.mj, self.model, self.data, self.dt
+        checked = _warnings()
         act, ctrl_pos, ctrl_vel, q = d.act, d.ctrl[: self.nj], d.ctrl[self.nj :], d.qpos[7:]
         start = np.empty(self.nj)
 
@@ -205,6 +213,11 @@ class MuJoCoPlant(Fmu):
                 mj.mj_step(m, d)
                 worst = max(worst, float(np.abs(q - angles).max()))
             self.tracking_error = worst
+            # MuJoCo resets the data when an acceleration turns bad (and only warns): a run that
+            # did so is refused, not continued from the reset state
+            bad = [w.name for w in checked if d.warning[w].number]
+            if bad:
+                raise CosimError(self.label, "fmi2DoStep", None, time=time, detail="MuJoCo warned: " + ", ".join(bad))
             mj.mj_forward(m, d)  # contacts and their forces at the state reached
             self._refresh()
             self.time = time + h

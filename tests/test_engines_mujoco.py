@@ -254,3 +254,18 @@ def test_the_mujoco_plant_refuses_a_step_off_its_physics_grid(fmus, robot):
     plant = mujoco_plant.MuJoCoPlant(fmus["plant"], robot)
     with pytest.raises(CosimError, match="not a multiple of 0.001 s"):
         _one_step(plant, fmus, {"plant": {"physics.step": 1e-3}}, stop=0.021, step=0.0105)
+
+
+class _Poisoned(mujoco_plant.MuJoCoPlant):
+    """A MuJoCo plant whose body velocity is NaN after initialisation (fault injection)."""
+
+    def exit_initialization_mode(self) -> None:
+        super().exit_initialization_mode()
+        self.data.qvel[0] = np.nan
+
+
+def test_a_mujoco_reset_stops_the_run(fmus, robot):
+    """MuJoCo answers a bad state by resetting its data with a warning; the plant refuses to go
+    on from the reset state (CosimError naming the warning)."""
+    with pytest.raises(CosimError, match="MuJoCo warned: mjWARN_BADQVEL"):
+        _one_step(_Poisoned(fmus["plant"], robot), fmus, {"plant": {"physics.step": 1e-3}})
