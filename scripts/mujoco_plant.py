@@ -303,31 +303,18 @@ def run(
     """One scenario (name or path) with MuJoCo's body, coupled by the ensemble scheme `scheme`
     (hexapod_cosim.ensemble.SCHEMES); returns (the result, MuJoCo's largest servo error, rad). `fmus`: role -> FMU path (default: the scenario's, i.e. build/fmu)."""
     from hexapod_cosim.ensemble import SCHEMES
-    from hexapod_cosim.master import run_cosimulation
-    from hexapod_cosim.scenario import check_bump_in_run, load_scenario, resolve_fmus, scenario_parameters
+    from hexapod_cosim.scenario import load_scenario, resolve_fmus, run_scenario
 
     spec = load_scenario(str(scenario))
     paths = resolve_fmus(spec, fmus)
     plant = MuJoCoPlant(paths["plant"], mujoco_model.load_robot(robot_json), stick_damping=stick_damping)
-    roles = {role: plant if role == "plant" else path for role, path in paths.items()}
     master_scheme, order = SCHEMES[scheme]
-    result = run_cosimulation(
-        roles,
-        stop_time=spec.stop,
-        step=spec.step,
-        start_time=spec.start,
-        parameters=scenario_parameters(spec, list(overrides)),
-        connections=spec.connections,
-        quantize=dict(spec.quantize),
-        progress=False,
-        check=check_bump_in_run,
-        scheme=master_scheme,
-        order=order,
-    )
+    result = run_scenario(spec, {**paths, "plant": plant}, list(overrides), scheme=master_scheme, order=order)
     return result, plant.tracking_error
 
 
 def main() -> int:
+    from hexapod_cosim.cli import add_sets
     from hexapod_cosim.ensemble import SCHEMES
     from hexapod_cosim.errors import HexapodCosimError
 
@@ -337,18 +324,12 @@ def main() -> int:
     parser.add_argument(
         "--stick-damping", action="store_true", help="MuJoCo's tangential damper = contact.stick_damping"
     )
-    parser.add_argument("--set", action="append", default=[], metavar="ROLE.NAME=VALUE")
+    add_sets(parser, "set a parameter, e.g. plant.physics.step=0.001 (repeatable; overrides the scenario)")
     parser.add_argument("--robot", type=Path, default=REPO / "build" / "robot.json")
     parser.add_argument("-o", "--output", type=Path, help="write the result table as CSV")
     args = parser.parse_args()
-    overrides = []
-    for item in args.set:
-        name, sep, value = item.partition("=")
-        if not sep:
-            parser.error(f"--set {item}: expected ROLE.NAME=VALUE")
-        overrides.append((name, value))
     try:
-        result, tracking = run(args.scenario, args.scheme, overrides, args.stick_damping, args.robot)
+        result, tracking = run(args.scenario, args.scheme, args.sets, args.stick_damping, args.robot)
     except HexapodCosimError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 1

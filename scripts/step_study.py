@@ -20,6 +20,7 @@ import time
 import numpy as np
 from hexapod_cosim import ensemble as ens
 from hexapod_cosim import metrics as m
+from hexapod_cosim.cli import add_sets
 from hexapod_cosim.runner import run_jobs
 
 ENGINES = {"reduced": 1, "rapier": 2}
@@ -53,16 +54,9 @@ def main() -> int:
     p.add_argument("--scenarios", default="bump_6dof,even_b,walk_pd,stand")
     p.add_argument("--replicates", type=int, default=1)
     p.add_argument("--workers", type=int, default=2)
-    p.add_argument(
-        "--set", action="append", default=[], metavar="plant.NAME=VALUE", help="a further override of every run"
-    )
+    add_sets(p, "a further override of every run, e.g. plant.contact.stick_damping=1e7 (repeatable)")
     a = p.parse_args()
-    extra = []
-    for item in a.set:
-        name, eq, value = item.partition("=")
-        if not eq:
-            p.error(f"--set takes plant.NAME=VALUE, got '{item}'")
-        extra.append((name, float(value)))
+    extra = a.sets
     members = ens.members(a.replicates)
     jobs = []
     for engine in a.engines.split(","):

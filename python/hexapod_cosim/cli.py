@@ -41,8 +41,9 @@ def _assignment(text: str) -> tuple[str, str]:
     return name.strip(), value.strip()
 
 
-def _add_sets(parser: argparse.ArgumentParser, help: str) -> None:
-    """The repeatable ``--set ROLE.NAME=VALUE`` option."""
+def add_sets(parser: argparse.ArgumentParser, help: str) -> None:
+    """The repeatable ``--set ROLE.NAME=VALUE`` option (``args.sets``: (name, value) pairs; also
+    used by the scripts in ``scripts/``)."""
     parser.add_argument(
         "--set", dest="sets", action="append", default=[], type=_assignment, metavar="ROLE.NAME=VALUE", help=help
     )
@@ -68,7 +69,7 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--start", type=float, help="start time [s] (default 0)")
     run.add_argument("--stop", type=float, help="stop time [s] (required without a scenario)")
     run.add_argument("--step", type=float, help="communication step [s] (default: controller control.period)")
-    _add_sets(run, "set a parameter, e.g. plant.contact.friction=0.35 (repeatable; overrides the scenario)")
+    add_sets(run, "set a parameter, e.g. plant.contact.friction=0.35 (repeatable; overrides the scenario)")
     run.add_argument(
         "--quantize",
         action="append",
@@ -117,7 +118,7 @@ def build_parser() -> argparse.ArgumentParser:
     animate.add_argument("--rerun", type=Path, metavar="FILE.rrd", help="also write a Rerun recording")
     animate.add_argument("--no-animation", action="store_true", help="write only what --at and --rerun ask for")
     animate.add_argument("--scenario", help="the run's scenario (its terrain and geometry; default: flat ground)")
-    _add_sets(animate, "a parameter of the run, e.g. plant.terrain.bump.enabled=true (repeatable)")
+    add_sets(animate, "a parameter of the run, e.g. plant.terrain.bump.enabled=true (repeatable)")
     animate.add_argument("--speed", type=float, default=10.0, help="times real time (default 10)")
     animate.add_argument("--fps", type=float, default=20.0, help="frames per second (default 20)")
     animate.add_argument("--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS)
@@ -148,7 +149,7 @@ def build_parser() -> argparse.ArgumentParser:
     report.add_argument("--workers", type=int, help="worker processes (default 2; 1 runs serially)")
     report.add_argument("--plant", type=Path, help=f"plant FMU (default {DEFAULT_PLANT})")
     report.add_argument("--controller", type=Path, help=f"controller FMU (default {DEFAULT_CONTROLLER})")
-    _add_sets(report, "set a parameter in every run (repeatable; overrides the scenarios)")
+    add_sets(report, "set a parameter in every run (repeatable; overrides the scenarios)")
     report.add_argument("--stop", type=float, help="stop every run at this time [s] (for a quick look)")
     report.add_argument(
         "--replicates",

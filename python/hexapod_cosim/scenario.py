@@ -310,11 +310,15 @@ def scenario_parameters(
     return flat
 
 
-def resolve_fmus(scenario: Scenario | None, fmus: Mapping[str, str | Path | None] | None = None) -> dict[str, Path]:
+def resolve_fmus(scenario: Scenario | None, fmus: Mapping[str, Any] | None = None) -> dict[str, Any]:
     """role -> FMU path: ``fmus`` (entries that are not None), else the scenario's ``[fmus]``,
-    else :data:`DEFAULT_FMUS`. Raises :class:`ConfigError` for an unknown role or a missing file."""
-    given = {role: Path(p) for role, p in (fmus or {}).items() if p is not None}
-    resolved: dict[str, Path] = {}
+    else :data:`DEFAULT_FMUS`. An entry of ``fmus`` may be a loaded
+    :class:`~hexapod_cosim.fmu.Fmu` instead of a path (the master takes it as it is). Raises
+    :class:`ConfigError` for an unknown role or a missing file."""
+    from .fmu import Fmu
+
+    given = {role: p if isinstance(p, Fmu) else Path(p) for role, p in (fmus or {}).items() if p is not None}
+    resolved: dict[str, Any] = {}
     for role, default in DEFAULT_FMUS.items():
         resolved[role] = given.get(role) or (scenario.fmus.get(role) if scenario else None) or default
     if scenario is not None:
@@ -325,14 +329,14 @@ def resolve_fmus(scenario: Scenario | None, fmus: Mapping[str, str | Path | None
             if role not in resolved:
                 raise ConfigError(f"scenario {scenario.path}: [parameters.{role}] names no FMU role")
     for role, path in resolved.items():
-        if not path.is_file():
+        if not isinstance(path, Fmu) and not path.is_file():
             raise ConfigError(f"{role} FMU not found: {path} (build the FMUs first: cargo xtask fmus)")
     return resolved
 
 
 def run_scenario(
     scenario: Scenario | str,
-    fmus: Mapping[str, str | Path | None] | None = None,
+    fmus: Mapping[str, Any] | None = None,
     overrides: Iterable[tuple[str, Any]] | Mapping[str, Any] = (),
     output: str | Path | None = None,
     progress: bool | None = False,
@@ -345,7 +349,8 @@ def run_scenario(
     :func:`~hexapod_cosim.master.run_cosimulation` and return its
     :class:`~hexapod_cosim.master.CosimResult`.
 
-    ``fmus``: role -> FMU file, overriding the scenario's; ``overrides``: ``"role.name"`` ->
+    ``fmus``: role -> FMU file (or loaded :class:`~hexapod_cosim.fmu.Fmu`), overriding the
+    scenario's; ``overrides``: ``"role.name"`` ->
     value on top of the scenario's parameters; ``stop``/``step`` override the scenario's times;
     ``scheme``/``order``: the coupling (:mod:`hexapod_cosim.master`); ``output``: also write the
     CSV there.
