@@ -38,6 +38,8 @@ else:
 BaseNode402.TIMEOUT_SWITCH_STATE_SINGLE = max(0.4, 40 * period)
 BaseNode402.TIMEOUT_SWITCH_STATE_FINAL = max(0.8, 80 * period)
 BaseNode402.TIMEOUT_CHECK_TPDO = max(0.2, 20 * period)
+# an SDO answer waits for the drive's next cycle, which the emulated guest may take long to run
+canopen.sdo.SdoClient.RESPONSE_TIMEOUT = max(0.3, 20 * period)
 node = canopen.RemoteNode(5, eds)      # leg 2 thigh
 drive = BaseNode402(6, eds)            # leg 2 shank
 net.add_node(node)
