@@ -83,9 +83,9 @@ for target in ("READY TO SWITCH ON", "SWITCHED ON", "OPERATION ENABLED"):
     out["states"].append(drive.state)
 rpdo["Target torque"].raw = 250        # 250 per mille of 10 A
 rpdo.update()
-time.sleep(30 * period)
 tpdo1, tpdo2 = drive.tpdo[1], drive.tpdo[2]
-tpdo1.wait_for_reception(1)
+for _ in range(30):                    # 30 cycles (a TPDO1 per SYNC), however slow the bus's host
+    tpdo1.wait_for_reception(max(1, 20 * period))
 out["torque_actual"] = tpdo1["Torque actual value"].raw
 out["position_actual"] = tpdo1["Position actual value"].raw
 tpdo2.wait_for_reception(40 * period)  # every tenth SYNC
@@ -181,7 +181,8 @@ def check_cia402_through_pdos(out):
     assert out["states"] == ["READY TO SWITCH ON", "SWITCHED ON", "OPERATION ENABLED"]
     # 250 per mille of the rated torque = 2.5 A: within the 10 A limit, applied as it is
     assert out["torque_actual"] == 250 and out["current_actual"] == 250
-    # leg 2's shank stands at a bent knee: its angle in 1e-5 rad is far from 0
+    # leg 2's shank, driven by 2.5 A for about 30 cycles of 10 ms, has turned by some 0.04 rad
+    # (Eq. 1; 0.01 rad = 1000 after 15 cycles): far from its initial 0 in 1e-5 rad
     assert abs(out["position_actual"]) > 1000
     assert out["quick_stop_torque"] == 0 and out["after_quick_stop"] == "OPERATION ENABLED"
     assert out["other_drive_state"] == 0x40  # switch on disabled: never enabled
