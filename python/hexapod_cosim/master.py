@@ -196,6 +196,9 @@ class Master:
             self._build_exchange(quantize)
         except BaseException:
             self.close()
+            for fmu in fmus.values():  # the loaded FMUs given, also those not taken
+                if isinstance(fmu, Fmu):
+                    fmu.close()
             raise
         self.time: float | None = None
 
