@@ -140,7 +140,7 @@ _BUMP_SLIP = (
     "on the bump the loaded soles' slip speed p99 is %s with the reduced engine (rapier, the same contact law: "
     "%s) and %s with MuJoCo's soft contact, at every MuJoCo step (22.5-22.9 mm/s at 1, 0.5 and 0.25 ms): "
     "apart by about 9 mm/s against 2 mm/s; the slips are of loaded feet (median 61 N) on the floor and the "
-    "bump's top alike, not at its edges%s"
+    "bump's top alike, most of them away from its edges%s"
 )
 _RMS_X = "; and RMS x %s against 3.45-3.50 mm (with the stick damper it overlaps)"
 _REST = "; every other metric overlaps"
