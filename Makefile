@@ -73,7 +73,7 @@ test: venv check fmus mocks scene ssp robot
 	$(PY) -m pytest tests -q
 
 # The engines' cross-validation with the issue's ensemble size (18 members; the suite runs the
-# three unperturbed ones), reduced against rapier and against MuJoCo's body, about 15 minutes here.
+# three unperturbed ones), reduced against rapier and against MuJoCo's body, about 20 minutes here.
 cross-validate: venv fmus robot
 	HEXAPOD_ENGINES_REPLICATES=6 $(PY) -m pytest tests/test_engines.py tests/test_engines_mujoco.py -q
 
