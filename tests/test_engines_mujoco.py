@@ -34,7 +34,8 @@ controller FMU closes the loop as with the plant's own engines. The ensembles ar
 ``tests/test_engines.py`` (the same scenarios, members, physics step of 1 ms and metrics), and
 the criterion is its own (``crossval.py``, written before the comparison with rapier was first
 run, and before this one): for each MuJoCo variant and scenario, every metric's widened ranges
-overlap between the reduced engine and MuJoCo.
+overlap between the reduced engine and MuJoCo. The suite runs the variant with the plant's stick
+damper (``CLOSED_VARIANTS``); ``make cross-validate`` runs both.
 """
 
 from __future__ import annotations
@@ -144,11 +145,12 @@ _BUMP_SLIP = (
 )
 _RMS_X = "; and RMS x %s against 3.45-3.50 mm (with the stick damper it overlaps)"
 _REST = "; every other metric overlaps"
+#: the closed loop's MuJoCo variants: in the suite the one whose tangential damper is the plant's
+#: own (contact.stick_damping), `make cross-validate` both (impratio 1 with the three members:
+#: the bump's slip p99 22.2-23.1 mm/s and RMS x 3.45-3.50 mm apart, docs/decisions.md)
+CLOSED_VARIANTS = ["stick damper"] if cv.REPLICATES == 1 else list(VARIANTS)
 CLOSED_APART: dict[int, dict[tuple[str, str], str]] = {
-    1: {
-        ("impratio 1", "bump_6dof"): _BUMP_SLIP % ("34.1-34.6", "30.6-35.0", "22.2-23.1", _RMS_X % "4.95-5.09 mm"),
-        ("stick damper", "bump_6dof"): _BUMP_SLIP % ("34.1-34.6", "30.6-35.0", "22.6-23.2", _REST),
-    },
+    1: {("stick damper", "bump_6dof"): _BUMP_SLIP % ("34.1-34.6", "30.6-35.0", "22.6-23.2", _REST)},
     6: {
         ("impratio 1", "bump_6dof"): _BUMP_SLIP % ("34.1-35.1", "27.1-65.1", "22.2-23.1", _RMS_X % "4.93-5.40 mm"),
         ("stick damper", "bump_6dof"): _BUMP_SLIP % ("34.1-35.1", "27.1-65.1", "22.6-23.2", _REST),
@@ -177,12 +179,12 @@ CLOSED = [
     pytest.param(v, s, marks=pytest.mark.xfail(strict=True, reason=CLOSED_APART[cv.REPLICATES][v, s]))
     if (v, s) in CLOSED_APART[cv.REPLICATES]
     else (v, s)
-    for v in VARIANTS
+    for v in CLOSED_VARIANTS
     for s in cv.SCENARIOS
 ]
 
 
-@pytest.mark.parametrize("variant", list(VARIANTS))
+@pytest.mark.parametrize("variant", CLOSED_VARIANTS)
 def test_mujoco_follows_the_closed_loop_s_joint_angles(mujoco_closed, variant):
     _, worst = mujoco_closed(variant)
     assert worst < TRACKING, f"MuJoCo's servos miss the FMU's joint angles by {worst:.2e} rad (bound {TRACKING:g} rad)"
