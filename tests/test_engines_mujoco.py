@@ -266,8 +266,9 @@ class _Poisoned(mujoco_plant.MuJoCoPlant):
         self.data.qvel[0] = np.nan
 
 
-def test_a_mujoco_reset_stops_the_run(fmus, robot):
+def test_a_mujoco_reset_stops_the_run(fmus, robot, tmp_path, monkeypatch):
     """MuJoCo answers a bad state by resetting its data with a warning; the plant refuses to go
     on from the reset state (CosimError naming the warning)."""
+    monkeypatch.chdir(tmp_path)  # MuJoCo writes its warning to MUJOCO_LOG.TXT in the working directory
     with pytest.raises(CosimError, match="MuJoCo warned: mjWARN_BADQVEL"):
         _one_step(_Poisoned(fmus["plant"], robot), fmus, {"plant": {"physics.step": 1e-3}})
