@@ -123,6 +123,8 @@ class MuJoCoPlant(Fmu):
             self.close()
             raise ConfigError(f"{path} has no output {missing[0]} (not HexapodPlant.fmu?)")
         self._vr_slot = {self.variables[n].valueReference: k for n, k in self._slot.items()}
+        #: per leg, the first of its six foot outputs (force, penetration, slip_speed, x, y, z)
+        self._foot_slot = [self._slot[f"leg[{i}].foot.force"] for i in range(1, len(robot["legs"]) + 1)]
         self._out: np.ndarray | None = None
         self.tracking_error = 0.0
         self.mj = None
@@ -229,7 +231,7 @@ class MuJoCoPlant(Fmu):
 
     def _refresh(self) -> None:
         """MuJoCo's state into the outputs (self._out, in self._slot's order)."""
-        mj, m, d, out, slot = self.mj, self.model, self.data, self._out, self._slot
+        mj, m, d, out = self.mj, self.model, self.data, self._out
         b = self.body_id
         pos, rot = d.xipos[b], d.xmat[b].reshape(3, 3)
         yaw, pitch, roll = angles_of(rot)
@@ -255,7 +257,7 @@ class MuJoCoPlant(Fmu):
                 # when the sole is geom2
                 normal[leg] = c.frame[:3] * (1.0 if self.geom_leg[c.geom2] == leg else -1.0)
         for leg, site in enumerate(self.sites):
-            k = slot[f"leg[{leg + 1}].foot.force"]
+            k = self._foot_slot[leg]
             mj.mj_objectVelocity(m, d, mj.mjtObj.mjOBJ_SITE, site, vel, 0)
             v = vel[3:]
             n = normal[leg]

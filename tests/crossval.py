@@ -110,13 +110,18 @@ def plant_ensemble(
     return {s: {mb.label: outcomes[ens.job_name(s, mb)].data for mb in MEMBERS} for s in scenarios}
 
 
-def xfail_params(scenarios: Sequence[str], known_apart: Mapping[str, str]) -> list:
-    """pytest params of ``scenarios``, those in ``known_apart`` strict xfails with its reason."""
+def xfail_params(cases: Sequence, known_apart: Mapping) -> list:
+    """pytest params of ``cases`` (a value each, or a tuple of values for several argument
+    names), those in ``known_apart`` strict xfails with its reason."""
     import pytest
 
     return [
-        pytest.param(s, marks=pytest.mark.xfail(strict=True, reason=known_apart[s])) if s in known_apart else s
-        for s in scenarios
+        pytest.param(
+            *(c if isinstance(c, tuple) else (c,)), marks=pytest.mark.xfail(strict=True, reason=known_apart[c])
+        )
+        if c in known_apart
+        else c
+        for c in cases
     ]
 
 

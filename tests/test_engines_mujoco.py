@@ -175,13 +175,7 @@ def mujoco_closed(fmus, robot):
     return get
 
 
-CLOSED = [
-    pytest.param(v, s, marks=pytest.mark.xfail(strict=True, reason=CLOSED_APART[cv.REPLICATES][v, s]))
-    if (v, s) in CLOSED_APART[cv.REPLICATES]
-    else (v, s)
-    for v in CLOSED_VARIANTS
-    for s in cv.SCENARIOS
-]
+CLOSED = cv.xfail_params([(v, s) for v in CLOSED_VARIANTS for s in cv.SCENARIOS], CLOSED_APART[cv.REPLICATES])
 
 
 @pytest.mark.parametrize("variant", CLOSED_VARIANTS)
