@@ -3,11 +3,14 @@
 //! Both deliver every frame sent by another endpoint, with its arrival time; an endpoint does not
 //! receive its own frames. The SocketCAN backend reads in a thread of its own into an unbounded
 //! queue, so a node busy stepping its FMU cannot lose frames to a full socket buffer however fast
-//! other nodes (or a flood) send.
+//! other nodes (or a flood) send: a real bus's bit rate bounds how fast that queue can grow.
+//! The in-process bus has no bit rate, so its queues are bounded instead
+//! ([`IN_PROCESS_QUEUE`] frames per endpoint, the overflow dropped and counted, like a socket's
+//! receive buffer): a test's flood cannot exhaust the memory.
 
 use std::io;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::mpsc::{self, Receiver, RecvTimeoutError, Sender};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::mpsc::{self, Receiver, RecvTimeoutError, Sender, SyncSender, TrySendError};
 use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
@@ -56,14 +59,22 @@ pub trait Bus: Send {
 // ---------------------------------------------------------------------------------------------
 // In-process bus
 
+/// How many frames an in-process endpoint holds before further frames for it are dropped.
+pub const IN_PROCESS_QUEUE: usize = 1 << 16;
+
+/// An endpoint of a hub as its senders see it: its number, its queue and its count of frames
+/// dropped because the queue was full.
+struct Endpoint {
+    id: usize,
+    tx: SyncSender<Received>,
+    dropped: Arc<AtomicU64>,
+}
+
 /// A bus inside one process: every [`InProcessBus`] endpoint made from the same hub receives what
 /// the others send.
-/// The endpoints of a hub: (endpoint number, its queue).
-type Endpoints = Arc<Mutex<Vec<(usize, Sender<Received>)>>>;
-
 #[derive(Clone, Default)]
 pub struct InProcessHub {
-    endpoints: Endpoints,
+    endpoints: Arc<Mutex<Vec<Endpoint>>>,
     next: Arc<Mutex<usize>>,
 }
 
@@ -74,12 +85,17 @@ impl InProcessHub {
 
     /// A new endpoint on this bus.
     pub fn endpoint(&self, name: &str) -> InProcessBus {
-        let (tx, rx) = mpsc::channel();
+        let (tx, rx) = mpsc::sync_channel(IN_PROCESS_QUEUE);
         let mut next = self.next.lock().unwrap_or_else(|e| e.into_inner());
         let me = *next;
         *next += 1;
-        self.endpoints.lock().unwrap_or_else(|e| e.into_inner()).push((me, tx));
-        InProcessBus { hub: self.clone(), me, rx, name: name.to_owned() }
+        let dropped = Arc::new(AtomicU64::new(0));
+        self.endpoints.lock().unwrap_or_else(|e| e.into_inner()).push(Endpoint {
+            id: me,
+            tx,
+            dropped: dropped.clone(),
+        });
+        InProcessBus { hub: self.clone(), me, rx, dropped, name: name.to_owned() }
     }
 }
 
@@ -88,16 +104,32 @@ pub struct InProcessBus {
     hub: InProcessHub,
     me: usize,
     rx: Receiver<Received>,
+    dropped: Arc<AtomicU64>,
     name: String,
+}
+
+impl InProcessBus {
+    /// Frames for this endpoint dropped because its queue held [`IN_PROCESS_QUEUE`] already.
+    pub fn dropped(&self) -> u64 {
+        self.dropped.load(Ordering::Relaxed)
+    }
 }
 
 impl Bus for InProcessBus {
     fn send(&mut self, frame: &Frame) -> io::Result<()> {
         let at = Instant::now();
         let mut eps = self.hub.endpoints.lock().unwrap_or_else(|e| e.into_inner());
-        // endpoints that were dropped are removed
-        eps.retain(|(id, tx)| {
-            *id == self.me || tx.send(Received { frame: frame.clone(), at, kind: Kind::Data }).is_ok()
+        // endpoints that were dropped are removed; a full queue loses the frame (counted)
+        eps.retain(|ep| {
+            ep.id == self.me
+                || match ep.tx.try_send(Received { frame: frame.clone(), at, kind: Kind::Data }) {
+                    Ok(()) => true,
+                    Err(TrySendError::Full(_)) => {
+                        ep.dropped.fetch_add(1, Ordering::Relaxed);
+                        true
+                    }
+                    Err(TrySendError::Disconnected(_)) => false,
+                }
         });
         Ok(())
     }
@@ -121,7 +153,7 @@ impl Bus for InProcessBus {
 impl Drop for InProcessBus {
     fn drop(&mut self) {
         let mut eps = self.hub.endpoints.lock().unwrap_or_else(|e| e.into_inner());
-        eps.retain(|(id, _)| *id != self.me);
+        eps.retain(|ep| ep.id != self.me);
     }
 }
 
@@ -308,6 +340,27 @@ mod tests {
         drop(c);
         b.send(&f).unwrap();
         assert!(a.recv(Some(Duration::from_millis(10))).unwrap().is_some());
+    }
+
+    #[test]
+    fn a_full_in_process_queue_drops_and_counts_the_overflow() {
+        let hub = InProcessHub::new();
+        let mut a = hub.endpoint("a");
+        let mut b = hub.endpoint("b");
+        let f = |i: usize| Frame { id: 0x100, extended: false, fd: false, data: i.to_le_bytes().to_vec() };
+        for i in 0..IN_PROCESS_QUEUE + 10 {
+            a.send(&f(i)).unwrap();
+        }
+        assert_eq!(b.dropped(), 10);
+        // the queue keeps the oldest frames, in order
+        assert_eq!(b.recv(Some(Duration::ZERO)).unwrap().unwrap().frame, f(0));
+        let mut n = 1;
+        while let Some(r) = b.recv(Some(Duration::ZERO)).unwrap() {
+            assert_eq!(r.frame, f(n));
+            n += 1;
+        }
+        assert_eq!(n, IN_PROCESS_QUEUE);
+        assert_eq!(a.dropped(), 0);
     }
 
     #[test]

@@ -145,7 +145,10 @@ impl Lockstep {
                 next_repeat = Instant::now() + STARTUP_REPEAT;
             }
             let wait = now_to(deadline).min(if startup { now_to(next_repeat) } else { STOP_POLL });
-            if tp.receive(wait)? || Instant::now() < deadline {
+            // the deadline holds however many other frames keep coming (a flood must not keep
+            // a node waiting past it)
+            tp.receive(wait)?;
+            if tp.complete() || Instant::now() < deadline {
                 continue;
             }
             let missing = tp.missing();

@@ -496,12 +496,18 @@ impl<'a> Transport<'a> {
     /// Wait at most `wait` for one frame and take it in (a frame of the CANopen side goes to
     /// it, and its answers out). Returns whether one came.
     pub fn receive(&mut self, wait: Duration) -> Result<bool, String> {
+        Ok(self.receive_one(wait)?.is_some())
+    }
+
+    /// [`Transport::receive`], returning the frame's arrival time.
+    fn receive_one(&mut self, wait: Duration) -> Result<Option<Instant>, String> {
         if let Some(p) = &mut self.port {
             p.poll(&mut self.answers);
             self.flush_answers()?;
         }
         match self.bus.recv(Some(wait)).map_err(|e| e.to_string())? {
             Some(r) => {
+                let at = r.at;
                 match &mut self.port {
                     Some(p) if r.kind == Kind::Data && !r.frame.extended && !r.frame.fd && p.claims(r.frame.id) => {
                         p.intake(&r.frame, &mut self.answers);
@@ -511,15 +517,22 @@ impl<'a> Transport<'a> {
                         self.inbox.intake(r);
                     }
                 }
-                Ok(true)
+                Ok(Some(at))
             }
-            None => Ok(false),
+            None => Ok(None),
         }
     }
 
-    /// Take in everything that has arrived, without waiting.
+    /// Take in everything that has arrived, without waiting. It ends at the first frame that
+    /// arrived after the call (or an empty queue): frames that keep coming faster than they are
+    /// taken in (a flood) cannot keep it going.
     pub fn drain(&mut self) -> Result<(), String> {
-        while self.receive(Duration::ZERO)? {}
+        let start = Instant::now();
+        while let Some(at) = self.receive_one(Duration::ZERO)? {
+            if at > start {
+                break;
+            }
+        }
         Ok(())
     }
 
@@ -579,5 +592,44 @@ mod tests {
         let mut s = Summary::default();
         inbox.summarize(&mut s);
         assert_eq!((s.remote_frames, s.error_frames), (2, 1));
+    }
+
+    /// A bus that always has one more frame (an endless flood, faster than any taker); past a
+    /// million frames taken the drain counts as endless.
+    struct Endless(u64);
+
+    impl Bus for Endless {
+        fn send(&mut self, _: &Frame) -> std::io::Result<()> {
+            Ok(())
+        }
+        fn recv(&mut self, _: Option<Duration>) -> std::io::Result<Option<Received>> {
+            self.0 += 1;
+            assert!(self.0 < 1_000_000, "the drain does not end");
+            let frame = Frame { id: 0x7FF, extended: false, fd: false, data: vec![0; 8] };
+            Ok(Some(Received { frame, at: Instant::now(), kind: Kind::Data }))
+        }
+        fn name(&self) -> &str {
+            "endless"
+        }
+    }
+
+    #[test]
+    fn a_drain_ends_although_frames_keep_coming() {
+        let db = Database::hexapod();
+        let res = Resolved {
+            node: "robot".into(),
+            role: crate::protocol::RoleKind::Robot,
+            rx_messages: Vec::new(),
+            tx_messages: Vec::new(),
+            rx: Vec::new(),
+            tx: Vec::new(),
+            role_tx: HashMap::new(),
+            role_rx: HashMap::new(),
+            drives: None,
+        };
+        let mut tp = Transport::new(&db, &res, Box::new(Endless(0)), Freshness::Realtime, None).unwrap();
+        // every frame arrives after the drain began: it takes the first in and ends
+        tp.drain().unwrap();
+        assert_eq!(tp.inbox.unknown_id, 1);
     }
 }

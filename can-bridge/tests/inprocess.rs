@@ -11,8 +11,9 @@ use std::time::Duration;
 use can_bridge::bus::{Bus, Frame, InProcessBus, InProcessHub};
 use can_bridge::codec;
 use can_bridge::dbc::{Database, Layout};
+use can_bridge::mapping;
 use can_bridge::pacing::Mode;
-use common::{Run, run_node};
+use common::{Pace, Run, run_node};
 
 /// A third node on the bus beside the pair, until the flag is set: returns a count.
 type Third<'a> = &'a (dyn Fn(&mut InProcessBus, &AtomicBool) -> u64 + Sync);
@@ -69,26 +70,25 @@ fn replayed_old_frames_change_nothing_and_are_never_taken() {
             .cloned()
             .collect()
     };
+    // for each frame the pair sends, one copy of a cycle-5 frame and one frame of the capture's
+    // future: a rate tied to the pair's traffic (a real bus's bit rate ties a flood's), so the
+    // count does not depend on how the threads are scheduled
     let replay = |bus: &mut InProcessBus, done: &AtomicBool| {
         let mut cycle5: HashMap<u32, Frame> = HashMap::new();
         let mut n = 0u64;
         while !done.load(Ordering::Relaxed) {
-            while let Ok(Some(r)) = bus.recv(Some(Duration::ZERO)) {
-                let m = db.message_index(r.frame.id, r.frame.extended).map(|m| &db.messages[m]);
-                if let Some(m) = m
-                    && codec::peek_counter(m, &r.frame.data) == Ok(5)
-                {
-                    cycle5.entry(r.frame.id).or_insert(r.frame);
-                }
+            let Ok(Some(r)) = bus.recv(Some(Duration::from_millis(1))) else { continue };
+            let m = db.message_index(r.frame.id, r.frame.extended).map(|m| &db.messages[m]);
+            if let Some(m) = m
+                && codec::peek_counter(m, &r.frame.data) == Ok(5)
+            {
+                cycle5.entry(r.frame.id).or_insert(r.frame);
             }
             if let Some(f) = cycle5.values().nth(n as usize % cycle5.len().max(1)) {
                 bus.send(f).unwrap();
             }
             bus.send(&late[n as usize % late.len()]).unwrap();
             n += 1;
-            if n.is_multiple_of(64) {
-                std::thread::yield_now();
-            }
         }
         n
     };
@@ -108,61 +108,68 @@ fn replayed_old_frames_change_nothing_and_are_never_taken() {
     }
 }
 
-/// Unrelated and corrupted frames as fast as they go: unknown IDs, frames of the bus with a bit
+/// Unrelated and corrupted frames, four for each frame the pair sends (a rate tied to the pair's
+/// traffic, as a real bus's bit rate ties a flood's): unknown IDs, frames of the bus with a bit
 /// flipped, wrong lengths, and valid frames replayed (stale or repeated). Returns the number
 /// sent.
 fn flood_frames(db: &Database, bus: &mut InProcessBus, done: &AtomicBool) -> u64 {
     let classic = db.layout(Layout::Classic);
     let mut seen: HashMap<u32, Vec<Vec<u8>>> = HashMap::new();
     let mut n = 0u64;
-    let mut rng = 0x9E37_79B9_7F4A_7C15u64;
-    let mut next = || {
-        rng ^= rng << 13;
-        rng ^= rng >> 7;
-        rng ^= rng << 17;
-        rng
-    };
+    let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
     while !done.load(Ordering::Relaxed) {
-        // watch the bus for frames to replay
-        while let Ok(Some(r)) = bus.recv(Some(Duration::ZERO)) {
-            let list = seen.entry(r.frame.id).or_default();
-            list.push(r.frame.data);
-            if list.len() > 8 {
-                list.remove(0);
-            }
+        let Ok(Some(r)) = bus.recv(Some(Duration::from_millis(1))) else { continue };
+        let list = seen.entry(r.frame.id).or_default();
+        list.push(r.frame.data);
+        if list.len() > 8 {
+            list.remove(0);
         }
-        let m = &db.messages[classic[(next() % classic.len() as u64) as usize]];
-        let frame = match next() % 4 {
-            0 => Frame { id: 0x700 + (next() % 0xFF) as u32, extended: false, fd: false, data: vec![0xAB; 8] },
-            1 => match seen.get(&m.id) {
-                // a frame of the bus with one bit flipped: whatever cycle the receiver takes it
-                // for, the CRC over the cycle and the payload fails (CRC-8 catches every error
-                // of up to 2 bits in these 16 bytes, and a flipped counter bit changes the
-                // cycle by one bit)
-                Some(l) => {
-                    let mut d = l[(next() % l.len() as u64) as usize].clone();
-                    let bit = (next() % (8 * d.len() as u64)) as usize;
-                    d[bit / 8] ^= 1 << (bit % 8);
-                    Frame { id: m.id, extended: false, fd: false, data: d }
-                }
-                None => continue,
-            },
-            2 => Frame { id: m.id, extended: false, fd: false, data: vec![0; (next() % 8) as usize] },
-            _ => match seen.get(&m.id) {
-                // a replay of one of the last 8 frames of that ID: repeated or stale counter
-                Some(l) => {
-                    Frame { id: m.id, extended: false, fd: false, data: l[(next() % l.len() as u64) as usize].clone() }
-                }
-                None => continue,
-            },
-        };
-        bus.send(&frame).unwrap();
-        n += 1;
-        if n.is_multiple_of(64) {
-            std::thread::yield_now();
+        for _ in 0..4 {
+            let m = &db.messages[classic[rng.below(classic.len())]];
+            if let Some(frame) = bad_frame(m.id, seen.get(&m.id).map(Vec::as_slice), &mut rng) {
+                bus.send(&frame).unwrap();
+                n += 1;
+            }
         }
     }
     n
+}
+
+/// A xorshift generator: the floods are the same in every run.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        self.0
+    }
+
+    fn below(&mut self, n: usize) -> usize {
+        (self.next() % n as u64) as usize
+    }
+}
+
+/// One unrelated or corrupted frame for message `id`, from its last frames on the bus `seen`
+/// (`None` when the kind drawn needs them and none were seen).
+fn bad_frame(id: u32, seen: Option<&[Vec<u8>]>, rng: &mut Rng) -> Option<Frame> {
+    let frame = |id, data| Frame { id, extended: false, fd: false, data };
+    match rng.below(4) {
+        0 => Some(frame(0x700 + rng.below(0xFF) as u32, vec![0xAB; 8])),
+        // a frame of the bus with one bit flipped: whatever cycle the receiver takes it for, the
+        // CRC over the cycle and the payload fails (CRC-8 catches every error of up to 2 bits in
+        // these 16 bytes, and a flipped counter bit changes the cycle by one bit)
+        1 => seen.map(|l| {
+            let mut d = l[rng.below(l.len())].clone();
+            let bit = rng.below(8 * d.len());
+            d[bit / 8] ^= 1 << (bit % 8);
+            frame(id, d)
+        }),
+        2 => Some(frame(id, vec![0; rng.below(8)])),
+        // a replay of one of the last 8 frames of that ID: repeated or stale counter
+        _ => seen.map(|l| frame(id, l[rng.below(l.len())].clone())),
+    }
 }
 
 #[test]
@@ -223,4 +230,64 @@ fn a_flood_of_corrupted_and_unrelated_frames_changes_nothing_and_is_counted() {
         assert!(len > 0 && ctr > 0 && s.unknown_id > 0, "{s:?}");
         assert_eq!(s.messages.values().map(|m| m.accepted).sum::<u64>(), 100 * s.messages.len() as u64, "{s:?}");
     }
+}
+
+/// A node alone on a bus that a flood keeps busy beyond what it can take in (the in-process bus
+/// has no bit rate), run on a thread of its own: the result, or a failure if the run does not
+/// end within `limit` (a hang).
+fn alone_under_a_flood(role: &'static str, pace: Pace, limit: Duration) -> (Result<Run, String>, u64) {
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let db = Database::hexapod();
+        let dir = tempfile::tempdir().unwrap();
+        let hub = InProcessHub::new();
+        let bus = hub.endpoint(role);
+        let mut f_bus = hub.endpoint("flood");
+        let done = AtomicBool::new(false);
+        let classic = db.layout(Layout::Classic);
+        let out = std::thread::scope(|s| {
+            let flood = s.spawn(|| {
+                let mut rng = Rng(1);
+                let mut n = 0u64;
+                while !done.load(Ordering::Relaxed) {
+                    let id = db.messages[classic[rng.below(classic.len())]].id;
+                    if let Some(f) = bad_frame(id, None, &mut rng) {
+                        f_bus.send(&f).unwrap();
+                        n += 1;
+                    }
+                }
+                n
+            });
+            let text = if role == "controller" { mapping::CONTROLLER_MAPPING } else { mapping::ROBOT_MAPPING };
+            let run = common::run_paced(&db, role, text, bus, pace, dir.path());
+            done.store(true, Ordering::Relaxed);
+            (run, flood.join().unwrap())
+        });
+        let _ = tx.send(out);
+    });
+    rx.recv_timeout(limit).unwrap_or_else(|_| panic!("the {role} node under a flood did not end within {limit:?}"))
+}
+
+#[test]
+fn a_flood_cannot_keep_a_lockstep_node_waiting_past_its_timeout() {
+    // Criterion (the standard's "no call hangs"): a lockstep controller whose peer never comes
+    // fails with the no-set error after its timeout (0.5 s), although frames keep arriving faster
+    // than it takes them in. 60 s is only the bound past which the test calls it a hang.
+    let pace = Pace { mode: Mode::Lockstep, duration: 1.0, timeout: Duration::from_millis(500) };
+    let (run, sent) = alone_under_a_flood("controller", pace, Duration::from_secs(60));
+    let err = run.err().expect("no peer: the run must fail");
+    assert!(err.contains("no complete set of frames within 0.500 s"), "{err}");
+    assert!(sent > 0);
+}
+
+#[test]
+fn a_flood_cannot_keep_a_realtime_node_from_its_ticks() {
+    // Criterion: a real-time robot alone under a flood it cannot keep up with runs its 30 cycles
+    // and ends (taking in each tick only what had arrived by then), having counted the flood.
+    let pace = Pace { mode: Mode::Realtime, duration: 0.3, timeout: common::TIMEOUT };
+    let (run, sent) = alone_under_a_flood("robot", pace, Duration::from_secs(60));
+    let run = run.expect("the robot rides out a missing controller");
+    assert_eq!(run.summary.cycles, 30);
+    let bad: u64 = run.summary.messages.values().map(|m| m.wrong_length + m.repeated_counter + m.stale_counter).sum();
+    assert!(run.summary.unknown_id > 0 && bad > 0 && sent > 0, "{:?}", run.summary);
 }

@@ -61,15 +61,37 @@ pub fn run_node_with(
     duration: f64,
     dir: &Path,
 ) -> Result<Run, String> {
+    run_paced(db, role, text, bus, Pace { mode, duration, timeout: TIMEOUT }, dir)
+}
+
+/// How long a lockstep node waits for a cycle's set before the peer counts as lost.
+pub const TIMEOUT: Duration = Duration::from_secs(20);
+
+/// How a test node runs.
+pub struct Pace {
+    pub mode: Mode,
+    pub duration: f64,
+    pub timeout: Duration,
+}
+
+/// [`run_node_with`] with its own pacing.
+pub fn run_paced(
+    db: &Database,
+    role: &str,
+    text: &str,
+    bus: InProcessBus,
+    pace: Pace,
+    dir: &Path,
+) -> Result<Run, String> {
     let file = if role == "controller" { "HexapodController.fmu" } else { "HexapodPlant.fmu" };
     let m = Mapping::parse(text, role)?;
-    let p = prepare(db, &m, &fmu(file), role, &sets(role), None, Some(duration), RATES, false)?;
+    let p = prepare(db, &m, &fmu(file), role, &sets(role), None, Some(pace.duration), RATES, false)?;
     let log = dir.join(format!("{role}.csv"));
     let cfg = RunConfig {
-        mode,
+        mode: pace.mode,
         period: p.period,
         duration: p.duration,
-        timeout: Duration::from_secs(20),
+        timeout: pace.timeout,
         log: Some(log.clone()),
         record: vec![],
         stop: None,
