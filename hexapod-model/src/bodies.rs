@@ -138,19 +138,14 @@ impl LegMotion {
     pub fn new(leg: usize, g: &Geometry, q: &LegAngles, qd: &LegAngles) -> Self {
         let poses = link_poses(leg, g, q);
         let zero_axes = joint_axes(leg);
+        let rotation = poses.map(|p| *p.rotation.to_rotation_matrix().matrix());
         let mut axis = [Vector3::zeros(); JOINTS];
         for j in 0..JOINTS {
             // The axis of joint j turns with its parent link.
-            let parent =
-                if j == 0 { Matrix3::identity() } else { *poses[j - 1].rotation.to_rotation_matrix().matrix() };
+            let parent = if j == 0 { Matrix3::identity() } else { rotation[j - 1] };
             axis[j] = parent * zero_axes[j].into_inner();
         }
-        Self {
-            rotation: poses.map(|p| *p.rotation.to_rotation_matrix().matrix()),
-            origin: poses.map(|p| p.translation.vector),
-            axis,
-            rate: *qd,
-        }
+        Self { rotation, origin: poses.map(|p| p.translation.vector), axis, rate: *qd }
     }
 
     /// A point fixed on link `j`, given at the zero configuration in the body frame: its

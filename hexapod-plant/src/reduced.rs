@@ -354,9 +354,13 @@ impl Engine for Reduced {
         let h = self.h;
         let c = self.contact;
         let m = self.robot.mass;
-        self.q = targets.map(|leg| leg.map(|(angle, _)| angle));
-        self.qd = targets.map(|leg| leg.map(|(_, rate)| rate));
-        let before = std::mem::replace(&mut self.config, self.robot.configuration(&self.q, &self.qd));
+        let (q, qd) = (targets.map(|leg| leg.map(|(angle, _)| angle)), targets.map(|leg| leg.map(|(_, rate)| rate)));
+        // The configuration at the start of the step, if the joints moved (standing still they
+        // do not, and the one at the end is the same).
+        let before = (q != self.q || qd != self.qd).then(|| {
+            (self.q, self.qd) = (q, qd);
+            std::mem::replace(&mut self.config, self.robot.configuration(&self.q, &self.qd))
+        });
         let r = self.rotation_matrix;
         let cfg = &self.config;
         let inertia = r * cfg.inertia * r.transpose();
@@ -370,7 +374,7 @@ impl Engine for Reduced {
                     // The legs' share of the point's motion over the step, as a mean velocity:
                     // then the point's displacement over the step is exactly h u⁺, and a
                     // sticking point (u⁺ = 0) does not move.
-                    let start = r * (before.points[leg][k].0 - before.com);
+                    let start = before.as_ref().map_or(arm, |b| r * (b.points[leg][k].0 - b.com));
                     candidates[leg][k] = Some(Candidate {
                         arm,
                         relative_velocity: (arm - start) / h,
@@ -415,12 +419,14 @@ impl Engine for Reduced {
                     .copied(),
             );
         };
-        let mut e = Evaluation::default();
-        let mut trial = Evaluation::default();
-        evaluate(&nu, &mut e);
+        // the current evaluation and the trial: `evals[cur]`, `evals[1 - cur]`
+        let mut evals = [Evaluation::default(), Evaluation::default()];
+        let mut cur = 0;
+        evaluate(&nu, &mut evals[cur]);
         self.newton_iterations += 1;
         let mut converged = false;
         for _ in 0..MAX_NEWTON {
+            let e = &evals[cur];
             if e.residual.amax() < NEWTON_TOL {
                 converged = true;
                 break;
@@ -432,6 +438,10 @@ impl Engine for Reduced {
             for leg in 0..LEGS {
                 for k in 0..POINTS {
                     let Some(p) = &candidates[leg][k] else { continue };
+                    // a point out of contact adds nothing (its derivative is 0)
+                    if e.normal_forces[leg][k] == 0.0 {
+                        continue;
+                    }
                     let d = e.derivatives[leg][k];
                     let a = skew(&p.arm);
                     let da = d * a;
@@ -454,11 +464,12 @@ impl Engine for Reduced {
             let mut t = 1.0;
             loop {
                 let next = nu - t * delta;
-                evaluate(&next, &mut trial);
+                let trial = &mut evals[1 - cur];
+                evaluate(&next, trial);
                 self.newton_iterations += 1;
                 if trial.residual.norm_squared() <= (1.0 - 1e-4 * t) * merit || t < 1.0 / 64.0 {
                     nu = next;
-                    std::mem::swap(&mut e, &mut trial);
+                    cur = 1 - cur;
                     break;
                 }
                 t *= 0.5;
@@ -467,7 +478,7 @@ impl Engine for Reduced {
         if !converged {
             self.unconverged_steps += 1;
         }
-        let Evaluation { forces, .. } = e;
+        let Evaluation { forces, normal_forces, .. } = &evals[cur];
         // Momenta from the forces at the solution: exact balance of the impulses applied.
         let mut force = Vector3::zeros();
         let mut torque = Vector3::zeros();
@@ -486,7 +497,7 @@ impl Engine for Reduced {
         self.rotation = UnitQuaternion::from_scaled_axis(h * w) * self.rotation;
         self.rotation_matrix = self.rotation.to_rotation_matrix();
         self.update_velocities();
-        self.measure(&forces, &e.normal_forces);
+        self.measure(forces, normal_forces);
     }
 
     fn body_pose(&self) -> (Vector3<f64>, Rotation3<f64>) {

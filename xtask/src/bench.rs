@@ -10,6 +10,8 @@ use hexapod_model::params::{JOINTS, LEGS};
 use hexapod_plant::{EngineKind, Plant};
 
 const STEP: f64 = 0.01;
+/// Timed runs of each case; the figures are the best run's.
+const RUNS: usize = 3;
 
 fn connect(plant: &Plant, controller: &mut Controller) {
     let (o, i) = (&plant.out, &mut controller.inputs);
@@ -78,18 +80,29 @@ fn cosimulate(engine: EngineKind, cycles: i32, seconds: f64) -> Result<Figures, 
     Ok(figures)
 }
 
-pub fn run() -> Result<(), String> {
+/// The figures of every engine, or of `only` ("reduced", "rapier").
+pub fn run(only: Option<&str>) -> Result<(), String> {
     if cfg!(debug_assertions) {
         println!("note: a debug build; run `cargo xtask bench` (a release build) for real figures");
     }
-    println!("the plant's default physics step, communication step {STEP} s, one core");
+    println!("the plant's default physics step, communication step {STEP} s, one core, best of {RUNS} runs");
     for (engine, label, cycles, seconds) in [
         (EngineKind::Reduced, "reduced: standing", 0, 10.0),
         (EngineKind::Reduced, "reduced: walking (PD)", 4, 40.0),
         (EngineKind::Rapier, "rapier: standing", 0, 10.0),
         (EngineKind::Rapier, "rapier: walking (PD)", 4, 40.0),
     ] {
+        if only.is_some_and(|o| !label.starts_with(o)) {
+            continue;
+        }
+        // best of RUNS (the least plant time): the VM's spread between runs is up to 1.7x
         let mut f = cosimulate(engine, cycles, seconds)?;
+        for _ in 1..RUNS {
+            let g = cosimulate(engine, cycles, seconds)?;
+            if g.plant < f.plant {
+                f = g;
+            }
+        }
         let rtf = f.simulated / f.plant.as_secs_f64();
         f.controller_steps.sort();
         let median = f.controller_steps[f.controller_steps.len() / 2];

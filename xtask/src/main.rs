@@ -49,7 +49,11 @@ enum Task {
     Robot,
     /// Print speed figures: plant real-time factor standing and walking, controller step time
     /// (run with --release for meaningful numbers).
-    Bench,
+    Bench {
+        /// Only this engine's figures (reduced or rapier; default: both).
+        #[arg(long, value_parser = ["reduced", "rapier"])]
+        engine: Option<String>,
+    },
 }
 
 /// One FMU of the project: its model and the cdylib crate that exports it.
@@ -74,7 +78,7 @@ fn main() -> ExitCode {
         Task::Fmus { out } => build_fmus(&root().join(out)),
         Task::CheckModelDescriptions => check_model_descriptions(),
         Task::Mocks { out } => build_mocks(&root().join(out)),
-        Task::Bench => bench::run(),
+        Task::Bench { engine } => bench::run(engine.as_deref()),
         Task::Robot => robot::run(),
         Task::Design { params } => design::run(params.as_deref()),
     };
