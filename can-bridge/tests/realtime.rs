@@ -1,5 +1,6 @@
 //! Real-time mode, in a test binary of its own so that no other test shares the 2 cores with it
-//! (the pacing is by the wall clock): both hexapod roles over the in-process bus.
+//! (the pacing is by the wall clock): both hexapod roles over the in-process bus. The tests of
+//! this binary take [`ONE_AT_A_TIME`], so they do not share the cores with each other either.
 
 mod common;
 
@@ -9,8 +10,12 @@ use can_bridge::mapping;
 use can_bridge::pacing::Mode;
 use common::{run_node, run_node_with};
 
+/// Held by each test for its whole run (the test harness runs tests on parallel threads).
+static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
 #[test]
 fn the_drivers_trip_within_two_periods_when_the_controller_stops() {
+    let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     let db = Database::hexapod();
     let dir = tempfile::tempdir().unwrap();
     let hub = InProcessHub::new();
@@ -46,6 +51,7 @@ fn canopen_drives_fault_within_two_periods_when_the_master_stops() {
     // Criterion: with --drives canopen in real time the master starts the drives (SDO, NMT)
     // while the robot already runs, then 100 cycles of RPDOs and SYNCs without a missed
     // period; when it stops, the drives fault within 2 periods (EMCY) at zero current.
+    let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     let db = Database::hexapod();
     let dir = tempfile::tempdir().unwrap();
     let hub = InProcessHub::new();
