@@ -41,7 +41,7 @@ ARTEFACTS = Path(os.environ.get("HEXAPOD_VCAN_ARTEFACTS", REPO / "build" / "vcan
 
 DURATION = 20.0  # s of simulated walking (Case B, 6-DoF control); tests/test_vcan_walk.py too
 PERIOD = 0.01  # s, the controller's default sample period
-FLOOD_WINDOW = 1.0  # s, the flood is judged per window of this length
+FLOOD_PARTS = 3  # the flood is judged in each of this many equal parts of the traffic's span
 FLOOD_KINDS = ("unknown", "checksum", "length", "replay", "remote")
 CYCLES = round(DURATION / PERIOD)
 CTRL_SETS = {"control.mode": 3, "posture.Kt": 1.0, "gait.cycles": 4}
@@ -245,26 +245,26 @@ def flood_with(kinds_sent: dict):
     """A flooder: unrelated IDs, bad checksums, wrong lengths, remote (RTR) frames and replayed
     (stale or repeated counter) frames, as fast as python-can goes, until ``done()``.
 
-    Besides the count per kind in ``kinds_sent``, it records which windows of FLOOD_WINDOW (monotonic
-    clock) saw legitimate bus traffic (``kinds_sent["_active"]``) and in which of them each kind
-    was sent (``kinds_sent["_windows"][kind]``): how fast python-can floods depends on the
-    emulated guest's speed, so the test judges the flood by its presence throughout the run,
-    not by a total."""
+    Besides the count per kind in ``kinds_sent``, it records when (monotonic clock) it saw
+    legitimate bus traffic first and last (``kinds_sent["_active"]``) and when each kind was
+    sent (``kinds_sent["_times"][kind]``): how fast python-can floods depends on the emulated
+    guest's speed, so the test judges the flood by its presence throughout the run, not by a
+    total."""
     import can
     import cantools
 
     db = cantools.database.load_file(str(DBC))
     msgs = classic_messages(db)
     recent: dict[int, list[bytes]] = {}
-    active: set[int] = set()
-    windows: dict[str, set[int]] = {}
+    active: list[float] = []
+    times: dict[str, list[float]] = {}
 
     def run(bus, finished):
         rng = random.Random(7)
         while not finished():
-            window = int(time.monotonic() / FLOOD_WINDOW)
             while (m := bus.recv(0)) is not None:
-                active.add(window)
+                now = time.monotonic()
+                active[:] = [active[0] if active else now, now]
                 lst = recent.setdefault(m.arbitration_id, [])
                 lst.append(bytes(m.data))
                 del lst[:-8]
@@ -291,12 +291,12 @@ def flood_with(kinds_sent: dict):
                 frame = can.Message(arbitration_id=msg.frame_id, data=rng.choice(old), is_extended_id=False)
             if send(bus, frame):
                 kinds_sent[kind] = kinds_sent.get(kind, 0) + 1
-                windows.setdefault(kind, set()).add(window)
+                times.setdefault(kind, []).append(time.monotonic())
 
     def summary():
         total = sum(kinds_sent.values())
         kinds_sent["_active"] = active
-        kinds_sent["_windows"] = windows
+        kinds_sent["_times"] = times
         return total
 
     return third_node(run, summary)
@@ -314,19 +314,21 @@ def test_a_flood_of_corrupted_and_unrelated_frames_changes_nothing_and_is_counte
     run = run_pair(bridge, real_fmus, tmp_path, dur, flood=flood_with(kinds), listen=False)
     decoder.send_signal(signal.SIGTERM)
     decoder.wait(30)
-    # The flood must be there throughout the run, every kind of it: in at least 90 % of the 1 s
-    # windows in which the flooder saw the nodes' traffic, each kind was sent (ours; the 10 %
-    # leaves room for the partial first and last windows). Not a total, which measures the
-    # guest's speed (1985 frames in CI on 2026-12-15 against > 2000 before), and not 0.1 s
-    # windows: the emulated guest's python-can sends about 20 frames of a kind per second
-    # (2025 frames in 24.7 s of wall time for the 3 s run), so a kind misses a 0.1 s window by
-    # chance (measured: 'unknown' in 155 of 247).
-    active = kinds.pop("_active")
-    windows = kinds.pop("_windows")
-    assert len(active) >= 3, f"the flooder saw bus traffic in only {len(active)} windows"
+    # The flood must be there throughout the run, every kind of it: each kind was sent in each
+    # third of the span over which the flooder saw the nodes' traffic (ours). Not a total, which
+    # measures the guest's speed (1985 frames in CI on 2026-12-15 against > 2000 before), and
+    # not short windows of wall time, which measure the guest's scheduling: the emulated guest's
+    # python-can sends about 15-20 frames of a kind per second, yet in CI on 2026-12-25 'remote'
+    # was missing from 2 of 16 1 s windows with 240 sent in all (at 15 a second a kind misses a
+    # whole second by chance with odds of e^-15: the flooder thread was not scheduled), and with
+    # 0.1 s windows 'unknown' was missing from 92 of 247.
+    first, last = kinds.pop("_active")
+    times = kinds.pop("_times")
+    assert last - first >= 2.0, f"the flooder saw bus traffic for only {last - first:.2f} s"
+    span = (last - first) / FLOOD_PARTS
     for kind in FLOOD_KINDS:
-        covered = len(windows.get(kind, set()) & active)
-        assert covered >= 0.9 * len(active), (kind, covered, len(active), kinds)
+        parts = {min(int((t - first) / span), FLOOD_PARTS - 1) for t in times.get(kind, []) if first <= t <= last}
+        assert parts == set(range(FLOOD_PARTS)), (kind, sorted(parts), kinds)
     n = round(dur / PERIOD) + 1
     for a, b in ((run.robot, walk.robot), (run.ctrl, walk.ctrl)):
         for name in a:
