@@ -2,26 +2,15 @@
 //! they are exactly right; encode/decode agree with the quantisation formula for arbitrary values.
 //! A fixed-seed xorshift generator keeps every run identical (and a failure reproducible).
 
+mod common;
+
 use std::time::Instant;
 
 use can_bridge::bus::{Frame, Kind, Received};
 use can_bridge::codec::{self, decode_message, encode_message};
 use can_bridge::dbc::{Database, Layout};
 use can_bridge::transport::{Freshness, Inbox};
-
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        self.0
-    }
-    fn below(&mut self, n: u64) -> u64 {
-        self.next() % n
-    }
-}
+use common::Rng;
 
 #[test]
 fn arbitrary_frames_never_panic_and_garbage_is_never_accepted() {

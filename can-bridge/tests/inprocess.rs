@@ -13,7 +13,7 @@ use can_bridge::codec;
 use can_bridge::dbc::{Database, Layout};
 use can_bridge::mapping;
 use can_bridge::pacing::Mode;
-use common::{Pace, Run, run_node};
+use common::{Pace, Rng, Run, run_node};
 
 /// A third node on the bus beside the pair, until the flag is set: returns a count.
 type Third<'a> = &'a (dyn Fn(&mut InProcessBus, &AtomicBool) -> u64 + Sync);
@@ -31,12 +31,23 @@ fn pair_with(db: &Database, mode: Mode, duration: f64, dir: &Path, third: Option
     let done = AtomicBool::new(false);
     std::thread::scope(|s| {
         let flooder = s.spawn(|| third.map_or(0, |f| f(&mut f_bus, &done)));
+        let stop = StopOnDrop(&done);
         let c = s.spawn(|| run_node(db, "controller", c_bus, mode, duration, dir));
         let r = s.spawn(|| run_node(db, "robot", r_bus, mode, duration, dir));
         let (c, r) = (c.join().unwrap(), r.join().unwrap());
-        done.store(true, Ordering::Relaxed);
+        drop(stop);
         (c.unwrap(), r.unwrap(), flooder.join().unwrap())
     })
+}
+
+/// Sets the flag when dropped, also while a panic unwinds: a third node stops when a node's
+/// thread failed, so the scope's join does not wait for it forever (a hang instead of a failure).
+struct StopOnDrop<'a>(&'a AtomicBool);
+
+impl Drop for StopOnDrop<'_> {
+    fn drop(&mut self) {
+        self.0.store(true, Ordering::Relaxed);
+    }
 }
 
 #[test]
@@ -125,7 +136,7 @@ fn flood_frames(db: &Database, bus: &mut InProcessBus, done: &AtomicBool) -> u64
             list.remove(0);
         }
         for _ in 0..4 {
-            let m = &db.messages[classic[rng.below(classic.len())]];
+            let m = &db.messages[classic[rng.index(classic.len())]];
             if let Some(frame) = bad_frame(m.id, seen.get(&m.id).map(Vec::as_slice), &mut rng) {
                 bus.send(&frame).unwrap();
                 n += 1;
@@ -135,40 +146,24 @@ fn flood_frames(db: &Database, bus: &mut InProcessBus, done: &AtomicBool) -> u64
     n
 }
 
-/// A xorshift generator: the floods are the same in every run.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        self.0
-    }
-
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
-}
-
 /// One unrelated or corrupted frame for message `id`, from its last frames on the bus `seen`
 /// (`None` when the kind drawn needs them and none were seen).
 fn bad_frame(id: u32, seen: Option<&[Vec<u8>]>, rng: &mut Rng) -> Option<Frame> {
     let frame = |id, data| Frame { id, extended: false, fd: false, data };
-    match rng.below(4) {
-        0 => Some(frame(0x700 + rng.below(0xFF) as u32, vec![0xAB; 8])),
+    match rng.index(4) {
+        0 => Some(frame(0x700 + rng.index(0xFF) as u32, vec![0xAB; 8])),
         // a frame of the bus with one bit flipped: whatever cycle the receiver takes it for, the
         // CRC over the cycle and the payload fails (CRC-8 catches every error of up to 2 bits in
         // these 16 bytes, and a flipped counter bit changes the cycle by one bit)
         1 => seen.map(|l| {
-            let mut d = l[rng.below(l.len())].clone();
-            let bit = rng.below(8 * d.len());
+            let mut d = l[rng.index(l.len())].clone();
+            let bit = rng.index(8 * d.len());
             d[bit / 8] ^= 1 << (bit % 8);
             frame(id, d)
         }),
-        2 => Some(frame(id, vec![0; rng.below(8)])),
+        2 => Some(frame(id, vec![0; rng.index(8)])),
         // a replay of one of the last 8 frames of that ID: repeated or stale counter
-        _ => seen.map(|l| frame(id, l[rng.below(l.len())].clone())),
+        _ => seen.map(|l| frame(id, l[rng.index(l.len())].clone())),
     }
 }
 
@@ -250,7 +245,7 @@ fn alone_under_a_flood(role: &'static str, pace: Pace, limit: Duration) -> (Resu
                 let mut rng = Rng(1);
                 let mut n = 0u64;
                 while !done.load(Ordering::Relaxed) {
-                    let id = db.messages[classic[rng.below(classic.len())]].id;
+                    let id = db.messages[classic[rng.index(classic.len())]].id;
                     if let Some(f) = bad_frame(id, None, &mut rng) {
                         f_bus.send(&f).unwrap();
                         n += 1;
@@ -258,9 +253,10 @@ fn alone_under_a_flood(role: &'static str, pace: Pace, limit: Duration) -> (Resu
                 }
                 n
             });
+            let stop = StopOnDrop(&done);
             let text = if role == "controller" { mapping::CONTROLLER_MAPPING } else { mapping::ROBOT_MAPPING };
             let run = common::run_paced(&db, role, text, bus, pace, dir.path());
-            done.store(true, Ordering::Relaxed);
+            drop(stop);
             (run, flood.join().unwrap())
         });
         let _ = tx.send(out);
