@@ -135,6 +135,7 @@ fn build_fmus(out: &Path) -> Result<(), String> {
         fs::write(committed_path(fmu), &xml).map_err(|e| e.to_string())?;
         let lib = target.join("release").join(format!("lib{}.so", fmu.crate_name.replace('-', "_")));
         let binary = fs::read(&lib).map_err(|e| format!("{}: {e}", lib.display()))?;
+        accepts_guid(fmu.identifier, &xml, &binary)?;
         let path = out.join(format!("{}.fmu", fmu.identifier));
         write_fmu(&path, &xml, fmu.identifier, &binary)?;
         println!("{} ({} kB)", path.display(), fs::metadata(&path).map(|m| m.len() / 1024).unwrap_or(0));
@@ -168,11 +169,54 @@ fn build_mocks(out: &Path) -> Result<(), String> {
     for mock in &MOCKS {
         let lib = target.join("release").join("examples").join(format!("lib{}.so", mock.crate_name));
         let binary = fs::read(&lib).map_err(|e| format!("{}: {e}", lib.display()))?;
+        let xml = (mock.xml)()?;
+        accepts_guid(mock.identifier, &xml, &binary)?;
         let path = out.join(format!("{}.fmu", mock.identifier));
-        write_fmu(&path, &(mock.xml)()?, mock.identifier, &binary)?;
+        write_fmu(&path, &xml, mock.identifier, &binary)?;
         println!("{}", path.display());
     }
     Ok(())
+}
+
+/// The library `binary` instantiates (fmi-rs's importer, co-simulation) with the GUID of the
+/// model description `xml` it is packaged with. The description is generated from this
+/// program's build of the models and the library by the cargo build it starts: sources edited
+/// in between give a library whose GUID differs, which every importer would refuse. This finds
+/// it here, with a message saying what to do, instead of packaging it.
+fn accepts_guid(identifier: &str, xml: &str, binary: &[u8]) -> Result<(), String> {
+    use fmi2_export::fmi_rs::fmi2::{CS, FMU2, PLATFORM, log::Logger, types::fmi2Status};
+    use fmi2_export::fmi_rs::model_description::fmi2::ModelDescription;
+    use std::sync::{Arc, Mutex};
+
+    #[derive(Default)]
+    struct Messages(Mutex<Vec<String>>);
+    impl Logger for Messages {
+        fn log_call(&self, _status: fmi2Status, _message: &str) {}
+        fn log_message(&self, _status: fmi2Status, _category: &str, message: &str) {
+            self.0.lock().unwrap_or_else(|e| e.into_inner()).push(message.to_owned());
+        }
+    }
+
+    let guid = ModelDescription::from_string(xml).map_err(|e| format!("{identifier}: {e:?}"))?.guid;
+    let dir = std::env::temp_dir().join(format!("xtask-guid-{identifier}-{}", std::process::id()));
+    let bin = dir.join("binaries").join(PLATFORM);
+    let result = (|| {
+        fs::create_dir_all(&bin).map_err(|e| format!("{}: {e}", bin.display()))?;
+        let so = bin.join(format!("{identifier}{}", std::env::consts::DLL_SUFFIX));
+        fs::write(&so, binary).map_err(|e| format!("{}: {e}", so.display()))?;
+        let log = Arc::new(Messages::default());
+        match FMU2::<CS>::new(&dir, identifier, "guid-check", &guid, false, false, false, log.clone(), false) {
+            Ok(_) => Ok(()),
+            Err(e) => Err(format!(
+                "{identifier}: the built library does not instantiate with the GUID {guid} of the generated \
+                 model description ({e:?}; its log: {}). Were sources edited while it was built? Run \
+                 `cargo xtask fmus` again.",
+                log.0.lock().unwrap_or_else(|e| e.into_inner()).join(" | ")
+            )),
+        }
+    })();
+    let _ = fs::remove_dir_all(&dir);
+    result
 }
 
 fn write_fmu(path: &Path, xml: &str, identifier: &str, binary: &[u8]) -> Result<(), String> {
@@ -213,6 +257,22 @@ mod tests {
             let xml = (mock.xml)().unwrap();
             fmi2_export::xml::validate(&xml).unwrap_or_else(|e| panic!("{}: {e:?}", mock.identifier));
         }
+    }
+
+    /// The packaging check refuses a library whose GUID is not the description's, and
+    /// accepts the one that is (the plant's library as `make test` builds it first).
+    #[test]
+    fn packaging_refuses_a_library_of_another_description() {
+        let target = std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| root().join("target"));
+        let lib = target.join("release").join("libfmu_plant.so");
+        let binary = fs::read(&lib)
+            .unwrap_or_else(|e| panic!("{}: {e}; build the FMUs first (`cargo xtask fmus`)", lib.display()));
+        let xml = (FMUS[0].xml)().unwrap();
+        accepts_guid("HexapodPlant", &xml, &binary).unwrap();
+        let guid = fmi2_export::guid::<Plant>().unwrap();
+        let other = xml.replace(&guid, "{00000000-0000-0000-0000-000000000000}");
+        let err = accepts_guid("HexapodPlant", &other, &binary).unwrap_err();
+        assert!(err.contains("does not instantiate with the GUID") && err.contains("cargo xtask fmus"), "{err}");
     }
 
     #[test]
