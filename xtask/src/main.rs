@@ -135,7 +135,7 @@ fn build_fmus(out: &Path) -> Result<(), String> {
         fs::write(committed_path(fmu), &xml).map_err(|e| e.to_string())?;
         let lib = target.join("release").join(format!("lib{}.so", fmu.crate_name.replace('-', "_")));
         let binary = fs::read(&lib).map_err(|e| format!("{}: {e}", lib.display()))?;
-        accepts_guid(fmu.identifier, &xml, &binary)?;
+        accepts_guid(fmu.identifier, &xml, &binary, "fmus")?;
         let path = out.join(format!("{}.fmu", fmu.identifier));
         write_fmu(&path, &xml, fmu.identifier, &binary)?;
         println!("{} ({} kB)", path.display(), fs::metadata(&path).map(|m| m.len() / 1024).unwrap_or(0));
@@ -170,7 +170,7 @@ fn build_mocks(out: &Path) -> Result<(), String> {
         let lib = target.join("release").join("examples").join(format!("lib{}.so", mock.crate_name));
         let binary = fs::read(&lib).map_err(|e| format!("{}: {e}", lib.display()))?;
         let xml = (mock.xml)()?;
-        accepts_guid(mock.identifier, &xml, &binary)?;
+        accepts_guid(mock.identifier, &xml, &binary, "mocks")?;
         let path = out.join(format!("{}.fmu", mock.identifier));
         write_fmu(&path, &xml, mock.identifier, &binary)?;
         println!("{}", path.display());
@@ -182,8 +182,9 @@ fn build_mocks(out: &Path) -> Result<(), String> {
 /// model description `xml` it is packaged with. The description is generated from this
 /// program's build of the models and the library by the cargo build it starts: sources edited
 /// in between give a library whose GUID differs, which every importer would refuse. This finds
-/// it here, with a message saying what to do, instead of packaging it.
-fn accepts_guid(identifier: &str, xml: &str, binary: &[u8]) -> Result<(), String> {
+/// it here, with a message saying what to do (run `cargo xtask <task>` again), instead of
+/// packaging it.
+fn accepts_guid(identifier: &str, xml: &str, binary: &[u8], task: &str) -> Result<(), String> {
     use fmi2_export::fmi_rs::fmi2::{CS, FMU2, PLATFORM, log::Logger, types::fmi2Status};
     use fmi2_export::fmi_rs::model_description::fmi2::ModelDescription;
     use std::sync::{Arc, Mutex};
@@ -210,7 +211,7 @@ fn accepts_guid(identifier: &str, xml: &str, binary: &[u8]) -> Result<(), String
             Err(e) => Err(format!(
                 "{identifier}: the built library does not instantiate with the GUID {guid} of the generated \
                  model description ({e:?}; its log: {}). Were sources edited while it was built? Run \
-                 `cargo xtask fmus` again.",
+                 `cargo xtask {task}` again.",
                 log.0.lock().unwrap_or_else(|e| e.into_inner()).join(" | ")
             )),
         }
@@ -268,10 +269,10 @@ mod tests {
         let binary = fs::read(&lib)
             .unwrap_or_else(|e| panic!("{}: {e}; build the FMUs first (`cargo xtask fmus`)", lib.display()));
         let xml = (FMUS[0].xml)().unwrap();
-        accepts_guid("HexapodPlant", &xml, &binary).unwrap();
+        accepts_guid("HexapodPlant", &xml, &binary, "fmus").unwrap();
         let guid = fmi2_export::guid::<Plant>().unwrap();
         let other = xml.replace(&guid, "{00000000-0000-0000-0000-000000000000}");
-        let err = accepts_guid("HexapodPlant", &other, &binary).unwrap_err();
+        let err = accepts_guid("HexapodPlant", &other, &binary, "fmus").unwrap_err();
         assert!(err.contains("does not instantiate with the GUID") && err.contains("cargo xtask fmus"), "{err}");
     }
 
