@@ -72,6 +72,11 @@ fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("xtask lives in the workspace").to_path_buf()
 }
 
+/// Where cargo puts its build output (`CARGO_TARGET_DIR`, else the workspace's target/).
+fn target_dir() -> PathBuf {
+    std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| root().join("target"))
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.task {
@@ -129,7 +134,7 @@ fn build_fmus(out: &Path) -> Result<(), String> {
     }
     fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     fs::create_dir_all(root().join("modelDescription")).map_err(|e| e.to_string())?;
-    let target = std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| root().join("target"));
+    let target = target_dir();
     for fmu in &FMUS {
         let xml = (fmu.xml)()?;
         fs::write(committed_path(fmu), &xml).map_err(|e| e.to_string())?;
@@ -165,7 +170,7 @@ fn build_mocks(out: &Path) -> Result<(), String> {
         return Err("cargo build of the mock FMU libraries failed".into());
     }
     fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
-    let target = std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| root().join("target"));
+    let target = target_dir();
     for mock in &MOCKS {
         let lib = target.join("release").join("examples").join(format!("lib{}.so", mock.crate_name));
         let binary = fs::read(&lib).map_err(|e| format!("{}: {e}", lib.display()))?;
@@ -264,8 +269,7 @@ mod tests {
     /// accepts the one that is (the plant's library as `make test` builds it first).
     #[test]
     fn packaging_refuses_a_library_of_another_description() {
-        let target = std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| root().join("target"));
-        let lib = target.join("release").join("libfmu_plant.so");
+        let lib = target_dir().join("release").join("libfmu_plant.so");
         let binary = fs::read(&lib)
             .unwrap_or_else(|e| panic!("{}: {e}; build the FMUs first (`cargo xtask fmus`)", lib.display()));
         let xml = (FMUS[0].xml)().unwrap();
