@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="HexapodPlant"
-  guid="{3cb8b169-29c0-8c56-bafd-d13193f1a1cb}"
+  guid="{4bdd3917-6886-8980-866f-c78472961a4b}"
   description="Six-legged robot of the 6-DoF control paper (24.9 kg, 18 worm-gear joints, G(s) = b/(s(s+a))) moved by a reduced floating-base engine (the default) or rapier3d, with spring-damper foot contacts and Coulomb friction"
   author="hexapod-fmu developers"
   version="0.1.0"
@@ -1006,7 +1006,7 @@
       description="internal physics step; the plant advances on the grid start time + k physics.step"
       causality="parameter"
       variability="fixed">
-      <Real unit="s" min="1e-5" max="0.01" start="0.0005"/>
+      <Real unit="s" min="1e-5" max="0.01" start="0.001"/>
     </ScalarVariable>
     <!-- index 105 -->
     <ScalarVariable

@@ -25,7 +25,8 @@ print(f"lockstep over vcan, {sys.argv[2]}: {s['cycles']} cycles in {s['wall_time
       f"{s['cycles'] / s['wall_time_s']:.0f} cycles/s ({sys.argv[3]})")
 PY
 }
-run "classic CAN, 19 frames/cycle, plant physics.step 0.5 ms (the default)" 5 0.0005
+run "classic CAN, 19 frames/cycle, plant physics.step 1 ms (the default)" 5 0.001
+run "classic CAN, 19 frames/cycle, plant physics.step 0.5 ms (the default until 2026-12-25)" 5 0.0005
 run "classic CAN, 19 frames/cycle, plant physics.step 5 ms" 5 0.005
 run "classic CAN, 19 frames/cycle, plant physics.step 10 ms" 5 0.01
 run "CAN FD, 3 frames/cycle, 1 ms period, plant physics.step 1 ms" 0.5 0.001 --fd --period 0.001

@@ -32,65 +32,71 @@ from hexapod_cosim import metrics as m
 from hexapod_cosim.runner import run_jobs
 
 #: Claims whose ensemble verdict is not "met" (docs/reproduction.md), with the measured reason
-#: (the CI ensemble: 3 coupling schemes x 2 replicates, reduced engine at 0.5 ms, 2026-12-15, after the
-#: controller's samples moved onto the absolute grid and the height switch onto the measured CoG, with the 14
-#: claims added for issue 9: 39 met, 4 fragile, 31 not met of 74). The
-#: tests stay and are expected to fail (strict: one that starts passing fails the suite, so this
-#: table and the docs get updated).
+#: (the CI ensemble: 3 coupling schemes x 2 replicates, reduced engine at the default 1 ms step,
+#: re-measured 2026-12-25 when the default step moved from 0.5 ms: every verdict and every member count
+#: is the same at both steps; 40 met, 2 fragile, 32 not met of 74). The tests stay and are expected to
+#: fail (strict: one that starts passing fails the suite, so this table and the docs get updated).
 _LAG = (
     "the joints lag their ramp references by a/(b K_p) = 0.35-0.54 s (Eq. 22 on Table 1's G(s)), "
     "and the swing reference reaches the ground as the swing phase ends (docs/decisions.md)"
 )
+_EQUAL = "0 of 6: Case B's and Case C's RMS posture errors are equal to 1 %"
 NOT_REPRODUCED: dict[str, str] = {
     "C.turns_right": "fragile, 4 of 6 members: mean yaw over the last cycle -4.8 to -5.7 mrad against -5 mrad",
     "C.turn_from_gains": "0 of 6: posture-only walking turns right with the nominal gains too (-2.4 mrad); the "
-    "halved gains add -0.8 to -3.2 mrad, less than 5 mrad: self-locking joints are delayed, not shortened, by "
+    "halved gains add -2.5 to -3.2 mrad, less than 5 mrad: self-locking joints are delayed, not shortened, by "
     "a halved gain. On the loaded-rotating-link plant the claim is met",
-    "C.y_grows": "0 of 6: Case C's mean |y error| grows 1.16x (6.2 -> 7.2 mm), not 1.5x",
-    "C.x_grows": "0 of 6: Case C's mean |x error| falls from 1.0 to 0.65 mm after the start-up transient",
-    "C.yaw_grows": "0 of 6: Case C's mean |yaw error| stays at 4.8-5.6 mrad (ratio 0.87-0.98): the turn is "
-    "made in the first support phase",
-    "B.oscillates_more.height": "0 of 6: Case B's and Case C's RMS posture errors are equal to 1 %",
-    "B.oscillates_more.pitch": "0 of 6: Case B's and Case C's RMS posture errors are equal to 1 %",
-    "B.oscillates_more.roll": "0 of 6: Case B's and Case C's RMS posture errors are equal to 1 %",
-    "B.fig19": "0 of 6: leg III's RMS F_xy is 0.92 of leg IV's (0.027 vs 0.029 N)",
-    "A.fig17.leg4": "0 of 6: tau_41 is +0.025 to +0.042 N m above Case B's, not below",
-    "A.fig17.leg6": "0 of 6: tau_61 is +0.050 to +0.060 N m above Case B's, not below",
-    "A.fig17.leg5": "0 of 6: tau_51 is -0.009 to -0.014 N m below Case B's, not above",
-    "gait.touches_down.even_b": "0 of 6: first contact (> 1 N) 1.15 s (median) after the swing phase, latest 1.29 s: "
-    "the sole is still 33 mm above the ground when its swing phase ends and touches down as the other tripod lifts; "
-    + _LAG,
-    "gait.touches_down.bump_6dof": "0 of 6: median first contact 0.19 s before the phase ends, latest 1.33 s after: "
-    + _LAG,
-    "gait.touches_down.bump_posture": "0 of 6: median first contact 0.19 s before the phase ends, latest 1.32 s after: "
-    + _LAG,
-    "A.fig16.leg1": "0 of 6: leg I's rotating angle in Case A leads Case B's by 59-63 ms (advanced, not delayed)",
-    "A.fig16.leg5": "fragile, 4 of 6: leg V's rotating angle in Case A follows Case B's by 8-11 ms, at the 10 ms floor",
-    "A.fig16.leg2": "0 of 6: leg II is delayed by 322-334 ms, not advanced: its halved K_p1 doubles the ramp lag "
+    "C.y_grows": "0 of 6: Case C's mean |y error| grows 1.16-1.17x (6.2-6.3 -> 7.2-7.4 mm), not 1.5x",
+    "C.x_grows": "0 of 6: Case C's mean |x error| falls from 1.0 to 0.63-0.76 mm after the start-up transient",
+    "C.yaw_grows": "0 of 6: Case C's mean |yaw error| goes from 5.6-5.8 to 4.8-5.7 mrad (ratio 0.87-0.99): the "
+    "turn is made in the first support phase",
+    "B.oscillates_more.height": _EQUAL,
+    "B.oscillates_more.pitch": _EQUAL,
+    "B.oscillates_more.roll": _EQUAL,
+    "B.fig19": "0 of 6: leg III's RMS F_xy is 0.92 of leg IV's (0.023-0.024 vs 0.025-0.027 N)",
+    "A.fig17.leg4": "0 of 6: tau_41 is +0.033 to +0.049 N m above Case B's, not below",
+    "A.fig17.leg6": "0 of 6: tau_61 is +0.055 to +0.065 N m above Case B's, not below",
+    "A.fig17.leg5": "0 of 6: tau_51 is -0.013 to -0.016 N m below Case B's, not above",
+    "gait.touches_down.even_b": "0 of 6: first contact (> 1 N) 1.15-1.17 s (median) after the swing phase, latest "
+    "1.28-1.29 s: the sole is still 33 mm above the ground when its swing phase ends and touches down as the other "
+    "tripod lifts; " + _LAG,
+    "gait.touches_down.bump_6dof": "0 of 6: median first contact 0.18-0.19 s before the phase ends, latest 1.32-1.33 "
+    "s after: " + _LAG,
+    "gait.touches_down.bump_posture": "0 of 6: median first contact 0.18-0.19 s before the phase ends, latest "
+    "1.31-1.32 s after: " + _LAG,
+    "A.fig16.leg1": "0 of 6: leg I's rotating angle in Case A leads Case B's by 51-58 ms (advanced, not delayed)",
+    "A.fig16.leg5": "fragile, 4 of 6: leg V's rotating angle in Case A follows Case B's by 9.8-11.9 ms, at the 10 ms "
+    "floor",
+    "A.fig16.leg2": "0 of 6: leg II is delayed by 315-329 ms, not advanced: its halved K_p1 doubles the ramp lag "
     "a/(b K_p1) from 0.35 s to 0.70 s, and the walking control's correction takes back only 0.03 s",
-    "A.fig16.leg6": "0 of 6: leg VI is delayed by 248-258 ms, not advanced (the halved K_p1's ramp lag, as leg II)",
-    "C.posture_reduced.roll": "0 of 6: PD only with Case C's gains has 1.08x Case C's RMS roll error (0.435 vs 0.402 "
-    "mrad), below our 1.1x; height (1.63-1.75x) and pitch (1.15-1.16x) are reduced",
-    "B.shank_reduces_x": "0 of 6: without the shank correction the RMS x error is 1.06-1.07x Case B's (0.784 vs 0.742 "
-    "mm): reduced in every member, but by less than our 10 %",
-    "gait.lands_firmly.even_b": "0 of 6: soles land 1.15 s (median) after the swing phase, latest 1.29 s: " + _LAG,
-    "gait.lands_firmly.bump_6dof": "0 of 6: median landing 0.19 s before the phase ends, latest 1.32 s after: " + _LAG,
-    "gait.lands_firmly.bump_posture": "0 of 6: median landing 0.19 s before the phase ends, latest 1.31 s after: "
+    "A.fig16.leg6": "0 of 6: leg VI is delayed by 246-255 ms, not advanced (the halved K_p1's ramp lag, as leg II)",
+    "C.posture_reduced.roll": "0 of 6: PD only with Case C's gains has 1.08x Case C's RMS roll error (0.435-0.438 vs "
+    "0.402-0.404 mrad), below our 1.1x; height (1.63-1.75x) and pitch (1.15-1.16x) are reduced",
+    "B.shank_reduces_x": "0 of 6: without the shank correction the RMS x error is 1.08-1.09x Case B's (0.736-0.758 "
+    "vs 0.683-0.698 mm): reduced in every member, but by less than our 10 %",
+    "gait.lands_firmly.even_b": "0 of 6: soles land 1.15-1.17 s (median) after the swing phase, latest 1.28-1.29 s: "
     + _LAG,
+    "gait.lands_firmly.bump_6dof": "0 of 6: median landing 0.18-0.19 s before the phase ends, latest 1.32-1.33 s "
+    "after: " + _LAG,
+    "gait.lands_firmly.bump_posture": "0 of 6: median landing 0.18-0.19 s before the phase ends, latest 1.31-1.32 s "
+    "after: " + _LAG,
     "gait.six_loaded.even_b": "0 of 6: the six soles are never loaded together; stiff contacts (4e5 N/m per sole) "
     "and mm-level leg-length differences let the landing tripod lift the other",
     "gait.six_loaded.bump_6dof": "0 of 6: the six soles are loaded together for less than 1 % of the intervals",
     "gait.six_loaded.bump_posture": "0 of 6: the six soles are loaded together for less than 1 % of the intervals",
-    "gait.static_stability.bump_6dof": "0 of 6: outside the loaded soles' polygon 13 % of the time (down to -0.2 to "
-    "-0.5 m): two feet carry the robot while a third stands on the bump's edge or in the air",
-    "gait.static_stability.bump_posture": "0 of 6: outside the loaded soles' polygon 15 % of the time",
-    "slip.speed": "0 of 6: loaded soles slip at up to 9.5-10 mm/s (99th percentile 4.5 mm/s), 5x the paper's 2 mm/s",
-    "slip.per_phase": "0 of 6: 2.9 mm per support phase (median), below the paper's approximately 10 mm",
-    "A.same.yaw": "fragile, 4 of 6: Case A's RMS yaw error is 1.89-2.02x Case B's against 2x; met (5 of 6 or more) "
-    "before the controller's samples moved onto the absolute grid (2026-12-15): the verdict sits at the threshold",
-    "bump.steady.bump_6dof.x": "0 of 6: the 6-DoF x error grows 4.3-5.0x from the bump on (3 -> 13 mm), peaking just after the "
-    "height-reference steps",
-    "bump.steady.bump_6dof.yaw": "0 of 6: the 6-DoF yaw error grows 1.8-2.2x from the bump on (6 -> 11 mrad)",
+    "gait.static_stability.bump_6dof": "0 of 6: outside the loaded soles' polygon 13 % of the time (down to -0.19 to "
+    "-0.49 m): two feet carry the robot while a third stands on the bump's edge or in the air",
+    "gait.static_stability.bump_posture": "0 of 6: outside the loaded soles' polygon 13-15 % of the time (down to "
+    "-0.13 to -0.51 m)",
+    "slip.speed": "0 of 6: loaded soles slip at up to 6.7-8.7 mm/s (99th percentile 4.2-4.4 mm/s), 3-4x the paper's "
+    "2 mm/s",
+    "slip.per_phase": "0 of 6: 2.8-3.0 mm per support phase (median), below the paper's approximately 10 mm",
+    "A.same.yaw": "0 of 6: Case A's RMS yaw error is 2.09-2.20x Case B's against 2x (1.66-1.68 vs 0.75-0.80 mrad); "
+    "fragile at 1.89-2.02x before the contact solve's line search (2026-12-20) solved the landings it had left "
+    "unconverged: the verdict sits at the threshold",
+    "bump.steady.bump_6dof.x": "0 of 6: the 6-DoF x error grows 4.6-5.1x from the bump on (3 -> 14-15 mm), peaking "
+    "just after the height-reference steps",
+    "bump.steady.bump_6dof.yaw": "0 of 6: the 6-DoF yaw error grows 2.2-2.4x from the bump on (5.4 -> 12-13 mrad)",
 }
 
 RUNS = (  # longest first

@@ -149,7 +149,7 @@ pub struct PlantParams {
 impl Default for PlantParams {
     fn default() -> Self {
         Self {
-            step: 5e-4,
+            step: 1e-3,
             contact: ContactParams::default(),
             bump_enabled: false,
             bump: Bump { height: 0.05, start_y: 0.425, length: 0.7, width: 2.0 },
