@@ -135,7 +135,8 @@ impl World {
         let mut integration = IntegrationParameters { dt: step, ..Default::default() };
         // The 24 soft contacts are coupled through the robot; too few PGS sweeps leave them
         // too soft (4 sweeps: static sinking 45 % off). One substep with 16 sweeps carries the
-        // weight with the paper's static sinking within 2 %; a second substep doubles the cost
+        // weight with the paper's static sinking within about 2 % (1.9-2.1 %, tests/contact.rs);
+        // Σ f_n stays 1e-5-5e-4 of the weight off; a second substep doubles the cost
         // (rapier rebuilds the multibody mass matrix per substep). Measured: docs/decisions.md.
         integration.num_solver_iterations = SUBSTEPS;
         integration.num_internal_pgs_iterations = PGS_ITERATIONS;

@@ -3,6 +3,56 @@
 use hexapod_model::params::{GRAVITY, LEGS, TOTAL_MASS};
 use hexapod_plant::{EngineKind, Plant, PlantParams};
 
+/// Issue 15's static check, every second from 2 s to 10 s of standing at the default step:
+/// Σ f_n equals the weight to 1e-6, and the mean depth of the 24 sole points equals
+/// weight / Σk to `sinking_tolerance` (relative). Panics with the first miss, naming the engine.
+fn standing_carries_the_weight(engine: EngineKind, sinking_tolerance: f64) {
+    let mut plant = Plant::initialized(PlantParams { engine, ..PlantParams::default() });
+    let steps_per_second = (1.0 / plant.params.step).round() as usize;
+    let weight = TOTAL_MASS * GRAVITY;
+    let expected = weight / (24.0 * plant.params.contact.stiffness);
+    plant.advance(steps_per_second);
+    for second in 2..=10 {
+        plant.advance(steps_per_second);
+        let force: f64 = plant.out.foot_force.iter().sum();
+        let world = plant.world().unwrap();
+        let depths: Vec<f64> = (0..LEGS).flat_map(|l| world.contacts(l).map(|c| c.depth)).collect();
+        let mean = depths.iter().sum::<f64>() / depths.len() as f64;
+        eprintln!(
+            "{engine:?} at {second} s: Σ f − W = {:+.2e} W, mean sinking {mean:.6e} m ({:+.2e} of weight / Σk), v_z {:+.1e} m/s",
+            (force - weight) / weight,
+            (mean - expected) / expected,
+            plant.out.velocity.z
+        );
+        assert!(
+            (force - weight).abs() < 1e-6 * weight,
+            "{engine:?} standing, {second} s: Σ contact force {force} N vs weight {weight} N"
+        );
+        assert!(
+            (mean - expected).abs() < sinking_tolerance * expected,
+            "{engine:?} standing, {second} s: mean sinking {mean} m vs weight / Σk {expected} m"
+        );
+    }
+}
+
+#[test]
+fn the_reduced_engine_standing_carries_the_weight_on_the_papers_springs_exactly() {
+    standing_carries_the_weight(EngineKind::Reduced, 1e-6);
+}
+
+/// The same check on the reference, with rapier's documented 2 % for the sinking (issue 15).
+/// Not met, so expected to fail (a strict xfail: it fails the suite once it passes). Measured
+/// 2026-12-25 at 1 ms: Σ f − W is +4.6e-4 W at 2 s and +1.0e-5 W at 10 s (+3.3e-5 at 30 s,
+/// +1.2e-4 at 60 s), and the body never comes to rest (v_z −3.5 to −7 µm/s): rapier's 16 PGS
+/// sweeps do not converge the 24 coupled soft contacts, and its joint warm start
+/// (`IntegrationParameters::warmstart_joints`) does not reach joints attached to multibody
+/// links (bit-identical results with it on). The mean sinking is 1.9-2.1 % below weight / Σk.
+#[test]
+#[should_panic(expected = "Rapier standing")]
+fn the_reference_standing_carries_the_weight_to_the_issues_tolerance() {
+    standing_carries_the_weight(EngineKind::Rapier, 0.02);
+}
+
 #[test]
 fn standing_sinks_by_weight_over_total_stiffness_without_bounce() {
     let mut plant = Plant::initialized(PlantParams::default());

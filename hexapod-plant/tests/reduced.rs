@@ -1,14 +1,14 @@
-//! The reduced floating-base engine against mechanics: free flight conserves what it must,
-//! standing carries the weight with the paper's springs exactly.
+//! The reduced floating-base engine against mechanics: free flight conserves what it must
+//! (standing on the paper's springs: tests/contact.rs).
 
 mod common;
 use common::swinging;
 
 use hexapod_model::params::{GRAVITY, JOINTS, LEGS, TOTAL_MASS};
+use hexapod_plant::PlantParams;
 use hexapod_plant::engine::{Engine, InitialPose, Setup};
 use hexapod_plant::reduced::Reduced;
 use hexapod_plant::terrain::Terrain;
-use hexapod_plant::{EngineKind, Plant, PlantParams};
 use nalgebra::Vector3;
 
 fn flat() -> Terrain {
@@ -79,19 +79,4 @@ fn a_rigid_robot_spinning_in_free_flight_keeps_its_energy_to_first_order() {
     assert!(coarse < 1e-2, "energy drifts by {coarse:.2e} at 1 ms");
     let order = coarse / fine;
     assert!((1.6..2.5).contains(&order), "halving the step divides the drift by {order:.2}");
-}
-
-#[test]
-fn standing_carries_the_weight_on_the_papers_springs() {
-    let mut plant = Plant::initialized(PlantParams { engine: EngineKind::Reduced, ..PlantParams::default() });
-    plant.advance(3000);
-    let weight = TOTAL_MASS * GRAVITY;
-    let force: f64 = plant.out.foot_force.iter().sum();
-    assert!((force - weight).abs() < 1e-6 * weight, "Σ contact force {force} N vs weight {weight} N");
-    let world = plant.world().unwrap();
-    let depths: Vec<f64> = (0..LEGS).flat_map(|l| world.contacts(l).map(|c| c.depth)).collect();
-    let mean = depths.iter().sum::<f64>() / depths.len() as f64;
-    let expected = weight / (24.0 * plant.params.contact.stiffness);
-    eprintln!("mean sinking {mean:.9e} m, weight / Σk {expected:.9e} m");
-    assert!((mean - expected).abs() < 1e-6 * expected, "mean sinking {mean} m vs {expected} m");
 }
