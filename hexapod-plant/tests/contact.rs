@@ -75,6 +75,30 @@ fn standing_sinks_by_weight_over_total_stiffness_without_bounce() {
     assert!(span < 1e-5, "height moves by {span} m while standing");
 }
 
+/// Mean depth of the 24 sole points after `seconds` of standing, m.
+fn standing_sinking(params: PlantParams, seconds: f64) -> f64 {
+    let mut plant = Plant::initialized(params);
+    plant.advance((seconds / plant.params.step).round() as usize);
+    let world = plant.world().unwrap();
+    let depths: Vec<f64> = (0..LEGS).flat_map(|l| world.contacts(l).map(|c| c.depth)).collect();
+    depths.iter().sum::<f64>() / depths.len() as f64
+}
+
+#[test]
+fn each_engine_sinks_half_as_deep_on_springs_twice_as_stiff() {
+    // contact.stiffness acts in both engines: the static sinking is weight / Σk, so doubling k
+    // halves it. Criterion (ours, from the static check above): to 1e-6 in the reduced engine;
+    // in rapier to 4 %, since each of its two sinkings may be 2 % off.
+    for (engine, tolerance) in [(EngineKind::Reduced, 1e-6), (EngineKind::Rapier, 0.04)] {
+        let soft = PlantParams { engine, ..PlantParams::default() };
+        let mut stiff = soft.clone();
+        stiff.contact.stiffness *= 2.0;
+        let ratio = standing_sinking(stiff, 2.0) / standing_sinking(soft, 2.0);
+        eprintln!("{engine:?}: sinking at 2k / sinking at k = {ratio:.6}");
+        assert!((ratio - 0.5).abs() < tolerance * 0.5, "{engine:?}: sinking ratio {ratio}, expected 0.5");
+    }
+}
+
 #[test]
 fn the_plant_has_the_papers_mass_and_a_physically_valid_inertia() {
     let mut plant = Plant::initialized(PlantParams::default());
