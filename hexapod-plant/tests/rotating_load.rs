@@ -65,7 +65,7 @@ fn a_loaded_rotating_link_sweeps_less_for_the_same_current() {
         let (free, _) = sweep(PlantParams { engine, ..PlantParams::default() });
         let (loaded, power) = sweep(PlantParams { engine, rotating_load: true, ..PlantParams::default() });
         eprintln!(
-            "{engine:?}: swept {free:.4} rad with the joint alone, {loaded:.4} rad with the load (power {power:.4} W)"
+            "{engine:?}: swept {free:.4} rad with the joint alone, {loaded:.3e} rad with the load (power {power:.4} W)"
         );
         assert!(loaded > 0.0 && loaded < 0.9 * free, "{engine:?}: loaded {loaded} rad vs free {free} rad");
     }
