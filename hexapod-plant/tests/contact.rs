@@ -3,6 +3,13 @@
 use hexapod_model::params::{GRAVITY, LEGS, TOTAL_MASS};
 use hexapod_plant::{EngineKind, Plant, PlantParams};
 
+/// Mean depth of the 24 sole points, m.
+fn mean_depth(plant: &Plant) -> f64 {
+    let world = plant.world().unwrap();
+    let depths: Vec<f64> = (0..LEGS).flat_map(|l| world.contacts(l).map(|c| c.depth)).collect();
+    depths.iter().sum::<f64>() / depths.len() as f64
+}
+
 /// Issue 15's static check, every second from 2 s to 10 s of standing at the default step:
 /// Σ f_n equals the weight to 1e-6, and the mean depth of the 24 sole points equals
 /// weight / Σk to `sinking_tolerance` (relative). Panics with the first miss, naming the engine.
@@ -15,9 +22,7 @@ fn standing_carries_the_weight(engine: EngineKind, sinking_tolerance: f64) {
     for second in 2..=10 {
         plant.advance(steps_per_second);
         let force: f64 = plant.out.foot_force.iter().sum();
-        let world = plant.world().unwrap();
-        let depths: Vec<f64> = (0..LEGS).flat_map(|l| world.contacts(l).map(|c| c.depth)).collect();
-        let mean = depths.iter().sum::<f64>() / depths.len() as f64;
+        let mean = mean_depth(&plant);
         eprintln!(
             "{engine:?} at {second} s: Σ f − W = {:+.2e} W, mean sinking {mean:.6e} m ({:+.2e} of weight / Σk), v_z {:+.1e} m/s",
             (force - weight) / weight,
@@ -79,9 +84,7 @@ fn standing_sinks_by_weight_over_total_stiffness_without_bounce() {
 fn standing_sinking(params: PlantParams, seconds: f64) -> f64 {
     let mut plant = Plant::initialized(params);
     plant.advance((seconds / plant.params.step).round() as usize);
-    let world = plant.world().unwrap();
-    let depths: Vec<f64> = (0..LEGS).flat_map(|l| world.contacts(l).map(|c| c.depth)).collect();
-    depths.iter().sum::<f64>() / depths.len() as f64
+    mean_depth(&plant)
 }
 
 #[test]
