@@ -140,8 +140,11 @@ def test_the_reduced_engine_s_open_loop_drift_overlaps_mujoco_s(walks):
 _BUMP_SLIP = (
     "on the bump the loaded soles' slip speed p99 is %s with the reduced engine (rapier, the same contact law: "
     "%s) and %s with MuJoCo's soft contact, at every MuJoCo step (22.5-22.9 mm/s at 1, 0.5 and 0.25 ms): "
-    "apart by about 9 mm/s against 2 mm/s; the slips are of loaded feet (median 61 N) on the floor and the "
-    "bump's top alike, most of them away from its edges%s"
+    "apart by about 9 mm/s against 2 mm/s. Diagnosed 2026-12-25 (scripts/mujoco_replay.py: the reduced runs' "
+    "joint trajectories replayed through both bodies): MuJoCo's loaded soles leave the ground for 10-30 ms "
+    "224-267 times per run (the plant's 26-40) during the height-reference steps, so its loaded samples drop those "
+    "where the plant's soles slip most; over the samples loaded in both the p99 is 26.3-28.2 against "
+    "25.1-26.4 mm/s, and the closed loop adds the walking control's response%s"
 )
 _RMS_X = "; and RMS x %s against 3.45-3.50 mm (with the stick damper it overlaps)"
 _REST = "; every other metric overlaps"
