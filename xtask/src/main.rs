@@ -128,7 +128,7 @@ fn build_fmus(out: &Path) -> Result<(), String> {
     for fmu in &FMUS {
         cmd.args(["-p", fmu.crate_name]);
     }
-    let status = cmd.status().map_err(|e| format!("cannot run cargo: {e}"))?;
+    let status = cmd.status().map_err(|e| format!("cannot run cargo in {}: {e}", root().display()))?;
     if !status.success() {
         return Err("cargo build of the FMU libraries failed".into());
     }
@@ -165,7 +165,7 @@ fn build_mocks(out: &Path) -> Result<(), String> {
         .current_dir(root())
         .args(["build", "--release", "-p", "fmu-mocks", "--examples"])
         .status()
-        .map_err(|e| format!("cannot run cargo: {e}"))?;
+        .map_err(|e| format!("cannot run cargo in {}: {e}", root().display()))?;
     if !status.success() {
         return Err("cargo build of the mock FMU libraries failed".into());
     }
