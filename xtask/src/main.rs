@@ -121,17 +121,25 @@ fn check_model_descriptions() -> Result<(), String> {
     }
 }
 
-fn build_fmus(out: &Path) -> Result<(), String> {
+/// `cargo build --release ARGS` in the workspace (the cargo that runs xtask); `what` names the
+/// build in the error.
+fn cargo_build(args: &[&str], what: &str) -> Result<(), String> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let mut cmd = Command::new(cargo);
-    cmd.current_dir(root()).args(["build", "--release"]);
-    for fmu in &FMUS {
-        cmd.args(["-p", fmu.crate_name]);
-    }
-    let status = cmd.status().map_err(|e| format!("cannot run cargo in {}: {e}", root().display()))?;
+    let status = Command::new(cargo)
+        .current_dir(root())
+        .args(["build", "--release"])
+        .args(args)
+        .status()
+        .map_err(|e| format!("cannot run cargo in {}: {e}", root().display()))?;
     if !status.success() {
-        return Err("cargo build of the FMU libraries failed".into());
+        return Err(format!("cargo build of {what} failed"));
     }
+    Ok(())
+}
+
+fn build_fmus(out: &Path) -> Result<(), String> {
+    let packages: Vec<&str> = FMUS.iter().flat_map(|fmu| ["-p", fmu.crate_name]).collect();
+    cargo_build(&packages, "the FMU libraries")?;
     fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     fs::create_dir_all(root().join("modelDescription")).map_err(|e| e.to_string())?;
     let target = target_dir();
@@ -160,15 +168,7 @@ const MOCKS: [Fmu; 2] = [
 ];
 
 fn build_mocks(out: &Path) -> Result<(), String> {
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let status = Command::new(cargo)
-        .current_dir(root())
-        .args(["build", "--release", "-p", "fmu-mocks", "--examples"])
-        .status()
-        .map_err(|e| format!("cannot run cargo in {}: {e}", root().display()))?;
-    if !status.success() {
-        return Err("cargo build of the mock FMU libraries failed".into());
-    }
+    cargo_build(&["-p", "fmu-mocks", "--examples"], "the mock FMU libraries")?;
     fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     let target = target_dir();
     for mock in &MOCKS {
