@@ -10,8 +10,8 @@ recorded run: it does for a run coupled by Jacobi or by Gauss-Seidel with the pl
 the plant's input over a step is the controller's output at the step's start (the CSV's decimal
 printing leaves about 1e-12 rad); a run that it does not reproduce to 1e-9 rad is refused.
 
-Printed per engine, over t >= 5 s (the cross-validation's window, tests/crossval.py): the loaded
-soles' slip speed p99 (loaded: >= 1 % of the weight, as the cross-validation counts), the same
+Printed per engine, over the cross-validation's window and with its loaded soles (tests/crossval.py:
+t >= 5 s, normal force above LOADED_FORCE): the loaded soles' slip speed p99, the same
 over the samples at which the sole is loaded in both engines, the number of samples above
 25 mm/s, and how often a loaded sole leaves the ground for 10-30 ms (one to three samples) and
 lands again.
@@ -29,17 +29,18 @@ from pathlib import Path
 import numpy as np
 
 REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(Path(__file__).resolve().parent))
+sys.path[:0] = [str(REPO / "tests"), str(Path(__file__).resolve().parent)]
 
+import crossval as cv  # noqa: E402  (tests/crossval.py)
 import mujoco_model  # noqa: E402  (scripts/mujoco_model.py)
-from hexapod_cosim import load_scenario  # noqa: E402
+from hexapod_cosim import load_scenario, metrics  # noqa: E402
 from hexapod_cosim.cli import add_sets  # noqa: E402
 from hexapod_cosim.fmu import Fmu  # noqa: E402
 from mujoco_plant import JOINTS, MuJoCoPlant  # noqa: E402
 
 LEGS = 6
-LOADED = 0.01 * 24.9 * 9.81  # N, 1 % of the weight (tests/crossval.py)
-T0 = 5.0  # s, the metrics' window starts after the first support switch
+LOADED = cv.LOADED_FORCE
+T0 = metrics.SETTLE_TIME
 FAST = 0.025  # m/s
 
 
@@ -72,7 +73,7 @@ def replay(fmu: Fmu, data: np.ndarray, parameters: dict) -> np.ndarray:
 def flickers(force: np.ndarray) -> int:
     """How often a loaded sole is unloaded for one to three samples and loaded again."""
     n = 0
-    for on in (force >= LOADED).T:
+    for on in (force > LOADED).T:
         k = 1
         while k < len(on):
             if on[k - 1] and not on[k]:
@@ -129,7 +130,7 @@ def main() -> int:
     theirs = replay(MuJoCoPlant(args.plant, robot, stick_damping=args.stick_damping), data, parameters)
     print(f"  MuJoCo's joint angles against the plant's: within {np.abs(theirs[:, 13:] - ours[:, 13:]).max():.1e} rad")
     late = (data["time"] >= T0)[:, None]
-    loaded = {name: late & (r[:, :LEGS] >= LOADED) for name, r in (("plant", ours), ("MuJoCo", theirs))}
+    loaded = {name: late & (r[:, :LEGS] > LOADED) for name, r in (("plant", ours), ("MuJoCo", theirs))}
     both = loaded["plant"] & loaded["MuJoCo"]
     for name, r in (("plant", ours), ("MuJoCo", theirs)):
         slip = r[:, LEGS : 2 * LEGS]

@@ -36,10 +36,14 @@ MM, MRAD = 1e-3, 1e-3
 Ensemble = Mapping[str, Mapping[str, np.ndarray]]
 
 
+#: a sole carries load above this normal force (N)
+LOADED_FORCE = 1.0
+
+
 def _loaded_slip(d: np.ndarray) -> np.ndarray:
-    """Slip speeds of soles that carry load (> 1 N), t >= 5 s, all legs pooled (m/s)."""
+    """Slip speeds of soles that carry load (> LOADED_FORCE), t >= 5 s, all legs pooled (m/s)."""
     w = d[m.window(d)]
-    speeds = [w[f"plant.leg[{i}].foot.slip_speed"][w[f"plant.leg[{i}].foot.force"] > 1.0] for i in range(1, 7)]
+    speeds = [w[f"plant.leg[{i}].foot.slip_speed"][w[f"plant.leg[{i}].foot.force"] > LOADED_FORCE] for i in range(1, 7)]
     return np.concatenate(speeds)
 
 

@@ -142,7 +142,7 @@ _BUMP_SLIP = (
     "%s) and %s with MuJoCo's soft contact, at every MuJoCo step (22.5-22.9 mm/s at 1, 0.5 and 0.25 ms): "
     "apart by about 9 mm/s against 2 mm/s. Diagnosed 2026-12-25 (scripts/mujoco_replay.py: the reduced runs' "
     "joint trajectories replayed through both bodies): MuJoCo's loaded soles leave the ground for 10-30 ms "
-    "224-267 times per run (the plant's 26-40) during the height-reference steps, so its loaded samples drop those "
+    "239-291 times per run (the plant's 25-43) during the height-reference steps, so its loaded samples drop those "
     "where the plant's soles slip most; over the samples loaded in both the p99 is 27.0-28.2 against "
     "25.5-26.4 mm/s, and the closed loop adds the walking control's response%s"
 )
