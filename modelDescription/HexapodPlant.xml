@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="HexapodPlant"
-  guid="{4bdd3917-6886-8980-866f-c78472961a4b}"
+  guid="{59d9353f-efc5-8986-9155-b0448e32cb13}"
   description="Six-legged robot of the 6-DoF control paper (24.9 kg, 18 worm-gear joints, G(s) = b/(s(s+a))) moved by a reduced floating-base engine (the default) or rapier3d, with spring-damper foot contacts and Coulomb friction"
   author="hexapod-fmu developers"
   version="0.1.0"
@@ -1046,160 +1046,160 @@
     </ScalarVariable>
     <!-- index 109 -->
     <ScalarVariable
-      name="terrain.bump.enabled"
+      name="contact.damping_depth"
       valueReference="108"
+      description="penetration over which the normal damper ramps in (cubic step, as the IMPACT contact function); 0: the literal law, whose force jumps by c|v| at the surface"
+      causality="parameter"
+      variability="fixed">
+      <Real unit="m" min="0.0" max="0.01" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 110 -->
+    <ScalarVariable
+      name="terrain.bump.enabled"
+      valueReference="109"
       description="put a box bump on the ground (Sec. 5.2)"
       causality="parameter"
       variability="fixed">
       <Boolean start="false"/>
     </ScalarVariable>
-    <!-- index 110 -->
+    <!-- index 111 -->
     <ScalarVariable
       name="terrain.bump.height"
-      valueReference="109"
+      valueReference="110"
       description="bump height (paper: 0.05)"
       causality="parameter"
       variability="fixed">
       <Real unit="m" min="0.0" max="0.5" start="0.05"/>
     </ScalarVariable>
-    <!-- index 111 -->
+    <!-- index 112 -->
     <ScalarVariable
       name="terrain.bump.start_y"
-      valueReference="110"
+      valueReference="111"
       description="y of the bump&apos;s leading edge"
       causality="parameter"
       variability="fixed">
       <Real unit="m" min="-100.0" max="100.0" start="0.425"/>
     </ScalarVariable>
-    <!-- index 112 -->
+    <!-- index 113 -->
     <ScalarVariable
       name="terrain.bump.length"
-      valueReference="111"
+      valueReference="112"
       description="bump extent along y"
       causality="parameter"
       variability="fixed">
       <Real unit="m" min="0.0" max="100.0" start="0.7"/>
     </ScalarVariable>
-    <!-- index 113 -->
+    <!-- index 114 -->
     <ScalarVariable
       name="terrain.bump.width"
-      valueReference="112"
+      valueReference="113"
       description="bump extent along x, centred on x = 0"
       causality="parameter"
       variability="fixed">
       <Real unit="m" min="0.0" max="100.0" start="2.0"/>
     </ScalarVariable>
-    <!-- index 114 -->
+    <!-- index 115 -->
     <ScalarVariable
       name="geometry.l1"
-      valueReference="113"
+      valueReference="114"
       description="rotating-link length l_1 (blank in Table 1)"
       causality="parameter"
       variability="fixed">
       <Real unit="m" min="0.0" max="1.0" start="0.082"/>
     </ScalarVariable>
-    <!-- index 115 -->
+    <!-- index 116 -->
     <ScalarVariable
       name="geometry.lis"
-      valueReference="114"
+      valueReference="115"
       description="knee offset l_is (blank in Table 1)"
       causality="parameter"
       variability="fixed">
       <Real unit="m" min="0.0" max="1.0" start="0.0"/>
     </ScalarVariable>
-    <!-- index 116 -->
-    <ScalarVariable
-      name="initial.x"
-      valueReference="115"
-      description="initial CoG x"
-      causality="parameter"
-      variability="fixed">
-      <Real unit="m" min="-1000.0" max="1000.0" start="0.0"/>
-    </ScalarVariable>
     <!-- index 117 -->
     <ScalarVariable
-      name="initial.y"
+      name="initial.x"
       valueReference="116"
-      description="initial CoG y"
+      description="initial CoG x"
       causality="parameter"
       variability="fixed">
       <Real unit="m" min="-1000.0" max="1000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 118 -->
     <ScalarVariable
-      name="initial.yaw"
+      name="initial.y"
       valueReference="117"
+      description="initial CoG y"
+      causality="parameter"
+      variability="fixed">
+      <Real unit="m" min="-1000.0" max="1000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 119 -->
+    <ScalarVariable
+      name="initial.yaw"
+      valueReference="118"
       description="initial yaw"
       causality="parameter"
       variability="fixed">
       <Real unit="rad" min="-3.141592653589793" max="3.141592653589793" start="0.0"/>
     </ScalarVariable>
-    <!-- index 119 -->
-    <ScalarVariable
-      name="leg[1].rotating.initial_angle"
-      valueReference="118"
-      description="initial joint angle (the body is placed so that the feet carry its weight)"
-      causality="parameter"
-      variability="fixed">
-      <Real unit="rad" min="-0.5235987755982988" max="0.5235987755982988" start="0.2617993877991494"/>
-    </ScalarVariable>
     <!-- index 120 -->
     <ScalarVariable
-      name="leg[1].thigh.initial_angle"
+      name="leg[1].rotating.initial_angle"
       valueReference="119"
       description="initial joint angle (the body is placed so that the feet carry its weight)"
       causality="parameter"
       variability="fixed">
-      <Real unit="rad" min="-0.5235987755982988" max="0.5235987755982988" start="0.0"/>
+      <Real unit="rad" min="-0.5235987755982988" max="0.5235987755982988" start="0.2617993877991494"/>
     </ScalarVariable>
     <!-- index 121 -->
     <ScalarVariable
-      name="leg[1].shank.initial_angle"
+      name="leg[1].thigh.initial_angle"
       valueReference="120"
+      description="initial joint angle (the body is placed so that the feet carry its weight)"
+      causality="parameter"
+      variability="fixed">
+      <Real unit="rad" min="-0.5235987755982988" max="0.5235987755982988" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 122 -->
+    <ScalarVariable
+      name="leg[1].shank.initial_angle"
+      valueReference="121"
       description="initial joint angle (the body is placed so that the feet carry its weight)"
       causality="parameter"
       variability="fixed">
       <Real unit="rad" min="-1.0471975511965976" max="1.0471975511965976" start="0.0"/>
     </ScalarVariable>
-    <!-- index 122 -->
+    <!-- index 123 -->
     <ScalarVariable
       name="leg[2].rotating.initial_angle"
-      valueReference="121"
+      valueReference="122"
       description="initial joint angle (the body is placed so that the feet carry its weight)"
       causality="parameter"
       variability="fixed">
       <Real unit="rad" min="-0.5235987755982988" max="0.5235987755982988" start="0.2617993877991494"/>
     </ScalarVariable>
-    <!-- index 123 -->
+    <!-- index 124 -->
     <ScalarVariable
       name="leg[2].thigh.initial_angle"
-      valueReference="122"
+      valueReference="123"
       description="initial joint angle (the body is placed so that the feet carry its weight)"
       causality="parameter"
       variability="fixed">
       <Real unit="rad" min="-0.5235987755982988" max="0.5235987755982988" start="0.0"/>
     </ScalarVariable>
-    <!-- index 124 -->
+    <!-- index 125 -->
     <ScalarVariable
       name="leg[2].shank.initial_angle"
-      valueReference="123"
+      valueReference="124"
       description="initial joint angle (the body is placed so that the feet carry its weight)"
       causality="parameter"
       variability="fixed">
       <Real unit="rad" min="-1.0471975511965976" max="1.0471975511965976" start="0.0"/>
     </ScalarVariable>
-    <!-- index 125 -->
-    <ScalarVariable
-      name="leg[3].rotating.initial_angle"
-      valueReference="124"
-      description="initial joint angle (the body is placed so that the feet carry its weight)"
-      causality="parameter"
-      variability="fixed">
-      <Real unit="rad" min="-0.5235987755982988" max="0.5235987755982988" start="0.0"/>
-    </ScalarVariable>
     <!-- index 126 -->
     <ScalarVariable
-      name="leg[3].thigh.initial_angle"
+      name="leg[3].rotating.initial_angle"
       valueReference="125"
       description="initial joint angle (the body is placed so that the feet carry its weight)"
       causality="parameter"
@@ -1208,25 +1208,25 @@
     </ScalarVariable>
     <!-- index 127 -->
     <ScalarVariable
-      name="leg[3].shank.initial_angle"
+      name="leg[3].thigh.initial_angle"
       valueReference="126"
-      description="initial joint angle (the body is placed so that the feet carry its weight)"
-      causality="parameter"
-      variability="fixed">
-      <Real unit="rad" min="-1.0471975511965976" max="1.0471975511965976" start="0.0"/>
-    </ScalarVariable>
-    <!-- index 128 -->
-    <ScalarVariable
-      name="leg[4].rotating.initial_angle"
-      valueReference="127"
       description="initial joint angle (the body is placed so that the feet carry its weight)"
       causality="parameter"
       variability="fixed">
       <Real unit="rad" min="-0.5235987755982988" max="0.5235987755982988" start="0.0"/>
     </ScalarVariable>
+    <!-- index 128 -->
+    <ScalarVariable
+      name="leg[3].shank.initial_angle"
+      valueReference="127"
+      description="initial joint angle (the body is placed so that the feet carry its weight)"
+      causality="parameter"
+      variability="fixed">
+      <Real unit="rad" min="-1.0471975511965976" max="1.0471975511965976" start="0.0"/>
+    </ScalarVariable>
     <!-- index 129 -->
     <ScalarVariable
-      name="leg[4].thigh.initial_angle"
+      name="leg[4].rotating.initial_angle"
       valueReference="128"
       description="initial joint angle (the body is placed so that the feet carry its weight)"
       causality="parameter"
@@ -1235,125 +1235,134 @@
     </ScalarVariable>
     <!-- index 130 -->
     <ScalarVariable
-      name="leg[4].shank.initial_angle"
+      name="leg[4].thigh.initial_angle"
       valueReference="129"
       description="initial joint angle (the body is placed so that the feet carry its weight)"
       causality="parameter"
       variability="fixed">
-      <Real unit="rad" min="-1.0471975511965976" max="1.0471975511965976" start="0.0"/>
+      <Real unit="rad" min="-0.5235987755982988" max="0.5235987755982988" start="0.0"/>
     </ScalarVariable>
     <!-- index 131 -->
     <ScalarVariable
-      name="leg[5].rotating.initial_angle"
+      name="leg[4].shank.initial_angle"
       valueReference="130"
       description="initial joint angle (the body is placed so that the feet carry its weight)"
       causality="parameter"
       variability="fixed">
-      <Real unit="rad" min="-0.5235987755982988" max="0.5235987755982988" start="-0.2617993877991494"/>
+      <Real unit="rad" min="-1.0471975511965976" max="1.0471975511965976" start="0.0"/>
     </ScalarVariable>
     <!-- index 132 -->
     <ScalarVariable
-      name="leg[5].thigh.initial_angle"
+      name="leg[5].rotating.initial_angle"
       valueReference="131"
       description="initial joint angle (the body is placed so that the feet carry its weight)"
       causality="parameter"
       variability="fixed">
-      <Real unit="rad" min="-0.5235987755982988" max="0.5235987755982988" start="0.0"/>
+      <Real unit="rad" min="-0.5235987755982988" max="0.5235987755982988" start="-0.2617993877991494"/>
     </ScalarVariable>
     <!-- index 133 -->
     <ScalarVariable
-      name="leg[5].shank.initial_angle"
+      name="leg[5].thigh.initial_angle"
       valueReference="132"
+      description="initial joint angle (the body is placed so that the feet carry its weight)"
+      causality="parameter"
+      variability="fixed">
+      <Real unit="rad" min="-0.5235987755982988" max="0.5235987755982988" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 134 -->
+    <ScalarVariable
+      name="leg[5].shank.initial_angle"
+      valueReference="133"
       description="initial joint angle (the body is placed so that the feet carry its weight)"
       causality="parameter"
       variability="fixed">
       <Real unit="rad" min="-1.0471975511965976" max="1.0471975511965976" start="0.0"/>
     </ScalarVariable>
-    <!-- index 134 -->
+    <!-- index 135 -->
     <ScalarVariable
       name="leg[6].rotating.initial_angle"
-      valueReference="133"
+      valueReference="134"
       description="initial joint angle (the body is placed so that the feet carry its weight)"
       causality="parameter"
       variability="fixed">
       <Real unit="rad" min="-0.5235987755982988" max="0.5235987755982988" start="-0.2617993877991494"/>
     </ScalarVariable>
-    <!-- index 135 -->
+    <!-- index 136 -->
     <ScalarVariable
       name="leg[6].thigh.initial_angle"
-      valueReference="134"
+      valueReference="135"
       description="initial joint angle (the body is placed so that the feet carry its weight)"
       causality="parameter"
       variability="fixed">
       <Real unit="rad" min="-0.5235987755982988" max="0.5235987755982988" start="0.0"/>
     </ScalarVariable>
-    <!-- index 136 -->
+    <!-- index 137 -->
     <ScalarVariable
       name="leg[6].shank.initial_angle"
-      valueReference="135"
+      valueReference="136"
       description="initial joint angle (the body is placed so that the feet carry its weight)"
       causality="parameter"
       variability="fixed">
       <Real unit="rad" min="-1.0471975511965976" max="1.0471975511965976" start="0.0"/>
     </ScalarVariable>
-    <!-- index 137 -->
+    <!-- index 138 -->
     <ScalarVariable
       name="actuator.rotating_load"
-      valueReference="136"
+      valueReference="137"
       description="the ground&apos;s torque slows a rotating link that moves against it (never back-drives it); off: Eq. (1) alone"
       causality="parameter"
       variability="fixed">
       <Boolean start="false"/>
     </ScalarVariable>
-    <!-- index 138 -->
+    <!-- index 139 -->
     <ScalarVariable
       name="actuator.Kt"
-      valueReference="137"
+      valueReference="138"
       description="motor torque constant for actuator.rotating_load (Table 2&apos;s K_t: 6.92)"
       causality="parameter"
       variability="fixed">
       <Real unit="N.m/A" min="0.0" max="100.0" start="6.92"/>
     </ScalarVariable>
-    <!-- index 139 -->
+    <!-- index 140 -->
     <ScalarVariable
       name="physics.engine"
-      valueReference="138"
+      valueReference="139"
       description="physics engine: 1 = reduced floating-base engine (default), 2 = rapier3d multibody (the reference)"
       causality="parameter"
       variability="fixed">
       <Integer min="1" max="2" start="1"/>
     </ScalarVariable>
-    <!-- index 140 -->
+    <!-- index 141 -->
     <ScalarVariable
       name="payload.mass"
-      valueReference="139"
+      valueReference="140"
       description="payload carried rigidly on the body, a point mass (0: none; the controller is not told)"
       causality="parameter"
       variability="fixed">
       <Real unit="kg" min="0.0" max="50.0" start="0.0"/>
     </ScalarVariable>
-    <!-- index 141 -->
-    <ScalarVariable
-      name="payload.x"
-      valueReference="140"
-      description="payload position along the body&apos;s x axis (to the right), from the body&apos;s CoG"
-      causality="parameter"
-      variability="fixed">
-      <Real unit="m" min="-0.3" max="0.3" start="0.0"/>
-    </ScalarVariable>
     <!-- index 142 -->
     <ScalarVariable
-      name="payload.y"
+      name="payload.x"
       valueReference="141"
-      description="payload position along the body&apos;s y axis (forward), from the body&apos;s CoG"
+      description="payload position along the body&apos;s x axis (to the right), from the body&apos;s CoG"
       causality="parameter"
       variability="fixed">
       <Real unit="m" min="-0.3" max="0.3" start="0.0"/>
     </ScalarVariable>
     <!-- index 143 -->
     <ScalarVariable
-      name="payload.z"
+      name="payload.y"
       valueReference="142"
+      description="payload position along the body&apos;s y axis (forward), from the body&apos;s CoG"
+      causality="parameter"
+      variability="fixed">
+      <Real unit="m" min="-0.3" max="0.3" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 144 -->
+    <ScalarVariable
+      name="payload.z"
+      valueReference="143"
       description="payload position along the body&apos;s z axis (up), from the body&apos;s CoG"
       causality="parameter"
       variability="fixed">
@@ -1449,91 +1458,91 @@
       <Unknown index="103" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="19" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="20" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="21" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="22" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="23" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="24" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="25" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="26" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="27" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="28" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="29" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="30" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="31" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="32" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="33" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="34" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="35" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="36" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="37" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="38" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="39" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="40" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="41" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="42" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="43" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="44" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="45" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="46" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="47" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="48" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="49" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="50" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="51" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="52" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="53" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="54" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="55" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="56" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="57" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="58" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="59" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="60" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="61" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="62" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="63" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="64" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="65" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="66" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="67" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="68" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="69" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="70" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="71" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="72" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="73" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="74" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="75" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="76" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="77" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="78" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="79" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="80" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="81" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="82" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="83" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="84" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="85" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="86" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="87" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="88" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="89" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="90" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="91" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="92" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="93" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="94" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="95" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="96" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="97" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="98" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="99" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="100" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="101" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="102" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
-      <Unknown index="103" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143"/>
+      <Unknown index="19" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="20" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="21" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="22" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="23" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="24" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="25" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="26" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="27" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="28" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="29" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="30" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="31" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="32" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="33" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="34" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="35" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="36" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="37" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="38" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="39" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="40" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="41" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="42" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="43" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="44" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="45" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="46" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="47" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="48" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="49" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="50" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="51" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="52" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="53" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="54" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="55" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="56" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="57" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="58" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="59" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="60" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="61" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="62" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="63" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="64" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="65" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="66" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="67" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="68" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="69" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="70" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="71" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="72" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="73" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="74" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="75" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="76" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="77" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="78" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="79" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="80" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="81" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="82" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="83" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="84" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="85" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="86" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="87" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="88" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="89" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="90" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="91" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="92" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="93" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="94" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="95" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="96" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="97" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="98" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="99" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="100" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="101" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="102" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
+      <Unknown index="103" dependencies="104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138 139 140 141 142 143 144"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

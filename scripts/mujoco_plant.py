@@ -27,7 +27,8 @@ model generated from `cargo xtask robot`'s robot.json). What each part does:
   it) and terrain.bump.*; MuJoCo's body starts where the FMU's engine starts it (its pose at
   t = 0, from initial.x / y / yaw, at rest on the ground). Those MuJoCo does not model are
   refused with a ConfigError unless at their start values: actuator.rotating_load (the
-  contact's load on the rotating joints), payload.*, geometry.* and the initial joint angles
+  contact's load on the rotating joints), contact.damping_depth (MuJoCo's soft contact has its
+  own law at the surface), payload.*, geometry.* and the initial joint angles
   (the model is built from robot.json, i.e. from the defaults). physics.engine chooses the
   FMU's own (unused) body.
 
@@ -57,7 +58,14 @@ from hexapod_cosim.master import CosimResult  # noqa: E402
 
 JOINTS = ("rotating", "thigh", "shank")
 #: parameters MuJoCo does not model: refused unless at their start values
-UNMODELLED = ("actuator.rotating_load", "payload.mass", "payload.x", "payload.y", "payload.z")
+UNMODELLED = (
+    "actuator.rotating_load",
+    "contact.damping_depth",
+    "payload.mass",
+    "payload.x",
+    "payload.y",
+    "payload.z",
+)
 UNMODELLED_PREFIXES = ("geometry.",)
 
 

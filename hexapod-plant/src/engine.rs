@@ -24,11 +24,38 @@ pub struct ContactParams {
     /// Tangential damping of the sticking contact, N s/m: a sticking point creeps at
     /// (friction force) / this.
     pub stick_damping: f64,
+    /// Penetration over which the normal damper ramps in, m (0: the literal law, whose force
+    /// jumps by c |δ̇| at the surface). docs/decisions.md, "The damper at zero depth".
+    pub damping_depth: f64,
 }
 
 impl Default for ContactParams {
     fn default() -> Self {
-        Self { stiffness: 1e5, damping: 1e4, friction: 0.35, stick_damping: 1e6 }
+        Self { stiffness: 1e5, damping: 1e4, friction: 0.35, stick_damping: 1e6, damping_depth: 0.0 }
+    }
+}
+
+impl ContactParams {
+    /// The share of the damper c at penetration `depth` and its derivative by the depth
+    /// (1/m): the cubic step s(x) = x² (3 − 2x), x = depth / `damping_depth`, of the
+    /// multibody tools' IMPACT contact function; 1 at or beyond `damping_depth` (at every
+    /// penetration when it is 0) and 0 outside the ground.
+    pub fn damper_share(&self, depth: f64) -> (f64, f64) {
+        let d = self.damping_depth;
+        if depth >= d {
+            return (1.0, 0.0);
+        }
+        if depth <= 0.0 {
+            return (0.0, 0.0);
+        }
+        let x = depth / d;
+        (x * x * (3.0 - 2.0 * x), 6.0 * x * (1.0 - x) / d)
+    }
+
+    /// The normal force of a point at penetration `depth` moving along the normal at
+    /// `normal_velocity` (negative: closing), before the unilateral cut: k δ − c s(δ) δ̇.
+    pub fn normal_force(&self, depth: f64, normal_velocity: f64) -> f64 {
+        self.stiffness * depth - self.damping * self.damper_share(depth).0 * normal_velocity
     }
 }
 

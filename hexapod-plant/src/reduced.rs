@@ -18,8 +18,9 @@
 //! flight P changes by gravity alone and H stays exactly constant, whatever the legs do.
 //!
 //! Contacts are the paper's spring-dampers (Sec. 2: k, c per point) with Coulomb friction,
-//! the same model as the rapier engine: normal force f_n = max(0, k δ⁺ − c n·u⁺) with the
-//! penetration δ⁺ at the end of the step and the point velocity u⁺; a sticking point is held
+//! the same model as the rapier engine: normal force f_n = max(0, k δ⁺ − c s(δ⁺) n·u⁺) with the
+//! penetration δ⁺ at the end of the step, the point velocity u⁺ and the damper's share s
+//! ([`ContactParams::damper_share`], 1 unless `damping_depth` ramps it in); a sticking point is held
 //! by the damper `stick_damping` up to μ f_n, beyond which it slips at μ f_n. The forces are
 //! taken at the end-of-step velocities (v⁺, ω⁺) — backward Euler, stable for any k and c at
 //! any step — and the six equations solved by Newton's method on the 6×6 system.
@@ -155,13 +156,16 @@ fn contact_force(c: &ContactParams, h: f64, p: &Candidate, nu: &Vector6<f64>) ->
     let u = body_motion + p.relative_velocity;
     let n = p.normal;
     let depth = p.depth - h * n.dot(&body_motion);
-    let f_n = c.stiffness * depth - c.damping * n.dot(&u);
+    let u_n = n.dot(&u);
+    let f_n = c.normal_force(depth, u_n);
     // Unilateral: only a point inside the ground at the end of the step, and only pushing.
     if depth <= 0.0 || f_n <= 0.0 {
         return (Vector3::zeros(), 0.0, Matrix3::zeros());
     }
-    // d f_n / d u (the point's velocity; its displacement over the step is h u).
-    let dfn = -(c.stiffness * h + c.damping) * n.transpose();
+    // d f_n / d u (the point's velocity; its displacement over the step is h u, so
+    // d δ⁺ / d u = −h nᵀ, which also moves the damper's share s(δ⁺)).
+    let (share, dshare) = c.damper_share(depth);
+    let dfn = -(c.stiffness * h + c.damping * share - c.damping * u_n * dshare * h) * n.transpose();
     let tangential = Matrix3::identity() - n * n.transpose();
     let vt = tangential * u;
     let stick = c.stick_damping * vt.norm();

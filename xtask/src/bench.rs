@@ -4,7 +4,7 @@
 
 use std::time::{Duration, Instant};
 
-use fmi2_export::{Environment, Log, Model};
+use fmi2_export::{Access, Environment, Log, Model};
 use hexapod_controller::Controller;
 use hexapod_model::params::{JOINTS, LEGS};
 use hexapod_plant::{EngineKind, Plant};
@@ -46,12 +46,44 @@ struct Figures {
     controller_steps: Vec<Duration>,
 }
 
-fn cosimulate(engine: EngineKind, cycles: i32, seconds: f64) -> Result<Figures, String> {
+/// Sets the plant parameter of FMI name `name` from `value`, as an importer would (the
+/// variable's range and its setter's check apply).
+fn set_parameter(plant: &mut Plant, assignment: &str) -> Result<(), String> {
+    let (name, value) = assignment.split_once('=').ok_or_else(|| format!("--set {assignment}: expected NAME=VALUE"))?;
+    let table = Plant::variables();
+    let (_, var) =
+        table.by_name(name).ok_or_else(|| format!("--set {assignment}: the plant has no variable {name}"))?;
+    let bad = |e: String| format!("--set {assignment}: {e}");
+    let checked = |x: f64| {
+        let inside = x.is_finite() && var.min.is_none_or(|m| x >= m) && var.max.is_none_or(|m| x <= m);
+        let bound = |b: Option<f64>, none: &str| b.map_or(none.to_string(), |b| b.to_string());
+        let range = format!("[{}, {}]", bound(var.min, "-inf"), bound(var.max, "inf"));
+        if inside { Ok(x) } else { Err(bad(format!("{x} is outside the variable's range {range}"))) }
+    };
+    match &var.access {
+        Access::Real { set: Some(set), .. } => {
+            set(plant, checked(value.parse::<f64>().map_err(|e| bad(e.to_string()))?)?)
+        }
+        Access::Integer { set: Some(set), .. } => {
+            let x = value.parse::<i32>().map_err(|e| bad(e.to_string()))?;
+            checked(x.into())?;
+            set(plant, x)
+        }
+        Access::Boolean { set: Some(set), .. } => set(plant, value.parse::<bool>().map_err(|e| bad(e.to_string()))?),
+        _ => return Err(bad(format!("{name} cannot be set"))),
+    }
+    .map_err(|e| bad(e.to_string()))
+}
+
+fn cosimulate(engine: EngineKind, cycles: i32, seconds: f64, sets: &[String]) -> Result<Figures, String> {
     let env = Environment::default();
     let mut log = Log::default();
     let mut plant = Plant::new(&env).map_err(|e| e.to_string())?;
     let mut controller = Controller::new(&env).map_err(|e| e.to_string())?;
     controller.params.gait.cycles = cycles as u32;
+    for assignment in sets {
+        set_parameter(&mut plant, assignment)?;
+    }
     plant.params.engine = engine;
     plant.initialize(0.0, &mut log).map_err(|e| e.to_string())?;
     controller.initialize(0.0, &mut log).map_err(|e| e.to_string())?;
@@ -80,12 +112,16 @@ fn cosimulate(engine: EngineKind, cycles: i32, seconds: f64) -> Result<Figures, 
     Ok(figures)
 }
 
-/// The figures of every engine, or of `only` ("reduced", "rapier").
-pub fn run(only: Option<&str>) -> Result<(), String> {
+/// The figures of every engine, or of `only` ("reduced", "rapier"), with the plant parameters
+/// `sets` (NAME=VALUE) changed from their defaults.
+pub fn run(only: Option<&str>, sets: &[String]) -> Result<(), String> {
     if cfg!(debug_assertions) {
         println!("note: a debug build; run `cargo xtask bench` (a release build) for real figures");
     }
     println!("the plant's default physics step, communication step {STEP} s, one core, best of {RUNS} runs");
+    if !sets.is_empty() {
+        println!("plant parameters set: {}", sets.join(", "));
+    }
     for (engine, label, cycles, seconds) in [
         (EngineKind::Reduced, "reduced: standing", 0, 10.0),
         (EngineKind::Reduced, "reduced: walking (PD)", 4, 40.0),
@@ -96,9 +132,9 @@ pub fn run(only: Option<&str>) -> Result<(), String> {
             continue;
         }
         // best of RUNS (the least plant time): the VM's spread between runs is up to 1.7x
-        let mut f = cosimulate(engine, cycles, seconds)?;
+        let mut f = cosimulate(engine, cycles, seconds, sets)?;
         for _ in 1..RUNS {
-            let g = cosimulate(engine, cycles, seconds)?;
+            let g = cosimulate(engine, cycles, seconds, sets)?;
             if g.plant < f.plant {
                 f = g;
             }

@@ -53,6 +53,9 @@ enum Task {
         /// Only this engine's figures (reduced or rapier; default: both).
         #[arg(long, value_parser = ["reduced", "rapier"])]
         engine: Option<String>,
+        /// Set a plant parameter by its FMI name, e.g. contact.damping_depth=1e-6 (repeatable).
+        #[arg(long = "set", value_name = "NAME=VALUE")]
+        sets: Vec<String>,
     },
 }
 
@@ -83,7 +86,7 @@ fn main() -> ExitCode {
         Task::Fmus { out } => build_fmus(&root().join(out)),
         Task::CheckModelDescriptions => check_model_descriptions(),
         Task::Mocks { out } => build_mocks(&root().join(out)),
-        Task::Bench { engine } => bench::run(engine.as_deref()),
+        Task::Bench { engine, sets } => bench::run(engine.as_deref(), &sets),
         Task::Robot => robot::run(),
         Task::Design { params } => design::run(params.as_deref()),
     };
