@@ -135,3 +135,75 @@ fn before_the_first_step_each_engine_outputs_the_standing_robots_forces() {
         }
     }
 }
+
+/// The damper's ramp (`contact.damping_depth`, docs/decisions.md "The damper at zero depth"):
+/// the IMPACT function's cubic step, continuous with its derivative, 1 from the ramp's depth on
+/// and at every depth when the ramp is 0 (the literal law).
+#[test]
+fn the_dampers_ramp_is_a_smooth_step_and_zero_depth_gives_the_literal_law() {
+    use hexapod_plant::ContactParams;
+    let literal = ContactParams { damping_depth: 0.0, ..ContactParams::default() };
+    for depth in [1e-12, 1e-7, 1e-4] {
+        assert_eq!(literal.damper_share(depth), (1.0, 0.0));
+        assert_eq!(literal.normal_force(depth, -0.01), 1e5 * depth + 1e4 * 0.01);
+    }
+    let d = 1e-6;
+    let ramp = ContactParams { damping_depth: d, ..ContactParams::default() };
+    assert_eq!(ramp.damper_share(0.0), (0.0, 0.0));
+    assert_eq!(ramp.damper_share(-1e-9), (0.0, 0.0));
+    assert_eq!(ramp.damper_share(d), (1.0, 0.0));
+    assert_eq!(ramp.damper_share(0.5 * d).0, 0.5);
+    for k in 1..100 {
+        let x = k as f64 / 100.0 * d;
+        let (s, ds) = ramp.damper_share(x);
+        let e = 1e-6 * d;
+        let numeric = (ramp.damper_share(x + e).0 - ramp.damper_share(x - e).0) / (2.0 * e);
+        assert!((0.0..=1.0).contains(&s), "share {s} at {x} m");
+        assert!((ds - numeric).abs() < 1e-6 * (1.5 / d), "derivative {ds} vs {numeric} at {x} m");
+    }
+    // continuous at both ends of the ramp, with the derivative
+    assert!(ramp.damper_share(1e-6 * d).0 < 1e-11 && ramp.damper_share(1e-6 * d).1 < 1e-5 / d);
+    assert!(ramp.damper_share((1.0 - 1e-6) * d).0 > 1.0 - 1e-11 && ramp.damper_share((1.0 - 1e-6) * d).1 < 1e-5 / d);
+}
+
+/// Contact-solve steps left short while two legs (I and IV) are lifted and put down again
+/// slowly by their thigh currents (`current` for 1 s, then its negative for 1 s; negative
+/// lifts), at damper ramp `depth`.
+fn short_steps_landing_slowly(depth: f64, current: f64) -> u64 {
+    let mut params = PlantParams::default();
+    params.contact.damping_depth = depth;
+    let mut plant = Plant::initialized(params);
+    for k in 0..4000 {
+        let t = k as f64 * plant.params.step;
+        let i = if t < 1.0 {
+            current
+        } else if t < 2.0 {
+            -current
+        } else {
+            0.0
+        };
+        for leg in [0, 3] {
+            plant.current[leg][1] = i;
+        }
+        plant.advance(1);
+    }
+    plant.unconverged_steps()
+}
+
+/// Why the ramp is the default: a sole point that closes slowly on the ground meets the literal
+/// law's force jump c |δ̇| at zero depth, where the implicit step has no root and the solve stops
+/// short; with the 1 µm ramp every step of the same landings is solved. (Measured 2026-12-25:
+/// 1 short step in each landing with the literal law, none with the ramp; the same in the PD walk,
+/// 30 of 40 000 steps and none.)
+#[test]
+fn the_dampers_ramp_lets_the_contact_solve_converge_where_a_sole_lands_slowly() {
+    let default = PlantParams::default().contact.damping_depth;
+    assert_eq!(default, 1e-6, "the default ramp (docs/decisions.md)");
+    for current in [-0.2, -0.5] {
+        let literal = short_steps_landing_slowly(0.0, current);
+        let ramped = short_steps_landing_slowly(default, current);
+        eprintln!("thigh current {current} A: {literal} short step(s) with the literal law, {ramped} with the ramp");
+        assert!(literal > 0, "the literal law's landing at {current} A left no step short: the test shows nothing");
+        assert_eq!(ramped, 0, "the ramp's landing at {current} A left {ramped} step(s) short");
+    }
+}
