@@ -174,6 +174,25 @@ pub trait Value<M>: Copy + Debug + Default + Sized {
     fn check(self, var: &Variable<M>) -> Result<(), String>;
 }
 
+/// Sets the variable `name` of `model` from its text (a Real, an Integer, or `true`/`false`)
+/// with the checks an fmi2Set call applies to the value (finite, within the declared range, the
+/// variable's own check): for tools and benchmarks that configure a model without an importer.
+pub fn set_by_name<M>(table: &VariableTable<M>, model: &mut M, name: &str, text: &str) -> Result<(), String> {
+    fn apply<M, T: Value<M>>(var: &Variable<M>, model: &mut M, value: T) -> Result<(), String> {
+        let set = T::setter(&var.access).flatten().ok_or_else(|| format!("variable '{}' cannot be set", var.name))?;
+        value.check(var)?;
+        set(model, value).map_err(|e| format!("variable '{}': {e}", var.name))
+    }
+    let (_, var) = table.by_name(name).ok_or_else(|| format!("no variable '{name}'"))?;
+    let bad =
+        |e: &dyn std::fmt::Display| format!("'{text}' for variable '{name}' ({}): {e}", var.access.var_type().as_str());
+    match var.access.var_type() {
+        VarType::Real => apply(var, model, text.parse::<f64>().map_err(|e| bad(&e))?),
+        VarType::Integer => apply(var, model, text.parse::<i32>().map_err(|e| bad(&e))?),
+        VarType::Boolean => apply(var, model, text.parse::<bool>().map_err(|e| bad(&e))?),
+    }
+}
+
 fn range_text<M>(var: &Variable<M>) -> String {
     let show = |v: f64| match var.access.var_type() {
         VarType::Integer => format!("{}", v as i64),
@@ -1143,6 +1162,28 @@ mod tests {
         for state in [StepFailed, Terminated, Error, Fatal] {
             assert!(settable(state).is_empty(), "{state}");
         }
+    }
+
+    #[test]
+    fn set_by_name_parses_checks_and_sets() {
+        let table = Toy::variables();
+        let mut toy = Toy::new(&Environment::default()).unwrap();
+        assert_eq!(set_by_name(&table, &mut toy, "tau", "0.25"), Ok(()));
+        assert_eq!(toy.tau, 0.25);
+        assert_eq!(set_by_name(&table, &mut toy, "substeps", "7"), Ok(()));
+        assert_eq!(toy.substeps, 7);
+        assert_eq!(set_by_name(&table, &mut toy, "enable", "false"), Ok(()));
+        assert!(!toy.enable);
+        let err = |name: &str, text: &str, toy: &mut Toy| set_by_name(&table, toy, name, text).unwrap_err();
+        assert!(err("tau", "2000", &mut toy).contains("outside [0.0, 1000.0] s"));
+        assert!(err("tau", "0", &mut toy).contains("tau"), "the variable's own check (positive)");
+        assert!(err("tau", "NaN", &mut toy).contains("not finite"));
+        assert!(err("tau", "fast", &mut toy).contains("(Real)"));
+        assert!(err("substeps", "1.5", &mut toy).contains("(Integer)"));
+        assert!(err("enable", "yes", &mut toy).contains("(Boolean)"));
+        assert!(err("y", "1", &mut toy).contains("cannot be set"));
+        assert!(err("nope", "1", &mut toy).contains("no variable 'nope'"));
+        assert_eq!((toy.tau, toy.substeps), (0.25, 7), "a refused value changes nothing");
     }
 
     type Records = Rc<RefCell<Vec<(fmi2Status, String, String)>>>;

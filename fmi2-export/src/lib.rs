@@ -39,7 +39,7 @@ pub use declare::{At, Codec, FieldDecl, FmiType, Labels, OneBased, Plain, Scalar
 /// `#[derive(Variables)]`: see [`declare`] and the crate `fmi2-export-derive`.
 pub use fmi2_export_derive::Variables;
 pub use grid::Grid;
-pub use instance::{Instance, State};
+pub use instance::{Instance, State, set_by_name};
 pub use logger::Logger;
 pub use model::{
     DefaultExperiment, Dependencies, Environment, Log, LogLevel, Model, ModelError, ModelInfo, ModelResult, Package,

@@ -4,7 +4,7 @@
 
 use std::time::{Duration, Instant};
 
-use fmi2_export::{Access, Environment, Log, Model};
+use fmi2_export::{Environment, Log, Model};
 use hexapod_controller::Controller;
 use hexapod_model::params::{JOINTS, LEGS};
 use hexapod_plant::{EngineKind, Plant};
@@ -46,33 +46,13 @@ struct Figures {
     controller_steps: Vec<Duration>,
 }
 
-/// Sets the plant parameter of FMI name `name` from `value`, as an importer would (the
-/// variable's range and its setter's check apply).
+/// Sets a plant parameter from `NAME=VALUE`, with the checks an importer's set call gets.
 fn set_parameter(plant: &mut Plant, assignment: &str) -> Result<(), String> {
     let (name, value) = assignment.split_once('=').ok_or_else(|| format!("--set {assignment}: expected NAME=VALUE"))?;
-    let table = Plant::variables();
-    let (_, var) =
-        table.by_name(name).ok_or_else(|| format!("--set {assignment}: the plant has no variable {name}"))?;
-    let bad = |e: String| format!("--set {assignment}: {e}");
-    let checked = |x: f64| {
-        let inside = x.is_finite() && var.min.is_none_or(|m| x >= m) && var.max.is_none_or(|m| x <= m);
-        let bound = |b: Option<f64>, none: &str| b.map_or(none.to_string(), |b| b.to_string());
-        let range = format!("[{}, {}]", bound(var.min, "-inf"), bound(var.max, "inf"));
-        if inside { Ok(x) } else { Err(bad(format!("{x} is outside the variable's range {range}"))) }
-    };
-    match &var.access {
-        Access::Real { set: Some(set), .. } => {
-            set(plant, checked(value.parse::<f64>().map_err(|e| bad(e.to_string()))?)?)
-        }
-        Access::Integer { set: Some(set), .. } => {
-            let x = value.parse::<i32>().map_err(|e| bad(e.to_string()))?;
-            checked(x.into())?;
-            set(plant, x)
-        }
-        Access::Boolean { set: Some(set), .. } => set(plant, value.parse::<bool>().map_err(|e| bad(e.to_string()))?),
-        _ => return Err(bad(format!("{name} cannot be set"))),
+    if name == "physics.engine" {
+        return Err(format!("--set {assignment}: the bench runs each engine; choose one with --engine"));
     }
-    .map_err(|e| bad(e.to_string()))
+    fmi2_export::set_by_name(&Plant::variables(), plant, name, value).map_err(|e| format!("--set {assignment}: {e}"))
 }
 
 fn cosimulate(engine: EngineKind, cycles: i32, seconds: f64, sets: &[String]) -> Result<Figures, String> {
