@@ -23,7 +23,7 @@ import pytest
 #: "Plant engines".
 _WALK_PD = (
     "PD walking has no feedback on x and yaw, so their drift is the contact's open-loop response: RMS yaw "
-    "reduced 2.53-2.57 mrad vs rapier 7.2-10.4 mrad over the three unperturbed members (rapier's per-axis PGS friction and its unconverged solve, "
+    "reduced 2.53-2.57 mrad vs rapier %s (rapier's per-axis PGS friction and its unconverged solve, "
     "each measured; its walk_pd moves by more than the tolerances with its own solver settings); MuJoCo, with "
     "an exact friction cone, overlaps the reduced engine on the same trajectories (tests/test_engines_mujoco.py)"
 )
@@ -33,7 +33,7 @@ _BUMP = (
 )
 APART = {
     1: {
-        "walk_pd": _WALK_PD,
+        "walk_pd": _WALK_PD % "7.2-10.4 mrad over the three unperturbed members",
         "bump_6dof": _BUMP
         % (
             "3.6-6.1 mm (1.43 mm apart)",
@@ -43,7 +43,8 @@ APART = {
         "(apart by 3.3 against 2 mm/s) and RMS x 0.68-0.70 vs 1.8-2.8 mm (apart by 1.12 against 1 mm), not diagnosed "
         "apart from walk_pd's friction difference; RMS yaw overlaps (0.75-0.80 vs 1.4-2.9 mrad; the 18-member ensemble overlaps)",
     },
-    6: {"walk_pd": _WALK_PD, "bump_6dof": _BUMP % ("3.3-18.4 mm (one member far off)", "")},
+    # the bump's RMS y (reduced 2.14-2.19 mm, rapier 3.07-6.11 mm) overlaps over the 18 members
+    6: {"walk_pd": _WALK_PD % "5.6-10.4 mrad over the 18 members"},
 }
 if cv.REPLICATES not in APART:
     raise ValueError(f"HEXAPOD_ENGINES_REPLICATES: measured verdicts exist for {sorted(APART)}, not {cv.REPLICATES}")

@@ -156,8 +156,8 @@ CLOSED_VARIANTS = ["stick damper"] if cv.REPLICATES == 1 else list(VARIANTS)
 CLOSED_APART: dict[int, dict[tuple[str, str], str]] = {
     1: {("stick damper", "bump_6dof"): _BUMP_SLIP % ("33.7-34.1", "29.8-46.0", "22.6-23.2", _REST)},
     6: {
-        ("impratio 1", "bump_6dof"): _BUMP_SLIP % ("34.1-35.1", "27.1-65.1", "22.2-23.1", _RMS_X % "4.93-5.40 mm"),
-        ("stick damper", "bump_6dof"): _BUMP_SLIP % ("34.1-35.1", "27.1-65.1", "22.6-23.2", _REST),
+        ("impratio 1", "bump_6dof"): _BUMP_SLIP % ("33.7-34.1", "28.2-47.7", "22.2-23.1", _RMS_X % "4.83-4.95 mm"),
+        ("stick damper", "bump_6dof"): _BUMP_SLIP % ("33.7-34.1", "28.2-47.7", "22.6-23.2", _REST),
     },
 }
 if cv.REPLICATES not in CLOSED_APART:
