@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="HexapodPlant"
-  guid="{61ac680c-b5c1-8b1b-9638-36fb70fa9df2}"
+  guid="{6d479419-7888-8321-9566-c96e2c0a2aec}"
   description="Six-legged robot of the 6-DoF control paper (24.9 kg, 18 worm-gear joints, G(s) = b/(s(s+a))) moved by a reduced floating-base engine (the default) or rapier3d, with spring-damper foot contacts and Coulomb friction"
   author="hexapod-fmu developers"
   version="0.1.0"
@@ -1048,10 +1048,10 @@
     <ScalarVariable
       name="contact.damping_depth"
       valueReference="108"
-      description="penetration over which the normal damper ramps in (cubic step, as the IMPACT contact function; default 1e-6, 1 % of the static sinking); 0: the literal law, whose force jumps by c|v| at the surface"
+      description="penetration over which the normal damper ramps in (cubic step, as the IMPACT contact function; 1e-6 lets the contact solve converge at slow landings); 0, the default: the literal law, whose force jumps by c|v| at the surface"
       causality="parameter"
       variability="fixed">
-      <Real unit="m" min="0.0" max="0.01" start="1e-6"/>
+      <Real unit="m" min="0.0" max="0.01" start="0.0"/>
     </ScalarVariable>
     <!-- index 110 -->
     <ScalarVariable

@@ -18,33 +18,25 @@ import pytest
 
 #: Scenarios whose ensembles do not overlap, per ensemble size, with the measured reason: strict
 #: xfails. Measured 2026-12-24 with the reference's reaction to the joints' rates (free flight:
-#: hexapod-plant/tests/free_flight.rs), re-measured 2026-12-25 with the damper's ramp
-#: (contact.damping_depth = 1 um, both engines; scripts/engines_table.py); docs/decisions.md,
-#: "Plant engines".
+#: hexapod-plant/tests/free_flight.rs); docs/decisions.md, "Plant engines".
 _WALK_PD = (
     "PD walking has no feedback on x and yaw, so their drift is the contact's open-loop response: RMS yaw "
-    "reduced 2.53-2.57 mrad vs rapier %s (rapier's per-axis PGS friction and its unconverged solve, "
+    "reduced 2.53-2.57 mrad vs rapier 7.6-8.7 mrad over the three unperturbed members (rapier's per-axis PGS friction and its unconverged solve, "
     "each measured; its walk_pd moves by more than the tolerances with its own solver settings); MuJoCo, with "
     "an exact friction cone, overlaps the reduced engine on the same trajectories (tests/test_engines_mujoco.py)"
 )
 _BUMP = (
-    "on the bump the reference's RMS y error is %s, the reduced engine's 2.14-2.19 mm: apart by more than the "
-    "1 mm tolerance%s"
+    "on the bump the reference's RMS y error is %s, the reduced engine's 2.11-2.20 mm: apart by 1.1 mm against "
+    "the 1 mm tolerance, every other metric overlapping"
 )
 APART = {
     1: {
-        "walk_pd": _WALK_PD % "7.2-10.4 mrad over the three unperturbed members",
-        "bump_6dof": _BUMP
-        % (
-            "3.6-6.1 mm (1.43 mm apart)",
-            "; and RMS yaw 4.6-7.3 against 3.40-3.47 mrad, apart by 1.18 mrad against 1 mrad",
-        ),
-        "even_b": "over the three unperturbed members: slip p99 reduced 4.23-4.32 mm/s vs rapier 7.7-11.4 mm/s "
-        "(apart by 3.3 against 2 mm/s) and RMS x 0.68-0.70 vs 1.8-2.8 mm (apart by 1.12 against 1 mm), not diagnosed "
-        "apart from walk_pd's friction difference; RMS yaw overlaps (0.75-0.80 vs 1.4-2.9 mrad; the 18-member ensemble overlaps)",
+        "walk_pd": _WALK_PD,
+        "bump_6dof": _BUMP % "3.3-5.0 mm",
+        "even_b": "RMS yaw error reduced 0.75-0.80 mrad vs rapier 1.90-2.61 mrad: apart by 1.10 mrad against the "
+        "1 mrad tolerance over the three unperturbed members (the 18-member ensemble overlaps)",
     },
-    # the bump's RMS y (reduced 2.14-2.19 mm, rapier 3.07-6.11 mm) overlaps over the 18 members
-    6: {"walk_pd": _WALK_PD % "5.6-10.4 mrad over the 18 members"},
+    6: {"walk_pd": _WALK_PD, "bump_6dof": _BUMP % "3.3-18.4 mm (one member far off)"},
 }
 if cv.REPLICATES not in APART:
     raise ValueError(f"HEXAPOD_ENGINES_REPLICATES: measured verdicts exist for {sorted(APART)}, not {cv.REPLICATES}")

@@ -136,13 +136,12 @@ def test_the_reduced_engine_s_open_loop_drift_overlaps_mujoco_s(walks):
 
 #: (variant, scenario) pairs whose ensembles do not overlap, per ensemble size, with the measured
 #: reason: strict xfails. Measured 2026-12-24 (docs/decisions.md, "Plant engines", the table of
-#: scripts/engines_table.py), re-measured 2026-12-25 with the damper's ramp (contact.damping_depth
-#: = 1 um, which MuJoCo's contact does not have).
+#: scripts/engines_table.py).
 _BUMP_SLIP = (
     "on the bump the loaded soles' slip speed p99 is %s with the reduced engine (rapier, the same contact law: "
     "%s) and %s with MuJoCo's soft contact, at every MuJoCo step (22.5-22.9 mm/s at 1, 0.5 and 0.25 ms): "
-    "apart by about 10 mm/s against 2 mm/s. Diagnosed 2026-12-25 with the literal damper law (scripts/mujoco_replay.py: "
-    "the reduced runs' joint trajectories replayed through both bodies): MuJoCo's loaded soles leave the ground for 10-30 ms "
+    "apart by about 9 mm/s against 2 mm/s. Diagnosed 2026-12-25 (scripts/mujoco_replay.py: the reduced runs' "
+    "joint trajectories replayed through both bodies): MuJoCo's loaded soles leave the ground for 10-30 ms "
     "239-291 times per run (the plant's 25-43) during the height-reference steps, so its loaded samples drop those "
     "where the plant's soles slip most; over the samples loaded in both the p99 is 27.0-28.2 against "
     "25.5-26.4 mm/s, and the closed loop adds the walking control's response%s"
@@ -154,10 +153,10 @@ _REST = "; every other metric overlaps"
 #: the bump's slip p99 22.2-23.1 mm/s and RMS x 3.45-3.50 mm apart, docs/decisions.md)
 CLOSED_VARIANTS = ["stick damper"] if cv.REPLICATES == 1 else list(VARIANTS)
 CLOSED_APART: dict[int, dict[tuple[str, str], str]] = {
-    1: {("stick damper", "bump_6dof"): _BUMP_SLIP % ("33.7-34.1", "29.8-46.0", "22.6-23.2", _REST)},
+    1: {("stick damper", "bump_6dof"): _BUMP_SLIP % ("34.1-34.6", "30.6-35.0", "22.6-23.2", _REST)},
     6: {
-        ("impratio 1", "bump_6dof"): _BUMP_SLIP % ("33.7-34.1", "28.2-47.7", "22.2-23.1", _RMS_X % "4.83-4.95 mm"),
-        ("stick damper", "bump_6dof"): _BUMP_SLIP % ("33.7-34.1", "28.2-47.7", "22.6-23.2", _REST),
+        ("impratio 1", "bump_6dof"): _BUMP_SLIP % ("34.1-35.1", "27.1-65.1", "22.2-23.1", _RMS_X % "4.93-5.40 mm"),
+        ("stick damper", "bump_6dof"): _BUMP_SLIP % ("34.1-35.1", "27.1-65.1", "22.6-23.2", _REST),
     },
 }
 if cv.REPLICATES not in CLOSED_APART:

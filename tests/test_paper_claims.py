@@ -33,9 +33,8 @@ from hexapod_cosim.runner import run_jobs
 
 #: Claims whose ensemble verdict is not "met" (docs/reproduction.md), with the measured reason
 #: (the CI ensemble: 3 coupling schemes x 2 replicates, reduced engine at the default 1 ms step,
-#: re-measured 2026-12-25 when the default step moved from 0.5 ms and again when the damper's ramp
-#: contact.damping_depth = 1 um became the default: every verdict and every member count is the same
-#: in all three; 40 met, 2 fragile, 32 not met of 74). The tests stay and are expected to
+#: re-measured 2026-12-25 when the default step moved from 0.5 ms: every verdict and every member count
+#: is the same at both steps; 40 met, 2 fragile, 32 not met of 74). The tests stay and are expected to
 #: fail (strict: one that starts passing fails the suite, so this table and the docs get updated).
 _LAG = (
     "the joints lag their ramp references by a/(b K_p) = 0.35-0.54 s (Eq. 22 on Table 1's G(s)), "
@@ -85,19 +84,19 @@ NOT_REPRODUCED: dict[str, str] = {
     "and mm-level leg-length differences let the landing tripod lift the other",
     "gait.six_loaded.bump_6dof": "0 of 6: the six soles are loaded together for less than 1 % of the intervals",
     "gait.six_loaded.bump_posture": "0 of 6: the six soles are loaded together for less than 1 % of the intervals",
-    "gait.static_stability.bump_6dof": "0 of 6: outside the loaded soles' polygon 13 % of the time (down to -0.19 m): "
-    "two feet carry the robot while a third stands on the bump's edge or in the air",
+    "gait.static_stability.bump_6dof": "0 of 6: outside the loaded soles' polygon 13 % of the time (down to -0.19 to "
+    "-0.49 m): two feet carry the robot while a third stands on the bump's edge or in the air",
     "gait.static_stability.bump_posture": "0 of 6: outside the loaded soles' polygon 13-15 % of the time (down to "
-    "-0.13 to -0.19 m)",
-    "slip.speed": "0 of 6: loaded soles slip at up to 6.7-8.9 mm/s (99th percentile 4.2-4.3 mm/s), 3-4x the paper's "
+    "-0.13 to -0.51 m)",
+    "slip.speed": "0 of 6: loaded soles slip at up to 6.7-8.7 mm/s (99th percentile 4.2-4.4 mm/s), 3-4x the paper's "
     "2 mm/s",
     "slip.per_phase": "0 of 6: 2.8-3.0 mm per support phase (median), below the paper's approximately 10 mm",
     "A.same.yaw": "0 of 6: Case A's RMS yaw error is 2.09-2.20x Case B's against 2x (1.66-1.68 vs 0.75-0.80 mrad); "
     "fragile at 1.89-2.02x before the contact solve's line search (2026-12-20) solved the landings it had left "
     "unconverged: the verdict sits at the threshold",
-    "bump.steady.bump_6dof.x": "0 of 6: the 6-DoF x error grows 4.3-4.8x from the bump on (3 -> 13-14 mm), peaking "
+    "bump.steady.bump_6dof.x": "0 of 6: the 6-DoF x error grows 4.6-5.1x from the bump on (3 -> 14-15 mm), peaking "
     "just after the height-reference steps",
-    "bump.steady.bump_6dof.yaw": "0 of 6: the 6-DoF yaw error grows 2.2-2.3x from the bump on (5.4 -> 12 mrad)",
+    "bump.steady.bump_6dof.yaw": "0 of 6: the 6-DoF yaw error grows 2.2-2.4x from the bump on (5.4 -> 12-13 mrad)",
 }
 
 RUNS = (  # longest first

@@ -31,7 +31,7 @@ pub struct ContactParams {
 
 impl Default for ContactParams {
     fn default() -> Self {
-        Self { stiffness: 1e5, damping: 1e4, friction: 0.35, stick_damping: 1e6, damping_depth: 1e-6 }
+        Self { stiffness: 1e5, damping: 1e4, friction: 0.35, stick_damping: 1e6, damping_depth: 0.0 }
     }
 }
 

@@ -89,7 +89,7 @@ pub struct PlantParams {
           check = checks::positive,
           description = "tangential damping of a sticking point (creep speed = friction force / this)")]
     #[fmi(parameter, name = "contact.damping_depth", path = damping_depth, unit = "m", min = 0.0, max = 1e-2,
-          description = "penetration over which the normal damper ramps in (cubic step, as the IMPACT contact function; default 1e-6, 1 % of the static sinking); 0: the literal law, whose force jumps by c|v| at the surface")]
+          description = "penetration over which the normal damper ramps in (cubic step, as the IMPACT contact function; 1e-6 lets the contact solve converge at slow landings); 0, the default: the literal law, whose force jumps by c|v| at the surface")]
     pub contact: ContactParams,
     #[fmi(parameter, name = "terrain.bump.enabled", description = "put a box bump on the ground (Sec. 5.2)")]
     pub bump_enabled: bool,

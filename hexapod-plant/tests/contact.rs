@@ -190,18 +190,18 @@ fn short_steps_landing_slowly(depth: f64, current: f64) -> u64 {
     plant.unconverged_steps()
 }
 
-/// Why the ramp is the default: a sole point that closes slowly on the ground meets the literal
-/// law's force jump c |δ̇| at zero depth, where the implicit step has no root and the solve stops
-/// short; with the 1 µm ramp every step of the same landings is solved. (Measured 2026-12-25:
-/// 1 short step in each landing with the literal law, none with the ramp; the same in the PD walk,
-/// 30 of 40 000 steps and none.)
+/// What the ramp is for: a sole point that closes slowly on the ground meets the literal law's
+/// force jump c |δ̇| at zero depth, where the implicit step has no root and the solve stops
+/// short; with a 1 µm ramp every step of the same landings is solved. (Measured 2026-12-25: 1
+/// short step in each landing with the literal law, none with the ramp; in the PD walk 30 of
+/// 40 000 steps and none.)
 #[test]
 fn the_dampers_ramp_lets_the_contact_solve_converge_where_a_sole_lands_slowly() {
-    let default = PlantParams::default().contact.damping_depth;
-    assert_eq!(default, 1e-6, "the default ramp (docs/decisions.md)");
+    let ramp = 1e-6;
+    assert_eq!(PlantParams::default().contact.damping_depth, 0.0, "the default is the literal law");
     for current in [-0.2, -0.5] {
         let literal = short_steps_landing_slowly(0.0, current);
-        let ramped = short_steps_landing_slowly(default, current);
+        let ramped = short_steps_landing_slowly(ramp, current);
         eprintln!("thigh current {current} A: {literal} short step(s) with the literal law, {ramped} with the ramp");
         assert!(literal > 0, "the literal law's landing at {current} A left no step short: the test shows nothing");
         assert_eq!(ramped, 0, "the ramp's landing at {current} A left {ramped} step(s) short");
