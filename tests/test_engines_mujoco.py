@@ -239,6 +239,7 @@ def test_the_mujoco_plant_starts_where_the_plant_starts(fmus, robot):
     [
         ("payload.mass", 2.0),
         ("actuator.rotating_load", True),
+        ("contact.damping_depth", 1e-6),
         ("geometry.l1", 0.09),
         ("leg[1].thigh.initial_angle", 0.1),
     ],
