@@ -112,10 +112,14 @@ fn replayed_old_frames_change_nothing_and_are_never_taken() {
             assert!(col.iter().zip(clean).all(|(x, y)| x.to_bits() == y.to_bits()), "{name} changed by the replays");
         }
     }
+    // The replays reached each node while it ran: at least one rejected as stale per cycle on
+    // average. How many arrive before a node stops depends on how far the replaying thread lags
+    // the pair (measured 2026-12-25: 1270-2190 alone, 930 beside the other tests of this file
+    // under load), so the bound is one per cycle, not a figure of one run.
     for s in [&c1.summary, &r1.summary] {
         assert!(s.messages.values().all(|m| m.accepted == 100), "{s:?}");
         let stale: u64 = s.messages.values().map(|m| m.stale_counter).sum();
-        assert!(stale > 1000 && s.cycle_mismatches == 0 && s.watchdog_fault_periods == 0, "{s:?}");
+        assert!(stale >= s.cycles && s.cycle_mismatches == 0 && s.watchdog_fault_periods == 0, "{s:?}");
     }
 }
 
