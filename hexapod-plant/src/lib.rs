@@ -409,8 +409,13 @@ impl Model for Plant {
             return Err(ModelError::error("the initial state is not finite"));
         }
         log.info(format!(
-            "plant built: physics step {} s, contact k = {} N/m, c = {} N s/m, mu = {}",
-            self.params.step, self.params.contact.stiffness, self.params.contact.damping, self.params.contact.friction
+            "plant built: {:?} engine, physics step {} s, contact k = {} N/m, c = {} N s/m (ramped in over {} m), mu = {}",
+            self.params.engine,
+            self.params.step,
+            self.params.contact.stiffness,
+            self.params.contact.damping,
+            self.params.contact.damping_depth,
+            self.params.contact.friction
         ));
         Ok(())
     }
