@@ -38,7 +38,7 @@ from hexapod_cosim.cli import add_sets  # noqa: E402
 from hexapod_cosim.fmu import Fmu  # noqa: E402
 from mujoco_plant import JOINTS, MuJoCoPlant  # noqa: E402
 
-LEGS = 6
+LEGS = metrics.LEGS
 LOADED = cv.LOADED_FORCE
 T0 = metrics.SETTLE_TIME
 FAST = 0.025  # m/s
@@ -72,19 +72,12 @@ def replay(fmu: Fmu, data: np.ndarray, parameters: dict) -> np.ndarray:
 
 def flickers(force: np.ndarray) -> int:
     """How often a loaded sole is unloaded for one to three samples and loaded again."""
-    n = 0
-    for on in (force > LOADED).T:
-        k = 1
-        while k < len(on):
-            if on[k - 1] and not on[k]:
-                gap = 1
-                while k + gap < len(on) and not on[k + gap]:
-                    gap += 1
-                n += gap <= 3 and k + gap < len(on)
-                k += gap
-            else:
-                k += 1
-    return n
+    return sum(
+        1
+        for on in (force > LOADED).T
+        for start, end in metrics.runs_of(~on)
+        if start > 0 and end < len(on) and end - start <= 3
+    )
 
 
 def main() -> int:

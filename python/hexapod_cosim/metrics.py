@@ -148,7 +148,7 @@ TOUCH_FORCE = 1.0
 SWITCH_INTERVAL = 1.0
 
 
-def _runs_of(flags: np.ndarray) -> list[tuple[int, int]]:
+def runs_of(flags: np.ndarray) -> list[tuple[int, int]]:
     """[start, end) index pairs of the runs of True in a boolean array."""
     f = np.concatenate(([False], np.asarray(flags, dtype=bool), [False]))
     edges = np.flatnonzero(np.diff(f.astype(np.int8)))
@@ -166,7 +166,7 @@ def touchdown_delays(data: np.ndarray, t0: float = SETTLE_TIME, force: float = L
     for leg in range(1, LEGS + 1):
         swinging = np.asarray(data[f"controller.leg[{leg}].swinging"]) > 0.5
         f = np.asarray(data[f"plant.leg[{leg}].foot.force"], dtype=float)
-        for i0, i1 in _runs_of(swinging):
+        for i0, i1 in runs_of(swinging):
             if i1 >= len(t) or t[i1] < t0:
                 continue
             half = i0 + (i1 - i0) // 2
@@ -194,7 +194,7 @@ def switching_intervals(data: np.ndarray, t0: float = SETTLE_TIME) -> list[tuple
     any_swing = np.zeros(len(t), dtype=bool)
     for leg in range(1, LEGS + 1):
         any_swing |= np.asarray(data[f"controller.leg[{leg}].swinging"]) > 0.5
-    return [(i0, i1) for i0, i1 in _runs_of(~any_swing) if t[i0] >= t0 and i1 < len(t)]
+    return [(i0, i1) for i0, i1 in runs_of(~any_swing) if t[i0] >= t0 and i1 < len(t)]
 
 
 def six_feet_loaded_fraction(data: np.ndarray, t0: float = SETTLE_TIME, force: float = LANDED_FORCE) -> np.ndarray:
@@ -339,7 +339,7 @@ def slip_per_support_phase(
     for leg in range(1, LEGS + 1):
         f = np.asarray(data[f"plant.leg[{leg}].foot.force"], dtype=float)
         v = np.asarray(data[f"plant.leg[{leg}].foot.slip_speed"], dtype=float)
-        for i0, i1 in _runs_of(f >= force):
+        for i0, i1 in runs_of(f >= force):
             if t[i0] < t0 or i1 >= len(t) or t[i1 - 1] - t[i0] < min_duration:
                 continue
             out.append(float(np.trapezoid(v[i0:i1], t[i0:i1])))
