@@ -53,9 +53,11 @@ impl ContactParams {
     }
 
     /// The normal force of a point at penetration `depth` moving along the normal at
-    /// `normal_velocity` (negative: closing), before the unilateral cut: k δ − c s(δ) δ̇.
-    pub fn normal_force(&self, depth: f64, normal_velocity: f64) -> f64 {
-        self.stiffness * depth - self.damping * self.damper_share(depth).0 * normal_velocity
+    /// `normal_velocity` (negative: closing), before the unilateral cut: k δ − c s(δ) δ̇; with
+    /// the damper's share s and its derivative ([`Self::damper_share`]).
+    pub fn normal_force(&self, depth: f64, normal_velocity: f64) -> (f64, (f64, f64)) {
+        let share = self.damper_share(depth);
+        (self.stiffness * depth - self.damping * share.0 * normal_velocity, share)
     }
 }
 

@@ -439,7 +439,7 @@ impl World {
                 let local = self.contacts[leg][k].local;
                 let (p, v) = self.point_state(leg, &local);
                 let pen = self.terrain.penetration(&p);
-                let active = pen.filter(|pen| c.normal_force(pen.depth, v.dot(&pen.normal)) > 0.0);
+                let active = pen.filter(|pen| c.normal_force(pen.depth, v.dot(&pen.normal)).0 > 0.0);
                 let cp = &self.contacts[leg][k];
                 let handle = cp.joint;
                 let dir = cp.friction_dir;
@@ -467,7 +467,7 @@ impl World {
                 data.set_motor(JointAxis::LinZ, 0.0, 0.0, c.stiffness, damping);
                 data.set_motor_max_force(JointAxis::LinZ, f64::MAX);
                 // Tangential: stick, or slip at μ F_n.
-                let f_n = force.max(c.normal_force(pen.depth, v.dot(&n)));
+                let f_n = force.max(c.normal_force(pen.depth, v.dot(&n)).0);
                 let (dx, dy) = if dir == [0.0; 2] {
                     (std::f64::consts::FRAC_1_SQRT_2, std::f64::consts::FRAC_1_SQRT_2)
                 } else {

@@ -157,14 +157,13 @@ fn contact_force(c: &ContactParams, h: f64, p: &Candidate, nu: &Vector6<f64>) ->
     let n = p.normal;
     let depth = p.depth - h * n.dot(&body_motion);
     let u_n = n.dot(&u);
-    let f_n = c.normal_force(depth, u_n);
+    let (f_n, (share, dshare)) = c.normal_force(depth, u_n);
     // Unilateral: only a point inside the ground at the end of the step, and only pushing.
     if depth <= 0.0 || f_n <= 0.0 {
         return (Vector3::zeros(), 0.0, Matrix3::zeros());
     }
     // d f_n / d u (the point's velocity; its displacement over the step is h u, so
     // d δ⁺ / d u = −h nᵀ, which also moves the damper's share s(δ⁺)).
-    let (share, dshare) = c.damper_share(depth);
     let dfn = -(c.stiffness * h + c.damping * share - c.damping * u_n * dshare * h) * n.transpose();
     let tangential = Matrix3::identity() - n * n.transpose();
     let vt = tangential * u;

@@ -145,7 +145,7 @@ fn the_dampers_ramp_is_a_smooth_step_and_zero_depth_gives_the_literal_law() {
     let literal = ContactParams { damping_depth: 0.0, ..ContactParams::default() };
     for depth in [1e-12, 1e-7, 1e-4] {
         assert_eq!(literal.damper_share(depth), (1.0, 0.0));
-        assert_eq!(literal.normal_force(depth, -0.01), 1e5 * depth + 1e4 * 0.01);
+        assert_eq!(literal.normal_force(depth, -0.01).0, 1e5 * depth + 1e4 * 0.01);
     }
     let d = 1e-6;
     let ramp = ContactParams { damping_depth: d, ..ContactParams::default() };
