@@ -2,8 +2,8 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="HexapodController"
-  guid="{598e75a8-6095-8759-ae8e-2d28a16ec4ec}"
-  description="Controller of the six-legged robot: tripod gait (Sec. 3), PD joint control (Eq. 22); posture and walking-directional LQI (Sec. 4) in later modes"
+  guid="{38e451e0-2ffc-87ed-9ec9-bc719694c8ae}"
+  description="Controller of the six-legged robot: tripod gait (Sec. 3), PD joint control (Eq. 22); posture LQI (Sec. 4.1; control.mode 2, 3) and walking-directional LQI with the reference corrections of Fig. 13 (Sec. 4.2-4.3; control.mode 3)"
   author="hexapod-fmu developers"
   version="0.1.0"
   copyright="hexapod-fmu developers"

@@ -93,6 +93,10 @@ def test_bad_input_gives_one_line_and_a_non_zero_exit(bridge, tmp_path, controll
             "no CANopen [drives] but --drives is canopen",
         ),
         (["busload", "--fd", "--drives", "canopen"], "do not go together"),
+        (
+            ["robot", "--fmu", str(controller_fmu), "--bus", "vcan0", "--on-drive-fault", "reset"],
+            "--on-drive-fault is the controller's",
+        ),
     ]
     for args, expected in cases:
         r = run(bridge, *args)

@@ -10,6 +10,7 @@ use clap::{Args, Parser, Subcommand};
 use can_bridge::bus;
 use can_bridge::busload::{Bitrates, BusLoad};
 use can_bridge::dbc::{Database, Layout};
+use can_bridge::drive_fault::{FaultStats, OnDriveFault};
 use can_bridge::fmu::Fmu;
 use can_bridge::launch;
 use can_bridge::mapping::{self, Mapping, Resolved};
@@ -133,6 +134,11 @@ struct RunArgs {
     /// Pass the FMU's log messages (loggingOn).
     #[arg(long)]
     fmu_logging: bool,
+    /// Controller: what to do when a drive reports a fault mid-run (its watchdog tripped):
+    /// stop the run with a non-zero exit (default), reset (acknowledge it and enable the drive
+    /// again), or continue (the drive stays at zero current).
+    #[arg(long, value_enum)]
+    on_drive_fault: Option<OnDriveFault>,
 }
 
 #[derive(Args)]
@@ -275,6 +281,15 @@ fn choose_mapping(kind: &str, file: &Option<PathBuf>, fd: bool, drives: DrivesPr
 }
 
 fn run(kind: &str, a: RunArgs) -> Result<(), String> {
+    let on_drive_fault = match (kind, a.on_drive_fault) {
+        (_, None) => OnDriveFault::default(),
+        ("controller", Some(p)) => p,
+        (_, Some(_)) => {
+            return Err(format!(
+                "--on-drive-fault is the controller's (it answers its drives' faults), not the {kind}'s"
+            ));
+        }
+    };
     let db = load_db(&a.dbc)?;
     let mapping = choose_mapping(kind, &a.mapping, a.fd, a.drives)?;
     let rates = Bitrates { nominal: positive("bitrate", a.bitrate)?, data: positive("data-bitrate", a.data_bitrate)? };
@@ -291,6 +306,7 @@ fn run(kind: &str, a: RunArgs) -> Result<(), String> {
         log: a.log.clone(),
         record: a.record.clone(),
         stop: Some(stop_on_signals()),
+        on_drive_fault,
     };
     let node = Node::new(&db, p.resolved, p.fmu, bus, cfg, mapping.driver)?;
     let summary = node.run()?;
@@ -329,7 +345,18 @@ fn run(kind: &str, a: RunArgs) -> Result<(), String> {
             summary.watchdog_fault_periods
         );
     }
-    Ok(())
+    match summary.drive_faults {
+        // the log and the summary are written: the run ends with the fault's message
+        Some(FaultStats { stopped_by: Some(m), .. }) => Err(format!("{m}; {} cycles ran", summary.cycles)),
+        Some(FaultStats { faults: n @ 1.., acknowledged, recovered, .. }) => {
+            eprintln!(
+                "can-bridge {kind}: warning: {n} drive fault(s) during the run, {acknowledged} acknowledged, \
+                 {recovered} recovered"
+            );
+            Ok(())
+        }
+        _ => Ok(()),
+    }
 }
 
 /// SIGINT and SIGTERM end a run cleanly (log flushed, summary written) instead of killing it.

@@ -8,7 +8,8 @@
 //! 1. the pacing waits for the cycle's start ([`Pacing::tick`]), taking frames in meanwhile;
 //! 2. it exchanges the frames of the cycle and hands back the set the step runs on
 //!    ([`Pacing::before_step`]);
-//! 3. the role turns the set into the FMU's inputs ([`Role::apply`]), which are set;
+//! 3. the role turns the set into the FMU's inputs ([`Role::apply`]), which are set (a drive's
+//!    fault under `--on-drive-fault stop` ends the run here, [`crate::drive_fault`]);
 //! 4. the log row of t_k is written, the FMU steps to t_{k+1}, its outputs are read;
 //! 5. [`Pacing::after_step`] (real time sends the new outputs here).
 //!
@@ -20,6 +21,7 @@ use std::time::{Duration, Instant};
 use crate::bus::Bus;
 use crate::canopen::port::Port;
 use crate::dbc::Database;
+use crate::drive_fault::OnDriveFault;
 use crate::fmu::Fmu;
 use crate::log::CsvLog;
 use crate::mapping::{DriverConfig, Resolved, Variable};
@@ -44,6 +46,8 @@ pub struct RunConfig {
     /// Set (by a signal handler) to end the run early and cleanly: the log is flushed and the
     /// summary says at which cycle.
     pub stop: StopFlag,
+    /// Controller: what to do when a drive reports a fault ([`crate::drive_fault`]).
+    pub on_drive_fault: OnDriveFault,
 }
 
 /// The FMU's values of one cycle: mapped outputs (tx links), recorded variables, inputs (rx
@@ -78,7 +82,7 @@ impl<'a> Node<'a> {
         driver: Option<DriverConfig>,
     ) -> Result<Node<'a>, String> {
         let pacing = pacing::new(cfg.mode, cfg.period, cfg.timeout, cfg.stop);
-        let port = Port::new(&res, driver);
+        let port = Port::new(&res, driver, cfg.on_drive_fault);
         let transport = Transport::new(db, &res, bus, pacing.freshness(), port)?;
         let unplaceable = transport.inbox.unplaceable_senders();
         if pacing.freshness() == Freshness::Realtime && !unplaceable.is_empty() {
@@ -96,7 +100,7 @@ impl<'a> Node<'a> {
                 record_vars.push(fmu.any_variable(name)?.0);
             }
         }
-        let role = role::new(&res, driver)?;
+        let role = role::new(&res, driver, cfg.on_drive_fault)?;
         Ok(Node {
             node: res.node.clone(),
             out_vars: res.tx.iter().map(|l| l.variable.clone()).chain(res.port_outputs()).collect(),
@@ -194,6 +198,14 @@ impl<'a> Node<'a> {
                 break;
             };
             self.role.apply(k, &rx, &mut v.inputs);
+            if self.role.fault_stop().or_else(|| self.transport.fault_stop()).is_some() {
+                // a drive's fault under --on-drive-fault stop: the FMU does not step on it; the
+                // log's last row is the outputs at t_k, as at the end of a run (the summary
+                // carries the message; the caller ends with it)
+                v.inputs.clear();
+                write_row(log, t, v, self.role.as_ref(), true)?;
+                break;
+            }
             self.set_inputs(&v.inputs)?;
             write_row(log, t, v, self.role.as_ref(), self.pacing.flush_row(k))?;
             let t_next = (k + 1) as f64 * h;

@@ -5,6 +5,7 @@
 use std::collections::BTreeMap;
 
 use crate::codec::Reject;
+use crate::drive_fault::FaultStats;
 
 /// Reception counts of one message.
 #[derive(Debug, Clone, Default, serde::Serialize)]
@@ -99,6 +100,8 @@ pub struct Summary {
     pub drivers_reported_fault: u64,
     /// `--drives canopen`: the CANopen side's counts.
     pub canopen: Option<CanOpenStats>,
+    /// Controller: the drives' faults and what was done about them (`--on-drive-fault`).
+    pub drive_faults: Option<FaultStats>,
     /// The run was ended early by a signal (SIGINT/SIGTERM) after `cycles` cycles.
     pub stopped_early: bool,
 }

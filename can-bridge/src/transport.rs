@@ -475,7 +475,7 @@ impl<'a> Transport<'a> {
     /// Encode and send this node's messages for cycle `k`, then the CANopen side's frames.
     pub fn send(&mut self, k: u64) -> Result<(), String> {
         self.outbox.send(self.db, self.bus.as_mut(), k)?;
-        if let Some(p) = &self.port {
+        if let Some(p) = &mut self.port {
             p.frames(k, &mut self.answers);
         }
         self.flush_answers()
@@ -564,6 +564,14 @@ impl<'a> Transport<'a> {
     pub fn summarize(&self, s: &mut Summary) {
         self.inbox.summarize(s);
         s.canopen = self.port.as_ref().map(|p| p.stats().clone());
+        if let Some(f) = self.port.as_ref().and_then(Port::fault_stats) {
+            s.drive_faults = Some(f.clone());
+        }
+    }
+
+    /// The CANopen master: why the run is to end now (`--on-drive-fault stop`), if it is.
+    pub fn fault_stop(&self) -> Option<&str> {
+        self.port.as_ref()?.fault_stop()
     }
 
     pub fn bus_name(&self) -> &str {

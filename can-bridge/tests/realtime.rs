@@ -6,9 +6,10 @@ mod common;
 
 use can_bridge::bus::InProcessHub;
 use can_bridge::dbc::Database;
+use can_bridge::drive_fault::OnDriveFault;
 use can_bridge::mapping;
 use can_bridge::pacing::Mode;
-use common::{run_node, run_node_with};
+use common::{Outage, Pace, run_node, run_node_with, run_paced};
 
 /// Held by each test for its whole run (the test harness runs tests on parallel threads).
 static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
@@ -89,4 +90,130 @@ fn canopen_drives_fault_within_two_periods_when_the_master_stops() {
     }
     // before the fault, the drives applied the controller's currents
     assert!(r.log.col("leg[1].thigh.current")[..first].iter().any(|&x| x != 0.0));
+}
+
+/// The pair in real time for `--on-drive-fault` (the robot runs 0.1 s longer, so that it sees
+/// the controller's last cycle): the controller's frames are lost from its 41st to its 45th
+/// `trigger` frame (five periods), so the robot's drives fault at their watchdog's 2 periods.
+fn outage(
+    canopen: bool,
+    on_drive_fault: OnDriveFault,
+    seconds: f64,
+) -> (Result<common::Run, String>, Result<common::Run, String>) {
+    let db = Database::hexapod();
+    let dir = tempfile::tempdir().unwrap();
+    let hub = InProcessHub::new();
+    let (c_map, r_map, trigger) = if canopen {
+        (mapping::CONTROLLER_CANOPEN_MAPPING, mapping::ROBOT_CANOPEN_MAPPING, 0x080)
+    } else {
+        let heartbeat = db.messages.iter().find(|m| m.name == "Heartbeat").expect("the DBC's heartbeat").id;
+        (mapping::CONTROLLER_MAPPING, mapping::ROBOT_MAPPING, heartbeat)
+    };
+    let c_bus = Outage::new(hub.endpoint("controller"), trigger, 41..46);
+    let r_bus = hub.endpoint("robot");
+    let pace = |duration| Pace { mode: Mode::Realtime, duration, timeout: common::TIMEOUT, on_drive_fault };
+    std::thread::scope(|s| {
+        let r = s.spawn(|| run_paced(&db, "robot", r_map, r_bus, pace(seconds + 0.1), dir.path()));
+        let c = s.spawn(|| run_paced(&db, "controller", c_map, c_bus, pace(seconds), dir.path()));
+        (c.join().unwrap(), r.join().unwrap())
+    })
+}
+
+/// The robot's log rows in fault (the drives' watchdog), as runs [first, end).
+fn fault_runs(r: &common::Run) -> Vec<(usize, usize)> {
+    let fault = r.log.col("driver.watchdog_fault");
+    let mut runs = Vec::new();
+    for (k, &f) in fault.iter().enumerate() {
+        match (f == 1.0, runs.last_mut()) {
+            (true, Some((_, end))) if *end == k => *end = k + 1,
+            (true, _) => runs.push((k, k + 1)),
+            _ => {}
+        }
+    }
+    runs
+}
+
+/// The robot's log rows in `rows` where all 18 currents are zero.
+fn rows_at_zero_current(r: &common::Run, rows: std::ops::Range<usize>) -> usize {
+    let currents: Vec<&[f64]> = (1..=6)
+        .flat_map(|i| ["rotating", "thigh", "shank"].map(|j| r.log.col(&format!("leg[{i}].{j}.current"))))
+        .collect();
+    rows.filter(|&k| currents.iter().all(|c| c[k] == 0.0)).count()
+}
+
+#[test]
+fn by_default_the_controller_stops_at_a_drive_fault_with_its_message() {
+    // Criterion: --on-drive-fault stop (the default) ends the controller's run within 5 cycles
+    // of the robot's fault (the status frame's way back), before cycle 60, with a message
+    // naming the drivers, the cycle and the cause; the log and summary are the caller's.
+    let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let (c, r) = outage(false, OnDriveFault::default(), 1.0);
+    let (c, r) = (c.unwrap(), r.unwrap());
+    let f = c.summary.drive_faults.as_ref().expect("the controller's fault figures");
+    let message = f.stopped_by.as_deref().expect("the run stopped at the fault");
+    assert!(message.starts_with("fault of the motor drivers at cycle "), "{message}");
+    assert!(message.contains("watchdog_fault") && message.contains("--on-drive-fault"), "{message}");
+    let (first, _) = fault_runs(&r)[0];
+    let seen = f.first_fault_cycle.unwrap();
+    assert!(seen >= first as u64 && seen <= first as u64 + 5, "robot fault at {first}, seen at {seen}");
+    assert_eq!(c.summary.cycles, seen, "no step on the fault");
+    assert!(c.summary.cycles < 60, "{}", c.summary.cycles);
+}
+
+#[test]
+fn with_reset_the_dbc_drivers_are_acknowledged_and_drive_again() {
+    // Criterion: one fault of the drivers (one status for all), acknowledged once (enable = 0),
+    // recovered within 5 cycles, the controller's 100 cycles all run, and after the fault the
+    // robot applies the controller's currents again.
+    let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let (c, r) = outage(false, OnDriveFault::Reset, 1.0);
+    let (c, r) = (c.unwrap(), r.unwrap());
+    let f = c.summary.drive_faults.as_ref().unwrap();
+    assert_eq!((f.faults, f.acknowledged, f.recovered, f.stopped_by.as_deref()), (1, 1, 1, None), "{f:?}");
+    assert_eq!(c.summary.cycles, 100);
+    // the robot's faults before the controller's end (it runs 10 cycles longer, alone)
+    let runs: Vec<_> = fault_runs(&r).into_iter().filter(|&(first, _)| first < 95).collect();
+    assert_eq!(runs.len(), 1, "{runs:?}");
+    let (first, end) = runs[0];
+    assert!(end - first <= 5, "in fault for rows {first}..{end}");
+    assert_eq!(rows_at_zero_current(&r, end + 2..90), 0, "the drives apply currents after the recovery");
+}
+
+#[test]
+fn with_reset_the_canopen_master_walks_each_drive_back_to_operation_enabled() {
+    // Criterion: each of the 18 drives faults once (EMCY 0x8250) and is fault-reset once, and
+    // every one is back in operation enabled within 6 cycles (fault reset, shutdown, enable
+    // operation, each confirmed by a TPDO1); the 100 cycles all run and the currents are
+    // applied again.
+    let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let (c, r) = outage(true, OnDriveFault::Reset, 1.0);
+    let (c, r) = (c.unwrap(), r.unwrap());
+    let f = c.summary.drive_faults.as_ref().unwrap();
+    assert_eq!((f.faults, f.acknowledged, f.recovered, f.stopped_by.as_deref()), (18, 18, 18, None), "{f:?}");
+    assert_eq!(c.summary.cycles, 100);
+    let co = c.summary.canopen.as_ref().unwrap();
+    assert!(co.fault_statuswords >= 18 && co.emergencies >= 36, "a fault and an error reset EMCY each: {co:?}");
+    // the robot's faults before the controller's end (it runs 10 cycles longer, alone)
+    let runs: Vec<_> = fault_runs(&r).into_iter().filter(|&(first, _)| first < 95).collect();
+    assert_eq!(runs.len(), 1, "{runs:?}");
+    let (first, end) = runs[0];
+    assert!(end - first <= 6, "in fault for rows {first}..{end}");
+    assert_eq!(rows_at_zero_current(&r, end + 2..90), 0, "the drives apply currents after the recovery");
+}
+
+#[test]
+fn with_continue_the_canopen_drives_stay_faulted_to_the_end() {
+    // Criterion: the 18 faults are counted, none acknowledged; the drives stay in fault (zero
+    // current) from the fault to the controller's last cycle, which all run.
+    let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let (c, r) = outage(true, OnDriveFault::Continue, 1.0);
+    let (c, r) = (c.unwrap(), r.unwrap());
+    let f = c.summary.drive_faults.as_ref().unwrap();
+    assert_eq!((f.faults, f.acknowledged, f.recovered, f.stopped_by.as_deref()), (18, 0, 0, None), "{f:?}");
+    assert_eq!(c.summary.cycles, 100);
+    let runs = fault_runs(&r);
+    assert_eq!(runs.len(), 1, "{runs:?}");
+    assert!(runs[0].1 >= 100, "{runs:?}");
+    let (first, end) = (runs[0].0, runs[0].1.min(r.log.rows - 1));
+    assert_eq!(rows_at_zero_current(&r, first..end), end - first, "zero currents in fault");
 }

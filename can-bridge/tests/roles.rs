@@ -7,6 +7,7 @@ use std::time::Duration;
 
 use can_bridge::bus::InProcessHub;
 use can_bridge::dbc::Database;
+use can_bridge::drive_fault::OnDriveFault;
 use can_bridge::mapping::{self, Direction, DriverConfig, Mapping, Resolved, VarKind, Variable};
 use can_bridge::protocol;
 use can_bridge::role::{ControllerRole, Inputs, MissingSet, RobotRole, Role};
@@ -43,7 +44,7 @@ fn pair<'a>(
     let hub = InProcessHub::new();
     let c_tp = Transport::new(db, c_res, Box::new(hub.endpoint("c")), Freshness::Lockstep, None).unwrap();
     let r_tp = Transport::new(db, r_res, Box::new(hub.endpoint("r")), Freshness::Lockstep, None).unwrap();
-    let c = ControllerRole::new(c_res).unwrap();
+    let c = ControllerRole::new(c_res, OnDriveFault::default()).unwrap();
     let r = RobotRole::new(r_res, DriverConfig { current_limit: 10.0, watchdog_periods }).unwrap();
     (c_tp, r_tp, c, r)
 }

@@ -116,7 +116,7 @@ impl Model for Controller {
         ModelInfo {
             model_name: "HexapodController",
             model_identifier: "HexapodController",
-            description: "Controller of the six-legged robot: tripod gait (Sec. 3), PD joint control (Eq. 22); posture and walking-directional LQI (Sec. 4) in later modes",
+            description: "Controller of the six-legged robot: tripod gait (Sec. 3), PD joint control (Eq. 22); posture LQI (Sec. 4.1; control.mode 2, 3) and walking-directional LQI with the reference corrections of Fig. 13 (Sec. 4.2-4.3; control.mode 3)",
             package: fmi2_export::package!(),
             default_experiment: Some(DefaultExperiment { start_time: 0.0, stop_time: 10.0, step_size: 0.01 }),
             variable_step_size: true,

@@ -11,7 +11,11 @@
 //!   enable sequence through the controlword (shutdown, switch on, enable operation, each
 //!   confirmed by the statusword), then NMT start. Each cycle: the RPDOs (controlword enable
 //!   operation, target torque = the FMU's current) and then the SYNC; the TPDO1s that come after
-//!   that SYNC are the cycle's (lockstep: the set is complete when every drive's has come).
+//!   that SYNC are the cycle's (lockstep: the set is complete when every drive's has come). A
+//!   drive whose statusword shows a fault is answered by `--on-drive-fault`
+//!   ([`crate::drive_fault`]); with `reset` its controlword walks it back to operation enabled,
+//!   one transition per cycle as its statusword confirms each: fault reset (a rising edge of
+//!   bit 7), shutdown, switch on and enable operation.
 //!
 //! Values (the FMU's side) are in the order of the mapping's drives: the robot's outputs are
 //! each drive's angle then its rate (when mapped), its inputs the drives' currents; the
@@ -25,6 +29,7 @@ use super::od::{AMPS_PER_MILLE, HEARTBEAT_TIME_S, MODE_CST, RAD_PER_INC, TPDO2_E
 use super::sdo::{Response, download_request, parse_response, upload_request};
 use crate::bus::{Bus, Frame};
 use crate::dbc::MessageDef;
+use crate::drive_fault::{FaultWatch, OnDriveFault};
 use crate::mapping::{DriverConfig, Resolved};
 use crate::protocol::RoleKind;
 use crate::stats::CanOpenStats;
@@ -233,11 +238,18 @@ pub struct Master {
     /// Per drive: the newest position actual (rad), statusword and NMT state by heartbeat.
     angles: Vec<Option<f64>>,
     statuswords: Vec<u16>,
+    /// Per drive: the error code of its last EMCY (0: none, or "error reset").
+    emcy_codes: Vec<u16>,
+    /// Per drive: the controlword of its last RPDO (the fault reset's edge needs the one before).
+    controlwords: Vec<u16>,
+    /// The cycle of the last RPDOs and SYNC sent.
+    cycle: u64,
+    faults: FaultWatch,
     stats: CanOpenStats,
 }
 
 impl Master {
-    pub fn new(setup: &DriveSetup) -> Master {
+    pub fn new(setup: &DriveSetup, on_fault: OnDriveFault) -> Master {
         let n = setup.node_ids.len();
         Master {
             ids: setup.node_ids.clone(),
@@ -245,6 +257,10 @@ impl Master {
             tpdo1: vec![false; n],
             angles: vec![None; n],
             statuswords: vec![0; n],
+            emcy_codes: vec![0; n],
+            controlwords: vec![cia402::CW_ENABLE_OPERATION; n],
+            cycle: 0,
+            faults: FaultWatch::new(on_fault, setup.node_ids.iter().map(|id| format!("drive {id}")).collect()),
             stats: CanOpenStats::default(),
         }
     }
@@ -274,11 +290,14 @@ impl Master {
             if d.len() != 6 {
                 self.stats.bad_pdo_length += 1;
             }
-        } else if self.index_of(f.id, 0x080).is_some() {
+        } else if let Some(i) = self.index_of(f.id, 0x080) {
             self.stats.emergencies += 1;
-            if d.len() >= 2 && u16::from_le_bytes([d[0], d[1]]) != 0 {
+            if d.len() >= 2 {
                 let code = u16::from_le_bytes([d[0], d[1]]);
-                eprintln!("can-bridge: EMCY from node {}: error code {code:#06x}", f.id - 0x080);
+                self.emcy_codes[i] = code;
+                if code != 0 {
+                    eprintln!("can-bridge: EMCY from node {}: error code {code:#06x}", f.id - 0x080);
+                }
             }
         }
         // heartbeats and late SDO answers: nothing to do in the cycles
@@ -380,11 +399,33 @@ impl Master {
         Ok(())
     }
 
+    /// The controlword of drive `i`'s next RPDO: enable operation, or (`--on-drive-fault reset`,
+    /// after a fault) the command that leads from the state its statusword shows towards
+    /// operation enabled (CiA 402 transitions 15, 2, 3 + 4).
+    fn controlword(&mut self, k: u64, i: usize) -> u16 {
+        if !self.faults.recovering(i) {
+            return cia402::CW_ENABLE_OPERATION;
+        }
+        match State::of_statusword(self.statuswords[i]) {
+            Some(State::Fault) if self.controlwords[i] & cia402::CW_FAULT_RESET == 0 => {
+                self.faults.acknowledge(k, i);
+                cia402::CW_FAULT_RESET
+            }
+            // bit 7 back to 0 first: the next reset is a rising edge again
+            Some(State::Fault) => cia402::CW_DISABLE_VOLTAGE,
+            Some(State::SwitchOnDisabled) => cia402::CW_SHUTDOWN,
+            _ => cia402::CW_ENABLE_OPERATION,
+        }
+    }
+
     /// Cycle k's frames: every drive's RPDO1, then the SYNC.
-    fn frames(&self, k: u64, out: &mut Vec<Frame>) {
-        for (&id, &t) in self.ids.iter().zip(&self.targets) {
-            let cw = cia402::CW_ENABLE_OPERATION.to_le_bytes();
-            let t = t.to_le_bytes();
+    fn frames(&mut self, k: u64, out: &mut Vec<Frame>) {
+        self.cycle = k;
+        for i in 0..self.ids.len() {
+            let (id, t) = (self.ids[i], self.targets[i]);
+            let cw = self.controlword(k, i);
+            self.controlwords[i] = cw;
+            let (cw, t) = (cw.to_le_bytes(), t.to_le_bytes());
             out.push(Frame {
                 id: 0x200 + u32::from(id),
                 extended: false,
@@ -404,8 +445,20 @@ impl Master {
         self.ids.iter().zip(&self.tpdo1).filter(|(_, b)| !**b).map(|(id, _)| format!("TPDO1 of drive {id}")).collect()
     }
 
-    /// The angles of this cycle: lockstep, only a complete set is used.
+    /// The angles of this cycle: lockstep, only a complete set is used. Each statusword that
+    /// came is a report to the fault watch: in fault, or (while a reset is under way) not yet
+    /// back in operation enabled.
     fn take(&mut self, lockstep: bool) -> Vec<Option<f64>> {
+        for i in (0..self.ids.len()).filter(|&i| self.tpdo1[i]) {
+            let (sw, code) = (self.statuswords[i], self.emcy_codes[i]);
+            let state = State::of_statusword(sw);
+            let faulted =
+                state == Some(State::Fault) || (self.faults.recovering(i) && state != Some(State::OperationEnabled));
+            self.faults.report(self.cycle, i, faulted, || match code {
+                0 => format!("statusword {sw:#06x}"),
+                c => format!("statusword {sw:#06x}, EMCY {c:#06x}"),
+            });
+        }
         let complete = self.complete();
         self.tpdo1.fill(false);
         if lockstep && !complete { vec![None; self.ids.len()] } else { self.angles.clone() }
@@ -505,13 +558,14 @@ pub fn period_frames(node_ids: &[u8], period: f64) -> Vec<(MessageDef, f64)> {
 /// The CANopen side of a node.
 pub enum Port {
     Drives(Drives),
-    Master(Master),
+    /// Boxed: the master carries its drives' fault watch besides their values.
+    Master(Box<Master>),
 }
 
 impl Port {
     /// The port a resolved mapping asks for (none without `[drives]`): the robot's drives, with
     /// the driver settings' limit and watchdog, or the controller's master.
-    pub fn new(res: &Resolved, driver: Option<DriverConfig>) -> Option<Port> {
+    pub fn new(res: &Resolved, driver: Option<DriverConfig>, on_fault: OnDriveFault) -> Option<Port> {
         let d = res.drives.as_ref()?;
         let setup = DriveSetup {
             node_ids: d.links.iter().map(|l| l.node_id).collect(),
@@ -522,7 +576,7 @@ impl Port {
         };
         Some(match res.role {
             RoleKind::Robot => Port::Drives(Drives::new(&setup)),
-            _ => Port::Master(Master::new(&setup)),
+            _ => Port::Master(Box::new(Master::new(&setup, on_fault))),
         })
     }
 
@@ -583,7 +637,7 @@ impl Port {
     }
 
     /// The frames the node sends in cycle k (the master's RPDOs and SYNC).
-    pub fn frames(&self, k: u64, out: &mut Vec<Frame>) {
+    pub fn frames(&mut self, k: u64, out: &mut Vec<Frame>) {
         if let Port::Master(m) = self {
             m.frames(k, out);
         }
@@ -613,6 +667,22 @@ impl Port {
                 (v, Some(s))
             }
             Port::Master(m) => (m.take(lockstep), None),
+        }
+    }
+
+    /// The master: why the run is to end now (a drive's fault under `--on-drive-fault stop`).
+    pub fn fault_stop(&self) -> Option<&str> {
+        match self {
+            Port::Master(m) => m.faults.stop(),
+            Port::Drives(_) => None,
+        }
+    }
+
+    /// The master: the drives' faults and what was done about them.
+    pub fn fault_stats(&self) -> Option<&crate::drive_fault::FaultStats> {
+        match self {
+            Port::Master(m) => Some(m.faults.stats()),
+            Port::Drives(_) => None,
         }
     }
 
@@ -661,7 +731,7 @@ mod tests {
 
     #[test]
     fn the_master_rounds_currents_to_the_object_and_refuses_non_finite_ones() {
-        let mut m = Master::new(&setup());
+        let mut m = Master::new(&setup(), OnDriveFault::Stop);
         m.put_outputs(&[1.234_9, -0.005]).unwrap();
         assert_eq!(m.targets, [123, -1], "10 mA, half away from zero");
         m.put_outputs(&[400.0, -400.0]).unwrap();
@@ -674,6 +744,64 @@ mod tests {
             out.iter().map(|f| (f.id, f.data.clone())).collect::<Vec<_>>(),
             [(0x201, vec![0x0F, 0, 100, 0]), (0x202, vec![0x0F, 0, 200, 0]), (SYNC_COB, vec![2]),]
         );
+    }
+
+    /// Drive `i`'s TPDO1 with statusword `state`, as the master takes it (the cycle's set).
+    fn tpdo1(m: &mut Master, i: usize, state: State) {
+        let sw = state.statusword().to_le_bytes();
+        m.intake(&f(0x181 + i as u32, &[sw[0], sw[1], 0, 0, 0, 0, 0, 0]));
+    }
+
+    /// The controlwords of cycle k's RPDOs.
+    fn controlwords(m: &mut Master, k: u64) -> Vec<u16> {
+        let mut out = Vec::new();
+        m.frames(k, &mut out);
+        out.iter().filter(|f| f.id != SYNC_COB).map(|f| u16::from_le_bytes([f.data[0], f.data[1]])).collect()
+    }
+
+    #[test]
+    fn with_reset_the_master_walks_a_faulted_drive_back_to_operation_enabled() {
+        use cia402::{CW_DISABLE_VOLTAGE, CW_ENABLE_OPERATION, CW_FAULT_RESET, CW_SHUTDOWN};
+        let mut m = Master::new(&setup(), OnDriveFault::Reset);
+        assert_eq!(controlwords(&mut m, 0), [CW_ENABLE_OPERATION; 2]);
+        // drive 2 faults with an EMCY; drive 1 runs on
+        m.intake(&f(0x082, &[0x50, 0x82, 0x11, 0, 0, 0, 0, 0]));
+        tpdo1(&mut m, 0, State::OperationEnabled);
+        tpdo1(&mut m, 1, State::Fault);
+        m.take(true);
+        assert_eq!(controlwords(&mut m, 1), [CW_ENABLE_OPERATION, CW_FAULT_RESET]);
+        // the reset's answer is late: bit 7 goes back to 0, so that the next reset is an edge
+        tpdo1(&mut m, 1, State::Fault);
+        m.take(false);
+        assert_eq!(controlwords(&mut m, 2)[1], CW_DISABLE_VOLTAGE);
+        m.take(false);
+        assert_eq!(controlwords(&mut m, 3)[1], CW_FAULT_RESET);
+        for (state, cw) in [(State::SwitchOnDisabled, CW_SHUTDOWN), (State::ReadyToSwitchOn, CW_ENABLE_OPERATION)] {
+            tpdo1(&mut m, 1, state);
+            m.take(false);
+            assert!(m.faults.recovering(1), "{state:?} is not running yet");
+            assert_eq!(controlwords(&mut m, 4)[1], cw, "from {state:?}");
+        }
+        tpdo1(&mut m, 1, State::OperationEnabled);
+        m.take(false);
+        let s = m.faults.stats();
+        assert_eq!((s.faults, s.acknowledged, s.recovered, s.first_fault_cycle), (1, 1, 1, Some(0)));
+        assert_eq!(controlwords(&mut m, 5), [CW_ENABLE_OPERATION; 2]);
+    }
+
+    #[test]
+    fn without_reset_the_master_keeps_commanding_enable_operation() {
+        for policy in [OnDriveFault::Stop, OnDriveFault::Continue] {
+            let mut m = Master::new(&setup(), policy);
+            tpdo1(&mut m, 0, State::Fault);
+            m.take(true);
+            assert_eq!(controlwords(&mut m, 1), [cia402::CW_ENABLE_OPERATION; 2], "{policy:?}");
+            let stop = m.faults.stop();
+            assert_eq!(stop.is_some(), policy == OnDriveFault::Stop, "{policy:?}: {stop:?}");
+            if let Some(message) = stop {
+                assert!(message.starts_with("fault of drive 1 at cycle 0 (statusword 0x0008)"), "{message}");
+            }
+        }
     }
 
     #[test]

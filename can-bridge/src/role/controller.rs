@@ -1,8 +1,11 @@
-//! The controller's role: the heartbeat and sync signals, and the drivers' status read back.
-//! Beside CANopen drives the transport's port is their master; the role checks the robot's
-//! cycle of the sensor frames as it does with the DBC protocol.
+//! The controller's role: the heartbeat and sync signals, and the drivers' status read back,
+//! with the answer to a latched watchdog fault (`--on-drive-fault`, [`crate::drive_fault`]: the
+//! acknowledgement is a command set with `enable` = 0). Beside CANopen drives the transport's
+//! port is their master (and watches their faults); the role checks the robot's cycle of the
+//! sensor frames as it does with the DBC protocol.
 
 use super::{Inputs, Role, needed};
+use crate::drive_fault::{FaultWatch, OnDriveFault};
 use crate::mapping::Resolved;
 use crate::protocol::{self, NO_SENSOR_CYCLE};
 use crate::stats::Summary;
@@ -24,12 +27,14 @@ pub struct ControllerRole {
     last_sensor_cycle: Option<u64>,
     /// Status frames that reported a watchdog fault.
     drivers_reported_fault: u64,
+    /// The DBC protocol's drivers (one status for all of them); none beside CANopen drives.
+    faults: Option<FaultWatch>,
     /// Lockstep: sensor sets whose `robot_cycle` was not the controller's cycle.
     cycle_mismatches: u64,
 }
 
 impl ControllerRole {
-    pub fn new(res: &Resolved) -> Result<ControllerRole, String> {
+    pub fn new(res: &Resolved, on_fault: OnDriveFault) -> Result<ControllerRole, String> {
         let tx = |name| needed(TxSignal::role(res, name), res, name);
         let heartbeat = match res.drives {
             Some(_) => None,
@@ -39,12 +44,16 @@ impl ControllerRole {
                 sensor_cycle: tx(protocol::SENSOR_CYCLE)?,
             }),
         };
+        let watchdog_fault = RxSignal::role(res, protocol::WATCHDOG_FAULT);
+        let faults = (heartbeat.is_some() && watchdog_fault.is_some())
+            .then(|| FaultWatch::new(on_fault, vec!["the motor drivers".into()]));
         Ok(ControllerRole {
             heartbeat,
             robot_cycle: RxSignal::role(res, protocol::ROBOT_CYCLE),
-            watchdog_fault: RxSignal::role(res, protocol::WATCHDOG_FAULT),
+            watchdog_fault,
             last_sensor_cycle: None,
             drivers_reported_fault: 0,
+            faults,
             cycle_mismatches: 0,
         })
     }
@@ -54,8 +63,13 @@ impl Role for ControllerRole {
     fn fill(&mut self, k: u64, peer_seen: bool, tx: &mut Outbox) {
         let Some(h) = &self.heartbeat else { return };
         tx.set(h.cycle, (k & 0xFFFF_FFFF) as f64);
-        // enable the drivers only once every sensor message has been received
-        tx.set(h.enable, f64::from(u8::from(peer_seen)));
+        // enable the drivers only once every sensor message has been received, and not while
+        // their latched fault is being acknowledged
+        let acknowledging = self.faults.as_mut().is_some_and(|w| {
+            w.acknowledge(k, 0);
+            w.recovering(0)
+        });
+        tx.set(h.enable, f64::from(u8::from(peer_seen && !acknowledging)));
         tx.set(h.sensor_cycle, self.last_sensor_cycle.map_or(NO_SENSOR_CYCLE, |c| (c & 0xFFFF) as f64));
     }
 
@@ -71,14 +85,25 @@ impl Role for ControllerRole {
         if let Some(rc) = robot_cycle {
             self.last_sensor_cycle = Some(rc as u64);
         }
-        if self.watchdog_fault.and_then(|at| rx.get(at)).is_some_and(|f| f != 0.0) {
+        let fault = self.watchdog_fault.and_then(|at| rx.get(at));
+        if fault.is_some_and(|f| f != 0.0) {
             self.drivers_reported_fault += 1;
+        }
+        if let (Some(w), Some(f)) = (&mut self.faults, fault) {
+            w.report(k, 0, f != 0.0, || "watchdog_fault in the driver status".into());
         }
         inputs.feed(rx);
     }
 
+    fn fault_stop(&self) -> Option<&str> {
+        self.faults.as_ref()?.stop()
+    }
+
     fn summarize(&self, s: &mut Summary) {
         s.drivers_reported_fault = self.drivers_reported_fault;
+        if let Some(w) = &self.faults {
+            s.drive_faults = Some(w.stats().clone());
+        }
         s.cycle_mismatches = self.cycle_mismatches;
     }
 }

@@ -20,6 +20,7 @@ pub use controller::ControllerRole;
 pub use gateway::Gateway;
 pub use robot::RobotRole;
 
+use crate::drive_fault::OnDriveFault;
 use crate::mapping::{DriverConfig, Resolved};
 use crate::protocol::RoleKind;
 use crate::stats::Summary;
@@ -126,13 +127,19 @@ pub trait Role {
 
     /// The role's figures into the summary (after the pacing's).
     fn summarize(&self, _s: &mut Summary) {}
+
+    /// Why the run is to end now (a drive's fault under `--on-drive-fault stop`), if it is.
+    fn fault_stop(&self) -> Option<&str> {
+        None
+    }
 }
 
-/// The role a resolved mapping asks for (the robot needs its driver settings).
-pub fn new(res: &Resolved, driver: Option<DriverConfig>) -> Result<Box<dyn Role>, String> {
+/// The role a resolved mapping asks for (the robot needs its driver settings; the controller
+/// answers its drivers' faults by `on_fault`).
+pub fn new(res: &Resolved, driver: Option<DriverConfig>, on_fault: OnDriveFault) -> Result<Box<dyn Role>, String> {
     Ok(match (res.role, driver) {
         (RoleKind::Plain, _) => Box::new(Gateway),
-        (RoleKind::Controller, _) => Box::new(ControllerRole::new(res)?),
+        (RoleKind::Controller, _) => Box::new(ControllerRole::new(res, on_fault)?),
         (RoleKind::Robot, Some(d)) => Box::new(RobotRole::new(res, d)?),
         (RoleKind::Robot, None) => return Err("role robot needs driver settings".into()),
     })

@@ -6,9 +6,10 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
-use can_bridge::bus::InProcessBus;
+use can_bridge::bus::{Bus, InProcessBus};
 use can_bridge::busload::Bitrates;
 use can_bridge::dbc::Database;
+use can_bridge::drive_fault::OnDriveFault;
 use can_bridge::launch::prepare;
 use can_bridge::mapping::{self, Mapping};
 use can_bridge::node::{Node, RunConfig};
@@ -61,7 +62,7 @@ pub fn run_node_with(
     duration: f64,
     dir: &Path,
 ) -> Result<Run, String> {
-    run_paced(db, role, text, bus, Pace { mode, duration, timeout: TIMEOUT }, dir)
+    run_paced(db, role, text, bus, Pace { mode, duration, timeout: TIMEOUT, on_drive_fault: OnDriveFault::Stop }, dir)
 }
 
 /// How long a lockstep node waits for a cycle's set before the peer counts as lost.
@@ -72,6 +73,8 @@ pub struct Pace {
     pub mode: Mode,
     pub duration: f64,
     pub timeout: Duration,
+    /// The controller's answer to a drive's fault.
+    pub on_drive_fault: OnDriveFault,
 }
 
 /// [`run_node_with`] with its own pacing.
@@ -79,7 +82,7 @@ pub fn run_paced(
     db: &Database,
     role: &str,
     text: &str,
-    bus: InProcessBus,
+    bus: impl Bus + 'static,
     pace: Pace,
     dir: &Path,
 ) -> Result<Run, String> {
@@ -95,6 +98,7 @@ pub fn run_paced(
         log: Some(log.clone()),
         record: vec![],
         stop: None,
+        on_drive_fault: pace.on_drive_fault,
     };
     let summary = Node::new(db, p.resolved, p.fmu, Box::new(bus), cfg, m.driver)?.run()?;
     Ok(Run { summary, log: Table::read(&log) })
@@ -174,5 +178,38 @@ impl Rng {
     /// An index into a collection of `n` elements.
     pub fn index(&mut self, n: usize) -> usize {
         self.below(n as u64) as usize
+    }
+}
+
+/// Fault injection: a bus that loses everything its node sends while the number of `trigger`
+/// frames (by identifier) sent so far lies in `lost` (e.g. the controller's 40th to 44th SYNC:
+/// five periods without a command reaching the robot).
+pub struct Outage<B: Bus> {
+    pub inner: B,
+    pub trigger: u32,
+    pub lost: std::ops::Range<u64>,
+    sent: u64,
+}
+
+impl<B: Bus> Outage<B> {
+    pub fn new(inner: B, trigger: u32, lost: std::ops::Range<u64>) -> Outage<B> {
+        Outage { inner, trigger, lost, sent: 0 }
+    }
+}
+
+impl<B: Bus> Bus for Outage<B> {
+    fn send(&mut self, frame: &can_bridge::bus::Frame) -> std::io::Result<()> {
+        if frame.id == self.trigger {
+            self.sent += 1;
+        }
+        if self.lost.contains(&self.sent) { Ok(()) } else { self.inner.send(frame) }
+    }
+
+    fn recv(&mut self, timeout: Option<Duration>) -> std::io::Result<Option<can_bridge::bus::Received>> {
+        self.inner.recv(timeout)
+    }
+
+    fn name(&self) -> &str {
+        self.inner.name()
     }
 }
