@@ -512,6 +512,70 @@ def test_the_drivers_fault_and_zero_the_currents_within_two_periods_of_a_stopped
     assert isinstance(t["deadline_misses"], int)
 
 
+@pytest.mark.parametrize("policy", ["stop", "reset"])
+def test_a_stalled_controller_answers_the_drivers_fault_by_its_policy(bridge, mock_fmus, tmp_path, policy):
+    """`--on-drive-fault` on a kernel bus: the controller process is stopped (SIGSTOP) for 1 s,
+    10 of its 0.1 s periods, after the robot has received 30 of its heartbeats, so the robot's
+    drivers latch the watchdog fault. Criteria (written before the first run): `stop` (the
+    default) ends the controller with exit 1 and one line naming the fault, after its stall
+    began, its summary written; `reset` runs it to its end with exit 0, every fault counted is
+    acknowledged and recovered, and the bus shows the acknowledgement (a heartbeat with enable
+    = 0 while the drivers report the fault) and the drivers' status back without the fault. A
+    trip before the stall (the emulated guest can stall by itself) runs the test again, at most
+    3 runs, as in the watchdog test above."""
+    import cantools
+
+    db = cantools.database.load_file(str(DBC))
+    st, hb = db.get_message_by_name("DriverStatus"), db.get_message_by_name("Heartbeat")
+    period, stall = 0.1, 1.0
+    rt = ["--mode", "realtime", "--period", str(period)]
+    extra = [] if policy == "stop" else ["--on-drive-fault", policy]
+    early = []
+    for attempt in range(3):
+        out = tmp_path / f"run{attempt}"
+        out.mkdir()
+        lis = Listener(BUS)
+        robot = start(bridge, "robot", mock_fmus["plant"], out, *rt, "--duration", "60")
+        ctrl = start(bridge, "controller", mock_fmus["controller"], out, *rt, "--duration", "8", *extra)
+        deadline = time.monotonic() + 90
+        while sum(f.arbitration_id == hb.frame_id for f in list(lis.frames)) < 30 and time.monotonic() < deadline:
+            time.sleep(0.05)
+        t_stall = time.time()
+        ctrl.send_signal(signal.SIGSTOP)
+        time.sleep(stall)
+        ctrl.send_signal(signal.SIGCONT)
+        rc = ctrl.wait(120)
+        robot.send_signal(signal.SIGTERM)
+        finish(robot, out, "robot")
+        frames = lis.stop()
+        err = (out / "controller.stderr").read_text()
+        summary = json.loads((out / "controller.json").read_text())
+        faults = summary["drive_faults"]
+        status = [(f.timestamp, st.decode(bytes(f.data))) for f in frames if f.arbitration_id == st.frame_id]
+        t_first_fault = next((t for t, d in status if d["watchdog_fault"] == 1), None)
+        if t_first_fault is not None and t_first_fault < t_stall:
+            early.append(f"run {attempt}: the drivers tripped before the stall")
+            continue
+        break
+    else:
+        pytest.fail(f"the guest stalled before the injected stall in every run: {early}")
+    assert t_first_fault is not None, "the stall tripped no watchdog"
+    if policy == "stop":
+        assert rc == 1, err
+        last = err.strip().splitlines()[-1]
+        assert last.startswith("can-bridge: fault of the motor drivers at cycle ") and "the run stops" in last, err
+        assert faults["stopped_by"] in last and summary["cycles"] < 80, summary
+        return
+    assert rc == 0, err
+    assert summary["cycles"] == 80 and faults["faults"] >= 1, summary
+    assert faults["acknowledged"] == faults["faults"] == faults["recovered"], faults
+    beats = [(f.timestamp, hb.decode(bytes(f.data))) for f in frames if f.arbitration_id == hb.frame_id]
+    acks = [t for t, d in beats if t > t_first_fault and d["enable"] == 0]
+    assert acks, "no heartbeat with enable = 0 after the fault"
+    assert any(t > acks[0] and d["watchdog_fault"] == 0 for t, d in status), "the fault was never cleared"
+    assert beats[-1][1]["enable"] == 1, "enabled again at the end"
+
+
 def test_the_fd_layout_runs_at_1_khz(bridge, real_fmus, tmp_path, db):
     lis = Listener(BUS, fd=True)
     common = ["--mode", "lockstep", "--fd", "--period", "0.001", "--duration", "0.3"]
