@@ -280,6 +280,10 @@ fn choose_mapping(kind: &str, file: &Option<PathBuf>, fd: bool, drives: DrivesPr
     Ok(mapping)
 }
 
+/// Real time, controller: a run of cycles on held sensor values this long is warned of (as long
+/// as the shipped drivers' watchdog, which faults them after 2 periods without their controller).
+const HELD_WARNING_PERIODS: u64 = 2;
+
 fn run(kind: &str, a: RunArgs) -> Result<(), String> {
     let on_drive_fault = match (kind, a.on_drive_fault) {
         (_, None) => OnDriveFault::default(),
@@ -343,6 +347,13 @@ fn run(kind: &str, a: RunArgs) -> Result<(), String> {
             "can-bridge {kind}: warning: the drivers' watchdog tripped at cycle {} ({} periods at zero current)",
             summary.first_watchdog_fault_cycle.unwrap_or(0),
             summary.watchdog_fault_periods
+        );
+    }
+    if let Some(h) = summary.held_sensor_cycles.as_ref().filter(|h| h.longest >= HELD_WARNING_PERIODS) {
+        eprintln!(
+            "can-bridge {kind}: warning: the robot's sensor frames did not come for {} cycles from cycle {} (the FMU \
+             ran on held values; {} such cycles in all)",
+            h.longest, h.longest_from_cycle, h.total
         );
     }
     match summary.drive_faults {

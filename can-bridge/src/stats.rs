@@ -56,6 +56,16 @@ pub struct CanOpenStats {
     pub bad_pdo_length: u64,
 }
 
+/// Real time, controller: the cycles after the first complete sensor set whose set was not
+/// complete (some of the robot's frames of the period had not come), so that the FMU ran on the
+/// values it was given before; and the longest run of such cycles, from which cycle.
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]
+pub struct HeldSensorCycles {
+    pub total: u64,
+    pub longest: u64,
+    pub longest_from_cycle: u64,
+}
+
 /// Timing figures (realtime mode), in seconds.
 #[derive(Debug, Clone, Default, serde::Serialize)]
 pub struct Timing {
@@ -102,6 +112,8 @@ pub struct Summary {
     pub canopen: Option<CanOpenStats>,
     /// Controller: the drives' faults and what was done about them (`--on-drive-fault`).
     pub drive_faults: Option<FaultStats>,
+    /// Controller, real time: cycles that ran on held sensor values.
+    pub held_sensor_cycles: Option<HeldSensorCycles>,
     /// The run was ended early by a signal (SIGINT/SIGTERM) after `cycles` cycles.
     pub stopped_early: bool,
 }

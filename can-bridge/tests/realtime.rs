@@ -217,3 +217,33 @@ fn with_continue_the_canopen_drives_stay_faulted_to_the_end() {
     let (first, end) = (runs[0].0, runs[0].1.min(r.log.rows - 1));
     assert_eq!(rows_at_zero_current(&r, first..end), end - first, "zero currents in fault");
 }
+
+#[test]
+fn the_controller_counts_the_cycles_it_ran_on_held_sensor_values() {
+    // Criterion: with the robot's frames lost for its 41st to 45th status frame (five periods),
+    // the controller's longest run of cycles on held sensor values is 4 to 7 cycles long and
+    // starts within 5 cycles of the robot's cycle 40 (the two clocks' phase); a controller that
+    // is not told (before: nothing) fails this.
+    let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let db = Database::hexapod();
+    let dir = tempfile::tempdir().unwrap();
+    let hub = InProcessHub::new();
+    let status = db.messages.iter().find(|m| m.name == "DriverStatus").expect("the DBC's driver status").id;
+    let r_bus = Outage::new(hub.endpoint("robot"), status, 41..46);
+    let c_bus = hub.endpoint("controller");
+    let pace = |duration| Pace {
+        mode: Mode::Realtime,
+        duration,
+        timeout: common::TIMEOUT,
+        on_drive_fault: OnDriveFault::Continue,
+    };
+    let (c, _) = std::thread::scope(|s| {
+        let r = s.spawn(|| run_paced(&db, "robot", mapping::ROBOT_MAPPING, r_bus, pace(1.1), dir.path()));
+        let c = s.spawn(|| run_paced(&db, "controller", mapping::CONTROLLER_MAPPING, c_bus, pace(1.0), dir.path()));
+        (c.join().unwrap().unwrap(), r.join().unwrap().unwrap())
+    });
+    let h = c.summary.held_sensor_cycles.clone().expect("real time: the held cycles are counted");
+    assert!((4..=7).contains(&h.longest), "{h:?}");
+    assert!(h.longest_from_cycle.abs_diff(40) <= 5, "{h:?}");
+    assert!(h.total >= h.longest, "{h:?}");
+}

@@ -8,7 +8,7 @@ use super::{Inputs, Role, needed};
 use crate::drive_fault::{FaultWatch, OnDriveFault};
 use crate::mapping::Resolved;
 use crate::protocol::{self, NO_SENSOR_CYCLE};
-use crate::stats::Summary;
+use crate::stats::{HeldSensorCycles, Summary};
 use crate::transport::{Outbox, RxSet, RxSignal, TxSignal};
 
 /// The heartbeat's signals (none beside CANopen drives: the master's NMT, SYNC and controlword
@@ -31,6 +31,34 @@ pub struct ControllerRole {
     faults: Option<FaultWatch>,
     /// Lockstep: sensor sets whose `robot_cycle` was not the controller's cycle.
     cycle_mismatches: u64,
+    /// Real time: the cycles since the first complete sensor set that ran on held values (the
+    /// robot's frames of the period did not all come), and the longest run of them.
+    held: HeldSets,
+}
+
+/// Runs of cycles without a fresh sensor set (real time).
+#[derive(Debug, Clone, Copy, Default)]
+struct HeldSets {
+    seen_one: bool,
+    total: u64,
+    run: u64,
+    longest: u64,
+    longest_from: u64,
+}
+
+impl HeldSets {
+    fn cycle(&mut self, k: u64, fresh: bool) {
+        if fresh {
+            self.seen_one = true;
+            self.run = 0;
+        } else if self.seen_one {
+            self.total += 1;
+            self.run += 1;
+            if self.run > self.longest {
+                (self.longest, self.longest_from) = (self.run, k + 1 - self.run);
+            }
+        }
+    }
 }
 
 impl ControllerRole {
@@ -55,6 +83,7 @@ impl ControllerRole {
             drivers_reported_fault: 0,
             faults,
             cycle_mismatches: 0,
+            held: HeldSets::default(),
         })
     }
 }
@@ -85,6 +114,9 @@ impl Role for ControllerRole {
         if let Some(rc) = robot_cycle {
             self.last_sensor_cycle = Some(rc as u64);
         }
+        if !rx.synchronous {
+            self.held.cycle(k, rx.valid);
+        }
         let fault = self.watchdog_fault.and_then(|at| rx.get(at));
         if fault.is_some_and(|f| f != 0.0) {
             self.drivers_reported_fault += 1;
@@ -105,5 +137,12 @@ impl Role for ControllerRole {
             s.drive_faults = Some(w.stats().clone());
         }
         s.cycle_mismatches = self.cycle_mismatches;
+        if self.held.seen_one {
+            s.held_sensor_cycles = Some(HeldSensorCycles {
+                total: self.held.total,
+                longest: self.held.longest,
+                longest_from_cycle: self.held.longest_from,
+            });
+        }
     }
 }
