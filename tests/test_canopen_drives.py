@@ -5,7 +5,8 @@ once per SYNC of python-canopen's SYNC producer.
 
 What python-canopen does here, with our EDS as the dictionary: NMT (boot-up, operational,
 stopped, reset node), SDO reads and writes with the abort cases (a segmented upload among them),
-the PDO configuration read by SDO, the CiA 402 state transitions through the controlword in
+the PDO configuration read by SDO and a TPDO remapped by SDO (CiA 301's dynamic mapping, as
+python-canopen's ``PdoMap.save`` does it), the CiA 402 state transitions through the controlword in
 RPDO1 (its ``BaseNode402``), torque commands by RPDO, the actual values by TPDO, quick stop, the
 watchdog's fault with its EMCY when the RPDOs stop, and the fault reset.
 """
@@ -67,6 +68,22 @@ out["abort_length"] = abort(lambda: node.sdo.download(0x6040, 0, b"\x01\x00\x00\
 node.sdo[0x6040].raw = 6               # shutdown by SDO: processed at once
 out["state_after_sdo_shutdown"] = node.sdo[0x6041].raw & 0x6F
 node.sdo[0x6040].raw = 0
+# dynamic PDO mapping (CiA 301) as python-canopen saves a map: node 5's TPDO1 carries the
+# statusword and the velocity actual instead of its default objects
+node.tpdo.read()
+node.tpdo[1].clear()
+node.tpdo[1].add_variable(0x6041)
+node.tpdo[1].add_variable(0x606C)
+node.tpdo[1].enabled = True
+node.tpdo.save()
+out["tpdo1_map"] = [node.sdo[0x1A00][s].raw for s in range(node.sdo[0x1A00][0].raw + 1)]
+out["abort_map_while_valid"] = abort(lambda: setattr(node.sdo[0x1A00][1], "raw", 0x60770010))
+node.sdo[0x1800][1].raw = 0xC0000185   # invalid, to try a mapping that is refused
+node.sdo[0x1A00][0].raw = 0
+out["abort_not_mappable"] = abort(lambda: setattr(node.sdo[0x1A00][1], "raw", 0x60720010))
+out["abort_too_long"] = abort(lambda: setattr(node.sdo[0x1A00][0], "raw", 9))
+node.sdo[0x1A00][0].raw = 2
+node.sdo[0x1800][1].raw = 0x40000185
 
 # CiA 402 through PDOs: python-canopen reads the PDO configuration by SDO, then SYNC every 10 ms
 drive.setup_402_state_machine()
@@ -88,6 +105,9 @@ for _ in range(30):                    # 30 cycles (a TPDO1 per SYNC), however s
     tpdo1.wait_for_reception(max(1, 20 * period))
 out["torque_actual"] = tpdo1["Torque actual value"].raw
 out["position_actual"] = tpdo1["Position actual value"].raw
+node.tpdo[1].wait_for_reception(max(1, 20 * period))   # the remapped TPDO1 of node 5
+out["remapped_tpdo1"] = [len(node.tpdo[1].data), node.tpdo[1]["Statusword"].raw & 0x6F,
+                         node.tpdo[1]["Velocity actual value"].raw]
 tpdo2.wait_for_reception(40 * period)  # every tenth SYNC
 out["current_actual"] = tpdo2["Current actual value"].raw
 drive.state = "QUICK STOP ACTIVE"
@@ -172,6 +192,14 @@ def check_nmt_and_sdo(out):
         0x06070010,
     )
     assert out["state_after_sdo_shutdown"] == 0x21  # ready to switch on
+    # python-canopen's PdoMap.save (CiA 301's procedure) remapped TPDO1; what breaks the rules
+    # is refused with CiA 301's abort codes
+    assert out["tpdo1_map"] == [2, 0x60410010, 0x606C0020]
+    assert (out["abort_map_while_valid"], out["abort_not_mappable"], out["abort_too_long"]) == (
+        0x06010000,
+        0x06040041,
+        0x06040042,
+    )
     assert (out["operational"], out["stopped"]) == ("OPERATIONAL", "STOPPED")
     assert out["sdo_when_stopped"] == "no answer"
     assert out["after_reset"] == "PRE-OPERATIONAL"
@@ -186,6 +214,10 @@ def check_cia402_through_pdos(out):
     assert abs(out["position_actual"]) > 1000
     assert out["quick_stop_torque"] == 0 and out["after_quick_stop"] == "OPERATION ENABLED"
     assert out["other_drive_state"] == 0x40  # switch on disabled: never enabled
+    # node 5's TPDO1 in its new mapping: 6 bytes, statusword (switch on disabled) and velocity
+    # actual, decoded by python-canopen from the map it saved
+    length, state, velocity = out["remapped_tpdo1"]
+    assert (length, state) == (6, 0x40) and isinstance(velocity, int)
 
 
 def check_fault_and_reset(out, s):

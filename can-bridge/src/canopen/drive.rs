@@ -2,11 +2,13 @@
 //! CiA 402 state machine, EMCY and the watchdog. Frames in, frames out: the bus is the caller's.
 //!
 //! The period of a drive is the SYNC interval (the control period):
-//! - RPDO1 (controlword, target torque) is synchronous (transmission type 1): what arrives is
-//!   taken at the next SYNC, the controlword processed and the target applied there;
-//! - at each SYNC the drive samples its actual values and sends TPDO1 (statusword, position
-//!   actual, torque actual), at every tenth TPDO2 (velocity actual, current actual: their
-//!   transmission types, 0x1800/0x1801 sub 2, counted from the NMT start);
+//! - RPDO1 (by default controlword, target torque) is synchronous (transmission type 1): what
+//!   arrives is taken at the next SYNC, its objects written, the controlword (when mapped)
+//!   processed and the target applied there;
+//! - at each SYNC the drive samples its actual values and sends TPDO1 (by default statusword,
+//!   position actual, torque actual), at every tenth TPDO2 (velocity actual, current actual:
+//!   their transmission types, 0x1800/0x1801 sub 2, counted from the NMT start). What each PDO
+//!   carries is its mapping in the dictionary, which a master may change ([`super::pdo`]);
 //! - the watchdog: in operation enabled, a period without RPDO (a SYNC without an RPDO before
 //!   it, or no SYNC at all, [`DriveNode::missed_sync`]) is counted; the target stays what it
 //!   was (as a driver holds its last command); after `watchdog_periods` such periods the drive
@@ -19,6 +21,7 @@
 
 use super::cia402::{Machine, SW_INTERNAL_LIMIT, SW_REMOTE, State};
 use super::od::{AMPS_PER_MILLE, Object, RAD_PER_INC};
+use super::pdo::{self, Mapped, RPDOS, TPDOS};
 use super::sdo::SdoServer;
 
 /// A frame: COB-ID and data.
@@ -73,8 +76,8 @@ pub struct DriveNode {
     objects: Vec<Object>,
     pub sdo: SdoServer,
     pub machine: Machine,
-    /// RPDO1 received since the last SYNC: controlword, target torque.
-    pending: Option<(u16, i16)>,
+    /// RPDO1 received since the last SYNC, as it came (its mapping says what it carries).
+    pending: Option<Vec<u8>>,
     watchdog_periods: u32,
     missed: u32,
     limited: bool,
@@ -216,8 +219,8 @@ impl DriveNode {
     }
 
     /// The bytes of the objects a PDO maps, in order.
-    fn pdo_bytes(&self, objects: &[(u16, u8, super::od::DataType)]) -> Vec<u8> {
-        objects.iter().flat_map(|&(i, s, _)| self.sdo.get(i, s).unwrap_or(&[]).to_vec()).collect()
+    fn pdo_bytes(&self, objects: &[Mapped]) -> Vec<u8> {
+        objects.iter().flat_map(|m| self.sdo.get(m.index, m.sub).unwrap_or(&[]).to_vec()).collect()
     }
 
     /// A SYNC (the end of a period and the start of the next): take the RPDO received since the
@@ -229,25 +232,32 @@ impl DriveNode {
         if data.len() != want {
             out.push(self.emcy(emcy::SYNC_LENGTH));
         }
-        match self.pending.take() {
-            Some((cw, target)) => {
-                self.sdo.set(0x6040, 0, &cw.to_le_bytes());
-                self.sdo.set(0x6071, 0, &target.to_le_bytes());
-                self.controlword(cw, &mut out);
+        // (an RPDO taken before its mapping changed is not of the new mapping: dropped)
+        match self.pending.take().filter(|d| d.len() == pdo::length(&self.sdo, RPDOS[0].1)) {
+            Some(data) => {
+                let objects = pdo::mapped(&self.sdo, RPDOS[0].1);
+                let mut at = 0;
+                for m in &objects {
+                    self.sdo.set(m.index, m.sub, &data[at..at + m.bytes]);
+                    at += m.bytes;
+                }
+                if objects.iter().any(|m| (m.index, m.sub) == (0x6040, 0)) {
+                    let cw = self.sdo.get(0x6040, 0).map_or(0, le16);
+                    self.controlword(cw, &mut out);
+                }
                 self.missed = 0;
             }
             None => self.count_missed(&mut out),
         }
         self.apply();
         if self.state == NmtState::Operational {
-            use super::od::{TPDO1, TPDO2};
             self.syncs += 1;
-            for (index, map) in [(0x1800, &TPDO1[..]), (0x1801, &TPDO2[..])] {
-                let every = u64::from(self.sdo.get_u32(index, 2).max(1));
-                if let Some(cob) = self.pdo_cob(index)
+            for (comm, mapping) in TPDOS {
+                let every = u64::from(self.sdo.get_u32(comm, 2).max(1));
+                if let Some(cob) = self.pdo_cob(comm)
                     && self.syncs.is_multiple_of(every)
                 {
-                    out.push((cob, self.pdo_bytes(map)));
+                    out.push((cob, self.pdo_bytes(&pdo::mapped(&self.sdo, mapping))));
                 }
             }
         }
@@ -298,7 +308,7 @@ impl DriveNode {
         // SDO in pre-operational and operational only
         if cob == SDO_RX_COB + u32::from(self.id) && self.state != NmtState::Stopped {
             let Ok(req) = <[u8; 8]>::try_from(data) else { return out };
-            let r = self.sdo.request(&req);
+            let r = self.sdo.request_checked(&req, pdo::check_write);
             if !(r == [0; 8] && req[0] >> 5 == 4) {
                 out.push((SDO_TX_COB + u32::from(self.id), r.to_vec())); // the client's abort is not answered
             }
@@ -309,9 +319,9 @@ impl DriveNode {
             }
             return out;
         }
-        if Some(cob) == self.pdo_cob(0x1400) && self.state == NmtState::Operational {
-            if data.len() == 4 {
-                self.pending = Some((le16(&data[0..2]), le16(&data[2..4]) as i16));
+        if Some(cob) == self.pdo_cob(RPDOS[0].0) && self.state == NmtState::Operational {
+            if data.len() == pdo::length(&self.sdo, RPDOS[0].1) {
+                self.pending = Some(data.to_vec());
             } else {
                 out.push(self.emcy(emcy::PDO_LENGTH));
             }
@@ -453,6 +463,42 @@ mod tests {
             assert!(n.missed_sync().is_empty());
         }
         assert_eq!(n.machine.state, State::SwitchOnDisabled);
+    }
+
+    #[test]
+    fn a_master_s_mapping_is_what_the_pdos_carry() {
+        let mut n = enabled();
+        let sdo = |n: &mut DriveNode, index: u16, sub: u8, data: &[u8]| {
+            let out = n.on_frame(0x605, &download_request(index, sub, data));
+            assert_eq!(out[0].1[0], 0x60, "{index:04X}/{sub}: {:02X?}", out[0].1);
+        };
+        // TPDO1: statusword and velocity actual (CiA 301's procedure)
+        sdo(&mut n, 0x1800, 1, &0x8000_0185u32.to_le_bytes());
+        sdo(&mut n, 0x1A00, 0, &[0]);
+        sdo(&mut n, 0x1A00, 1, &0x6041_0010u32.to_le_bytes());
+        sdo(&mut n, 0x1A00, 2, &0x606C_0020u32.to_le_bytes());
+        sdo(&mut n, 0x1A00, 0, &[2]);
+        sdo(&mut n, 0x1800, 1, &0x0000_0185u32.to_le_bytes());
+        // RPDO1: the target torque alone (the controlword stays what the SDO made it)
+        sdo(&mut n, 0x1400, 1, &0x8000_0205u32.to_le_bytes());
+        sdo(&mut n, 0x1600, 0, &[0]);
+        sdo(&mut n, 0x1600, 1, &0x6071_0010u32.to_le_bytes());
+        sdo(&mut n, 0x1600, 0, &[1]);
+        sdo(&mut n, 0x1400, 1, &0x0000_0205u32.to_le_bytes());
+        n.set_actual(0.0, -0.5);
+        assert_eq!(n.on_frame(0x205, &rpdo(CW_ENABLE_OPERATION, 250))[0].1[..2], [0x10, 0x82], "4 bytes: EMCY");
+        assert!(n.on_frame(0x205, &200i16.to_le_bytes()).is_empty());
+        let out = n.sync(&[]);
+        assert_eq!(n.current(), 2.0);
+        assert_eq!(n.machine.state, State::OperationEnabled);
+        let (cob, d) = &out[0];
+        assert_eq!((*cob, d.len()), (0x185, 6));
+        assert_eq!(u16::from_le_bytes([d[0], d[1]]) & 0x6F, 0x27);
+        assert_eq!(i32::from_le_bytes([d[2], d[3], d[4], d[5]]), -50000);
+        // reset communication: the default mappings again
+        n.on_frame(NMT_COB, &[0x82, 5]);
+        assert_eq!(pdo::length(&n.sdo, 0x1A00), 8);
+        assert_eq!(pdo::length(&n.sdo, 0x1600), 4);
     }
 
     #[test]

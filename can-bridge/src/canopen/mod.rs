@@ -3,6 +3,8 @@
 //!
 //! - [`od`]: the object dictionary of one drive, written once, and its EDS (CiA 306);
 //! - [`sdo`]: the SDO server of a drive and the client requests of the master;
+//! - [`pdo`]: what each PDO carries (its mapping in the dictionary) and the rules for a master
+//!   that maps other objects (CiA 301's dynamic mapping);
 //! - [`cia402`]: the drive state machine (controlword, statusword);
 //! - [`drive`]: one drive node (NMT, heartbeat, SYNC-driven PDOs, EMCY, watchdog);
 //! - [`port`]: the CANopen side of a bridge node: the robot's 18 drives, or the controller as
@@ -22,6 +24,7 @@
 pub mod cia402;
 pub mod drive;
 pub mod od;
+pub mod pdo;
 pub mod port;
 pub mod sdo;
 

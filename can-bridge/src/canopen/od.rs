@@ -68,18 +68,28 @@ pub struct Entry {
 pub struct Object {
     pub index: u16,
     pub name: &'static str,
-    /// VAR: one entry; RECORD: the entries of sub-indices 1.. (sub-index 0 is generated).
+    /// VAR: one entry; RECORD: the entries of sub-indices 1...
     pub entries: Vec<Entry>,
     pub record: bool,
+    /// A RECORD's sub-index 0 when it is not the generated "highest sub-index supported" (a PDO
+    /// mapping's number of mapped objects, which a master writes).
+    count: Option<Entry>,
 }
 
 impl Object {
     fn var(index: u16, e: Entry) -> Object {
-        Object { index, name: e.name, entries: vec![e], record: false }
+        Object { index, name: e.name, entries: vec![e], record: false, count: None }
     }
 
     fn record(index: u16, name: &'static str, entries: Vec<Entry>) -> Object {
-        Object { index, name, entries, record: true }
+        Object { index, name, entries, record: true, count: None }
+    }
+
+    /// A RECORD's sub-index 0.
+    pub fn sub0(&self) -> Entry {
+        self.count.clone().unwrap_or_else(|| {
+            entry("Highest sub-index supported", DataType::Unsigned8, Access::Ro, self.entries.len())
+        })
     }
 }
 
@@ -137,8 +147,11 @@ fn pdo_communication(cob: &str, every: u8) -> Vec<Entry> {
     ]
 }
 
-fn pdo_mapping(objects: &[(u16, u8, DataType)]) -> Vec<Entry> {
-    const NAMES: [&str; 8] = [
+/// A PDO's mapping parameter (CiA 301 7.4.8.2): eight entries, the first ones `objects` and
+/// the others empty, and sub-index 0 their number. All writable: a master may map other
+/// objects (the rules: [`super::pdo`]).
+fn pdo_mapping(index: u16, name: &'static str, objects: &[(u16, u8, DataType)]) -> Object {
+    const NAMES: [&str; super::pdo::MAX_MAPPED as usize] = [
         "Mapped object 1",
         "Mapped object 2",
         "Mapped object 3",
@@ -148,13 +161,16 @@ fn pdo_mapping(objects: &[(u16, u8, DataType)]) -> Vec<Entry> {
         "Mapped object 7",
         "Mapped object 8",
     ];
-    objects
+    let entries = NAMES
         .iter()
-        .zip(NAMES)
-        .map(|(&(i, s, t), name)| {
-            entry(name, DataType::Unsigned32, Access::Ro, format!("0x{:08X}", mapping_value(i, s, t.bits())))
+        .enumerate()
+        .map(|(k, &name)| {
+            let value = objects.get(k).map_or(0, |&(i, s, t)| mapping_value(i, s, t.bits()));
+            entry(name, DataType::Unsigned32, Access::Rw, format!("0x{value:08X}"))
         })
-        .collect()
+        .collect();
+    let count = entry("Number of mapped objects", DataType::Unsigned8, Access::Rw, objects.len());
+    Object { index, name, entries, record: true, count: Some(count) }
 }
 
 /// The object dictionary of one drive whose motor has torque constant `kt` (N m/A) and whose
@@ -183,11 +199,11 @@ pub fn dictionary(kt: f64, current_limit: f64) -> Vec<Object> {
             ],
         ),
         Object::record(0x1400, "RPDO1 communication parameter", pdo_communication("$NODEID+0x200", 1)),
-        Object::record(0x1600, "RPDO1 mapping parameter", pdo_mapping(&RPDO1)),
+        pdo_mapping(0x1600, "RPDO1 mapping parameter", &RPDO1),
         Object::record(0x1800, "TPDO1 communication parameter", pdo_communication("$NODEID+0x180", 1)),
         Object::record(0x1801, "TPDO2 communication parameter", pdo_communication("$NODEID+0x280", TPDO2_EVERY)),
-        Object::record(0x1A00, "TPDO1 mapping parameter", pdo_mapping(&TPDO1)),
-        Object::record(0x1A01, "TPDO2 mapping parameter", pdo_mapping(&TPDO2)),
+        pdo_mapping(0x1A00, "TPDO1 mapping parameter", &TPDO1),
+        pdo_mapping(0x1A01, "TPDO2 mapping parameter", &TPDO2),
         Object::var(0x603F, mappable(entry("Error code", Unsigned16, Ro, 0))),
         Object::var(0x6040, mappable(entry("Controlword", Unsigned16, Rw, 0))),
         Object::var(0x6041, mappable(entry("Statusword", Unsigned16, Ro, 0x0040))),
@@ -247,8 +263,7 @@ pub fn eds(objects: &[Object]) -> String {
                 o.name,
                 o.entries.len() + 1
             );
-            let n = entry("Highest sub-index supported", DataType::Unsigned8, Access::Ro, o.entries.len());
-            write_entry(w, &format!("{:04X}sub0", o.index), &n, 0x7);
+            write_entry(w, &format!("{:04X}sub0", o.index), &o.sub0(), 0x7);
             for (k, e) in o.entries.iter().enumerate() {
                 write_entry(w, &format!("{:04X}sub{:X}", o.index, k + 1), e, 0x7);
             }

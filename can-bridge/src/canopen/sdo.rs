@@ -2,7 +2,7 @@
 
 use std::collections::BTreeMap;
 
-use super::od::{Access, DataType, Entry, Object, entry};
+use super::od::{Access, DataType, Entry, Object};
 
 /// SDO abort codes (CiA 301, Table 22) the server gives.
 pub mod abort {
@@ -20,6 +20,15 @@ pub mod abort {
     pub const LENGTH: u32 = 0x0607_0010;
     /// Sub-index does not exist.
     pub const NO_SUB_INDEX: u32 = 0x0609_0011;
+    /// Unsupported access to an object (a valid PDO's mapping, or a mapping entry while the
+    /// number of mapped objects is not 0).
+    pub const UNSUPPORTED_ACCESS: u32 = 0x0601_0000;
+    /// Object cannot be mapped to the PDO.
+    pub const NOT_MAPPABLE: u32 = 0x0604_0041;
+    /// The number and length of the objects to be mapped would exceed the PDO length.
+    pub const MAPPING_LENGTH: u32 = 0x0604_0042;
+    /// Invalid value for the parameter (download only).
+    pub const VALUE_RANGE: u32 = 0x0609_0030;
 }
 
 /// One value of a node's dictionary.
@@ -27,6 +36,7 @@ pub mod abort {
 struct Slot {
     data_type: DataType,
     access: Access,
+    pdo_mappable: bool,
     /// The value, little-endian, as many bytes as the type has (a string: its bytes).
     bytes: Vec<u8>,
 }
@@ -75,12 +85,11 @@ impl SdoServer {
                     v.to_le_bytes()[..(t.bits() / 8) as usize].to_vec()
                 }
             };
-            Slot { data_type: e.data_type, access: e.access, bytes }
+            Slot { data_type: e.data_type, access: e.access, pdo_mappable: e.pdo_mappable, bytes }
         };
         for o in objects {
             if o.record {
-                let n = entry("Highest sub-index supported", DataType::Unsigned8, Access::Ro, o.entries.len());
-                values.insert((o.index, 0), slot(&n));
+                values.insert((o.index, 0), slot(&o.sub0()));
                 for (k, e) in o.entries.iter().enumerate() {
                     values.insert((o.index, k as u8 + 1), slot(e));
                 }
@@ -139,8 +148,24 @@ impl SdoServer {
         }
     }
 
+    /// An entry's data type, access and whether a PDO may map it.
+    pub fn entry(&self, index: u16, sub: u8) -> Option<(DataType, Access, bool)> {
+        self.values.get(&(index, sub)).map(|s| (s.data_type, s.access, s.pdo_mappable))
+    }
+
     /// Answer one request.
     pub fn request(&mut self, req: &[u8; 8]) -> [u8; 8] {
+        self.request_checked(req, |_, _, _, _| Ok(()))
+    }
+
+    /// Answer one request; a download that the dictionary's types and access allow is also
+    /// put to `check` (the device's rules for the value, e.g. [`super::pdo::check_write`]),
+    /// whose abort code refuses it.
+    pub fn request_checked(
+        &mut self,
+        req: &[u8; 8],
+        check: impl Fn(&SdoServer, u16, u8, &[u8]) -> Result<(), u32>,
+    ) -> [u8; 8] {
         let index = u16::from_le_bytes([req[1], req[2]]);
         let sub = req[3];
         let abort_with = |code: u32| {
@@ -169,6 +194,9 @@ impl SdoServer {
                     return abort_with(abort::LENGTH);
                 }
                 let data = req[4..4 + n].to_vec();
+                if let Err(code) = check(self, index, sub, &data) {
+                    return abort_with(code);
+                }
                 self.upload = None;
                 if let Some(s) = self.values.get_mut(&(index, sub)) {
                     s.bytes = data;
