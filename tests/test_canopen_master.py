@@ -133,15 +133,32 @@ def test_the_master_starts_every_drive_by_nmt_and_sdo(run):
     # a reset of communication (answered by boot-ups), then the start of all nodes
     assert log["nmt"][0] == [0x82, 0] and log["nmt"][-1] == [0x01, 0]
     for nid in range(1, 19):
-        # python-canopen's SDO server took: the SYNC counter, the mode, the enable sequence
+        # python-canopen's SDO server took: the SYNC counter, the mode, RPDO1's and TPDO1's
+        # mappings by CiA 301's procedure (invalid, count 0, entries, count, valid), the enable
+        # sequence
+        rpdo, tpdo = 0x200 + nid, 0x180 + nid
         assert log["sdo"][str(nid)] == [
             [0x1019, 0, 240],
             [0x6060, 0, 10],
+            [0x1400, 1, 0x80000000 | rpdo],
+            [0x1600, 0, 0],
+            [0x1600, 1, 0x60400010],
+            [0x1600, 2, 0x60710010],
+            [0x1600, 0, 2],
+            [0x1400, 1, rpdo],
+            [0x1800, 1, 0x80000000 | tpdo],
+            [0x1A00, 0, 0],
+            [0x1A00, 1, 0x60410010],
+            [0x1A00, 2, 0x60640020],
+            [0x1A00, 3, 0x60770010],
+            [0x1A00, 0, 3],
+            [0x1800, 1, tpdo],
             [0x6040, 0, 6],
             [0x6040, 0, 7],
             [0x6040, 0, 15],
         ]
-    assert run["summary"]["canopen"]["sdo_requests"] == 18 * 8
+    # the writes above, the transmission types and the statuswords read
+    assert run["summary"]["canopen"]["sdo_requests"] == 18 * (18 + 2 + 3)
 
 
 def test_each_cycle_is_the_rpdos_then_a_counted_sync(run):

@@ -223,6 +223,24 @@ pub fn dictionary(kt: f64, current_limit: f64) -> Vec<Object> {
     ]
 }
 
+/// `objects` with its PDO mappings fixed (read-only, as some drives have them), for tests of a
+/// master against such a drive; `tpdo1` replaces TPDO1's default objects.
+#[cfg(test)]
+pub(crate) fn with_fixed_mappings(mut objects: Vec<Object>, tpdo1: &[(u16, u8, DataType)]) -> Vec<Object> {
+    for o in objects.iter_mut().filter(|o| o.count.is_some()) {
+        if o.index == 0x1A00 {
+            *o = pdo_mapping(o.index, o.name, tpdo1);
+        }
+        if let Some(count) = o.count.as_mut() {
+            count.access = Access::Ro;
+        }
+        for e in &mut o.entries {
+            e.access = Access::Ro;
+        }
+    }
+    objects
+}
+
 /// The EDS (CiA 306) of the drive dictionary `objects`.
 pub fn eds(objects: &[Object]) -> String {
     let mut out = String::new();

@@ -25,7 +25,9 @@ use std::time::{Duration, Instant};
 
 use super::cia402::{self, State};
 use super::drive::{CoFrame, DriveNode, DriveReport, HEARTBEAT_COB, NMT_COB, SDO_RX_COB, SDO_TX_COB, SYNC_COB};
-use super::od::{AMPS_PER_MILLE, HEARTBEAT_TIME_S, MODE_CST, RAD_PER_INC, TPDO2_EVERY, dictionary};
+use super::od::{
+    AMPS_PER_MILLE, HEARTBEAT_TIME_S, MODE_CST, RAD_PER_INC, RPDO1, TPDO1, TPDO2_EVERY, dictionary, mapping_value,
+};
 use super::sdo::{Response, download_request, parse_response, upload_request};
 use crate::bus::{Bus, Frame};
 use crate::dbc::MessageDef;
@@ -339,7 +341,8 @@ impl Master {
         // 2. configure and enable each drive by SDO
         for i in 0..self.ids.len() {
             let id = self.ids[i];
-            let mut sdo = |index: u16, sub: u8, req: [u8; 8]| -> Result<Response, String> {
+            // the answer, an abort among them
+            let mut transfer = |index: u16, sub: u8, req: [u8; 8]| -> Result<Response, String> {
                 send(bus, SDO_RX_COB + u32::from(id), req.to_vec())?;
                 self.stats.sdo_requests += 1;
                 loop {
@@ -353,25 +356,90 @@ impl Master {
                         && r.frame.id == SDO_TX_COB + u32::from(id)
                         && let Some(resp) = parse_response(&r.frame.data, index, sub)
                     {
-                        return match resp {
-                            Response::Aborted(code) => Err(format!(
-                                "CANopen start-up: drive {id} aborted the SDO transfer of {index:#06x}/{sub} with \
-                                 {code:#010x}"
-                            )),
-                            r => Ok(r),
-                        };
+                        return Ok(resp);
                     }
                 }
             };
-            sdo(0x1019, 0, download_request(0x1019, 0, &[SYNC_OVERFLOW]))?;
-            sdo(0x6060, 0, download_request(0x6060, 0, &[MODE_CST as u8]))?;
+            let aborted = |index: u16, sub: u8, code: u32| {
+                format!("CANopen start-up: drive {id} aborted the SDO transfer of {index:#06x}/{sub} with {code:#010x}")
+            };
+            let fixed = |mapping: u16, found: String, wanted: &[u32]| {
+                format!(
+                    "CANopen start-up: drive {id} does not let its PDO mapping {mapping:#06x} be changed, and it maps \
+                     {found}, not the master's {wanted:08X?}"
+                )
+            };
+            // the answer, the start-up's error on an abort
+            macro_rules! sdo {
+                ($index:expr, $sub:expr, $req:expr) => {{
+                    let (index, sub) = ($index, $sub);
+                    match transfer(index, sub, $req)? {
+                        Response::Aborted(code) => return Err(aborted(index, sub, code)),
+                        r => r,
+                    }
+                }};
+            }
+            sdo!(0x1019, 0, download_request(0x1019, 0, &[SYNC_OVERFLOW]));
+            sdo!(0x6060, 0, download_request(0x6060, 0, &[MODE_CST as u8]));
+            // the PDOs the cycles use, mapped as the master encodes and decodes them (CiA 301's
+            // procedure; a drive whose mapping is fixed must already have it)
+            for (comm, mapping, base, objects) in
+                [(0x1400, 0x1600, 0x200, &RPDO1[..]), (0x1800, 0x1A00, 0x180, &TPDO1[..])]
+            {
+                let cob = base + u32::from(id);
+                let entries: Vec<u32> = objects.iter().map(|&(i, s, t)| mapping_value(i, s, t.bits())).collect();
+                let (invalid, valid) = ((cob | 0x8000_0000).to_le_bytes(), cob.to_le_bytes());
+                // a drive whose mapping is fixed refuses the first or the second write
+                let mapped = match transfer(comm, 1, download_request(comm, 1, &invalid))? {
+                    Response::Written => match transfer(mapping, 0, download_request(mapping, 0, &[0]))? {
+                        Response::Written => true,
+                        _ => {
+                            sdo!(comm, 1, download_request(comm, 1, &valid));
+                            false
+                        }
+                    },
+                    _ => false,
+                };
+                if mapped {
+                    for (k, e) in (1..).zip(&entries) {
+                        sdo!(mapping, k, download_request(mapping, k, &e.to_le_bytes()));
+                    }
+                    sdo!(mapping, 0, download_request(mapping, 0, &[entries.len() as u8]));
+                    sdo!(comm, 1, download_request(comm, 1, &valid));
+                } else {
+                    let mut found = Vec::new();
+                    for sub in 0..=8u8 {
+                        let Response::Value(v) = sdo!(mapping, sub, upload_request(mapping, sub)) else {
+                            return Err(format!("CANopen start-up: drive {id}: no value of {mapping:#06x}/{sub}"));
+                        };
+                        match sub {
+                            0 if v as usize == entries.len() => {}
+                            0 => return Err(fixed(mapping, format!("{v} objects"), &entries)),
+                            _ => found.push(v),
+                        }
+                        if found.len() == entries.len() {
+                            break;
+                        }
+                    }
+                    if found != entries {
+                        return Err(fixed(mapping, format!("{found:08X?}"), &entries));
+                    }
+                }
+                // synchronous with every SYNC (type 1), as the cycles need
+                match sdo!(comm, 2, upload_request(comm, 2)) {
+                    Response::Value(1) => {}
+                    _ => {
+                        sdo!(comm, 2, download_request(comm, 2, &[1]));
+                    }
+                }
+            }
             for (cw, state) in [
                 (cia402::CW_SHUTDOWN, State::ReadyToSwitchOn),
                 (cia402::CW_SWITCH_ON, State::SwitchedOn),
                 (cia402::CW_ENABLE_OPERATION, State::OperationEnabled),
             ] {
-                sdo(0x6040, 0, download_request(0x6040, 0, &cw.to_le_bytes()))?;
-                let Response::Value(sw) = sdo(0x6041, 0, upload_request(0x6041, 0))? else {
+                sdo!(0x6040, 0, download_request(0x6040, 0, &cw.to_le_bytes()));
+                let Response::Value(sw) = sdo!(0x6041, 0, upload_request(0x6041, 0)) else {
                     return Err(format!("CANopen start-up: drive {id}: no statusword"));
                 };
                 if State::of_statusword(sw as u16) != Some(state) {
@@ -802,6 +870,49 @@ mod tests {
                 assert!(message.starts_with("fault of drive 1 at cycle 0 (statusword 0x0008)"), "{message}");
             }
         }
+    }
+
+    /// The master's start-up against two drives of dictionary `objects`, answered on an
+    /// in-process bus by a thread.
+    fn start_against(objects: Vec<super::super::od::Object>) -> Result<(), String> {
+        use crate::bus::InProcessHub;
+        let hub = InProcessHub::new();
+        let (mut master_bus, mut drives_bus) = (hub.endpoint("master"), hub.endpoint("drives"));
+        let done = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+        let responder = {
+            let done = done.clone();
+            std::thread::spawn(move || {
+                let mut nodes: Vec<DriveNode> = [1, 2].map(|id| DriveNode::new(&objects, id, 2)).into();
+                while !done.load(std::sync::atomic::Ordering::Relaxed) {
+                    let Ok(Some(r)) = drives_bus.recv(Some(Duration::from_millis(10))) else { continue };
+                    for n in &mut nodes {
+                        for answer in n.on_frame(r.frame.id, &r.frame.data) {
+                            drives_bus.send(&frame(answer)).unwrap();
+                        }
+                    }
+                }
+            })
+        };
+        let result = Master::new(&setup(), OnDriveFault::Stop).start(&mut master_bus, Duration::from_secs(5));
+        done.store(true, std::sync::atomic::Ordering::Relaxed);
+        responder.join().unwrap();
+        result
+    }
+
+    #[test]
+    fn the_master_maps_its_pdos_and_accepts_a_fixed_mapping_only_when_it_is_its_own() {
+        use super::super::od::{DataType, with_fixed_mappings};
+        assert_eq!(start_against(dictionary(1.0, 10.0)), Ok(()), "dynamic mapping");
+        assert_eq!(start_against(with_fixed_mappings(dictionary(1.0, 10.0), &TPDO1)), Ok(()), "fixed, the same");
+        let other =
+            [(0x6041, 0, DataType::Unsigned16), (0x6064, 0, DataType::Integer32), (0x6078, 0, DataType::Integer16)];
+        let e = start_against(with_fixed_mappings(dictionary(1.0, 10.0), &other)).unwrap_err();
+        assert!(
+            e.contains(
+                "drive 1 does not let its PDO mapping 0x1a00 be changed, and it maps [60410010, 60640020, 60780010]"
+            ),
+            "{e}"
+        );
     }
 
     #[test]
