@@ -160,45 +160,41 @@ fn by_default_the_controller_stops_at_a_drive_fault_with_its_message() {
     assert!(c.summary.cycles < 60, "{}", c.summary.cycles);
 }
 
-#[test]
-fn with_reset_the_dbc_drivers_are_acknowledged_and_drive_again() {
-    // Criterion: one fault of the drivers (one status for all), acknowledged once (enable = 0),
-    // recovered within 5 cycles, the controller's 100 cycles all run, and after the fault the
-    // robot applies the controller's currents again.
-    let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
-    let (c, r) = outage(false, OnDriveFault::Reset, 1.0);
+/// `--on-drive-fault reset` after the outage: `faults` faults, each acknowledged once and
+/// recovered; the robot in fault once before the controller's end (it runs 10 cycles longer,
+/// alone), for at most `rows` rows; the controller's 100 cycles all run, and after the recovery
+/// the robot applies its currents again. Returns the controller's run.
+fn assert_reset_recovers(canopen: bool, faults: u64, rows: usize) -> common::Run {
+    let (c, r) = outage(canopen, OnDriveFault::Reset, 1.0);
     let (c, r) = (c.unwrap(), r.unwrap());
     let f = c.summary.drive_faults.as_ref().unwrap();
-    assert_eq!((f.faults, f.acknowledged, f.recovered, f.stopped_by.as_deref()), (1, 1, 1, None), "{f:?}");
+    assert_eq!((f.faults, f.acknowledged, f.recovered, f.stopped_by.as_deref()), (faults, faults, faults, None));
     assert_eq!(c.summary.cycles, 100);
-    // the robot's faults before the controller's end (it runs 10 cycles longer, alone)
     let runs: Vec<_> = fault_runs(&r).into_iter().filter(|&(first, _)| first < 95).collect();
     assert_eq!(runs.len(), 1, "{runs:?}");
     let (first, end) = runs[0];
-    assert!(end - first <= 5, "in fault for rows {first}..{end}");
+    assert!(end - first <= rows, "in fault for rows {first}..{end}");
     assert_eq!(rows_at_zero_current(&r, end + 2..90), 0, "the drives apply currents after the recovery");
+    c
+}
+
+#[test]
+fn with_reset_the_dbc_drivers_are_acknowledged_and_drive_again() {
+    // Criterion: one fault of the drivers (one status for all), acknowledged once (enable = 0),
+    // recovered within 5 cycles.
+    let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    assert_reset_recovers(false, 1, 5);
 }
 
 #[test]
 fn with_reset_the_canopen_master_walks_each_drive_back_to_operation_enabled() {
     // Criterion: each of the 18 drives faults once (EMCY 0x8250) and is fault-reset once, and
     // every one is back in operation enabled within 6 cycles (fault reset, shutdown, enable
-    // operation, each confirmed by a TPDO1); the 100 cycles all run and the currents are
-    // applied again.
+    // operation, each confirmed by a TPDO1).
     let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
-    let (c, r) = outage(true, OnDriveFault::Reset, 1.0);
-    let (c, r) = (c.unwrap(), r.unwrap());
-    let f = c.summary.drive_faults.as_ref().unwrap();
-    assert_eq!((f.faults, f.acknowledged, f.recovered, f.stopped_by.as_deref()), (18, 18, 18, None), "{f:?}");
-    assert_eq!(c.summary.cycles, 100);
+    let c = assert_reset_recovers(true, 18, 6);
     let co = c.summary.canopen.as_ref().unwrap();
     assert!(co.fault_statuswords >= 18 && co.emergencies >= 36, "a fault and an error reset EMCY each: {co:?}");
-    // the robot's faults before the controller's end (it runs 10 cycles longer, alone)
-    let runs: Vec<_> = fault_runs(&r).into_iter().filter(|&(first, _)| first < 95).collect();
-    assert_eq!(runs.len(), 1, "{runs:?}");
-    let (first, end) = runs[0];
-    assert!(end - first <= 6, "in fault for rows {first}..{end}");
-    assert_eq!(rows_at_zero_current(&r, end + 2..90), 0, "the drives apply currents after the recovery");
 }
 
 #[test]

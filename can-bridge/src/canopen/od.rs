@@ -68,7 +68,7 @@ pub struct Entry {
 pub struct Object {
     pub index: u16,
     pub name: &'static str,
-    /// VAR: one entry; RECORD: the entries of sub-indices 1...
+    /// VAR: one entry; RECORD: the entries of sub-indices 1 and up.
     pub entries: Vec<Entry>,
     pub record: bool,
     /// A RECORD's sub-index 0 when it is not the generated "highest sub-index supported" (a PDO
