@@ -7,9 +7,11 @@
 //!   SYNC of the node's cycle k counts (its counter (k mod 240) + 1 when the drives check
 //!   counters, 0x1019 = 240); the set of a cycle is complete with it.
 //! - [`Master`] (controller): at start-up NMT reset communication until every drive has booted,
-//!   by SDO the SYNC counter (0x1019 = 240), the mode (0x6060 = cyclic synchronous torque) and the
-//!   enable sequence through the controlword (shutdown, switch on, enable operation, each
-//!   confirmed by the statusword), then NMT start. Each cycle: the RPDOs (controlword enable
+//!   by SDO the SYNC counter (0x1019 = 240), the mode (0x6060 = cyclic synchronous torque), the
+//!   mappings of RPDO1 and TPDO1 as the cycles encode and decode them (CiA 301's procedure,
+//!   [`super::pdo`]; a drive whose mapping is fixed must already have them), and the enable
+//!   sequence through the controlword (shutdown, switch on, enable operation, each confirmed by
+//!   the statusword), then NMT start. Each cycle: the RPDOs (controlword enable
 //!   operation, target torque = the FMU's current) and then the SYNC; the TPDO1s that come after
 //!   that SYNC are the cycle's (lockstep: the set is complete when every drive's has come). A
 //!   drive whose statusword shows a fault is answered by `--on-drive-fault`
