@@ -20,7 +20,7 @@
 //! - a controlword written by SDO is processed at once.
 
 use super::cia402::{Machine, SW_INTERNAL_LIMIT, SW_REMOTE, State};
-use super::od::{AMPS_PER_MILLE, Object, RAD_PER_INC};
+use super::od::{AMPS_PER_MILLE, MODE_CST, Object, RAD_PER_INC};
 use super::pdo::{self, Mapped, RPDOS, TPDOS};
 use super::sdo::SdoServer;
 
@@ -308,7 +308,7 @@ impl DriveNode {
         // SDO in pre-operational and operational only
         if cob == SDO_RX_COB + u32::from(self.id) && self.state != NmtState::Stopped {
             let Ok(req) = <[u8; 8]>::try_from(data) else { return out };
-            let r = self.sdo.request_checked(&req, pdo::check_write);
+            let r = self.sdo.request_checked(&req, check_write);
             if !(r == [0; 8] && req[0] >> 5 == 4) {
                 out.push((SDO_TX_COB + u32::from(self.id), r.to_vec())); // the client's abort is not answered
             }
@@ -328,6 +328,16 @@ impl DriveNode {
         }
         out
     }
+}
+
+/// A master's SDO write the drive refuses beyond the dictionary's types and access: a mode of
+/// operation other than cyclic synchronous torque (the only one built; 0x06090030, value range),
+/// and what breaks the PDO configuration's rules ([`pdo::check_write`]).
+fn check_write(sdo: &SdoServer, index: u16, sub: u8, data: &[u8]) -> Result<(), u32> {
+    if (index, sub) == (0x6060, 0) && data != [MODE_CST as u8] {
+        return Err(super::sdo::abort::VALUE_RANGE);
+    }
+    pdo::check_write(sdo, index, sub, data)
 }
 
 #[cfg(test)]
@@ -463,6 +473,17 @@ mod tests {
             assert!(n.missed_sync().is_empty());
         }
         assert_eq!(n.machine.state, State::SwitchOnDisabled);
+    }
+
+    #[test]
+    fn only_cyclic_synchronous_torque_mode_is_taken() {
+        let mut n = node();
+        let answer =
+            |n: &mut DriveNode, mode: i8| n.on_frame(0x605, &download_request(0x6060, 0, &[mode as u8]))[0].1.clone();
+        assert_eq!(answer(&mut n, 8)[..4], [0x80, 0x60, 0x60, 0], "CSP refused");
+        assert_eq!(u32::from_le_bytes(answer(&mut n, 8)[4..].try_into().unwrap()), 0x0609_0030);
+        assert_eq!(answer(&mut n, MODE_CST)[0], 0x60);
+        assert_eq!(n.sdo.get_u32(0x6060, 0), MODE_CST as u32);
     }
 
     #[test]
