@@ -55,6 +55,13 @@ out["rpdo1_cob"] = node.sdo[0x1400][1].raw
 out["max_torque"] = node.sdo[0x6072].raw
 out["rated_torque"] = node.sdo[0x6076].raw
 out["mode"] = node.sdo[0x6061].raw
+out["cst_supported"] = drive.is_op_mode_supported("CYCLIC SYNCHRONOUS TORQUE")   # 0x6502
+out["csp_supported"] = drive.is_op_mode_supported("CYCLIC SYNCHRONOUS POSITION")
+out["abort_mode"] = None
+try:
+    drive.op_mode = "CYCLIC SYNCHRONOUS POSITION"   # python-canopen refuses it from 0x6502
+except Exception as e:
+    out["abort_mode"] = type(e).__name__
 def abort(f):
     try:
         f()
@@ -185,6 +192,8 @@ def check_nmt_and_sdo(out):
     assert out["name"] == "hexapod-fmu drive"  # a segmented upload
     assert out["rpdo1_cob"] == 0x205
     assert (out["max_torque"], out["rated_torque"], out["mode"]) == (1000, 10000, 10)
+    # 0x6502 says cyclic synchronous torque only, and python-canopen's BaseNode402 reads it
+    assert (out["cst_supported"], out["csp_supported"], out["abort_mode"]) == (True, False, "TypeError")
     assert (out["abort_read_only"], out["abort_no_object"], out["abort_no_sub"], out["abort_length"]) == (
         0x06010002,
         0x06020000,

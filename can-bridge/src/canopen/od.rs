@@ -122,6 +122,8 @@ pub fn max_torque_per_mille(current_limit: f64) -> u16 {
 pub const DEVICE_TYPE: u32 = 0x0002_0192;
 /// Modes of operation: cyclic synchronous torque mode (CiA 402).
 pub const MODE_CST: i8 = 10;
+/// 0x6502 supported drive modes: cyclic synchronous torque only (bit 9).
+pub const SUPPORTED_DRIVE_MODES: u32 = 1 << 9;
 
 /// What a drive's PDOs carry: RPDO1 controlword + target torque; TPDO1 statusword + position
 /// actual + torque actual; TPDO2 velocity actual + current actual.
@@ -220,6 +222,8 @@ pub fn dictionary(kt: f64, current_limit: f64) -> Vec<Object> {
         Object::var(0x6076, entry("Motor rated torque", Unsigned32, Ro, rated_torque_mnm)),
         Object::var(0x6077, mappable(entry("Torque actual value", Integer16, Ro, 0))),
         Object::var(0x6078, mappable(entry("Current actual value", Integer16, Ro, 0))),
+        // bit 9: cyclic synchronous torque, the one mode built (CiA 402's bit assignment)
+        Object::var(0x6502, entry("Supported drive modes", Unsigned32, Ro, format!("0x{SUPPORTED_DRIVE_MODES:08X}"))),
     ]
 }
 
