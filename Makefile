@@ -64,7 +64,7 @@ check: venv
 	cargo fmt --all --check
 	cargo clippy --workspace --all-targets --release -- -D warnings
 	.venv/bin/ruff check python tests scripts
-	.venv/bin/ruff format --check python tests scripts
+	.venv/bin/ruff format --check python tests scripts README.md docs
 
 test: venv check fmus mocks scene ssp robot
 	cargo test --workspace --release --no-fail-fast
