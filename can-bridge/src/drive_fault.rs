@@ -32,16 +32,6 @@ pub enum OnDriveFault {
     Continue,
 }
 
-impl OnDriveFault {
-    pub fn name(self) -> &'static str {
-        match self {
-            OnDriveFault::Stop => "stop",
-            OnDriveFault::Reset => "reset",
-            OnDriveFault::Continue => "continue",
-        }
-    }
-}
-
 /// The faults a controller saw, for the run summary.
 #[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]
 pub struct FaultStats {
@@ -81,10 +71,6 @@ impl FaultWatch {
     pub fn new(policy: OnDriveFault, labels: Vec<String>) -> FaultWatch {
         let seen = vec![Seen::Running; labels.len()];
         FaultWatch { labels, seen, stats: FaultStats { policy, ..FaultStats::default() } }
-    }
-
-    pub fn policy(&self) -> OnDriveFault {
-        self.stats.policy
     }
 
     /// Drive `i`'s report of cycle `k`: in fault (`cause` says how it shows) or not. While a
