@@ -21,7 +21,7 @@
 
 use super::cia402::{Machine, SW_INTERNAL_LIMIT, SW_REMOTE, State};
 use super::od::{AMPS_PER_MILLE, MODE_CST, Object, RAD_PER_INC};
-use super::pdo::{self, Mapped, RPDOS, TPDOS};
+use super::pdo::{self, Mapped, Maps, RPDOS, TPDOS};
 use super::sdo::SdoServer;
 
 /// A frame: COB-ID and data.
@@ -76,8 +76,11 @@ pub struct DriveNode {
     objects: Vec<Object>,
     pub sdo: SdoServer,
     pub machine: Machine,
-    /// RPDO1 received since the last SYNC, as it came (its mapping says what it carries).
-    pending: Option<Vec<u8>>,
+    /// RPDO1 received since the last SYNC, as it came (`maps.rpdo` says what it carries; its
+    /// length is `maps.rpdo_length`).
+    pending: Option<[u8; 8]>,
+    /// What the PDOs carry (from the dictionary's mappings, refreshed when one is written).
+    maps: Maps,
     watchdog_periods: u32,
     missed: u32,
     limited: bool,
@@ -95,11 +98,13 @@ impl DriveNode {
     /// A node after power-on (pre-operational, switch on disabled); [`DriveNode::boot`] gives
     /// its boot-up message. It faults after `watchdog_periods` periods without an RPDO.
     pub fn new(objects: &[Object], id: u8, watchdog_periods: u32) -> DriveNode {
+        let sdo = SdoServer::new(objects, id);
         DriveNode {
             id,
             state: NmtState::PreOperational,
             objects: objects.to_vec(),
-            sdo: SdoServer::new(objects, id),
+            maps: Maps::of(&sdo),
+            sdo,
             machine: Machine::default(),
             pending: None,
             watchdog_periods: watchdog_periods.max(1),
@@ -232,16 +237,14 @@ impl DriveNode {
         if data.len() != want {
             out.push(self.emcy(emcy::SYNC_LENGTH));
         }
-        // (an RPDO taken before its mapping changed is not of the new mapping: dropped)
-        match self.pending.take().filter(|d| d.len() == pdo::length(&self.sdo, RPDOS[0].1)) {
+        match self.pending.take() {
             Some(data) => {
-                let objects = pdo::mapped(&self.sdo, RPDOS[0].1);
                 let mut at = 0;
-                for m in &objects {
+                for m in &self.maps.rpdo {
                     self.sdo.set(m.index, m.sub, &data[at..at + m.bytes]);
                     at += m.bytes;
                 }
-                if objects.iter().any(|m| (m.index, m.sub) == (0x6040, 0)) {
+                if self.maps.rpdo.iter().any(|m| (m.index, m.sub) == (0x6040, 0)) {
                     let cw = self.sdo.get(0x6040, 0).map_or(0, le16);
                     self.controlword(cw, &mut out);
                 }
@@ -252,12 +255,12 @@ impl DriveNode {
         self.apply();
         if self.state == NmtState::Operational {
             self.syncs += 1;
-            for (comm, mapping) in TPDOS {
-                let every = u64::from(self.sdo.get_u32(comm, 2).max(1));
-                if let Some(cob) = self.pdo_cob(comm)
+            for ((comm, _), map) in TPDOS.iter().zip(&self.maps.tpdo) {
+                let every = u64::from(self.sdo.get_u32(*comm, 2).max(1));
+                if let Some(cob) = self.pdo_cob(*comm)
                     && self.syncs.is_multiple_of(every)
                 {
-                    out.push((cob, self.pdo_bytes(&pdo::mapped(&self.sdo, mapping))));
+                    out.push((cob, self.pdo_bytes(map)));
                 }
             }
         }
@@ -272,11 +275,18 @@ impl DriveNode {
         out
     }
 
+    /// What the PDOs carry, read again after a mapping changed; an RPDO taken before is not of
+    /// the new mapping and is dropped.
+    fn refresh_maps(&mut self) {
+        self.maps = Maps::of(&self.sdo);
+        self.pending = None;
+    }
+
     /// Reset communication: the communication objects (0x1000-0x1FFF) back to their defaults.
     fn reset_communication(&mut self) {
         let fresh = SdoServer::new(&self.objects, self.id);
         self.sdo.copy_range_from(&fresh, 0x1000..=0x1FFF);
-        self.pending = None;
+        self.refresh_maps();
     }
 
     /// A received frame (not a SYNC: [`DriveNode::sync`]); returns the frames to send.
@@ -312,16 +322,22 @@ impl DriveNode {
             if !(r == [0; 8] && req[0] >> 5 == 4) {
                 out.push((SDO_TX_COB + u32::from(self.id), r.to_vec())); // the client's abort is not answered
             }
-            if self.sdo.take_written() == Some((0x6040, 0)) {
-                let cw = self.sdo.get(0x6040, 0).map_or(0, le16);
-                self.controlword(cw, &mut out);
-                self.apply();
+            match self.sdo.take_written() {
+                Some((0x6040, 0)) => {
+                    let cw = self.sdo.get(0x6040, 0).map_or(0, le16);
+                    self.controlword(cw, &mut out);
+                    self.apply();
+                }
+                Some((index, _)) if Maps::is_mapping(index) => self.refresh_maps(),
+                _ => {}
             }
             return out;
         }
         if Some(cob) == self.pdo_cob(RPDOS[0].0) && self.state == NmtState::Operational {
-            if data.len() == pdo::length(&self.sdo, RPDOS[0].1) {
-                self.pending = Some(data.to_vec());
+            if data.len() == self.maps.rpdo_length {
+                let mut d = [0; 8];
+                d[..data.len()].copy_from_slice(data);
+                self.pending = Some(d);
             } else {
                 out.push(self.emcy(emcy::PDO_LENGTH));
             }

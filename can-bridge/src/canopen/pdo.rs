@@ -50,6 +50,29 @@ pub fn length(sdo: &SdoServer, mapping: u16) -> usize {
     mapped(sdo, mapping).iter().map(|m| m.bytes).sum()
 }
 
+/// What the drive's PDOs carry, read from the dictionary once per change of a mapping (not per
+/// frame).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Maps {
+    pub rpdo: Vec<Mapped>,
+    /// The RPDO's length, bytes.
+    pub rpdo_length: usize,
+    pub tpdo: [Vec<Mapped>; 2],
+}
+
+impl Maps {
+    pub fn of(sdo: &SdoServer) -> Maps {
+        let rpdo = mapped(sdo, RPDOS[0].1);
+        let rpdo_length = rpdo.iter().map(|m| m.bytes).sum();
+        Maps { rpdo, rpdo_length, tpdo: TPDOS.map(|(_, mapping)| mapped(sdo, mapping)) }
+    }
+
+    /// Is `index` one of the mapping parameters (a write to it may change what a PDO carries)?
+    pub fn is_mapping(index: u16) -> bool {
+        RPDOS.iter().chain(&TPDOS).any(|&(_, mapping)| mapping == index)
+    }
+}
+
 fn is_valid(cob_id: u32) -> bool {
     cob_id & 0x8000_0000 == 0
 }
