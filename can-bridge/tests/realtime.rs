@@ -92,25 +92,35 @@ fn canopen_drives_fault_within_two_periods_when_the_master_stops() {
     assert!(r.log.col("leg[1].thigh.current")[..first].iter().any(|&x| x != 0.0));
 }
 
-/// The pair in real time for `--on-drive-fault` (the robot runs 0.1 s longer, so that it sees
-/// the controller's last cycle): the controller's frames are lost from its 41st to its 45th
-/// `trigger` frame (five periods), so the robot's drives fault at their watchdog's 2 periods.
+/// Whose frames an outage loses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Lost {
+    Controller,
+    Robot,
+}
+
+/// The pair in real time (the robot runs 0.1 s longer, so that it sees the controller's last
+/// cycle) with one side's frames lost from its 41st to its 45th `trigger` frame (five periods):
+/// the controller's SYNC or heartbeat, so that the robot's drives fault at their watchdog's 2
+/// periods; or the robot's driver status (DBC) or drive 1's TPDO1 (CANopen).
 fn outage(
     canopen: bool,
     on_drive_fault: OnDriveFault,
     seconds: f64,
+    lost: Lost,
 ) -> (Result<common::Run, String>, Result<common::Run, String>) {
     let db = Database::hexapod();
     let dir = tempfile::tempdir().unwrap();
     let hub = InProcessHub::new();
-    let (c_map, r_map, trigger) = if canopen {
-        (mapping::CONTROLLER_CANOPEN_MAPPING, mapping::ROBOT_CANOPEN_MAPPING, 0x080)
+    let id = |name| db.messages.iter().find(|m| m.name == name).expect("a message of the DBC").id;
+    let (c_map, r_map, c_trigger, r_trigger) = if canopen {
+        (mapping::CONTROLLER_CANOPEN_MAPPING, mapping::ROBOT_CANOPEN_MAPPING, 0x080, 0x181)
     } else {
-        let heartbeat = db.messages.iter().find(|m| m.name == "Heartbeat").expect("the DBC's heartbeat").id;
-        (mapping::CONTROLLER_MAPPING, mapping::ROBOT_MAPPING, heartbeat)
+        (mapping::CONTROLLER_MAPPING, mapping::ROBOT_MAPPING, id("Heartbeat"), id("DriverStatus"))
     };
-    let c_bus = Outage::new(hub.endpoint("controller"), trigger, 41..46);
-    let r_bus = hub.endpoint("robot");
+    let window = |side| if side == lost { 41..46 } else { 0..0 };
+    let c_bus = Outage::new(hub.endpoint("controller"), c_trigger, window(Lost::Controller));
+    let r_bus = Outage::new(hub.endpoint("robot"), r_trigger, window(Lost::Robot));
     let pace = |duration| Pace { mode: Mode::Realtime, duration, timeout: common::TIMEOUT, on_drive_fault };
     std::thread::scope(|s| {
         let r = s.spawn(|| run_paced(&db, "robot", r_map, r_bus, pace(seconds + 0.1), dir.path()));
@@ -147,7 +157,7 @@ fn by_default_the_controller_stops_at_a_drive_fault_with_its_message() {
     // of the robot's fault (the status frame's way back), before cycle 60, with a message
     // naming the drivers, the cycle and the cause; the log and summary are the caller's.
     let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
-    let (c, r) = outage(false, OnDriveFault::default(), 1.0);
+    let (c, r) = outage(false, OnDriveFault::default(), 1.0, Lost::Controller);
     let (c, r) = (c.unwrap(), r.unwrap());
     let f = c.summary.drive_faults.as_ref().expect("the controller's fault figures");
     let message = f.stopped_by.as_deref().expect("the run stopped at the fault");
@@ -165,7 +175,7 @@ fn by_default_the_controller_stops_at_a_drive_fault_with_its_message() {
 /// alone), for at most `rows` rows; the controller's 100 cycles all run, and after the recovery
 /// the robot applies its currents again. Returns the controller's run.
 fn assert_reset_recovers(canopen: bool, faults: u64, rows: usize) -> common::Run {
-    let (c, r) = outage(canopen, OnDriveFault::Reset, 1.0);
+    let (c, r) = outage(canopen, OnDriveFault::Reset, 1.0, Lost::Controller);
     let (c, r) = (c.unwrap(), r.unwrap());
     let f = c.summary.drive_faults.as_ref().unwrap();
     assert_eq!((f.faults, f.acknowledged, f.recovered, f.stopped_by.as_deref()), (faults, faults, faults, None));
@@ -202,7 +212,7 @@ fn with_continue_the_canopen_drives_stay_faulted_to_the_end() {
     // Criterion: the 18 faults are counted, none acknowledged; the drives stay in fault (zero
     // current) from the fault to the controller's last cycle, which all run.
     let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
-    let (c, r) = outage(true, OnDriveFault::Continue, 1.0);
+    let (c, r) = outage(true, OnDriveFault::Continue, 1.0, Lost::Controller);
     let (c, r) = (c.unwrap(), r.unwrap());
     let f = c.summary.drive_faults.as_ref().unwrap();
     assert_eq!((f.faults, f.acknowledged, f.recovered, f.stopped_by.as_deref()), (18, 0, 0, None), "{f:?}");
@@ -221,23 +231,8 @@ fn the_controller_counts_the_cycles_it_ran_on_held_sensor_values() {
     // starts within 5 cycles of the robot's cycle 40 (the two clocks' phase); a controller that
     // is not told (before: nothing) fails this.
     let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
-    let db = Database::hexapod();
-    let dir = tempfile::tempdir().unwrap();
-    let hub = InProcessHub::new();
-    let status = db.messages.iter().find(|m| m.name == "DriverStatus").expect("the DBC's driver status").id;
-    let r_bus = Outage::new(hub.endpoint("robot"), status, 41..46);
-    let c_bus = hub.endpoint("controller");
-    let pace = |duration| Pace {
-        mode: Mode::Realtime,
-        duration,
-        timeout: common::TIMEOUT,
-        on_drive_fault: OnDriveFault::Continue,
-    };
-    let (c, _) = std::thread::scope(|s| {
-        let r = s.spawn(|| run_paced(&db, "robot", mapping::ROBOT_MAPPING, r_bus, pace(1.1), dir.path()));
-        let c = s.spawn(|| run_paced(&db, "controller", mapping::CONTROLLER_MAPPING, c_bus, pace(1.0), dir.path()));
-        (c.join().unwrap().unwrap(), r.join().unwrap().unwrap())
-    });
+    let (c, r) = outage(false, OnDriveFault::Continue, 1.0, Lost::Robot);
+    let (c, _) = (c.unwrap(), r.unwrap());
     let h = c.summary.held_sensor_cycles.clone().expect("real time: the held cycles are counted");
     assert!((4..=7).contains(&h.longest), "{h:?}");
     assert!(h.longest_from_cycle.abs_diff(40) <= 5, "{h:?}");
