@@ -80,6 +80,13 @@ impl Drivers {
         &self.applied
     }
 
+    /// A period without a command set that this side began late, catching up after its own
+    /// stall ([`crate::transport::RxSet::late`]): its controller was not silent, so the watchdog
+    /// does not count it; the currents stay what they were.
+    pub fn late_period(&mut self) -> &[f64] {
+        &self.applied
+    }
+
     pub fn status(&self) -> DriverStatus {
         self.status
     }

@@ -5,7 +5,8 @@
 //! the worst-case budget, [`bus`] the SocketCAN and in-process backends, [`udp`] python-can's
 //! udp_multicast bus, [`mapping`] the signal <-> FMU variable table, [`fmu`] the FMU import
 //! (fmi-rs), [`driver`] the motor-driver behaviour of the robot side, [`drive_fault`] the
-//! controller's answer to a drive's fault, [`protocol`] the role signals (heartbeat, driver status)
+//! controller's answer to a drive's fault, [`sensor_loss`] its answer to a robot whose sensor
+//! frames stop, [`protocol`] the role signals (heartbeat, driver status)
 //! by name, [`role`] what each kind of node does with its frames, [`pacing`] lockstep and real
 //! time, [`transport`] a node's receive checks and outgoing frames, [`log`] the CSV log, [`stats`]
 //! the counts and the run summary, and [`node`] the cycle loop that puts them together. [`canopen`]
@@ -28,6 +29,7 @@ pub mod node;
 pub mod pacing;
 pub mod protocol;
 pub mod role;
+pub mod sensor_loss;
 pub mod stats;
 pub mod transport;
 pub mod udp;

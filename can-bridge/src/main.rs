@@ -17,6 +17,7 @@ use can_bridge::mapping::{self, Mapping, Resolved};
 use can_bridge::node::{Node, RunConfig};
 use can_bridge::pacing::Mode;
 use can_bridge::protocol::RoleKind;
+use can_bridge::sensor_loss::{self, OnSensorLoss, SensorLoss};
 use can_bridge::transport::{Freshness, Inbox, Intake};
 
 #[derive(Parser)]
@@ -139,6 +140,15 @@ struct RunArgs {
     /// again), or continue (the drive stays at zero current).
     #[arg(long, value_enum)]
     on_drive_fault: Option<OnDriveFault>,
+    /// Controller, real time: what to do when the robot's sensor frames stop coming for
+    /// --sensor-timeout periods: stop the run with a non-zero exit (default), or continue on
+    /// the held values (counted, warned of at the end).
+    #[arg(long, value_enum)]
+    on_sensor_loss: Option<OnSensorLoss>,
+    /// Controller, real time: consecutive periods on held sensor values that count as a lost
+    /// robot (default 2, the shipped drivers' watchdog).
+    #[arg(long)]
+    sensor_timeout: Option<u64>,
 }
 
 #[derive(Args)]
@@ -282,7 +292,25 @@ fn choose_mapping(kind: &str, file: &Option<PathBuf>, fd: bool, drives: DrivesPr
 
 /// Real time, controller: a run of cycles on held sensor values this long is warned of (as long
 /// as the shipped drivers' watchdog, which faults them after 2 periods without their controller).
-const HELD_WARNING_PERIODS: u64 = 2;
+const HELD_WARNING_PERIODS: u64 = sensor_loss::DEFAULT_TIMEOUT_PERIODS;
+
+/// The controller's `--on-sensor-loss` and `--sensor-timeout`, refused where they do nothing.
+fn sensor_loss(kind: &str, a: &RunArgs) -> Result<SensorLoss, String> {
+    let given = a.on_sensor_loss.is_some() || a.sensor_timeout.is_some();
+    if given && kind != "controller" {
+        return Err(format!("--on-sensor-loss and --sensor-timeout are the controller's, not the {kind}'s"));
+    }
+    if given && a.mode != Mode::Realtime {
+        return Err("--on-sensor-loss and --sensor-timeout apply in real time (in lockstep a missing set ends the \
+                    run after --timeout)"
+            .into());
+    }
+    let timeout_periods = a.sensor_timeout.unwrap_or(sensor_loss::DEFAULT_TIMEOUT_PERIODS);
+    if timeout_periods == 0 {
+        return Err("--sensor-timeout must be at least 1 period".into());
+    }
+    Ok(SensorLoss { policy: a.on_sensor_loss.unwrap_or_default(), timeout_periods })
+}
 
 fn run(kind: &str, a: RunArgs) -> Result<(), String> {
     let on_drive_fault = match (kind, a.on_drive_fault) {
@@ -294,6 +322,7 @@ fn run(kind: &str, a: RunArgs) -> Result<(), String> {
             ));
         }
     };
+    let sensor_loss = sensor_loss(kind, &a)?;
     let db = load_db(&a.dbc)?;
     let mapping = choose_mapping(kind, &a.mapping, a.fd, a.drives)?;
     let rates = Bitrates { nominal: positive("bitrate", a.bitrate)?, data: positive("data-bitrate", a.data_bitrate)? };
@@ -311,6 +340,7 @@ fn run(kind: &str, a: RunArgs) -> Result<(), String> {
         record: a.record.clone(),
         stop: Some(stop_on_signals()),
         on_drive_fault,
+        sensor_loss,
     };
     let node = Node::new(&db, p.resolved, p.fmu, bus, cfg, mapping.driver)?;
     let summary = node.run()?;
@@ -349,16 +379,21 @@ fn run(kind: &str, a: RunArgs) -> Result<(), String> {
             summary.watchdog_fault_periods
         );
     }
+    // the log and the summary are written: a run stopped by a policy ends with its message (the
+    // role looks at the drives' faults first)
+    let fault_stop = summary.drive_faults.as_ref().and_then(|f| f.stopped_by.as_deref());
+    let loss_stop = summary.held_sensor_cycles.as_ref().and_then(|h| h.stopped_by.as_deref());
+    if let Some(m) = fault_stop.or(loss_stop) {
+        return Err(format!("{m}; {} cycles ran", summary.cycles));
+    }
     if let Some(h) = summary.held_sensor_cycles.as_ref().filter(|h| h.longest >= HELD_WARNING_PERIODS) {
         eprintln!(
             "can-bridge {kind}: warning: the robot's sensor frames did not come for {} cycles from cycle {} (the FMU \
-             ran on held values; {} such cycles in all)",
-            h.longest, h.longest_from_cycle, h.total
+             ran on held values; {} such cycles in all, {} of them begun late by the controller itself)",
+            h.longest, h.longest_from_cycle, h.total, h.late
         );
     }
     match summary.drive_faults {
-        // the log and the summary are written: the run ends with the fault's message
-        Some(FaultStats { stopped_by: Some(m), .. }) => Err(format!("{m}; {} cycles ran", summary.cycles)),
         Some(FaultStats { faults: n @ 1.., acknowledged, recovered, .. }) => {
             eprintln!(
                 "can-bridge {kind}: warning: {n} drive fault(s) during the run, {acknowledged} acknowledged, \

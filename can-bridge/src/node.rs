@@ -27,6 +27,7 @@ use crate::log::CsvLog;
 use crate::mapping::{DriverConfig, Resolved, Variable};
 use crate::pacing::{self, Mode, Pacing, StopFlag, stopping};
 use crate::role::{self, Inputs, Role};
+use crate::sensor_loss::SensorLoss;
 use crate::stats::Summary;
 use crate::transport::{Freshness, Transport};
 
@@ -48,6 +49,9 @@ pub struct RunConfig {
     pub stop: StopFlag,
     /// Controller: what to do when a drive reports a fault ([`crate::drive_fault`]).
     pub on_drive_fault: OnDriveFault,
+    /// Controller, real time: what to do when the robot's sensor frames stop
+    /// ([`crate::sensor_loss`]).
+    pub sensor_loss: SensorLoss,
 }
 
 /// The FMU's values of one cycle: mapped outputs (tx links), recorded variables, inputs (rx
@@ -100,7 +104,7 @@ impl<'a> Node<'a> {
                 record_vars.push(fmu.any_variable(name)?.0);
             }
         }
-        let role = role::new(&res, driver, cfg.on_drive_fault)?;
+        let role = role::new(&res, driver, cfg.on_drive_fault, cfg.sensor_loss)?;
         Ok(Node {
             node: res.node.clone(),
             out_vars: res.tx.iter().map(|l| l.variable.clone()).chain(res.port_outputs()).collect(),
@@ -198,8 +202,9 @@ impl<'a> Node<'a> {
                 break;
             };
             self.role.apply(k, &rx, &mut v.inputs);
-            if self.role.fault_stop().or_else(|| self.transport.fault_stop()).is_some() {
-                // a drive's fault under --on-drive-fault stop: the FMU does not step on it; the
+            if self.role.stop_reason().or_else(|| self.transport.stop_reason()).is_some() {
+                // a drive's fault under --on-drive-fault stop, or a lost robot under
+                // --on-sensor-loss stop: the FMU does not step on it; the
                 // log's last row is the outputs at t_k, as at the end of a run (the summary
                 // carries the message; the caller ends with it)
                 v.inputs.clear();

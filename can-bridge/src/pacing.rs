@@ -190,7 +190,7 @@ impl Pacing for Lockstep {
             return Ok(None);
         }
         let slots = tp.inbox.take_oldest(complete);
-        Ok(Some(tp.rx_set(slots, complete, true, None)?))
+        Ok(Some(tp.rx_set(slots, complete, true, None, false)?))
     }
 
     fn flush_row(&self, k: u64) -> bool {
@@ -210,11 +210,44 @@ pub struct Realtime {
     wall0: Instant,
     jitter: Samples,
     deadline_misses: u64,
+    /// The current cycle is [late](KeptTime::begin).
+    late: bool,
+    kept_time: KeptTime,
+}
+
+/// Which cycles of a real-time node are its own catch-up. A cycle whose tick had passed when
+/// the previous one ended does not wait: it runs right after it. When that is within a period
+/// of the last cycle that kept time, it is late: catching up after a stall runs many cycles in
+/// little wall time, in which no peer can have sent a new set for each. The cycles of a node
+/// that overruns every period are each a period apart, and each keeps time.
+#[derive(Debug, Clone, Copy)]
+struct KeptTime {
+    period: Duration,
+    /// When the last cycle that kept time began.
+    last: Option<Instant>,
+}
+
+impl KeptTime {
+    /// A cycle with this `tick` begins `now`: is it late?
+    fn begin(&mut self, now: Instant, tick: Instant) -> bool {
+        let late = now > tick && self.last.is_some_and(|t| now.duration_since(t) < self.period);
+        if !late {
+            self.last = Some(now);
+        }
+        late
+    }
 }
 
 impl Realtime {
     pub fn new(period: f64) -> Realtime {
-        Realtime { period, wall0: Instant::now(), jitter: Samples::default(), deadline_misses: 0 }
+        Realtime {
+            period,
+            wall0: Instant::now(),
+            jitter: Samples::default(),
+            deadline_misses: 0,
+            late: false,
+            kept_time: KeptTime { period: Duration::from_secs_f64(period), last: None },
+        }
     }
 
     /// The wall-clock time of simulated time `t`.
@@ -234,6 +267,7 @@ impl Pacing for Realtime {
 
     fn tick(&mut self, k: u64, tp: &mut Transport) -> Result<(), String> {
         let tick = self.at(k as f64 * self.period);
+        self.late = self.kept_time.begin(Instant::now(), tick);
         wait_until(tick, tp)?;
         self.jitter.push(Instant::now().saturating_duration_since(tick).as_secs_f64());
         Ok(())
@@ -258,7 +292,7 @@ impl Pacing for Realtime {
             }
         }
         let (slots, fresh, newest_arrival) = tp.inbox.take_newest();
-        Ok(Some(tp.rx_set(slots, fresh, false, newest_arrival)?))
+        Ok(Some(tp.rx_set(slots, fresh, false, newest_arrival, self.late)?))
     }
 
     fn after_step(&mut self, k: u64, outputs: &[f64], tp: &mut Transport, role: &mut dyn Role) -> Result<(), String> {
@@ -299,6 +333,51 @@ fn wait_until(deadline: Instant, tp: &mut Transport) -> Result<(), String> {
             tp.receive(left - Duration::from_millis(1))?;
         } else {
             std::thread::yield_now();
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn kept(period_ms: u64) -> KeptTime {
+        KeptTime { period: Duration::from_millis(period_ms), last: None }
+    }
+
+    #[test]
+    fn cycles_that_wait_for_their_tick_keep_time() {
+        let (t0, p) = (Instant::now(), Duration::from_millis(10));
+        let mut k = kept(10);
+        for i in 0..10 {
+            let tick = t0 + p * i;
+            assert!(!k.begin(tick + Duration::from_micros(20), tick), "cycle {i}");
+        }
+    }
+
+    #[test]
+    fn a_catch_up_after_a_stall_is_late_but_its_first_cycle() {
+        // stalled from cycle 5 to 35: on resume, cycles 5..35 run 50 us apart
+        let (t0, p) = (Instant::now(), Duration::from_millis(10));
+        let mut k = kept(10);
+        assert!(!k.begin(t0, t0));
+        let resume = t0 + p * 35;
+        let late: Vec<bool> =
+            (5..35).map(|i| k.begin(resume + Duration::from_micros(50) * (i - 5), t0 + p * i)).collect();
+        assert!(!late[0] && late[1..].iter().all(|&l| l), "{late:?}");
+        // cycle 35's tick passed during the catch-up, too; cycle 36's is waited for again
+        assert!(k.begin(resume + Duration::from_micros(1500), t0 + p * 35));
+        assert!(!k.begin(t0 + p * 36 + Duration::from_micros(20), t0 + p * 36));
+    }
+
+    #[test]
+    fn a_node_that_overruns_every_period_keeps_time() {
+        // each cycle takes 1.5 periods: every tick has passed, but the cycles are a period apart
+        let (t0, p) = (Instant::now(), Duration::from_millis(10));
+        let mut k = kept(10);
+        for i in 0..20u32 {
+            let now = t0 + p * 3 * i / 2;
+            assert!(!k.begin(now, t0 + p * i), "cycle {i}");
         }
     }
 }

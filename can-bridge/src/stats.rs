@@ -6,6 +6,7 @@ use std::collections::BTreeMap;
 
 use crate::codec::Reject;
 use crate::drive_fault::FaultStats;
+use crate::sensor_loss::OnSensorLoss;
 
 /// Reception counts of one message.
 #[derive(Debug, Clone, Default, serde::Serialize)]
@@ -58,12 +59,20 @@ pub struct CanOpenStats {
 
 /// Real time, controller: the cycles after the first complete sensor set whose set was not
 /// complete (some of the robot's frames of the period had not come), so that the FMU ran on the
-/// values it was given before; and the longest run of such cycles, from which cycle.
+/// values it was given before; the longest run of such cycles, from which cycle; and what the
+/// controller's `--on-sensor-loss` made of them ([`crate::sensor_loss`]).
 #[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]
 pub struct HeldSensorCycles {
     pub total: u64,
     pub longest: u64,
     pub longest_from_cycle: u64,
+    /// Of `total`, the cycles the controller itself began late, right after the previous one
+    /// (catching up after its own stall; they do not count towards the timeout).
+    pub late: u64,
+    pub policy: OnSensorLoss,
+    pub timeout_periods: u64,
+    /// Policy stop: the message the run ended with.
+    pub stopped_by: Option<String>,
 }
 
 /// Timing figures (realtime mode), in seconds.

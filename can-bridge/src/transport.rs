@@ -308,6 +308,10 @@ pub struct RxSet {
     pub synchronous: bool,
     /// Real time: arrival of the newest frame used.
     pub newest_arrival: Option<Instant>,
+    /// Real time: this node ran the cycle right after its previous one, its tick past, within a
+    /// period of its last cycle that kept time (catching up after its own stall): an incomplete
+    /// set is then not the sender's silence.
+    pub late: bool,
     /// `--drives canopen`, robot: what the drives did this period.
     pub drives: Option<DrivesStatus>,
 }
@@ -544,6 +548,7 @@ impl<'a> Transport<'a> {
         valid: bool,
         synchronous: bool,
         newest_arrival: Option<Instant>,
+        late: bool,
     ) -> Result<RxSet, String> {
         let mut data: Vec<Option<f64>> = self
             .rx_links
@@ -552,12 +557,12 @@ impl<'a> Transport<'a> {
             .collect();
         let mut drives = None;
         if let Some(p) = &mut self.port {
-            let (values, status) = p.take(synchronous, &mut self.answers);
+            let (values, status) = p.take(synchronous, late, &mut self.answers);
             data.extend(values);
             drives = status;
             self.flush_answers()?;
         }
-        Ok(RxSet { slots, data, valid, synchronous, newest_arrival, drives })
+        Ok(RxSet { slots, data, valid, synchronous, newest_arrival, late, drives })
     }
 
     /// The reception counts and the CANopen side's into the summary.
@@ -570,7 +575,7 @@ impl<'a> Transport<'a> {
     }
 
     /// The CANopen master: why the run is to end now (`--on-drive-fault stop`), if it is.
-    pub fn fault_stop(&self) -> Option<&str> {
+    pub fn stop_reason(&self) -> Option<&str> {
         self.port.as_ref()?.fault_stop()
     }
 

@@ -11,7 +11,6 @@ use std::time::Duration;
 use can_bridge::bus::{Bus, Frame, InProcessBus, InProcessHub};
 use can_bridge::codec;
 use can_bridge::dbc::{Database, Layout};
-use can_bridge::drive_fault::OnDriveFault;
 use can_bridge::mapping;
 use can_bridge::pacing::Mode;
 use common::{Pace, Rng, Run, run_node};
@@ -274,12 +273,7 @@ fn a_flood_cannot_keep_a_lockstep_node_waiting_past_its_timeout() {
     // Criterion (the standard's "no call hangs"): a lockstep controller whose peer never comes
     // fails with the no-set error after its timeout (0.5 s), although frames keep arriving faster
     // than it takes them in. 60 s is only the bound past which the test calls it a hang.
-    let pace = Pace {
-        mode: Mode::Lockstep,
-        duration: 1.0,
-        timeout: Duration::from_millis(500),
-        on_drive_fault: OnDriveFault::Stop,
-    };
+    let pace = Pace { timeout: Duration::from_millis(500), ..Pace::new(Mode::Lockstep, 1.0) };
     let (run, sent) = alone_under_a_flood("controller", pace, Duration::from_secs(60));
     let err = run.err().expect("no peer: the run must fail");
     assert!(err.contains("no complete set of frames within 0.500 s"), "{err}");
@@ -290,8 +284,7 @@ fn a_flood_cannot_keep_a_lockstep_node_waiting_past_its_timeout() {
 fn a_flood_cannot_keep_a_realtime_node_from_its_ticks() {
     // Criterion: a real-time robot alone under a flood it cannot keep up with runs its 30 cycles
     // and ends (taking in each tick only what had arrived by then), having counted the flood.
-    let pace =
-        Pace { mode: Mode::Realtime, duration: 0.3, timeout: common::TIMEOUT, on_drive_fault: OnDriveFault::Stop };
+    let pace = Pace::new(Mode::Realtime, 0.3);
     let (run, sent) = alone_under_a_flood("robot", pace, Duration::from_secs(60));
     let run = run.expect("the robot rides out a missing controller");
     assert_eq!(run.summary.cycles, 30);

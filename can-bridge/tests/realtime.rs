@@ -9,6 +9,7 @@ use can_bridge::dbc::Database;
 use can_bridge::drive_fault::OnDriveFault;
 use can_bridge::mapping;
 use can_bridge::pacing::Mode;
+use can_bridge::sensor_loss::{OnSensorLoss, SensorLoss};
 use common::{Outage, Pace, run_node, run_node_with, run_paced};
 
 /// Held by each test for its whole run (the test harness runs tests on parallel threads).
@@ -102,10 +103,12 @@ enum Lost {
 /// The pair in real time (the robot runs 0.1 s longer, so that it sees the controller's last
 /// cycle) with one side's frames lost from its 41st to its 45th `trigger` frame (five periods):
 /// the controller's SYNC or heartbeat, so that the robot's drives fault at their watchdog's 2
-/// periods; or the robot's driver status (DBC) or drive 1's TPDO1 (CANopen).
+/// periods; or the robot's driver status (DBC) or drive 1's TPDO1 (CANopen). The controller
+/// answers by its policies `on_drive_fault` and `on_sensor_loss` (timeout: the default).
 fn outage(
     canopen: bool,
     on_drive_fault: OnDriveFault,
+    on_sensor_loss: OnSensorLoss,
     seconds: f64,
     lost: Lost,
 ) -> (Result<common::Run, String>, Result<common::Run, String>) {
@@ -121,7 +124,8 @@ fn outage(
     let window = |side| if side == lost { 41..46 } else { 0..0 };
     let c_bus = Outage::new(hub.endpoint("controller"), c_trigger, window(Lost::Controller));
     let r_bus = Outage::new(hub.endpoint("robot"), r_trigger, window(Lost::Robot));
-    let pace = |duration| Pace { mode: Mode::Realtime, duration, timeout: common::TIMEOUT, on_drive_fault };
+    let sensor_loss = SensorLoss { policy: on_sensor_loss, ..SensorLoss::default() };
+    let pace = |duration| Pace { on_drive_fault, sensor_loss, ..Pace::new(Mode::Realtime, duration) };
     std::thread::scope(|s| {
         let r = s.spawn(|| run_paced(&db, "robot", r_map, r_bus, pace(seconds + 0.1), dir.path()));
         let c = s.spawn(|| run_paced(&db, "controller", c_map, c_bus, pace(seconds), dir.path()));
@@ -157,7 +161,7 @@ fn by_default_the_controller_stops_at_a_drive_fault_with_its_message() {
     // of the robot's fault (the status frame's way back), before cycle 60, with a message
     // naming the drivers, the cycle and the cause; the log and summary are the caller's.
     let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
-    let (c, r) = outage(false, OnDriveFault::default(), 1.0, Lost::Controller);
+    let (c, r) = outage(false, OnDriveFault::default(), OnSensorLoss::default(), 1.0, Lost::Controller);
     let (c, r) = (c.unwrap(), r.unwrap());
     let f = c.summary.drive_faults.as_ref().expect("the controller's fault figures");
     let message = f.stopped_by.as_deref().expect("the run stopped at the fault");
@@ -173,9 +177,11 @@ fn by_default_the_controller_stops_at_a_drive_fault_with_its_message() {
 /// `--on-drive-fault reset` after the outage: `faults` faults, each acknowledged once and
 /// recovered; the robot in fault once before the controller's end (it runs 10 cycles longer,
 /// alone), for at most `rows` rows; the controller's 100 cycles all run, and after the recovery
-/// the robot applies its currents again. Returns the controller's run.
+/// the robot applies its currents again. Returns the controller's run. Without SYNC the
+/// CANopen drives send no TPDO either, so their master also goes without its sensor values
+/// for five periods: the outage is ridden out with `--on-sensor-loss continue`.
 fn assert_reset_recovers(canopen: bool, faults: u64, rows: usize) -> common::Run {
-    let (c, r) = outage(canopen, OnDriveFault::Reset, 1.0, Lost::Controller);
+    let (c, r) = outage(canopen, OnDriveFault::Reset, OnSensorLoss::Continue, 1.0, Lost::Controller);
     let (c, r) = (c.unwrap(), r.unwrap());
     let f = c.summary.drive_faults.as_ref().unwrap();
     assert_eq!((f.faults, f.acknowledged, f.recovered, f.stopped_by.as_deref()), (faults, faults, faults, None));
@@ -212,7 +218,7 @@ fn with_continue_the_canopen_drives_stay_faulted_to_the_end() {
     // Criterion: the 18 faults are counted, none acknowledged; the drives stay in fault (zero
     // current) from the fault to the controller's last cycle, which all run.
     let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
-    let (c, r) = outage(true, OnDriveFault::Continue, 1.0, Lost::Controller);
+    let (c, r) = outage(true, OnDriveFault::Continue, OnSensorLoss::Continue, 1.0, Lost::Controller);
     let (c, r) = (c.unwrap(), r.unwrap());
     let f = c.summary.drive_faults.as_ref().unwrap();
     assert_eq!((f.faults, f.acknowledged, f.recovered, f.stopped_by.as_deref()), (18, 0, 0, None), "{f:?}");
@@ -225,16 +231,40 @@ fn with_continue_the_canopen_drives_stay_faulted_to_the_end() {
 }
 
 #[test]
-fn the_controller_counts_the_cycles_it_ran_on_held_sensor_values() {
+fn with_continue_the_controller_counts_the_cycles_it_ran_on_held_sensor_values() {
     // Criterion: with the robot's frames lost for its 41st to 45th status frame (five periods),
     // the controller's longest run of cycles on held sensor values is 4 to 7 cycles long and
-    // starts within 5 cycles of the robot's cycle 40 (the two clocks' phase); a controller that
-    // is not told (before: nothing) fails this.
+    // starts within 5 cycles of the robot's cycle 40 (the two clocks' phase), none of them late
+    // by the controller's own doing; under `continue` all 100 cycles run.
     let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
-    let (c, r) = outage(false, OnDriveFault::Continue, 1.0, Lost::Robot);
+    let (c, r) = outage(false, OnDriveFault::Continue, OnSensorLoss::Continue, 1.0, Lost::Robot);
     let (c, _) = (c.unwrap(), r.unwrap());
     let h = c.summary.held_sensor_cycles.clone().expect("real time: the held cycles are counted");
     assert!((4..=7).contains(&h.longest), "{h:?}");
     assert!(h.longest_from_cycle.abs_diff(40) <= 5, "{h:?}");
-    assert!(h.total >= h.longest, "{h:?}");
+    assert!(h.total >= h.longest && h.late == 0 && h.stopped_by.is_none(), "{h:?}");
+    assert_eq!(c.summary.cycles, 100);
+}
+
+#[test]
+fn by_default_the_controller_stops_when_the_robots_frames_stop_for_two_periods() {
+    // Criterion: under the defaults (--on-sensor-loss stop, --sensor-timeout 2) the same outage
+    // ends the controller's run at its second cycle on held values, before the FMU steps on
+    // it: within 5 + 2 cycles of the robot's cycle 40, with a message naming the cycles; the
+    // log's last row is that cycle's outputs. Before this, the controller ran on to the end.
+    for canopen in [false, true] {
+        let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+        let (c, r) = outage(canopen, OnDriveFault::default(), OnSensorLoss::default(), 1.0, Lost::Robot);
+        let (c, _) = (c.unwrap(), r.unwrap());
+        let h = c.summary.held_sensor_cycles.clone().expect("real time: the held cycles are counted");
+        let message = h.stopped_by.as_deref().expect("the run stopped on the lost robot");
+        assert!(message.starts_with("the robot's sensor frames did not come for 2 periods (cycles "), "{message}");
+        assert!(message.contains("--on-sensor-loss"), "{message}");
+        assert_eq!((h.longest, h.late), (2, 0), "canopen {canopen}: {h:?}");
+        let stopped = h.longest_from_cycle + 1;
+        assert_eq!(c.summary.cycles, stopped, "canopen {canopen}: no step on the second held cycle");
+        assert!(stopped.abs_diff(41) <= 6, "canopen {canopen}: stopped at {stopped}");
+        assert_eq!(c.log.rows as u64, stopped + 1, "canopen {canopen}: rows 0..=k");
+        assert!(c.summary.drive_faults.as_ref().is_none_or(|f| f.stopped_by.is_none()), "{:?}", c.summary);
+    }
 }

@@ -11,6 +11,7 @@ use can_bridge::drive_fault::OnDriveFault;
 use can_bridge::mapping::{self, Direction, DriverConfig, Mapping, Resolved, VarKind, Variable};
 use can_bridge::protocol;
 use can_bridge::role::{ControllerRole, Inputs, MissingSet, RobotRole, Role};
+use can_bridge::sensor_loss::SensorLoss;
 use can_bridge::stats::Summary;
 use can_bridge::transport::{Freshness, RxSet, RxSignal, Transport};
 
@@ -31,7 +32,7 @@ fn take(tp: &mut Transport, k: u64) -> RxSet {
     tp.drain().unwrap();
     let complete = tp.inbox.all_queued();
     let slots = tp.inbox.take_oldest(complete);
-    tp.rx_set(slots, complete, true, None).unwrap()
+    tp.rx_set(slots, complete, true, None, false).unwrap()
 }
 
 /// The two roles on one in-process bus, lockstep; the drivers' limit 10 A.
@@ -44,7 +45,7 @@ fn pair<'a>(
     let hub = InProcessHub::new();
     let c_tp = Transport::new(db, c_res, Box::new(hub.endpoint("c")), Freshness::Lockstep, None).unwrap();
     let r_tp = Transport::new(db, r_res, Box::new(hub.endpoint("r")), Freshness::Lockstep, None).unwrap();
-    let c = ControllerRole::new(c_res, OnDriveFault::default()).unwrap();
+    let c = ControllerRole::new(c_res, OnDriveFault::default(), SensorLoss::default()).unwrap();
     let r = RobotRole::new(r_res, DriverConfig { current_limit: 10.0, watchdog_periods }).unwrap();
     (c_tp, r_tp, c, r)
 }

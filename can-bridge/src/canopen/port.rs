@@ -206,9 +206,11 @@ impl Drives {
         }
     }
 
-    /// The currents of this period (after the SYNC; without one, the watchdog counts it).
-    fn take(&mut self, out: &mut Vec<Frame>) -> (Vec<Option<f64>>, DrivesStatus) {
-        if !self.synced {
+    /// The currents of this period (after the SYNC; without one, the watchdog counts it unless
+    /// this side began the period `late`, catching up after its own stall: the master was not
+    /// silent, its SYNCs came in the period that drained them).
+    fn take(&mut self, late: bool, out: &mut Vec<Frame>) -> (Vec<Option<f64>>, DrivesStatus) {
+        if !self.synced && !late {
             self.stats.missed_syncs += 1;
             for n in &mut self.nodes {
                 let frames = n.missed_sync();
@@ -730,10 +732,15 @@ impl Port {
     }
 
     /// The FMU's inputs from the port this cycle, and (robot) the drives' status.
-    pub fn take(&mut self, lockstep: bool, out: &mut Vec<Frame>) -> (Vec<Option<f64>>, Option<DrivesStatus>) {
+    pub fn take(
+        &mut self,
+        lockstep: bool,
+        late: bool,
+        out: &mut Vec<Frame>,
+    ) -> (Vec<Option<f64>>, Option<DrivesStatus>) {
         match self {
             Port::Drives(d) => {
-                let (v, s) = d.take(out);
+                let (v, s) = d.take(late, out);
                 (v, Some(s))
             }
             Port::Master(m) => (m.take(lockstep), None),
@@ -791,11 +798,11 @@ mod tests {
         d.intake(&f(SYNC_COB, &[sync_counter(5)]), &mut out);
         d.intake(&f(SYNC_COB, &[sync_counter(5)]), &mut out);
         assert!(d.synced && d.stats.syncs == 1 && d.stats.stale_syncs == 2, "a second SYNC in a cycle");
-        let (currents, status) = d.take(&mut out);
+        let (currents, status) = d.take(false, &mut out);
         assert_eq!(currents, [Some(0.0), Some(0.0)]);
         assert!(status.disabled && !status.fault);
         // a period without its SYNC is counted
-        d.take(&mut out);
+        d.take(false, &mut out);
         assert_eq!(d.stats.missed_syncs, 1);
     }
 

@@ -2,13 +2,15 @@
 //! with the answer to a latched watchdog fault (`--on-drive-fault`, [`crate::drive_fault`]: the
 //! acknowledgement is a command set with `enable` = 0). Beside CANopen drives the transport's
 //! port is their master (and watches their faults); the role checks the robot's cycle of the
-//! sensor frames as it does with the DBC protocol.
+//! sensor frames as it does with the DBC protocol, and in real time answers a robot whose sensor
+//! frames stop (`--on-sensor-loss`, [`crate::sensor_loss`]).
 
 use super::{Inputs, Role, needed};
 use crate::drive_fault::{FaultWatch, OnDriveFault};
 use crate::mapping::Resolved;
 use crate::protocol::{self, NO_SENSOR_CYCLE};
-use crate::stats::{HeldSensorCycles, Summary};
+use crate::sensor_loss::{HeldWatch, SensorLoss};
+use crate::stats::Summary;
 use crate::transport::{Outbox, RxSet, RxSignal, TxSignal};
 
 /// The heartbeat's signals (none beside CANopen drives: the master's NMT, SYNC and controlword
@@ -32,37 +34,12 @@ pub struct ControllerRole {
     /// Lockstep: sensor sets whose `robot_cycle` was not the controller's cycle.
     cycle_mismatches: u64,
     /// Real time: the cycles since the first complete sensor set that ran on held values (the
-    /// robot's frames of the period did not all come), and the longest run of them.
-    held: HeldSets,
-}
-
-/// Runs of cycles without a fresh sensor set (real time).
-#[derive(Debug, Clone, Copy, Default)]
-struct HeldSets {
-    seen_one: bool,
-    total: u64,
-    run: u64,
-    longest: u64,
-    longest_from: u64,
-}
-
-impl HeldSets {
-    fn cycle(&mut self, k: u64, fresh: bool) {
-        if fresh {
-            self.seen_one = true;
-            self.run = 0;
-        } else if self.seen_one {
-            self.total += 1;
-            self.run += 1;
-            if self.run > self.longest {
-                (self.longest, self.longest_from) = (self.run, k + 1 - self.run);
-            }
-        }
-    }
+    /// robot's frames of the period did not all come), and the answer to a run of them.
+    held: HeldWatch,
 }
 
 impl ControllerRole {
-    pub fn new(res: &Resolved, on_fault: OnDriveFault) -> Result<ControllerRole, String> {
+    pub fn new(res: &Resolved, on_fault: OnDriveFault, sensor_loss: SensorLoss) -> Result<ControllerRole, String> {
         let tx = |name| needed(TxSignal::role(res, name), res, name);
         let heartbeat = match res.drives {
             Some(_) => None,
@@ -83,7 +60,7 @@ impl ControllerRole {
             drivers_reported_fault: 0,
             faults,
             cycle_mismatches: 0,
-            held: HeldSets::default(),
+            held: HeldWatch::new(sensor_loss),
         })
     }
 }
@@ -115,7 +92,7 @@ impl Role for ControllerRole {
             self.last_sensor_cycle = Some(rc as u64);
         }
         if !rx.synchronous {
-            self.held.cycle(k, rx.valid);
+            self.held.cycle(k, rx.valid, rx.late);
         }
         let fault = self.watchdog_fault.and_then(|at| rx.get(at));
         if fault.is_some_and(|f| f != 0.0) {
@@ -127,8 +104,8 @@ impl Role for ControllerRole {
         inputs.feed(rx);
     }
 
-    fn fault_stop(&self) -> Option<&str> {
-        self.faults.as_ref()?.stop()
+    fn stop_reason(&self) -> Option<&str> {
+        self.faults.as_ref().and_then(FaultWatch::stop).or_else(|| self.held.stop())
     }
 
     fn summarize(&self, s: &mut Summary) {
@@ -137,12 +114,6 @@ impl Role for ControllerRole {
             s.drive_faults = Some(w.stats().clone());
         }
         s.cycle_mismatches = self.cycle_mismatches;
-        if self.held.seen_one {
-            s.held_sensor_cycles = Some(HeldSensorCycles {
-                total: self.held.total,
-                longest: self.held.longest,
-                longest_from_cycle: self.held.longest_from,
-            });
-        }
+        s.held_sensor_cycles = self.held.stats().cloned();
     }
 }

@@ -23,6 +23,7 @@ pub use robot::RobotRole;
 use crate::drive_fault::OnDriveFault;
 use crate::mapping::{DriverConfig, Resolved};
 use crate::protocol::RoleKind;
+use crate::sensor_loss::SensorLoss;
 use crate::stats::Summary;
 use crate::transport::{Outbox, RxSet};
 
@@ -128,18 +129,24 @@ pub trait Role {
     /// The role's figures into the summary (after the pacing's).
     fn summarize(&self, _s: &mut Summary) {}
 
-    /// Why the run is to end now (a drive's fault under `--on-drive-fault stop`), if it is.
-    fn fault_stop(&self) -> Option<&str> {
+    /// Why the run is to end now (a drive's fault under `--on-drive-fault stop`, a lost robot
+    /// under `--on-sensor-loss stop`), if it is.
+    fn stop_reason(&self) -> Option<&str> {
         None
     }
 }
 
 /// The role a resolved mapping asks for (the robot needs its driver settings; the controller
-/// answers its drivers' faults by `on_fault`).
-pub fn new(res: &Resolved, driver: Option<DriverConfig>, on_fault: OnDriveFault) -> Result<Box<dyn Role>, String> {
+/// answers its drivers' faults by `on_fault` and a lost robot by `sensor_loss`).
+pub fn new(
+    res: &Resolved,
+    driver: Option<DriverConfig>,
+    on_fault: OnDriveFault,
+    sensor_loss: SensorLoss,
+) -> Result<Box<dyn Role>, String> {
     Ok(match (res.role, driver) {
         (RoleKind::Plain, _) => Box::new(Gateway),
-        (RoleKind::Controller, _) => Box::new(ControllerRole::new(res, on_fault)?),
+        (RoleKind::Controller, _) => Box::new(ControllerRole::new(res, on_fault, sensor_loss)?),
         (RoleKind::Robot, Some(d)) => Box::new(RobotRole::new(res, d)?),
         (RoleKind::Robot, None) => return Err("role robot needs driver settings".into()),
     })
@@ -163,6 +170,7 @@ mod tests {
             valid: true,
             synchronous: true,
             newest_arrival: None,
+            late: false,
             drives: None,
         };
         i.feed(&rx(vec![Some(1.0), None, Some(3.0)]));

@@ -134,7 +134,11 @@ impl RobotRole {
             *c = v.unwrap_or(0.0);
         }
         let DriverSide::Dbc { drivers, .. } = &mut self.side else { unreachable!("DBC side") };
-        inputs.set_all(drivers.period(if valid { Some((&self.commands, enable)) } else { None }));
+        inputs.set_all(match (valid, rx.late) {
+            (true, _) => drivers.period(Some((&self.commands, enable))),
+            (false, true) => drivers.late_period(),
+            (false, false) => drivers.period(None),
+        });
     }
 }
 

@@ -14,6 +14,7 @@ use can_bridge::launch::prepare;
 use can_bridge::mapping::{self, Mapping};
 use can_bridge::node::{Node, RunConfig};
 use can_bridge::pacing::Mode;
+use can_bridge::sensor_loss::SensorLoss;
 use can_bridge::stats::Summary;
 
 pub fn fmu(name: &str) -> PathBuf {
@@ -62,7 +63,7 @@ pub fn run_node_with(
     duration: f64,
     dir: &Path,
 ) -> Result<Run, String> {
-    run_paced(db, role, text, bus, Pace { mode, duration, timeout: TIMEOUT, on_drive_fault: OnDriveFault::Stop }, dir)
+    run_paced(db, role, text, bus, Pace::new(mode, duration), dir)
 }
 
 /// How long a lockstep node waits for a cycle's set before the peer counts as lost.
@@ -75,6 +76,21 @@ pub struct Pace {
     pub timeout: Duration,
     /// The controller's answer to a drive's fault.
     pub on_drive_fault: OnDriveFault,
+    /// The controller's answer to a robot whose frames stop (real time).
+    pub sensor_loss: SensorLoss,
+}
+
+impl Pace {
+    /// The bridge's defaults (its CLI's) in `mode` for `duration` s.
+    pub fn new(mode: Mode, duration: f64) -> Pace {
+        Pace {
+            mode,
+            duration,
+            timeout: TIMEOUT,
+            on_drive_fault: OnDriveFault::Stop,
+            sensor_loss: SensorLoss::default(),
+        }
+    }
 }
 
 /// [`run_node_with`] with its own pacing.
@@ -99,6 +115,7 @@ pub fn run_paced(
         record: vec![],
         stop: None,
         on_drive_fault: pace.on_drive_fault,
+        sensor_loss: pace.sensor_loss,
     };
     let summary = Node::new(db, p.resolved, p.fmu, Box::new(bus), cfg, m.driver)?.run()?;
     Ok(Run { summary, log: Table::read(&log) })
