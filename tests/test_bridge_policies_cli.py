@@ -92,7 +92,8 @@ def test_with_reset_the_controller_recovers_its_drives_and_runs_to_the_end(tmp_p
     assert faults["acknowledged"] == faults["faults"] == faults["recovered"], faults
     assert "acknowledging it (--on-drive-fault reset)" in err and "recovered at cycle" in err, err
     held = summary["held_sensor_cycles"]
-    assert held["stopped_by"] is None and held["late"] >= 10, held
+    # it ran the stalled periods late, back to back (each past its deadline), and no stop came of them
+    assert held["stopped_by"] is None and summary["timing"]["deadline_misses"] >= 20, (held, summary["timing"])
 
 
 @pytest.mark.parametrize("drives", ["dbc", "canopen"])

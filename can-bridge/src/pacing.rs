@@ -291,7 +291,7 @@ impl Pacing for Realtime {
                 }
             }
         }
-        let (slots, fresh, newest_arrival) = tp.inbox.take_newest();
+        let (slots, fresh, newest_arrival) = tp.inbox.take_newest(self.late);
         Ok(Some(tp.rx_set(slots, fresh, false, newest_arrival, self.late)?))
     }
 

@@ -56,6 +56,8 @@ pub struct RxSlot {
     sender: usize,
     pub queue: VecDeque<(Vec<f64>, Instant)>,
     pub latest: Option<Vec<f64>>,
+    /// Real time: a frame was taken in a late cycle since the last cycle that kept time.
+    heard_late: bool,
     pub stats: MessageStats,
 }
 
@@ -101,6 +103,7 @@ impl<'a> Inbox<'a> {
                     sender,
                     queue: VecDeque::new(),
                     latest: None,
+                    heard_late: false,
                     stats: MessageStats::default(),
                 }
             })
@@ -226,15 +229,18 @@ impl<'a> Inbox<'a> {
     }
 
     /// Real time: the newest queued frame of each message becomes its latest values (older ones
-    /// are dropped); a message without one keeps its latest. Returns the values, whether every
-    /// message had a fresh frame, and the newest arrival time.
-    pub fn take_newest(&mut self) -> (Vec<Option<Vec<f64>>>, bool, Option<Instant>) {
+    /// are dropped); a message without one keeps its latest. Returns the values; whether every
+    /// message had a frame in this cycle or, in a `late` one, since the last cycle that kept
+    /// time ([`crate::pacing`]: the cycles of a catch-up are short, so a sender's set may come
+    /// split over several of them); and the arrival of the newest frame.
+    pub fn take_newest(&mut self, late: bool) -> (Vec<Option<Vec<f64>>>, bool, Option<Instant>) {
         let mut values = Vec::with_capacity(self.slots.len());
         let mut fresh = true;
         let mut newest_arrival: Option<Instant> = None;
         for s in &mut self.slots {
             let newest = s.queue.drain(..).next_back();
-            fresh &= newest.is_some();
+            fresh &= newest.is_some() || s.heard_late;
+            s.heard_late = late && (s.heard_late || newest.is_some());
             if let Some((v, at)) = newest {
                 s.latest = Some(v);
                 newest_arrival = Some(newest_arrival.map_or(at, |a| a.max(at)));
@@ -605,6 +611,30 @@ mod tests {
         let mut s = Summary::default();
         inbox.summarize(&mut s);
         assert_eq!((s.remote_frames, s.error_frames), (2, 1));
+    }
+
+    #[test]
+    fn a_set_split_over_late_cycles_is_fresh_once_every_message_came() {
+        let db = Database::hexapod();
+        let two: Vec<usize> = ["Heartbeat", "MotorCmd_L1"]
+            .iter()
+            .map(|n| db.messages.iter().position(|m| &m.name == n).unwrap())
+            .collect();
+        let mut inbox = Inbox::new(&db, &two, Freshness::Realtime);
+        let put = |inbox: &mut Inbox, slot: usize| inbox.slots[slot].queue.push_back((vec![1.0], Instant::now()));
+        put(&mut inbox, 0);
+        put(&mut inbox, 1);
+        assert!(inbox.take_newest(false).1, "a whole set in a cycle that kept time");
+        // a catch-up: the next set comes split over two late cycles
+        put(&mut inbox, 0);
+        assert!(!inbox.take_newest(true).1);
+        put(&mut inbox, 1);
+        assert!(inbox.take_newest(true).1, "every message came since the last cycle that kept time");
+        assert!(inbox.take_newest(false).1, "nor is the cycle that keeps time again told otherwise");
+        // the window starts again there: nothing new is not fresh
+        assert!(!inbox.take_newest(false).1);
+        put(&mut inbox, 0);
+        assert!(!inbox.take_newest(false).1, "on time, the set must come whole");
     }
 
     /// A bus that always has one more frame (an endless flood, faster than any taker); past a

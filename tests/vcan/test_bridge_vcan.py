@@ -576,6 +576,69 @@ def test_a_stalled_controller_answers_the_drivers_fault_by_its_policy(bridge, mo
     assert beats[-1][1]["enable"] == 1, "enabled again at the end"
 
 
+@pytest.mark.parametrize("policy", ["stop", "continue"])
+def test_a_stalled_robot_ends_the_controller_by_its_sensor_loss_policy(bridge, mock_fmus, tmp_path, policy):
+    """`--on-sensor-loss` on a kernel bus: the robot process is stopped (SIGSTOP) for 1 s, 10 of
+    its 0.1 s periods, after the controller has sent 30 heartbeats, so its sensor frames stop.
+    Criteria (written before the first run): `stop` (the default) ends the controller with
+    exit 1 and one line naming the cycles without the robot's frames, 2 periods after they
+    stopped (the default timeout), at or after the cycle of the stall; `continue` runs it to
+    its end with exit 0, at least 5 of the 10 periods counted as held, and a warning, and the
+    robot's drivers do not take their own catch-up after the stall for a silent controller: no
+    watchdog fault within 3 s of the stall (later, the controller's end trips it). A run of
+    held cycles before the stall (the emulated guest can stall by itself) runs the test again,
+    at most 3 runs."""
+    import cantools
+
+    db = cantools.database.load_file(str(DBC))
+    hb = db.get_message_by_name("Heartbeat")
+    period, stall = 0.1, 1.0
+    rt = ["--mode", "realtime", "--period", str(period)]
+    extra = [] if policy == "stop" else ["--on-sensor-loss", policy]
+    early = []
+    for attempt in range(3):
+        out = tmp_path / f"run{attempt}"
+        out.mkdir()
+        lis = Listener(BUS)
+        robot = start(bridge, "robot", mock_fmus["plant"], out, *rt, "--duration", "60")
+        ctrl = start(bridge, "controller", mock_fmus["controller"], out, *rt, "--duration", "8", *extra)
+        deadline = time.monotonic() + 90
+        beats = []
+        while len(beats) < 30 and time.monotonic() < deadline:
+            time.sleep(0.05)
+            beats = [f for f in list(lis.frames) if f.arbitration_id == hb.frame_id]
+        cycle_at_stall = hb.decode(bytes(beats[-1].data))["cycle"]
+        robot.send_signal(signal.SIGSTOP)
+        time.sleep(stall)
+        robot.send_signal(signal.SIGCONT)
+        rc = ctrl.wait(120)
+        robot.send_signal(signal.SIGTERM)
+        rs = finish(robot, out, "robot")
+        lis.stop()
+        err = (out / "controller.stderr").read_text()
+        summary = json.loads((out / "controller.json").read_text())
+        held = summary["held_sensor_cycles"]
+        if held["longest"] >= 2 and held["longest_from_cycle"] < cycle_at_stall - 1:
+            early.append(f"run {attempt}: held from cycle {held['longest_from_cycle']}, stall at {cycle_at_stall}")
+            continue
+        break
+    else:
+        pytest.fail(f"the guest stalled before the injected stall in every run: {early}")
+    if policy == "stop":
+        assert rc == 1, err
+        last = err.strip().splitlines()[-1]
+        assert last.startswith("can-bridge: the robot's sensor frames did not come for 2 periods (cycles "), err
+        assert held["stopped_by"] in last and held["longest"] == 2, held
+        assert summary["cycles"] == held["longest_from_cycle"] + 1 < 80, summary
+        return
+    assert rc == 0, err
+    assert summary["cycles"] == 80 and held["stopped_by"] is None, summary
+    assert 5 <= held["longest"] <= held["total"], held
+    assert "warning: the robot's sensor frames did not come for" in err, err
+    first_fault = rs["first_watchdog_fault_cycle"]
+    assert first_fault is None or first_fault > cycle_at_stall + 30, (cycle_at_stall, rs)
+
+
 def test_the_fd_layout_runs_at_1_khz(bridge, real_fmus, tmp_path, db):
     lis = Listener(BUS, fd=True)
     common = ["--mode", "lockstep", "--fd", "--period", "0.001", "--duration", "0.3"]
