@@ -167,13 +167,14 @@ def test_each_cycle_is_the_rpdos_then_a_counted_sync(run):
     assert cycles == round(DURATION / 0.01)
     assert syncs == [k % 240 + 1 for k in range(len(syncs))] and len(syncs) >= cycles - 1
     # python-canopen's RPDO map decodes ours: controlword enable operation, and as target torque
-    # the controller's current commands in 10 mA, in the order the controller computed them
+    # the controller's current commands in 10 mA, in the order the controller computed them;
+    # the last RPDO, at the controller's end, shuts the drive down (controlword 0x06) at 0 A
     currents = run["ctrl"]["leg[1].thigh.current"]
     for nid in (1, 2, 18):
         rpdo = run["log"]["rpdo"][str(nid)]
-        assert {cw for cw, _ in rpdo} == {0x0F}
+        assert {cw for cw, _ in rpdo[:-1]} == {0x0F} and rpdo[-1] == [0x06, 0], rpdo[-3:]
         assert len(rpdo) == len(syncs)
-    targets = [t for _, t in run["log"]["rpdo"]["2"]]
+    targets = [t for _, t in run["log"]["rpdo"]["2"][:-1]]
     expected = [int(np.sign(c) * np.floor(abs(c) / 0.01 + 0.5)) for c in currents[1 : 1 + len(targets)]]
     assert targets == expected
 

@@ -3,9 +3,11 @@
 //! Per control period the drivers get either a valid command set (every command message of the
 //! cycle arrived with a good checksum and counter) or nothing:
 //! - a valid set resets the missed-period count; each command is limited to ±`current_limit`;
-//! - without one, the count grows (once the drivers have been enabled: the watchdog is armed by
-//!   the first enable, so a robot powered up before its controller does not trip) and the drivers hold their last currents; when it reaches
-//!   `watchdog_periods` they latch the watchdog fault and apply zero current;
+//! - without one, the count grows while the drivers are enabled (the last valid set had
+//!   `enable` = 1: a robot powered up before its controller does not trip, nor do drivers that
+//!   their controller disabled as its run ended, as CiA 402 drives count only in operation
+//!   enabled) and the drivers hold their last currents; when it reaches `watchdog_periods` they
+//!   latch the watchdog fault and apply zero current;
 //! - the heartbeat's `enable` = 0 forces zero current. A latched fault is cleared only by a
 //!   valid command set with `enable` = 0 (the controller acknowledges and disables), after which
 //!   `enable` = 1 drives again: a drive never restarts by itself after losing its controller.
@@ -26,8 +28,8 @@ pub struct DriverStatus {
 pub struct Drivers {
     cfg: DriverConfig,
     applied: Vec<f64>,
+    /// The last valid set's `enable`.
     enabled: bool,
-    armed: bool,
     status: DriverStatus,
 }
 
@@ -37,7 +39,6 @@ impl Drivers {
             cfg,
             applied: vec![0.0; channels],
             enabled: false,
-            armed: false,
             status: DriverStatus { disabled: true, ..DriverStatus::default() },
         }
     }
@@ -58,14 +59,13 @@ impl Drivers {
                     self.status.watchdog_fault = false;
                 }
                 self.enabled = enable;
-                self.armed |= enable;
                 for (a, &c) in self.applied.iter_mut().zip(cmd) {
                     let lim = self.cfg.current_limit;
                     limited |= c.abs() > lim;
                     *a = c.clamp(-lim, lim);
                 }
             }
-            None if !self.armed => {}
+            None if !self.enabled => {}
             None => {
                 self.status.missed_periods = self.status.missed_periods.saturating_add(1);
                 if self.status.missed_periods >= self.cfg.watchdog_periods {
@@ -118,6 +118,17 @@ mod tests {
             assert_eq!(d.period(None), &[0.0, 0.0]);
         }
         assert!(!d.status().watchdog_fault && d.status().disabled);
+    }
+
+    #[test]
+    fn drivers_their_controller_disabled_do_not_trip_when_its_frames_stop() {
+        let mut d = drivers();
+        d.period(Some((&[3.0, 4.0], true)));
+        assert_eq!(d.period(Some((&[3.0, 4.0], false))), &[0.0, 0.0], "the controller's last set");
+        for _ in 0..5 {
+            assert_eq!(d.period(None), &[0.0, 0.0]);
+        }
+        assert!(!d.status().watchdog_fault && d.status().disabled && d.status().missed_periods == 0);
     }
 
     #[test]

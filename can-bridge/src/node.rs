@@ -173,7 +173,8 @@ impl<'a> Node<'a> {
         if let Some(l) = log.as_mut() {
             l.flush()?;
         }
-        result?;
+        let last = result?;
+        self.pacing.farewell(last, &v.outputs, &mut self.transport, self.role.as_mut())?;
         self.fmu.terminate()?;
         summary.wall_time_s = wall0.elapsed().as_secs_f64();
         self.transport.summarize(&mut summary);
@@ -182,24 +183,25 @@ impl<'a> Node<'a> {
         Ok(summary)
     }
 
-    /// Cycles 0..n (and the outputs at t_n), logging each.
-    fn cycles(&mut self, n: u64, v: &mut Values, log: &mut Option<CsvLog>, s: &mut Summary) -> Result<(), String> {
+    /// Cycles 0..n (and the outputs at t_n), logging each. Returns the cycle the run ended in
+    /// (n, or where a signal or a policy stopped it).
+    fn cycles(&mut self, n: u64, v: &mut Values, log: &mut Option<CsvLog>, s: &mut Summary) -> Result<u64, String> {
         let h = self.cfg.period;
         for k in 0..=n {
             if stopping(self.cfg.stop) {
                 s.stopped_early = true;
-                break;
+                return Ok(k);
             }
             self.pacing.tick(k, &mut self.transport)?;
             let t = k as f64 * h;
             if k == n {
                 v.inputs.clear();
                 write_row(log, t, v, self.role.as_ref(), true)?;
-                break;
+                return Ok(k);
             }
             let Some(rx) = self.pacing.before_step(k, &v.outputs, &mut self.transport, self.role.as_mut())? else {
                 s.stopped_early = true;
-                break;
+                return Ok(k);
             };
             self.role.apply(k, &rx, &mut v.inputs);
             if self.role.stop_reason().or_else(|| self.transport.stop_reason()).is_some() {
@@ -209,7 +211,7 @@ impl<'a> Node<'a> {
                 // carries the message; the caller ends with it)
                 v.inputs.clear();
                 write_row(log, t, v, self.role.as_ref(), true)?;
-                break;
+                return Ok(k);
             }
             self.set_inputs(&v.inputs)?;
             write_row(log, t, v, self.role.as_ref(), self.pacing.flush_row(k))?;
@@ -219,7 +221,7 @@ impl<'a> Node<'a> {
             self.read_outputs(v)?;
             self.pacing.after_step(k, &v.outputs, &mut self.transport, self.role.as_mut())?;
         }
-        Ok(())
+        Ok(n)
     }
 }
 

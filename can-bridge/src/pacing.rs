@@ -78,6 +78,14 @@ pub trait Pacing {
         Ok(())
     }
 
+    /// The run ended in cycle `k` (its set not sent: the sets are numbered by the cycle whose
+    /// step computed them): send the role's last set as cycle `k` ([`Role::farewell`]), with the
+    /// FMU's last `outputs`. Real time only: in lockstep the peer
+    /// takes only frames of its own cycles, and the pair ends together.
+    fn farewell(&mut self, _k: u64, _outputs: &[f64], _tp: &mut Transport, _role: &mut dyn Role) -> Result<(), String> {
+        Ok(())
+    }
+
     /// Flush the log row of cycle `k` to the file at once.
     fn flush_row(&self, k: u64) -> bool;
 
@@ -301,6 +309,15 @@ impl Pacing for Realtime {
         send(k, outputs, peer_seen, tp, role)?;
         if Instant::now() > self.at((k + 1) as f64 * self.period) {
             self.deadline_misses += 1;
+        }
+        Ok(())
+    }
+
+    fn farewell(&mut self, k: u64, outputs: &[f64], tp: &mut Transport, role: &mut dyn Role) -> Result<(), String> {
+        if role.farewell() {
+            tp.farewell();
+            let peer_seen = tp.inbox.all_seen();
+            send(k, outputs, peer_seen, tp, role)?;
         }
         Ok(())
     }

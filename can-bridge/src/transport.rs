@@ -482,6 +482,13 @@ impl<'a> Transport<'a> {
         }
     }
 
+    /// The run has ended: the next frames are this node's last ([`crate::role::Role::farewell`]).
+    pub fn farewell(&mut self) {
+        if let Some(p) = &mut self.port {
+            p.farewell();
+        }
+    }
+
     /// Encode and send this node's messages for cycle `k`, then the CANopen side's frames.
     pub fn send(&mut self, k: u64) -> Result<(), String> {
         self.outbox.send(self.db, self.bus.as_mut(), k)?;

@@ -10,88 +10,82 @@ use can_bridge::drive_fault::OnDriveFault;
 use can_bridge::mapping;
 use can_bridge::pacing::Mode;
 use can_bridge::sensor_loss::{OnSensorLoss, SensorLoss};
-use common::{Outage, Pace, run_node, run_node_with, run_paced};
+use common::{Outage, Pace, run_node_with, run_paced};
 
 /// Held by each test for its whole run (the test harness runs tests on parallel threads).
 static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
 #[test]
-fn the_drivers_trip_within_two_periods_when_the_controller_stops() {
-    let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
-    let db = Database::hexapod();
-    let dir = tempfile::tempdir().unwrap();
-    let hub = InProcessHub::new();
-    let (c_bus, r_bus) = (hub.endpoint("controller"), hub.endpoint("robot"));
-    let (c, r) = std::thread::scope(|s| {
-        let c = s.spawn(|| run_node(&db, "controller", c_bus, Mode::Realtime, 1.0, dir.path()));
-        let r = s.spawn(|| run_node(&db, "robot", r_bus, Mode::Realtime, 2.0, dir.path()));
-        (c.join().unwrap().unwrap(), r.join().unwrap().unwrap())
-    });
-    assert_eq!(c.summary.cycles, 100);
-    let fault = r.log.col("driver.watchdog_fault");
-    let first = fault.iter().position(|&f| f == 1.0).expect("the watchdog tripped");
-    let missed = r.log.col("driver.missed_periods");
-    // the last period with a valid command set, then at most 2 periods to the fault
-    let last_ok = missed[..first].iter().rposition(|&m| m == 0.0).unwrap();
-    assert!(first - last_ok <= 2, "fault at row {first}, last command at row {last_ok}");
-    assert!(last_ok >= 90, "the controller ran 100 cycles, commands stopped at robot row {last_ok}");
-    for (k, &f) in fault.iter().enumerate().take(fault.len() - 1).skip(first) {
-        assert_eq!(f, 1.0, "row {k}");
-        for i in 1..=6 {
-            for j in ["rotating", "thigh", "shank"] {
-                assert_eq!(r.log.col(&format!("leg[{i}].{j}.current"))[k], 0.0, "row {k}");
-            }
-        }
+fn a_controllers_end_disables_the_drivers_without_a_fault() {
+    // Criterion: a controller whose run ends (1 s) while its robot runs on (2 s) disables its
+    // drives with its last set (DBC: enable = 0; CANopen: controlword shutdown): the robot's
+    // log shows no watchdog fault in any row, and from 10 rows after the controller's end on
+    // every drive is disabled at zero current. Before, the drives faulted 2 periods after it.
+    for canopen in [false, true] {
+        let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+        let db = Database::hexapod();
+        let dir = tempfile::tempdir().unwrap();
+        let hub = InProcessHub::new();
+        let (c_map, r_map) = maps(canopen);
+        let (c_bus, r_bus) = (hub.endpoint("controller"), hub.endpoint("robot"));
+        let (c, r) = std::thread::scope(|s| {
+            let r = s.spawn(|| run_node_with(&db, "robot", r_map, r_bus, Mode::Realtime, 2.0, dir.path()));
+            let c = s.spawn(|| run_node_with(&db, "controller", c_map, c_bus, Mode::Realtime, 1.0, dir.path()));
+            (c.join().unwrap().unwrap(), r.join().unwrap().unwrap())
+        });
+        assert_eq!(c.summary.cycles, 100, "canopen {canopen}");
+        assert_eq!(r.summary.first_watchdog_fault_cycle, None, "canopen {canopen}: {:?}", r.summary);
+        assert!(r.log.col("driver.watchdog_fault").iter().all(|&f| f == 0.0), "canopen {canopen}");
+        let end = r.log.rows - 1;
+        let disabled = r.log.col("driver.disabled");
+        assert!((110..end).all(|k| disabled[k] == 1.0), "canopen {canopen}: disabled after the end");
+        assert_eq!(rows_at_zero_current(&r, 110..end), end - 110, "canopen {canopen}");
+        assert!(rows_at_zero_current(&r, 20..90) < 70, "canopen {canopen}: currents applied during the run");
     }
-    assert_eq!(r.summary.first_watchdog_fault_cycle, Some(first as u64));
-    let t = r.summary.timing.as_ref().unwrap();
-    assert!(t.latency_samples > 50, "{t:?}");
 }
 
 #[test]
-fn canopen_drives_fault_within_two_periods_when_the_master_stops() {
-    // Criterion: with --drives canopen in real time the master starts the drives (SDO, NMT)
-    // while the robot already runs, then 100 cycles of RPDOs and SYNCs without a missed
-    // period; when it stops, the drives fault within 2 periods (EMCY) at zero current.
-    let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
-    let db = Database::hexapod();
-    let dir = tempfile::tempdir().unwrap();
-    let hub = InProcessHub::new();
-    let (c_bus, r_bus) = (hub.endpoint("controller"), hub.endpoint("robot"));
-    let (c, r) = std::thread::scope(|s| {
-        let r = s.spawn(|| {
-            run_node_with(&db, "robot", mapping::ROBOT_CANOPEN_MAPPING, r_bus, Mode::Realtime, 2.0, dir.path())
-        });
-        let c = s.spawn(|| {
-            run_node_with(
-                &db,
-                "controller",
-                mapping::CONTROLLER_CANOPEN_MAPPING,
-                c_bus,
-                Mode::Realtime,
-                1.0,
-                dir.path(),
-            )
-        });
-        (c.join().unwrap().unwrap(), r.join().unwrap().unwrap())
-    });
-    assert_eq!(c.summary.cycles, 100);
-    let mc = c.summary.canopen.as_ref().unwrap();
-    assert_eq!((mc.emergencies, mc.fault_statuswords), (0, 0), "{mc:?}");
-    let fault = r.log.col("driver.watchdog_fault");
-    let first = fault.iter().position(|&f| f == 1.0).expect("the watchdog tripped");
-    let missed = r.log.col("driver.missed_periods");
-    let last_ok = missed[..first].iter().rposition(|&m| m == 0.0).unwrap();
-    assert!(first - last_ok <= 2, "fault at row {first}, last RPDO at row {last_ok}");
-    let co = r.summary.canopen.as_ref().unwrap();
-    assert!(co.syncs >= 95 && co.emergencies >= 18, "{co:?}");
-    for (k, &f) in fault.iter().enumerate().take(fault.len() - 1).skip(first) {
-        assert_eq!(f, 1.0, "row {k}");
-        assert_eq!(r.log.col("leg[1].thigh.current")[k], 0.0, "row {k}");
+fn the_drivers_trip_within_two_periods_when_the_controller_falls_silent() {
+    // Criterion: with every frame of the controller lost from its 41st heartbeat (DBC) or SYNC
+    // (CANopen) on, its last set (the disabling one) among them, the robot's drives fault
+    // within 2 periods of the last valid command set, and stay at zero current to the end.
+    for canopen in [false, true] {
+        let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+        let (c, r) =
+            outage(canopen, OnDriveFault::default(), OnSensorLoss::default(), 1.0, Lost::Controller, 41..u64::MAX);
+        let (_, r) = (c.unwrap(), r.unwrap());
+        let fault = r.log.col("driver.watchdog_fault");
+        let first = fault.iter().position(|&f| f == 1.0).expect("the watchdog tripped");
+        let missed = r.log.col("driver.missed_periods");
+        // the last period with a valid command set, then at most 2 periods to the fault
+        let last_ok = missed[..first].iter().rposition(|&m| m == 0.0).unwrap();
+        assert!(first - last_ok <= 2, "canopen {canopen}: fault at row {first}, last command at row {last_ok}");
+        assert!(last_ok.abs_diff(40) <= 5, "canopen {canopen}: commands stopped at robot row {last_ok}");
+        let end = r.log.rows - 1;
+        assert!(fault[first..end].iter().all(|&f| f == 1.0), "canopen {canopen}: latched");
+        assert_eq!(rows_at_zero_current(&r, first..end), end - first, "canopen {canopen}: zero current in fault");
+        assert_eq!(r.summary.first_watchdog_fault_cycle, Some(first as u64), "canopen {canopen}");
+        if canopen {
+            let co = r.summary.canopen.as_ref().unwrap();
+            assert!(co.emergencies >= 18, "an RPDO-timeout EMCY of each drive: {co:?}");
+        } else {
+            let t = r.summary.timing.as_ref().unwrap();
+            assert!(t.latency_samples > 20, "{t:?}");
+        }
     }
-    // before the fault, the drives applied the controller's currents
-    assert!(r.log.col("leg[1].thigh.current")[..first].iter().any(|&x| x != 0.0));
 }
+
+/// The shipped mappings of the controller and the robot.
+fn maps(canopen: bool) -> (&'static str, &'static str) {
+    if canopen {
+        (mapping::CONTROLLER_CANOPEN_MAPPING, mapping::ROBOT_CANOPEN_MAPPING)
+    } else {
+        (mapping::CONTROLLER_MAPPING, mapping::ROBOT_MAPPING)
+    }
+}
+
+/// An outage of five periods: from the 41st to the 45th trigger frame.
+const FIVE: std::ops::Range<u64> = 41..46;
 
 /// Whose frames an outage loses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -101,7 +95,8 @@ enum Lost {
 }
 
 /// The pair in real time (the robot runs 0.1 s longer, so that it sees the controller's last
-/// cycle) with one side's frames lost from its 41st to its 45th `trigger` frame (five periods):
+/// cycle) with one side's frames lost while its count of `trigger` frames is in `frames`
+/// (`FIVE`: from the 41st to the 45th, five periods):
 /// the controller's SYNC or heartbeat, so that the robot's drives fault at their watchdog's 2
 /// periods; or the robot's driver status (DBC) or drive 1's TPDO1 (CANopen). The controller
 /// answers by its policies `on_drive_fault` and `on_sensor_loss` (timeout: the default).
@@ -111,17 +106,15 @@ fn outage(
     on_sensor_loss: OnSensorLoss,
     seconds: f64,
     lost: Lost,
+    frames: std::ops::Range<u64>,
 ) -> (Result<common::Run, String>, Result<common::Run, String>) {
     let db = Database::hexapod();
     let dir = tempfile::tempdir().unwrap();
     let hub = InProcessHub::new();
     let id = |name| db.messages.iter().find(|m| m.name == name).expect("a message of the DBC").id;
-    let (c_map, r_map, c_trigger, r_trigger) = if canopen {
-        (mapping::CONTROLLER_CANOPEN_MAPPING, mapping::ROBOT_CANOPEN_MAPPING, 0x080, 0x181)
-    } else {
-        (mapping::CONTROLLER_MAPPING, mapping::ROBOT_MAPPING, id("Heartbeat"), id("DriverStatus"))
-    };
-    let window = |side| if side == lost { 41..46 } else { 0..0 };
+    let (c_map, r_map) = maps(canopen);
+    let (c_trigger, r_trigger) = if canopen { (0x080, 0x181) } else { (id("Heartbeat"), id("DriverStatus")) };
+    let window = |side| if side == lost { frames.clone() } else { 0..0 };
     let c_bus = Outage::new(hub.endpoint("controller"), c_trigger, window(Lost::Controller));
     let r_bus = Outage::new(hub.endpoint("robot"), r_trigger, window(Lost::Robot));
     let sensor_loss = SensorLoss { policy: on_sensor_loss, ..SensorLoss::default() };
@@ -161,7 +154,7 @@ fn by_default_the_controller_stops_at_a_drive_fault_with_its_message() {
     // of the robot's fault (the status frame's way back), before cycle 60, with a message
     // naming the drivers, the cycle and the cause; the log and summary are the caller's.
     let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
-    let (c, r) = outage(false, OnDriveFault::default(), OnSensorLoss::default(), 1.0, Lost::Controller);
+    let (c, r) = outage(false, OnDriveFault::default(), OnSensorLoss::default(), 1.0, Lost::Controller, FIVE);
     let (c, r) = (c.unwrap(), r.unwrap());
     let f = c.summary.drive_faults.as_ref().expect("the controller's fault figures");
     let message = f.stopped_by.as_deref().expect("the run stopped at the fault");
@@ -181,7 +174,7 @@ fn by_default_the_controller_stops_at_a_drive_fault_with_its_message() {
 /// CANopen drives send no TPDO either, so their master also goes without its sensor values
 /// for five periods: the outage is ridden out with `--on-sensor-loss continue`.
 fn assert_reset_recovers(canopen: bool, faults: u64, rows: usize) -> common::Run {
-    let (c, r) = outage(canopen, OnDriveFault::Reset, OnSensorLoss::Continue, 1.0, Lost::Controller);
+    let (c, r) = outage(canopen, OnDriveFault::Reset, OnSensorLoss::Continue, 1.0, Lost::Controller, FIVE);
     let (c, r) = (c.unwrap(), r.unwrap());
     let f = c.summary.drive_faults.as_ref().unwrap();
     assert_eq!((f.faults, f.acknowledged, f.recovered, f.stopped_by.as_deref()), (faults, faults, faults, None));
@@ -218,7 +211,7 @@ fn with_continue_the_canopen_drives_stay_faulted_to_the_end() {
     // Criterion: the 18 faults are counted, none acknowledged; the drives stay in fault (zero
     // current) from the fault to the controller's last cycle, which all run.
     let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
-    let (c, r) = outage(true, OnDriveFault::Continue, OnSensorLoss::Continue, 1.0, Lost::Controller);
+    let (c, r) = outage(true, OnDriveFault::Continue, OnSensorLoss::Continue, 1.0, Lost::Controller, FIVE);
     let (c, r) = (c.unwrap(), r.unwrap());
     let f = c.summary.drive_faults.as_ref().unwrap();
     assert_eq!((f.faults, f.acknowledged, f.recovered, f.stopped_by.as_deref()), (18, 0, 0, None), "{f:?}");
@@ -237,7 +230,7 @@ fn with_continue_the_controller_counts_the_cycles_it_ran_on_held_sensor_values()
     // starts within 5 cycles of the robot's cycle 40 (the two clocks' phase), none of them late
     // by the controller's own doing; under `continue` all 100 cycles run.
     let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
-    let (c, r) = outage(false, OnDriveFault::Continue, OnSensorLoss::Continue, 1.0, Lost::Robot);
+    let (c, r) = outage(false, OnDriveFault::Continue, OnSensorLoss::Continue, 1.0, Lost::Robot, FIVE);
     let (c, _) = (c.unwrap(), r.unwrap());
     let h = c.summary.held_sensor_cycles.clone().expect("real time: the held cycles are counted");
     assert!((4..=7).contains(&h.longest), "{h:?}");
@@ -254,7 +247,7 @@ fn by_default_the_controller_stops_when_the_robots_frames_stop_for_two_periods()
     // log's last row is that cycle's outputs. Before this, the controller ran on to the end.
     for canopen in [false, true] {
         let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
-        let (c, r) = outage(canopen, OnDriveFault::default(), OnSensorLoss::default(), 1.0, Lost::Robot);
+        let (c, r) = outage(canopen, OnDriveFault::default(), OnSensorLoss::default(), 1.0, Lost::Robot, FIVE);
         let (c, _) = (c.unwrap(), r.unwrap());
         let h = c.summary.held_sensor_cycles.clone().expect("real time: the held cycles are counted");
         let message = h.stopped_by.as_deref().expect("the run stopped on the lost robot");

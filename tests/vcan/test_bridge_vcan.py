@@ -520,7 +520,8 @@ def test_a_stalled_controller_answers_the_drivers_fault_by_its_policy(bridge, mo
     default) ends the controller with exit 1 and one line naming the fault, after its stall
     began, its summary written; `reset` runs it to its end with exit 0, every fault counted is
     acknowledged and recovered, and the bus shows the acknowledgement (a heartbeat with enable
-    = 0 while the drivers report the fault) and the drivers' status back without the fault. A
+    = 0 while the drivers report the fault) and the drivers' status back without the fault, and
+    its last heartbeat, at its end, disables the drivers (enable = 0). A
     trip before the stall (the emulated guest can stall by itself) runs the test again, at most
     3 runs, as in the watchdog test above."""
     import cantools
@@ -529,7 +530,12 @@ def test_a_stalled_controller_answers_the_drivers_fault_by_its_policy(bridge, mo
     st, hb = db.get_message_by_name("DriverStatus"), db.get_message_by_name("Heartbeat")
     period, stall = 0.1, 1.0
     rt = ["--mode", "realtime", "--period", str(period)]
-    extra = [] if policy == "stop" else ["--on-drive-fault", policy]
+    # The guest has one vCPU: the controller's catch-up after its stall (its missed cycles back
+    # to back) starves the robot process, whose frames then did not come for 2 periods right
+    # after the catch-up in 2 of 4 runs (2026-12-25) and stopped the controller by the default
+    # --on-sensor-loss stop. Riding out a stall is `reset` with `--on-sensor-loss continue`;
+    # the sensor-loss policy has its own test below.
+    extra = [] if policy == "stop" else ["--on-drive-fault", policy, "--on-sensor-loss", "continue"]
     early = []
     for attempt in range(3):
         out = tmp_path / f"run{attempt}"
@@ -546,7 +552,7 @@ def test_a_stalled_controller_answers_the_drivers_fault_by_its_policy(bridge, mo
         ctrl.send_signal(signal.SIGCONT)
         rc = ctrl.wait(120)
         robot.send_signal(signal.SIGTERM)
-        finish(robot, out, "robot")
+        rs = finish(robot, out, "robot")
         frames = lis.stop()
         err = (out / "controller.stderr").read_text()
         summary = json.loads((out / "controller.json").read_text())
@@ -566,14 +572,17 @@ def test_a_stalled_controller_answers_the_drivers_fault_by_its_policy(bridge, mo
         assert last.startswith("can-bridge: fault of the motor drivers at cycle ") and "the run stops" in last, err
         assert faults["stopped_by"] in last and summary["cycles"] < 80, summary
         return
-    assert rc == 0, err
+    assert rc == 0, (
+        f"{err}\ncontroller: {summary.get('held_sensor_cycles')}, {summary.get('timing')}\nrobot: {rs['timing']}"
+    )
     assert summary["cycles"] == 80 and faults["faults"] >= 1, summary
     assert faults["acknowledged"] == faults["faults"] == faults["recovered"], faults
     beats = [(f.timestamp, hb.decode(bytes(f.data))) for f in frames if f.arbitration_id == hb.frame_id]
-    acks = [t for t, d in beats if t > t_first_fault and d["enable"] == 0]
+    acks = [t for t, d in beats[:-1] if t > t_first_fault and d["enable"] == 0]
     assert acks, "no heartbeat with enable = 0 after the fault"
     assert any(t > acks[0] and d["watchdog_fault"] == 0 for t, d in status), "the fault was never cleared"
-    assert beats[-1][1]["enable"] == 1, "enabled again at the end"
+    assert beats[-2][1]["enable"] == 1, "enabled again until the end"
+    assert beats[-1][1]["enable"] == 0, "the controller's last heartbeat disables the drivers"
 
 
 @pytest.mark.parametrize("policy", ["stop", "continue"])

@@ -250,6 +250,10 @@ pub struct Master {
     controlwords: Vec<u16>,
     /// The cycle of the last RPDOs and SYNC sent.
     cycle: u64,
+    /// The run has ended: the next RPDOs shut every drive down (CiA 402 transition 8) with a
+    /// target of 0, so that it goes to ready to switch on, at zero current, instead of faulting
+    /// at its watchdog.
+    ending: bool,
     faults: FaultWatch,
     stats: CanOpenStats,
 }
@@ -266,6 +270,7 @@ impl Master {
             emcy_codes: vec![0; n],
             controlwords: vec![cia402::CW_ENABLE_OPERATION; n],
             cycle: 0,
+            ending: false,
             faults: FaultWatch::new(on_fault, setup.node_ids.iter().map(|id| format!("drive {id}")).collect()),
             stats: CanOpenStats::default(),
         }
@@ -475,6 +480,9 @@ impl Master {
     /// after a fault) the command that leads from the state its statusword shows towards
     /// operation enabled (CiA 402 transitions 15, 2, 3 + 4).
     fn controlword(&mut self, k: u64, i: usize) -> u16 {
+        if self.ending {
+            return cia402::CW_SHUTDOWN;
+        }
         if !self.faults.recovering(i) {
             return cia402::CW_ENABLE_OPERATION;
         }
@@ -494,7 +502,7 @@ impl Master {
     fn frames(&mut self, k: u64, out: &mut Vec<Frame>) {
         self.cycle = k;
         for i in 0..self.ids.len() {
-            let (id, t) = (self.ids[i], self.targets[i]);
+            let (id, t) = (self.ids[i], if self.ending { 0 } else { self.targets[i] });
             let cw = self.controlword(k, i);
             self.controlwords[i] = cw;
             let (cw, t) = (cw.to_le_bytes(), t.to_le_bytes());
@@ -705,6 +713,13 @@ impl Port {
                 Ok(())
             }
             Port::Master(m) => m.put_outputs(values),
+        }
+    }
+
+    /// The run has ended: the master's next (last) RPDOs shut the drives down.
+    pub fn farewell(&mut self) {
+        if let Port::Master(m) = self {
+            m.ending = true;
         }
     }
 

@@ -36,6 +36,8 @@ pub struct ControllerRole {
     /// Real time: the cycles since the first complete sensor set that ran on held values (the
     /// robot's frames of the period did not all come), and the answer to a run of them.
     held: HeldWatch,
+    /// The run has ended: the last heartbeat disables the drivers.
+    ending: bool,
 }
 
 impl ControllerRole {
@@ -61,6 +63,7 @@ impl ControllerRole {
             faults,
             cycle_mismatches: 0,
             held: HeldWatch::new(sensor_loss),
+            ending: false,
         })
     }
 }
@@ -75,7 +78,7 @@ impl Role for ControllerRole {
             w.acknowledge(k, 0);
             w.recovering(0)
         });
-        tx.set(h.enable, f64::from(u8::from(peer_seen && !acknowledging)));
+        tx.set(h.enable, f64::from(u8::from(peer_seen && !acknowledging && !self.ending)));
         tx.set(h.sensor_cycle, self.last_sensor_cycle.map_or(NO_SENSOR_CYCLE, |c| (c & 0xFFFF) as f64));
     }
 
@@ -102,6 +105,11 @@ impl Role for ControllerRole {
             w.report(k, 0, f != 0.0, || "watchdog_fault in the driver status".into());
         }
         inputs.feed(rx);
+    }
+
+    fn farewell(&mut self) -> bool {
+        self.ending = true;
+        true
     }
 
     fn stop_reason(&self) -> Option<&str> {

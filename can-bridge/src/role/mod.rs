@@ -129,6 +129,13 @@ pub trait Role {
     /// The role's figures into the summary (after the pacing's).
     fn summarize(&self, _s: &mut Summary) {}
 
+    /// The run has ended (its last cycle, a policy's stop, or a signal): does the role send one
+    /// last set? The controller's says its drives are disabled, so that they go to zero current
+    /// without a fault when its frames stop (a controller that dies still trips them).
+    fn farewell(&mut self) -> bool {
+        false
+    }
+
     /// Why the run is to end now (a drive's fault under `--on-drive-fault stop`, a lost robot
     /// under `--on-sensor-loss stop`), if it is.
     fn stop_reason(&self) -> Option<&str> {
