@@ -6,11 +6,11 @@
 //! udp_multicast bus, [`mapping`] the signal <-> FMU variable table, [`fmu`] the FMU import
 //! (fmi-rs), [`driver`] the motor-driver behaviour of the robot side, [`drive_fault`] the
 //! controller's answer to a drive's fault, [`sensor_loss`] its answer to a robot whose sensor
-//! frames stop, [`protocol`] the role signals (heartbeat, driver status)
-//! by name, [`role`] what each kind of node does with its frames, [`pacing`] lockstep and real
-//! time, [`transport`] a node's receive checks and outgoing frames, [`log`] the CSV log, [`stats`]
-//! the counts and the run summary, and [`node`] the cycle loop that puts them together. [`canopen`]
-//! is `--drives canopen`: the CiA 402 drives (dictionary, EDS, SDO, state machine, PDOs, EMCY,
+//! frames stop, [`protocol`] the role signals (heartbeat, driver status) by name, [`role`] what
+//! each kind of node does with its frames, [`pacing`] lockstep and real time, [`transport`] a
+//! node's receive checks and outgoing frames, [`log`] the CSV log, [`stats`] the counts and the
+//! run summary, and [`node`] the cycle loop that puts them together. [`canopen`] is
+//! `--drives canopen`: the CiA 402 drives (dictionary, EDS, SDO, state machine, PDOs, EMCY,
 //! watchdog) and the controller as their master, the transport's CANopen side.
 
 pub mod bus;

@@ -80,8 +80,8 @@ pub trait Pacing {
 
     /// The run ended in cycle `k` (its set not sent: the sets are numbered by the cycle whose
     /// step computed them): send the role's last set as cycle `k` ([`Role::farewell`]), with the
-    /// FMU's last `outputs`. Real time only: in lockstep the peer
-    /// takes only frames of its own cycles, and the pair ends together.
+    /// FMU's last `outputs`. Real time only: in lockstep the peer takes only frames of its own
+    /// cycles, and the pair ends together.
     fn farewell(&mut self, _k: u64, _outputs: &[f64], _tp: &mut Transport, _role: &mut dyn Role) -> Result<(), String> {
         Ok(())
     }

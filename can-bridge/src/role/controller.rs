@@ -73,11 +73,13 @@ impl Role for ControllerRole {
         let Some(h) = &self.heartbeat else { return };
         tx.set(h.cycle, (k & 0xFFFF_FFFF) as f64);
         // enable the drivers only once every sensor message has been received, and not while
-        // their latched fault is being acknowledged
-        let acknowledging = self.faults.as_mut().is_some_and(|w| {
-            w.acknowledge(k, 0);
-            w.recovering(0)
-        });
+        // their latched fault is being acknowledged (the last set, at the end, acknowledges
+        // nothing: it disables them)
+        let acknowledging = !self.ending
+            && self.faults.as_mut().is_some_and(|w| {
+                w.acknowledge(k, 0);
+                w.recovering(0)
+            });
         tx.set(h.enable, f64::from(u8::from(peer_seen && !acknowledging && !self.ending)));
         tx.set(h.sensor_cycle, self.last_sensor_cycle.map_or(NO_SENSOR_CYCLE, |c| (c & 0xFFFF) as f64));
     }
