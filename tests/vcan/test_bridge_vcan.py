@@ -512,6 +512,46 @@ def test_the_drivers_fault_and_zero_the_currents_within_two_periods_of_a_stopped
     assert isinstance(t["deadline_misses"], int)
 
 
+def run_with_a_stall(bridge, mock_fmus, out, stalled, *extra, period=0.1, stall=1.0):
+    """The pair in real time on vcan0 (mock FMUs, 0.1 s periods; the robot runs 60 s, the
+    controller 8 s with `extra`), with the `stalled` process ("controller" or "robot") stopped
+    by SIGSTOP for `stall` s once the controller has sent 30 heartbeats (counted live on the
+    bus: the emulated guest loads an FMU in 1-4 s). Returns the controller's exit code, standard
+    error and summary, the robot's summary, the frames, and the stall's wall time and the
+    controller's cycle then."""
+    import cantools
+
+    hb = cantools.database.load_file(str(DBC)).get_message_by_name("Heartbeat")
+    out.mkdir()
+    lis = Listener(BUS)
+    rt = ["--mode", "realtime", "--period", str(period)]
+    robot = start(bridge, "robot", mock_fmus["plant"], out, *rt, "--duration", "60")
+    ctrl = start(bridge, "controller", mock_fmus["controller"], out, *rt, "--duration", "8", *extra)
+    deadline = time.monotonic() + 90
+    beats = []
+    while len(beats) < 30 and time.monotonic() < deadline:
+        time.sleep(0.05)
+        beats = [f for f in list(lis.frames) if f.arbitration_id == hb.frame_id]
+    assert len(beats) >= 30, "the controller sent no 30 heartbeats within 90 s"
+    victim = {"controller": ctrl, "robot": robot}[stalled]
+    t_stall, cycle_at_stall = time.time(), hb.decode(bytes(beats[-1].data))["cycle"]
+    victim.send_signal(signal.SIGSTOP)
+    time.sleep(stall)
+    victim.send_signal(signal.SIGCONT)
+    rc = ctrl.wait(120)
+    robot.send_signal(signal.SIGTERM)
+    rs = finish(robot, out, "robot")
+    return SimpleNamespace(
+        rc=rc,
+        err=(out / "controller.stderr").read_text(),
+        summary=json.loads((out / "controller.json").read_text()),
+        robot=rs,
+        frames=lis.stop(),
+        t_stall=t_stall,
+        cycle_at_stall=cycle_at_stall,
+    )
+
+
 @pytest.mark.parametrize("policy", ["stop", "reset"])
 def test_a_stalled_controller_answers_the_drivers_fault_by_its_policy(bridge, mock_fmus, tmp_path, policy):
     """`--on-drive-fault` on a kernel bus: the controller process is stopped (SIGSTOP) for 1 s,
@@ -521,15 +561,13 @@ def test_a_stalled_controller_answers_the_drivers_fault_by_its_policy(bridge, mo
     began, its summary written; `reset` runs it to its end with exit 0, every fault counted is
     acknowledged and recovered, and the bus shows the acknowledgement (a heartbeat with enable
     = 0 while the drivers report the fault) and the drivers' status back without the fault, and
-    its last heartbeat, at its end, disables the drivers (enable = 0). A
-    trip before the stall (the emulated guest can stall by itself) runs the test again, at most
-    3 runs, as in the watchdog test above."""
+    its last heartbeat, at its end, disables the drivers (enable = 0). A trip before the stall
+    (the emulated guest can stall by itself) runs the test again, at most 3 runs, as in the
+    watchdog test above."""
     import cantools
 
     db = cantools.database.load_file(str(DBC))
     st, hb = db.get_message_by_name("DriverStatus"), db.get_message_by_name("Heartbeat")
-    period, stall = 0.1, 1.0
-    rt = ["--mode", "realtime", "--period", str(period)]
     # The guest has one vCPU: the controller's catch-up after its stall (its missed cycles back
     # to back) starves the robot process, whose frames then did not come for 2 periods right
     # after the catch-up in 2 of 4 runs (2026-12-25) and stopped the controller by the default
@@ -538,46 +576,29 @@ def test_a_stalled_controller_answers_the_drivers_fault_by_its_policy(bridge, mo
     extra = [] if policy == "stop" else ["--on-drive-fault", policy, "--on-sensor-loss", "continue"]
     early = []
     for attempt in range(3):
-        out = tmp_path / f"run{attempt}"
-        out.mkdir()
-        lis = Listener(BUS)
-        robot = start(bridge, "robot", mock_fmus["plant"], out, *rt, "--duration", "60")
-        ctrl = start(bridge, "controller", mock_fmus["controller"], out, *rt, "--duration", "8", *extra)
-        deadline = time.monotonic() + 90
-        while sum(f.arbitration_id == hb.frame_id for f in list(lis.frames)) < 30 and time.monotonic() < deadline:
-            time.sleep(0.05)
-        t_stall = time.time()
-        ctrl.send_signal(signal.SIGSTOP)
-        time.sleep(stall)
-        ctrl.send_signal(signal.SIGCONT)
-        rc = ctrl.wait(120)
-        robot.send_signal(signal.SIGTERM)
-        rs = finish(robot, out, "robot")
-        frames = lis.stop()
-        err = (out / "controller.stderr").read_text()
-        summary = json.loads((out / "controller.json").read_text())
-        faults = summary["drive_faults"]
-        status = [(f.timestamp, st.decode(bytes(f.data))) for f in frames if f.arbitration_id == st.frame_id]
+        r = run_with_a_stall(bridge, mock_fmus, tmp_path / f"run{attempt}", "controller", *extra)
+        status = [(f.timestamp, st.decode(bytes(f.data))) for f in r.frames if f.arbitration_id == st.frame_id]
         t_first_fault = next((t for t, d in status if d["watchdog_fault"] == 1), None)
-        if t_first_fault is not None and t_first_fault < t_stall:
+        if t_first_fault is not None and t_first_fault < r.t_stall:
             early.append(f"run {attempt}: the drivers tripped before the stall")
             continue
         break
     else:
         pytest.fail(f"the guest stalled before the injected stall in every run: {early}")
     assert t_first_fault is not None, "the stall tripped no watchdog"
+    summary, faults = r.summary, r.summary["drive_faults"]
     if policy == "stop":
-        assert rc == 1, err
-        last = err.strip().splitlines()[-1]
-        assert last.startswith("can-bridge: fault of the motor drivers at cycle ") and "the run stops" in last, err
+        assert r.rc == 1, r.err
+        last = r.err.strip().splitlines()[-1]
+        assert last.startswith("can-bridge: fault of the motor drivers at cycle ") and "the run stops" in last, r.err
         assert faults["stopped_by"] in last and summary["cycles"] < 80, summary
         return
-    assert rc == 0, (
-        f"{err}\ncontroller: {summary.get('held_sensor_cycles')}, {summary.get('timing')}\nrobot: {rs['timing']}"
+    assert r.rc == 0, (
+        f"{r.err}\ncontroller: {summary['held_sensor_cycles']}, {summary['timing']}\nrobot: {r.robot['timing']}"
     )
     assert summary["cycles"] == 80 and faults["faults"] >= 1, summary
     assert faults["acknowledged"] == faults["faults"] == faults["recovered"], faults
-    beats = [(f.timestamp, hb.decode(bytes(f.data))) for f in frames if f.arbitration_id == hb.frame_id]
+    beats = [(f.timestamp, hb.decode(bytes(f.data))) for f in r.frames if f.arbitration_id == hb.frame_id]
     acks = [t for t, d in beats[:-1] if t > t_first_fault and d["enable"] == 0]
     assert acks, "no heartbeat with enable = 0 after the fault"
     assert any(t > acks[0] and d["watchdog_fault"] == 0 for t, d in status), "the fault was never cleared"
@@ -592,60 +613,33 @@ def test_a_stalled_robot_ends_the_controller_by_its_sensor_loss_policy(bridge, m
     Criteria (written before the first run): `stop` (the default) ends the controller with
     exit 1 and one line naming the cycles without the robot's frames, 2 periods after they
     stopped (the default timeout), at or after the cycle of the stall; `continue` runs it to
-    its end with exit 0, at least 5 of the 10 periods counted as held, and a warning, and the
-    robot's drivers do not take their own catch-up after the stall for a silent controller: no
-    watchdog fault within 3 s of the stall (later, the controller's end trips it). A run of
-    held cycles before the stall (the emulated guest can stall by itself) runs the test again,
-    at most 3 runs."""
-    import cantools
-
-    db = cantools.database.load_file(str(DBC))
-    hb = db.get_message_by_name("Heartbeat")
-    period, stall = 0.1, 1.0
-    rt = ["--mode", "realtime", "--period", str(period)]
+    its end with exit 0, at least 5 of the 10 periods counted as held, and a warning. Either way
+    the robot's drivers never fault: they do not take their own catch-up after the stall for a
+    silent controller, and the controller's end disables them. A run of held cycles before the
+    stall (the emulated guest can stall by itself) runs the test again, at most 3 runs."""
     extra = [] if policy == "stop" else ["--on-sensor-loss", policy]
     early = []
     for attempt in range(3):
-        out = tmp_path / f"run{attempt}"
-        out.mkdir()
-        lis = Listener(BUS)
-        robot = start(bridge, "robot", mock_fmus["plant"], out, *rt, "--duration", "60")
-        ctrl = start(bridge, "controller", mock_fmus["controller"], out, *rt, "--duration", "8", *extra)
-        deadline = time.monotonic() + 90
-        beats = []
-        while len(beats) < 30 and time.monotonic() < deadline:
-            time.sleep(0.05)
-            beats = [f for f in list(lis.frames) if f.arbitration_id == hb.frame_id]
-        cycle_at_stall = hb.decode(bytes(beats[-1].data))["cycle"]
-        robot.send_signal(signal.SIGSTOP)
-        time.sleep(stall)
-        robot.send_signal(signal.SIGCONT)
-        rc = ctrl.wait(120)
-        robot.send_signal(signal.SIGTERM)
-        rs = finish(robot, out, "robot")
-        lis.stop()
-        err = (out / "controller.stderr").read_text()
-        summary = json.loads((out / "controller.json").read_text())
-        held = summary["held_sensor_cycles"]
-        if held["longest"] >= 2 and held["longest_from_cycle"] < cycle_at_stall - 1:
-            early.append(f"run {attempt}: held from cycle {held['longest_from_cycle']}, stall at {cycle_at_stall}")
+        r = run_with_a_stall(bridge, mock_fmus, tmp_path / f"run{attempt}", "robot", *extra)
+        held = r.summary["held_sensor_cycles"]
+        if held["longest"] >= 2 and held["longest_from_cycle"] < r.cycle_at_stall - 1:
+            early.append(f"run {attempt}: held from cycle {held['longest_from_cycle']}, stall at {r.cycle_at_stall}")
             continue
         break
     else:
         pytest.fail(f"the guest stalled before the injected stall in every run: {early}")
+    assert r.robot["first_watchdog_fault_cycle"] is None, r.robot
     if policy == "stop":
-        assert rc == 1, err
-        last = err.strip().splitlines()[-1]
-        assert last.startswith("can-bridge: the robot's sensor frames did not come for 2 periods (cycles "), err
+        assert r.rc == 1, r.err
+        last = r.err.strip().splitlines()[-1]
+        assert last.startswith("can-bridge: the robot's sensor frames did not come for 2 periods (cycles "), r.err
         assert held["stopped_by"] in last and held["longest"] == 2, held
-        assert summary["cycles"] == held["longest_from_cycle"] + 1 < 80, summary
+        assert r.summary["cycles"] == held["longest_from_cycle"] + 1 < 80, r.summary
         return
-    assert rc == 0, err
-    assert summary["cycles"] == 80 and held["stopped_by"] is None, summary
+    assert r.rc == 0, r.err
+    assert r.summary["cycles"] == 80 and held["stopped_by"] is None, r.summary
     assert 5 <= held["longest"] <= held["total"], held
-    assert "warning: the robot's sensor frames did not come for" in err, err
-    first_fault = rs["first_watchdog_fault_cycle"]
-    assert first_fault is None or first_fault > cycle_at_stall + 30, (cycle_at_stall, rs)
+    assert "warning: the robot's sensor frames did not come for" in r.err, r.err
 
 
 def test_the_fd_layout_runs_at_1_khz(bridge, real_fmus, tmp_path, db):
