@@ -569,9 +569,9 @@ def test_a_stalled_controller_answers_the_drivers_fault_by_its_policy(bridge, mo
     db = cantools.database.load_file(str(DBC))
     st, hb = db.get_message_by_name("DriverStatus"), db.get_message_by_name("Heartbeat")
     # The guest has one vCPU: the controller's catch-up after its stall (its missed cycles back
-    # to back) starves the robot process, whose frames then did not come for 2 periods right
-    # after the catch-up in 2 of 4 runs (2026-12-25) and stopped the controller by the default
-    # --on-sensor-loss stop. Riding out a stall is `reset` with `--on-sensor-loss continue`;
+    # to back) most likely starves the robot process, whose frames then did not come for 2
+    # periods right after the catch-up in 1 of 4 runs (2026-12-25), which stopped the controller
+    # by the default --on-sensor-loss stop. Riding out a stall is `reset` with `--on-sensor-loss continue`;
     # the sensor-loss policy has its own test below.
     extra = [] if policy == "stop" else ["--on-drive-fault", policy, "--on-sensor-loss", "continue"]
     early = []
