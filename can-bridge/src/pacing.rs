@@ -224,8 +224,8 @@ pub struct Realtime {
 }
 
 /// Which cycles of a real-time node are its own catch-up. A cycle whose tick had passed when
-/// the previous one ended does not wait: it runs right after it. When that is within a period
-/// of the last cycle that kept time, it is late: catching up after a stall runs many cycles in
+/// the previous one ended does not wait: it runs right after it. When it begins within a period
+/// of the last cycle that kept time (a cycle begins when its wait ends), it is late: catching up after a stall runs many cycles in
 /// little wall time, in which no peer can have sent a new set for each. The cycles of a node
 /// that overruns every period are each a period apart, and each keeps time.
 #[derive(Debug, Clone, Copy)]
@@ -236,11 +236,13 @@ struct KeptTime {
 }
 
 impl KeptTime {
-    /// A cycle with this `tick` begins `now`: is it late?
-    fn begin(&mut self, now: Instant, tick: Instant) -> bool {
-        let late = now > tick && self.last.is_some_and(|t| now.duration_since(t) < self.period);
+    /// A cycle begins its work at `start`, after it `waited` for its tick or not (its tick had
+    /// passed): is it late? The time is the one after the wait, so that a node stalled while it
+    /// waited for a tick takes the cycle it resumes in as its last that kept time.
+    fn begin(&mut self, start: Instant, waited: bool) -> bool {
+        let late = !waited && self.last.is_some_and(|t| start.duration_since(t) < self.period);
         if !late {
-            self.last = Some(now);
+            self.last = Some(start);
         }
         late
     }
@@ -275,9 +277,11 @@ impl Pacing for Realtime {
 
     fn tick(&mut self, k: u64, tp: &mut Transport) -> Result<(), String> {
         let tick = self.at(k as f64 * self.period);
-        self.late = self.kept_time.begin(Instant::now(), tick);
+        let waited = Instant::now() <= tick;
         wait_until(tick, tp)?;
-        self.jitter.push(Instant::now().saturating_duration_since(tick).as_secs_f64());
+        let start = Instant::now();
+        self.late = self.kept_time.begin(start, waited);
+        self.jitter.push(start.saturating_duration_since(tick).as_secs_f64());
         Ok(())
     }
 
@@ -367,8 +371,7 @@ mod tests {
         let (t0, p) = (Instant::now(), Duration::from_millis(10));
         let mut k = kept(10);
         for i in 0..10 {
-            let tick = t0 + p * i;
-            assert!(!k.begin(tick + Duration::from_micros(20), tick), "cycle {i}");
+            assert!(!k.begin(t0 + p * i + Duration::from_micros(20), true), "cycle {i}");
         }
     }
 
@@ -377,14 +380,27 @@ mod tests {
         // stalled from cycle 5 to 35: on resume, cycles 5..35 run 50 us apart
         let (t0, p) = (Instant::now(), Duration::from_millis(10));
         let mut k = kept(10);
-        assert!(!k.begin(t0, t0));
+        assert!(!k.begin(t0, true));
         let resume = t0 + p * 35;
-        let late: Vec<bool> =
-            (5..35).map(|i| k.begin(resume + Duration::from_micros(50) * (i - 5), t0 + p * i)).collect();
+        let late: Vec<bool> = (5..35).map(|i| k.begin(resume + Duration::from_micros(50) * (i - 5), false)).collect();
         assert!(!late[0] && late[1..].iter().all(|&l| l), "{late:?}");
         // cycle 35's tick passed during the catch-up, too; cycle 36's is waited for again
-        assert!(k.begin(resume + Duration::from_micros(1500), t0 + p * 35));
-        assert!(!k.begin(t0 + p * 36 + Duration::from_micros(20), t0 + p * 36));
+        assert!(k.begin(resume + Duration::from_micros(1500), false));
+        assert!(!k.begin(t0 + p * 36 + Duration::from_micros(20), true));
+    }
+
+    #[test]
+    fn a_stall_while_waiting_makes_the_cycle_it_resumes_in_the_one_that_kept_time() {
+        // stopped while cycle 5 waited for its tick, resumed 300 ms later: cycle 5 begins then
+        // (it waited), and the cycles after it run back to back: late (CI, 2026-12-25: they
+        // counted as kept when the time was taken before the wait)
+        let (t0, p) = (Instant::now(), Duration::from_millis(10));
+        let mut k = kept(10);
+        assert!(!k.begin(t0 + p * 4, true));
+        let resume = t0 + p * 35;
+        assert!(!k.begin(resume, true));
+        assert!(k.begin(resume + Duration::from_micros(50), false), "cycle 6");
+        assert!(k.begin(resume + Duration::from_micros(100), false), "cycle 7");
     }
 
     #[test]
@@ -393,8 +409,7 @@ mod tests {
         let (t0, p) = (Instant::now(), Duration::from_millis(10));
         let mut k = kept(10);
         for i in 0..20u32 {
-            let now = t0 + p * 3 * i / 2;
-            assert!(!k.begin(now, t0 + p * i), "cycle {i}");
+            assert!(!k.begin(t0 + p * 3 * i / 2, i == 0), "cycle {i}");
         }
     }
 }
