@@ -83,7 +83,7 @@ impl Drivers {
     /// A period without a command set that this side began late, catching up after its own
     /// stall ([`crate::transport::RxSet::late`]): its controller was not silent, so the watchdog
     /// does not count it; the currents stay what they were.
-    pub fn late_period(&mut self) -> &[f64] {
+    pub fn late_period(&self) -> &[f64] {
         &self.applied
     }
 

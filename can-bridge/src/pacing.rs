@@ -320,8 +320,8 @@ impl Pacing for Realtime {
     fn farewell(&mut self, k: u64, outputs: &[f64], tp: &mut Transport, role: &mut dyn Role) -> Result<(), String> {
         if role.farewell() {
             tp.farewell();
-            let peer_seen = tp.inbox.all_seen();
-            send(k, outputs, peer_seen, tp, role)?;
+            // the last set disables the peer whatever it has seen
+            send(k, outputs, false, tp, role)?;
         }
         Ok(())
     }

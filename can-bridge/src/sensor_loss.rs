@@ -57,13 +57,13 @@ impl Default for SensorLoss {
 /// The cycles without a fresh sensor set (real time), counted from the first complete set.
 #[derive(Debug, Clone)]
 pub struct HeldWatch {
-    loss: SensorLoss,
     seen_one: bool,
     /// Length of the current run of held cycles, and the cycles of it the controller was on
     /// time for (the robot's silence).
     run: u64,
     silent: u64,
     silent_from: u64,
+    /// The figures, with the policy and its timeout.
     stats: HeldSensorCycles,
 }
 
@@ -74,7 +74,7 @@ impl HeldWatch {
             timeout_periods: loss.timeout_periods,
             ..HeldSensorCycles::default()
         };
-        HeldWatch { loss, seen_one: false, run: 0, silent: 0, silent_from: 0, stats }
+        HeldWatch { seen_one: false, run: 0, silent: 0, silent_from: 0, stats }
     }
 
     /// Cycle `k`: its set was `fresh` (every message came) or not; the controller began it
@@ -102,13 +102,14 @@ impl HeldWatch {
             self.silent_from = k;
         }
         self.silent += 1;
-        if self.silent >= self.loss.timeout_periods && self.loss.policy == OnSensorLoss::Stop {
+        if self.silent >= s.timeout_periods && s.policy == OnSensorLoss::Stop {
+            let (silent, from, timeout) = (self.silent, self.silent_from, s.timeout_periods);
             s.stopped_by.get_or_insert_with(|| {
                 format!(
                     "the robot's sensor frames did not come for {} periods (cycles {}..={k}): the run stops \
                      (--on-sensor-loss stop, --sensor-timeout {}; did the robot's run end first? `continue` runs on \
                      held values)",
-                    self.silent, self.silent_from, self.loss.timeout_periods
+                    silent, from, timeout
                 )
             });
         }
