@@ -7,6 +7,12 @@ below adds the least that a drive needs: the statusword that answers a controlwo
 message after a reset, and TPDO1 sent on each SYNC. What is independent is the rest: the SDO
 server that answers our master's requests, and the PDO maps that decode our RPDOs and encode the
 TPDOs our master decodes.
+
+The controller starts its clock only once the robot's sensor frames have come (a controller does
+not run its control law on no sensors), so the script also plays the robot's six CO_ sensor
+messages every 10 ms from its start: zeros (robot_cycle counting), with the DBC's E2E counter and
+checksum computed by ``tests/vcan/canhelp.py`` (independent of the Rust code), sent by a thread
+of their own as a sensor board would.
 """
 
 from __future__ import annotations
@@ -28,10 +34,30 @@ DURATION = 2.0
 
 DRIVES = r"""
 import json, struct, sys, threading, time
-import canopen
-group, port, eds, ready, out_path = sys.argv[1:6]
+import canopen, cantools
+group, port, eds, ready, out_path, dbc, helpers = sys.argv[1:8]
+sys.path.insert(0, helpers)
+from canhelp import message_crc
 net = canopen.Network()
 net.connect(interface="udp_multicast", channel=group, port=int(port), receive_own_messages=False)
+CO = sorted((m for m in cantools.database.load_file(dbc).messages if m.name.startswith("CO_")),
+            key=lambda m: m.name != "CO_SensorSync")  # the cycle's carrier first
+done = threading.Event()
+
+def sensors():
+    k, t = 0, time.monotonic()
+    while not done.is_set():
+        for m in CO:
+            v = {s.name: 0 for s in m.signals}
+            v["Counter"] = k & 0xF
+            if "robot_cycle" in v:
+                v["robot_cycle"] = k
+            v["CRC"] = message_crc(m, m.encode(v), k)
+            net.send_message(m.frame_id, m.encode(v))
+        k, t = k + 1, t + 0.01
+        time.sleep(max(0.0, t - time.monotonic()))
+
+threading.Thread(target=sensors, daemon=True).start()
 SW = {0x06: 0x21, 0x07: 0x23, 0x0F: 0x27}  # the CiA 402 state each controlword leads to
 log = {"sdo": {}, "nmt": [], "syncs": [], "rpdo": {}}
 last_sync = [time.time()]
@@ -49,6 +75,7 @@ for nid in range(1, 19):
                 node.data_store.setdefault(0x6041, {})[0] = struct.pack("<H", SW[cw])
     node.add_write_callback(on_write)
     node.data_store.setdefault(0x6041, {})[0] = struct.pack("<H", 0x40)  # switch on disabled
+    node.data_store.setdefault(0x6064, {})[0] = struct.pack("<i", 1000 * nid)  # position actual
     node.tpdo.read(from_od=True)
     node.rpdo.read(from_od=True)
     def on_rpdo(pdo, nid=nid):
@@ -87,6 +114,8 @@ open(ready, "w").close()
 t0 = time.time()
 while time.time() - last_sync[0] < 1.5 or (not log["syncs"] and time.time() - t0 < 60):
     time.sleep(0.1)
+done.set()
+time.sleep(0.05)
 net.disconnect()
 json.dump(log, open(out_path, "w"))
 """
@@ -101,6 +130,7 @@ def run(tmp_path_factory, fmus):
         str(BRIDGE), "controller", "--drives", "canopen", "--fmu", str(fmus["controller"]),
         "--bus", f"udp_multicast:{GROUP}:{PORT}", "--mode", "realtime", "--duration", str(DURATION),
         "--log", str(out / "controller.csv"), "--summary", str(out / "controller.json"),
+        "--on-sensor-loss", "continue",  # a Python thread's 10 ms is not the subject here
     ]  # fmt: skip
     drives = [
         sys.executable,
@@ -110,6 +140,8 @@ def run(tmp_path_factory, fmus):
         str(EDS),
         str(out / "ready"),
         str(out / "log.json"),
+        str(REPO / "can-bridge" / "hexapod.dbc"),
+        str(REPO / "tests" / "vcan"),
     ]
     script = (
         f"{quote(drives)} & d=$!; "
@@ -157,8 +189,9 @@ def test_the_master_starts_every_drive_by_nmt_and_sdo(run):
             [0x6040, 0, 7],
             [0x6040, 0, 15],
         ]
-    # the writes above, the transmission types and the statuswords read
-    assert run["summary"]["canopen"]["sdo_requests"] == 18 * (18 + 2 + 3)
+    # the writes above, the transmission types and the statuswords read, and the position
+    # actual (the first cycle's angles: its step comes before the first SYNC's TPDO1s)
+    assert run["summary"]["canopen"]["sdo_requests"] == 18 * (18 + 2 + 3 + 1)
 
 
 def test_each_cycle_is_the_rpdos_then_a_counted_sync(run):
@@ -184,5 +217,7 @@ def test_the_master_decodes_the_tpdos_of_python_canopen(run):
     names = [f"leg[{i}].{j}.angle" for i in range(1, 7) for j in ("rotating", "thigh", "shank")]
     for nid, name in enumerate(names, start=1):
         assert run["ctrl"][name][-2] == pytest.approx(nid * 0.01, abs=1e-12), name
+        # the first cycle, before any TPDO1, steps on the position read by SDO at the start
+        assert run["ctrl"][name][0] == pytest.approx(nid * 0.01, abs=1e-12), name
     s = run["summary"]["canopen"]
     assert s["fault_statuswords"] == 0 and s["bad_pdo_length"] == 0

@@ -129,7 +129,9 @@ struct RunArgs {
     /// CAN FD data bit rate, bit/s.
     #[arg(long, default_value_t = 5_000_000.0)]
     data_bitrate: f64,
-    /// Lockstep: longest wait for a cycle's frames, s.
+    /// Longest wait for the other node, s: in lockstep for each cycle's frames; in real time
+    /// for the start (the controller waits for the robot's first whole set of frames, and for
+    /// CANopen drives to boot and take their configuration).
     #[arg(long, default_value_t = 10.0)]
     timeout: f64,
     /// Pass the FMU's log messages (loggingOn).
@@ -349,10 +351,15 @@ fn run(kind: &str, a: RunArgs) -> Result<(), String> {
         std::fs::write(p, &json).map_err(|e| format!("cannot write {}: {e}", p.display()))?;
     }
     eprintln!(
-        "can-bridge {kind}: {} cycles of {} s in {:.2} s wall; {} frames rejected, {} of unknown ID, {} remote, {} error frames{}",
+        "can-bridge {kind}: {} cycles of {} s in {:.2} s wall{}; {} frames rejected, {} of unknown ID, {} remote, {} error frames{}",
         summary.cycles,
         summary.period_s,
         summary.wall_time_s,
+        if summary.start_wait_s >= 0.01 {
+            format!(" (after {:.2} s of start-up)", summary.start_wait_s)
+        } else {
+            String::new()
+        },
         summary.rejected_total,
         summary.unknown_id,
         summary.remote_frames,

@@ -160,16 +160,28 @@ impl<'a> Node<'a> {
             role: Vec::new(),
         };
         self.read_outputs(&mut v)?;
+        // the outputs at t = 0 are what the CANopen drives' objects hold at their boot (the
+        // master reads the positions by SDO at its start-up)
+        self.transport.put_outputs(&v.outputs)?;
+        let begin = Instant::now();
         self.transport.start(self.cfg.timeout)?;
-        let wall0 = Instant::now();
-        self.pacing.start(wall0);
         let mut summary = Summary {
             node: self.node.clone(),
             mode: format!("{:?}", self.cfg.mode).to_lowercase(),
             period_s: h,
             ..Summary::default()
         };
-        let result = self.cycles(n as u64, &mut v, &mut log, &mut summary);
+        let started = self.pacing.start(&mut self.transport, self.role.as_ref())?;
+        let wall0 = started.unwrap_or_else(Instant::now);
+        summary.start_wait_s = wall0.saturating_duration_since(begin).as_secs_f64();
+        let result = match started {
+            Some(_) => self.cycles(n as u64, &mut v, &mut log, &mut summary),
+            // stopped by a signal while it waited for its peer: no cycle ran
+            None => {
+                summary.stopped_early = true;
+                Ok(0)
+            }
+        };
         if let Some(l) = log.as_mut() {
             l.flush()?;
         }

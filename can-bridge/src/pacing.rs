@@ -10,7 +10,9 @@
 //! - [`Realtime`]: wake at each tick of the wall clock (receiving while it waits), take the newest
 //!   valid frame of each message (holding older values; a role may wait up to half a period for a set that is late
 //!   because the two clocks are out of phase), step, send the outputs. Deadline misses and the
-//!   wake-up jitter are measured.
+//!   wake-up jitter are measured. A role that [waits for its peer](Role::waits_for_peer) (the
+//!   controller) starts its clock only once a whole set of the peer's frames has come, half a
+//!   period after it ([`Realtime::start`]).
 //!
 //! Lockstep start-up: while waiting in cycles 0 and 1, a node repeats its frames of cycles 0..=k
 //! every 50 ms, so the two may be started in any order (the first frames of the node that is
@@ -49,8 +51,11 @@ pub trait Pacing {
     /// How received frames are placed in time.
     fn freshness(&self) -> Freshness;
 
-    /// The run starts at `wall0` (after the FMU's initialisation).
-    fn start(&mut self, _wall0: Instant) {}
+    /// The run starts (after the FMU's initialisation): the wall clock at t = 0, or `None`
+    /// when a stop was asked before it did.
+    fn start(&mut self, _tp: &mut Transport, _role: &dyn Role) -> Result<Option<Instant>, String> {
+        Ok(Some(Instant::now()))
+    }
 
     /// Wait for the start of cycle `k` (taking in the frames that come meanwhile).
     fn tick(&mut self, _k: u64, _tp: &mut Transport) -> Result<(), String> {
@@ -97,7 +102,7 @@ pub trait Pacing {
 pub fn new(mode: Mode, period: f64, timeout: Duration, stop: StopFlag) -> Box<dyn Pacing> {
     match mode {
         Mode::Lockstep => Box::new(Lockstep::new(period, timeout, stop)),
-        Mode::Realtime => Box::new(Realtime::new(period)),
+        Mode::Realtime => Box::new(Realtime::new(period, timeout, stop)),
     }
 }
 
@@ -221,6 +226,9 @@ pub struct Realtime {
     /// The current cycle is [late](KeptTime::begin).
     late: bool,
     kept_time: KeptTime,
+    /// The start: the longest wait for the peer, and the stop flag.
+    timeout: Duration,
+    stop: StopFlag,
 }
 
 /// Which cycles of a real-time node are its own catch-up. A cycle whose tick had passed when
@@ -249,7 +257,7 @@ impl KeptTime {
 }
 
 impl Realtime {
-    pub fn new(period: f64) -> Realtime {
+    pub fn new(period: f64, timeout: Duration, stop: StopFlag) -> Realtime {
         Realtime {
             period,
             wall0: Instant::now(),
@@ -257,7 +265,36 @@ impl Realtime {
             deadline_misses: 0,
             late: false,
             kept_time: KeptTime { period: Duration::from_secs_f64(period), last: None },
+            timeout,
+            stop,
         }
+    }
+
+    /// Wait (at most the timeout) for a whole set of the peer's frames that comes now: the
+    /// frames that came before, while the FMU was loaded, are dropped (their set may be
+    /// incomplete or old, and their arrival says nothing of the peer's phase). Returns the
+    /// arrival of the frame that completed the set, or `None` when a stop was asked.
+    fn await_peer(&mut self, tp: &mut Transport) -> Result<Option<Instant>, String> {
+        let deadline = Instant::now() + self.timeout;
+        tp.drain()?;
+        tp.inbox.forget_queued();
+        while !tp.inbox.all_queued() {
+            if stopping(self.stop) {
+                return Ok(None);
+            }
+            if Instant::now() >= deadline {
+                return Err(format!(
+                    "real-time start: no whole set of frames from {} within {:.1} s; missing {} (is it running on {}? \
+                     --timeout sets the wait)",
+                    tp.inbox.senders().join(" and "),
+                    self.timeout.as_secs_f64(),
+                    tp.inbox.missing().join(", "),
+                    tp.bus_name()
+                ));
+            }
+            tp.receive(now_to(deadline).min(STOP_POLL))?;
+        }
+        Ok(tp.inbox.newest_queued_arrival())
     }
 
     /// The wall-clock time of simulated time `t`.
@@ -271,8 +308,18 @@ impl Pacing for Realtime {
         Freshness::Realtime
     }
 
-    fn start(&mut self, wall0: Instant) {
-        self.wall0 = wall0;
+    /// Now, or for a role that waits for its peer half a period after the peer's first whole
+    /// set came: the peer's later sets then come half a period before this node's ticks, so
+    /// either may be late or early by up to half a period before a set is missed (the largest
+    /// margin both ways); and the answer reaches the peer half a period after its set.
+    fn start(&mut self, tp: &mut Transport, role: &dyn Role) -> Result<Option<Instant>, String> {
+        self.wall0 = if role.waits_for_peer() {
+            let Some(at) = self.await_peer(tp)? else { return Ok(None) };
+            at + Duration::from_secs_f64(0.5 * self.period)
+        } else {
+            Instant::now()
+        };
+        Ok(Some(self.wall0))
     }
 
     fn tick(&mut self, k: u64, tp: &mut Transport) -> Result<(), String> {
@@ -286,7 +333,9 @@ impl Pacing for Realtime {
     }
 
     /// The newest frame of each message at the tick. A role that [awaits a late
-    /// set](Role::awaits_late_set) waits until half a period after the tick.
+    /// set](Role::awaits_late_set) waits until half a period after the tick, once it has heard
+    /// its peer ([`Transport::peer_heard`]; before, there is no set to wait for, and waiting would only
+    /// delay its own frames by half a period: the phase a peer that waits for it takes).
     fn before_step(
         &mut self,
         k: u64,
@@ -295,7 +344,7 @@ impl Pacing for Realtime {
         role: &mut dyn Role,
     ) -> Result<Option<RxSet>, String> {
         tp.drain()?;
-        if role.awaits_late_set() {
+        if role.awaits_late_set() && tp.peer_heard() {
             let grace = self.at(k as f64 * self.period + 0.5 * self.period);
             while !tp.complete() && Instant::now() < grace {
                 if !tp.receive(now_to(grace))? {

@@ -96,6 +96,10 @@ pub struct Summary {
     pub cycles: u64,
     pub period_s: f64,
     pub wall_time_s: f64,
+    /// From the FMU's initialisation to t = 0 (not in `wall_time_s`): the start-up on the bus
+    /// (CANopen drives booted and configured) and, for a real-time node that waits for its
+    /// peer ([`crate::role::Role::waits_for_peer`]), the wait for the peer's first frames.
+    pub start_wait_s: f64,
     pub messages: BTreeMap<String, MessageStats>,
     pub rejected_total: u64,
     /// Frames with an identifier outside this node's receive set.

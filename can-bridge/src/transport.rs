@@ -217,6 +217,28 @@ impl<'a> Inbox<'a> {
         self.slots.iter().all(|s| s.latest.is_some())
     }
 
+    /// The nodes the receive set comes from (the DBC's transmitters), in the set's order.
+    pub fn senders(&self) -> Vec<&str> {
+        let mut out: Vec<&str> = Vec::new();
+        for s in &self.slots {
+            let sender = self.db.messages[s.msg].transmitter.as_str();
+            if !out.contains(&sender) {
+                out.push(sender);
+            }
+        }
+        out
+    }
+
+    /// Drop the frames queued so far (they stay counted as accepted).
+    pub fn forget_queued(&mut self) {
+        self.slots.iter_mut().for_each(|s| s.queue.clear());
+    }
+
+    /// The arrival of the newest queued frame.
+    pub fn newest_queued_arrival(&self) -> Option<Instant> {
+        self.slots.iter().filter_map(|s| s.queue.back().map(|&(_, at)| at)).max()
+    }
+
     /// The names of the messages without a queued frame.
     pub fn missing(&self) -> Vec<&str> {
         self.slots.iter().filter(|s| s.queue.is_empty()).map(|s| self.db.messages[s.msg].name.as_str()).collect()
@@ -460,6 +482,12 @@ impl<'a> Transport<'a> {
     /// Has the whole receive set of the cycle come (DBC messages and the CANopen side's)?
     pub fn complete(&self) -> bool {
         self.inbox.all_queued() && self.port.as_ref().is_none_or(Port::complete)
+    }
+
+    /// Has every message of the receive set been used at least once, and the CANopen side
+    /// heard its peer?
+    pub fn peer_heard(&self) -> bool {
+        self.inbox.all_seen() && self.port.as_ref().is_none_or(Port::heard)
     }
 
     /// What of the receive set has not come.

@@ -44,8 +44,8 @@ fn lockstep_exchanges_exactly_the_drive_objects_quantised_values() {
     assert_eq!((mc.emergencies, mc.fault_statuswords, mc.bad_pdo_length), (0, 0, 0), "{mc:?}");
     // 0x1019, 0x6060; RPDO1 and TPDO1 mapped (COB-ID invalid, count 0, 2 or 3 entries, count,
     // COB-ID valid, the transmission type read); three controlword writes with their
-    // statusword reads
-    assert_eq!(mc.sdo_requests, 18 * (2 + 7 + 8 + 6));
+    // statusword reads; the position actual read
+    assert_eq!(mc.sdo_requests, 18 * (2 + 7 + 8 + 6 + 1));
     assert_eq!(r.summary.watchdog_fault_periods, 0);
     // nothing rejected but copies of the robot's start-up frames
     let copies: u64 = c.summary.messages.values().map(|m| m.repeated_counter + m.stale_counter).sum();

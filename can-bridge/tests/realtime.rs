@@ -261,3 +261,64 @@ fn by_default_the_controller_stops_when_the_robots_frames_stop_for_two_periods()
         assert!(c.summary.drive_faults.as_ref().is_none_or(|f| f.stopped_by.is_none()), "{:?}", c.summary);
     }
 }
+
+#[test]
+fn a_controller_started_before_its_robot_waits_for_the_robots_frames() {
+    // Criterion (written before the run): a controller started 0.5 s before its robot starts
+    // its clock only once the robot's frames have come (the summary's start wait at least
+    // 0.45 s), so its first step runs on the robot's values: every input of its log's first
+    // row holds a value (with CANopen the angles are the positions read by SDO at the
+    // start-up), the held-value count stays 0, all 100 cycles run, and the robot's drives
+    // never fault. Before, the controller stepped on its inputs' start values until the
+    // robot came (2 s of that commanded -10 A on a thigh and lifted the body 13 mm when the
+    // drives were enabled). DBC: the controller's ticks fall half a period after the robot's
+    // frames, so the robot's latency from its set to the commands computed from it is about
+    // half a period (measured mean 5.3 ms of 10); the criterion is below 0.8 of a period.
+    for canopen in [false, true] {
+        let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+        let db = Database::hexapod();
+        let dir = tempfile::tempdir().unwrap();
+        let hub = InProcessHub::new();
+        let (c_map, r_map) = maps(canopen);
+        let (c_bus, r_bus) = (hub.endpoint("controller"), hub.endpoint("robot"));
+        let (c, r) = std::thread::scope(|s| {
+            let c = s.spawn(|| run_node_with(&db, "controller", c_map, c_bus, Mode::Realtime, 1.0, dir.path()));
+            std::thread::sleep(std::time::Duration::from_millis(500));
+            let r = s.spawn(|| run_node_with(&db, "robot", r_map, r_bus, Mode::Realtime, 1.2, dir.path()));
+            (c.join().unwrap().unwrap(), r.join().unwrap().unwrap())
+        });
+        assert!(c.summary.start_wait_s >= 0.45, "canopen {canopen}: {}", c.summary.start_wait_s);
+        assert_eq!(c.summary.cycles, 100, "canopen {canopen}");
+        let held = c.summary.held_sensor_cycles.as_ref().unwrap();
+        assert_eq!(held.total, 0, "canopen {canopen}: {held:?}");
+        let inputs: Vec<&str> =
+            c.log.cols.keys().filter(|n| n.ends_with(".angle") || n.starts_with("body.")).map(|n| n.as_str()).collect();
+        assert!(inputs.len() >= 24, "{inputs:?}");
+        for n in inputs {
+            assert!(c.log.col(n)[0].is_finite(), "canopen {canopen}: {n} has no value in the first row");
+        }
+        assert_eq!(r.summary.first_watchdog_fault_cycle, None, "canopen {canopen}");
+        if !canopen {
+            let rt = r.summary.timing.as_ref().unwrap();
+            assert!(rt.latency_mean_s < 0.8 * 0.01, "{rt:?}");
+        }
+    }
+}
+
+#[test]
+fn a_controller_whose_robot_never_comes_fails_after_its_timeout_naming_the_frames() {
+    // Criterion: with no robot, the real-time controller ends after --timeout (0.5 s here)
+    // with an error naming the robot and the missing messages, and runs no cycle.
+    let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let db = Database::hexapod();
+    let dir = tempfile::tempdir().unwrap();
+    let hub = InProcessHub::new();
+    let pace = Pace { timeout: std::time::Duration::from_millis(500), ..Pace::new(Mode::Realtime, 1.0) };
+    let began = std::time::Instant::now();
+    let e = run_paced(&db, "controller", mapping::CONTROLLER_MAPPING, hub.endpoint("controller"), pace, dir.path())
+        .err()
+        .expect("no robot: an error");
+    assert!(began.elapsed().as_secs_f64() < 5.0, "{:?}", began.elapsed());
+    assert!(e.starts_with("real-time start: no whole set of frames from Robot within 0.5 s; missing "), "{e}");
+    assert!(e.contains("Posture") && e.contains("--timeout"), "{e}");
+}

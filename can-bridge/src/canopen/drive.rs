@@ -83,6 +83,9 @@ pub struct DriveNode {
     maps: Maps,
     watchdog_periods: u32,
     missed: u32,
+    /// An RPDO has been taken since the node entered operational: the watchdog counts from
+    /// then on (a master that has not begun its cycles is not silent).
+    armed: bool,
     limited: bool,
     /// The current applied this period, A.
     applied: f64,
@@ -109,6 +112,7 @@ impl DriveNode {
             pending: None,
             watchdog_periods: watchdog_periods.max(1),
             missed: 0,
+            armed: false,
             limited: false,
             applied: 0.0,
             syncs: 0,
@@ -118,7 +122,7 @@ impl DriveNode {
     /// The boot-up message (CiA 301: the heartbeat COB-ID with state 0), after which the node
     /// is pre-operational.
     pub fn boot(&mut self) -> CoFrame {
-        self.state = NmtState::PreOperational;
+        (self.state, self.armed) = (NmtState::PreOperational, false);
         (HEARTBEAT_COB + u32::from(self.id), vec![0])
     }
 
@@ -179,9 +183,11 @@ impl DriveNode {
         self.update_statusword();
     }
 
-    /// The watchdog counts periods without an RPDO while the drive is enabled.
+    /// The watchdog counts periods without an RPDO while the drive is enabled, from its first
+    /// RPDO in operational on (as the DBC protocol's drivers count from the first command set
+    /// that enables them).
     fn count_missed(&mut self, out: &mut Vec<CoFrame>) {
-        if self.state == NmtState::Operational && self.machine.enabled() {
+        if self.state == NmtState::Operational && self.machine.enabled() && self.armed {
             self.missed += 1;
             if self.missed >= self.watchdog_periods {
                 self.fault(emcy::RPDO_TIMEOUT, out);
@@ -249,6 +255,7 @@ impl DriveNode {
                     self.controlword(cw, &mut out);
                 }
                 self.missed = 0;
+                self.armed = self.state == NmtState::Operational;
             }
             None => self.count_missed(&mut out),
         }
@@ -296,12 +303,12 @@ impl DriveNode {
             match data[0] {
                 0x01 => {
                     if self.state != NmtState::Operational {
-                        self.syncs = 0;
+                        (self.syncs, self.armed) = (0, false);
                     }
                     self.state = NmtState::Operational;
                 }
-                0x02 => self.state = NmtState::Stopped,
-                0x80 => self.state = NmtState::PreOperational,
+                0x02 => (self.state, self.armed) = (NmtState::Stopped, false),
+                0x80 => (self.state, self.armed) = (NmtState::PreOperational, false),
                 // reset node: the whole device back to power-on
                 0x81 => {
                     *self = DriveNode::new(&self.objects, self.id, self.watchdog_periods);
@@ -489,6 +496,31 @@ mod tests {
             assert!(n.missed_sync().is_empty());
         }
         assert_eq!(n.machine.state, State::SwitchOnDisabled);
+    }
+
+    #[test]
+    fn the_watchdog_counts_from_the_first_rpdo_in_operational() {
+        // enabled by SDO at the master's start-up, the drive waits for the master's first
+        // cycle however long (the controller waits for its sensors first); from its first RPDO
+        // on, two periods without one fault it; a new NMT start waits again
+        let mut n = enabled();
+        for _ in 0..5 {
+            assert!(n.missed_sync().is_empty() && n.sync(&[]).iter().all(|(c, _)| *c != 0x85));
+        }
+        assert_eq!((n.machine.state, n.report().missed_periods), (State::OperationEnabled, 0));
+        n.on_frame(0x205, &rpdo(CW_ENABLE_OPERATION, 300));
+        n.sync(&[]);
+        n.missed_sync();
+        assert_eq!(n.missed_sync()[0].0, 0x85);
+        assert_eq!(n.machine.state, State::Fault);
+        let mut n = enabled();
+        n.on_frame(0x205, &rpdo(CW_ENABLE_OPERATION, 300));
+        n.sync(&[]);
+        n.on_frame(NMT_COB, &[0x80, 0]);
+        n.on_frame(NMT_COB, &[0x01, 0]);
+        for _ in 0..5 {
+            assert!(n.missed_sync().is_empty());
+        }
     }
 
     #[test]

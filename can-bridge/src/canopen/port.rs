@@ -457,6 +457,12 @@ impl Master {
                     ));
                 }
             }
+            // the position now: in real time the first cycle's step comes before any TPDO1
+            // (they answer the SYNC sent after it), so it runs on these
+            let Response::Value(p) = sdo!(0x6064, 0, upload_request(0x6064, 0)) else {
+                return Err(format!("CANopen start-up: drive {id}: no position actual value (0x6064)"));
+            };
+            self.angles[i] = Some(f64::from(p as i32) * RAD_PER_INC);
         }
         // 3. operational: the PDOs run
         send(bus, NMT_COB, vec![0x01, 0])?;
@@ -727,6 +733,15 @@ impl Port {
     pub fn frames(&mut self, k: u64, out: &mut Vec<Frame>) {
         if let Port::Master(m) = self {
             m.frames(k, out);
+        }
+    }
+
+    /// Has the other side been heard at all (the drives: a SYNC; the master hears its drives
+    /// at its start-up)?
+    pub fn heard(&self) -> bool {
+        match self {
+            Port::Drives(d) => d.stats.syncs > 0,
+            Port::Master(_) => true,
         }
     }
 

@@ -109,6 +109,10 @@ impl Role for ControllerRole {
         inputs.feed(rx);
     }
 
+    fn waits_for_peer(&self) -> bool {
+        true
+    }
+
     fn farewell(&mut self) -> bool {
         self.ending = true;
         true

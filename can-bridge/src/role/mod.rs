@@ -118,6 +118,14 @@ pub trait Role {
         false
     }
 
+    /// Real time: start the run's clock only once a whole set of the peer's frames has come
+    /// ([`crate::pacing::Realtime`]), so that the first step runs on the peer's values and not
+    /// on the FMU's start values. The controller waits for its robot (the sensors); the robot,
+    /// which stands in for drives and sensors that are powered on, does not wait.
+    fn waits_for_peer(&self) -> bool {
+        false
+    }
+
     /// Columns the role adds to the CSV log.
     fn log_columns(&self) -> &'static [&'static str] {
         &[]
