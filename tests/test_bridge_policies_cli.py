@@ -106,7 +106,9 @@ def test_by_default_a_lost_robot_ends_the_controller_with_exit_1_and_its_message
     last = err.strip().splitlines()[-1]
     assert last.startswith("can-bridge: the robot's sensor frames did not come for 2 periods (cycles "), err
     assert held["policy"] == "stop" and held["timeout_periods"] == 2 and held["stopped_by"] in last, held
-    assert abs(summary["cycles"] - STALL_AT / 0.01) <= 20, summary
+    # the robot is stopped STALL_AT s after both were launched; the controller's clock starts
+    # start_wait_s after its FMU is loaded (it waits for the robot's first frames)
+    assert abs(summary["cycles"] - (STALL_AT - summary["start_wait_s"]) / 0.01) <= 20, summary
     rows = (tmp_path / "controller.csv").read_text().strip().splitlines()
     assert len(rows) - 1 == summary["cycles"] + 1, "the log: every cycle that ran, and the outputs at its end"
 
