@@ -12,7 +12,8 @@
 //!   because the two clocks are out of phase), step, send the outputs. Deadline misses and the
 //!   wake-up jitter are measured. A role that [waits for its peer](Role::waits_for_peer) (the
 //!   controller) starts its clock only once a whole set of the peer's frames has come, half a
-//!   period after it ([`Realtime::start`]).
+//!   period after it ([`Realtime::start`]). After a stall the node steps the missed cycles
+//!   back to back (its catch-up), sending at most one set per period of wall time.
 //!
 //! Lockstep start-up: while waiting in cycles 0 and 1, a node repeats its frames of cycles 0..=k
 //! every 50 ms, so the two may be started in any order (the first frames of the node that is
@@ -203,7 +204,7 @@ impl Pacing for Lockstep {
             return Ok(None);
         }
         let slots = tp.inbox.take_oldest(complete);
-        Ok(Some(tp.rx_set(slots, complete, true, None, false)?))
+        Ok(Some(tp.rx_set(k, slots, complete, true, None, false)?))
     }
 
     fn flush_row(&self, k: u64) -> bool {
@@ -229,6 +230,10 @@ pub struct Realtime {
     /// The start: the longest wait for the peer, and the stop flag.
     timeout: Duration,
     stop: StopFlag,
+    /// When the last set went out, and the catch-up cycles whose set did not
+    /// ([`Pacing::after_step`]).
+    last_send: Option<Instant>,
+    sets_not_sent: u64,
 }
 
 /// Which cycles of a real-time node are its own catch-up. A cycle whose tick had passed when
@@ -267,6 +272,8 @@ impl Realtime {
             kept_time: KeptTime { period: Duration::from_secs_f64(period), last: None },
             timeout,
             stop,
+            last_send: None,
+            sets_not_sent: 0,
         }
     }
 
@@ -353,14 +360,30 @@ impl Pacing for Realtime {
             }
         }
         let (slots, fresh, newest_arrival) = tp.inbox.take_newest(self.late);
-        Ok(Some(tp.rx_set(slots, fresh, false, newest_arrival, self.late)?))
+        Ok(Some(tp.rx_set(k, slots, fresh, false, newest_arrival, self.late)?))
     }
 
+    /// Send the set of cycle `k`, but in a catch-up at most one set per period of wall time:
+    /// a late cycle whose next tick has passed too (the catch-up goes on) sends nothing when a
+    /// set went out less than a period ago; the catch-up's first cycle (it keeps time) and its
+    /// last (the next cycle waits for its tick) always send. The peer takes only the newest
+    /// set, and every missed cycle's set back to back is a burst on the bus (30 sets after a
+    /// 0.3 s stall, about 1100 frames with CANopen drives: 0.15 s of a 1 Mbit/s bus, more than
+    /// a SocketCAN transmit queue holds), while one set per period keeps the peer's watchdog
+    /// fed as the cycles come.
     fn after_step(&mut self, k: u64, outputs: &[f64], tp: &mut Transport, role: &mut dyn Role) -> Result<(), String> {
-        // enable the peer only once every message of it has been received
-        let peer_seen = tp.inbox.all_seen();
-        send(k, outputs, peer_seen, tp, role)?;
-        if Instant::now() > self.at((k + 1) as f64 * self.period) {
+        let next_tick = self.at((k + 1) as f64 * self.period);
+        let now = Instant::now();
+        let period = Duration::from_secs_f64(self.period);
+        if self.late && now > next_tick && self.last_send.is_some_and(|t| now.duration_since(t) < period) {
+            self.sets_not_sent += 1;
+        } else {
+            // enable the peer only once every message of it has been received
+            let peer_seen = tp.inbox.all_seen();
+            send(k, outputs, peer_seen, tp, role)?;
+            self.last_send = Some(Instant::now());
+        }
+        if Instant::now() > next_tick {
             self.deadline_misses += 1;
         }
         Ok(())
@@ -383,6 +406,7 @@ impl Pacing for Realtime {
         let j = self.jitter.spread();
         s.timing = Some(Timing {
             deadline_misses: self.deadline_misses,
+            sets_not_sent: self.sets_not_sent,
             jitter_mean_s: j.mean,
             jitter_p99_s: j.p99,
             jitter_max_s: j.max,

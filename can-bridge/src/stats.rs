@@ -79,6 +79,9 @@ pub struct HeldSensorCycles {
 #[derive(Debug, Clone, Default, serde::Serialize)]
 pub struct Timing {
     pub deadline_misses: u64,
+    /// Cycles of a catch-up (after the node was stalled) whose set was not sent: at most one
+    /// set per period of wall time goes out ([`crate::pacing::Realtime`]).
+    pub sets_not_sent: u64,
     pub jitter_mean_s: f64,
     pub jitter_p99_s: f64,
     pub jitter_max_s: f64,

@@ -135,10 +135,20 @@ impl<'a> Inbox<'a> {
     /// Real time: the senders whose receive set has no message carrying their cycle in full:
     /// their frames could never be placed.
     pub fn unplaceable_senders(&self) -> Vec<&str> {
+        self.sender_names(|i| !self.has_sync[i])
+    }
+
+    /// The nodes the receive set comes from (the DBC's transmitters), in the set's order.
+    pub fn senders(&self) -> Vec<&str> {
+        self.sender_names(|_| true)
+    }
+
+    /// The names of the senders (by their index in [`Inbox::newest`]) that `keep` keeps.
+    fn sender_names(&self, keep: impl Fn(usize) -> bool) -> Vec<&str> {
         let mut out: Vec<&str> = Vec::new();
-        for s in &self.slots {
+        for s in self.slots.iter().filter(|s| keep(s.sender)) {
             let sender = self.db.messages[s.msg].transmitter.as_str();
-            if !self.has_sync[s.sender] && !out.contains(&sender) {
+            if !out.contains(&sender) {
                 out.push(sender);
             }
         }
@@ -215,18 +225,6 @@ impl<'a> Inbox<'a> {
     /// Has every message been used at least once (real time)?
     pub fn all_seen(&self) -> bool {
         self.slots.iter().all(|s| s.latest.is_some())
-    }
-
-    /// The nodes the receive set comes from (the DBC's transmitters), in the set's order.
-    pub fn senders(&self) -> Vec<&str> {
-        let mut out: Vec<&str> = Vec::new();
-        for s in &self.slots {
-            let sender = self.db.messages[s.msg].transmitter.as_str();
-            if !out.contains(&sender) {
-                out.push(sender);
-            }
-        }
-        out
     }
 
     /// Drop the frames queued so far (they stay counted as accepted).
@@ -581,10 +579,11 @@ impl<'a> Transport<'a> {
         Ok(())
     }
 
-    /// A cycle's set from the slots' values and the CANopen side's (one value per rx link,
+    /// Cycle `k`'s set from the slots' values and the CANopen side's (one value per rx link,
     /// then the port's inputs, [`crate::mapping::Resolved::port_inputs`]).
     pub fn rx_set(
         &mut self,
+        k: u64,
         slots: Vec<Option<Vec<f64>>>,
         valid: bool,
         synchronous: bool,
@@ -598,7 +597,7 @@ impl<'a> Transport<'a> {
             .collect();
         let mut drives = None;
         if let Some(p) = &mut self.port {
-            let (values, status) = p.take(synchronous, late, &mut self.answers);
+            let (values, status) = p.take(k, synchronous, late, &mut self.answers);
             data.extend(values);
             drives = status;
             self.flush_answers()?;

@@ -322,3 +322,43 @@ fn a_controller_whose_robot_never_comes_fails_after_its_timeout_naming_the_frame
     assert!(e.starts_with("real-time start: no whole set of frames from Robot within 0.5 s; missing "), "{e}");
     assert!(e.contains("Posture") && e.contains("--timeout"), "{e}");
 }
+
+#[test]
+fn after_a_stall_the_catch_up_sends_at_most_one_set_per_period() {
+    // Criterion (written before the run): a controller stalled 0.3 s (30 periods) inside the
+    // send of its 41st heartbeat steps every missed cycle (all 100 run) but does not send them
+    // back to back: within the first period of wall time after it resumes at most 4 heartbeats
+    // go out (the stalled cycle's, the catch-up's first and its last, and the first cycle on
+    // time again, whose tick falls in that period; first written as 3, which forgot that one:
+    // measured 0.00, 0.44, 1.27 and 9.85 ms after the resume; before, one per missed cycle,
+    // about 30), and at least 20 catch-up cycles are counted as not sent.
+    let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let db = Database::hexapod();
+    let dir = tempfile::tempdir().unwrap();
+    let hub = InProcessHub::new();
+    let heartbeat = db.messages.iter().find(|m| m.name == "Heartbeat").unwrap().id;
+    let sent = std::sync::Arc::new(std::sync::Mutex::new(Vec::new()));
+    let stall = std::time::Duration::from_millis(300);
+    let c_bus =
+        common::Stall { inner: hub.endpoint("controller"), trigger: heartbeat, at: 41, stall, sent: sent.clone() };
+    let r_bus = hub.endpoint("robot");
+    let pace = |duration| Pace {
+        on_drive_fault: OnDriveFault::Reset,
+        sensor_loss: SensorLoss { policy: OnSensorLoss::Continue, ..SensorLoss::default() },
+        ..Pace::new(Mode::Realtime, duration)
+    };
+    let (c, _r) = std::thread::scope(|s| {
+        let r = s.spawn(|| run_paced(&db, "robot", mapping::ROBOT_MAPPING, r_bus, pace(1.1), dir.path()));
+        let c = s.spawn(|| run_paced(&db, "controller", mapping::CONTROLLER_MAPPING, c_bus, pace(1.0), dir.path()));
+        (c.join().unwrap().unwrap(), r.join().unwrap().unwrap())
+    });
+    assert_eq!(c.summary.cycles, 100);
+    let sent = sent.lock().unwrap();
+    let resumed = sent[40];
+    let burst = sent.iter().filter(|&&t| t >= resumed && t < resumed + std::time::Duration::from_millis(10)).count();
+    let rel: Vec<f64> = sent[38..].iter().map(|&t| (t.duration_since(sent[38])).as_secs_f64() * 1e3).collect();
+    assert!(burst <= 4, "{burst} heartbeats in the period after the stall: {rel:.2?}");
+    let t = c.summary.timing.as_ref().unwrap();
+    assert!(t.sets_not_sent >= 20, "{t:?}");
+    assert_eq!(sent.len() as u64, 100 - t.sets_not_sent + 1, "one heartbeat per sent cycle and the last set");
+}

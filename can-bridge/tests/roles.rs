@@ -32,7 +32,7 @@ fn take(tp: &mut Transport, k: u64) -> RxSet {
     tp.drain().unwrap();
     let complete = tp.inbox.all_queued();
     let slots = tp.inbox.take_oldest(complete);
-    tp.rx_set(slots, complete, true, None, false).unwrap()
+    tp.rx_set(k, slots, complete, true, None, false).unwrap()
 }
 
 /// The two roles on one in-process bus, lockstep; the drivers' limit 10 A.

@@ -248,8 +248,6 @@ pub struct Master {
     emcy_codes: Vec<u16>,
     /// Per drive: the controlword of its last RPDO (the fault reset's edge needs the one before).
     controlwords: Vec<u16>,
-    /// The cycle of the last RPDOs and SYNC sent.
-    cycle: u64,
     /// The run has ended: the next RPDOs shut every drive down (CiA 402 transition 8) with a
     /// target of 0, so that it goes to ready to switch on, at zero current, instead of faulting
     /// at its watchdog.
@@ -269,7 +267,6 @@ impl Master {
             statuswords: vec![0; n],
             emcy_codes: vec![0; n],
             controlwords: vec![cia402::CW_ENABLE_OPERATION; n],
-            cycle: 0,
             ending: false,
             faults: FaultWatch::new(on_fault, setup.node_ids.iter().map(|id| format!("drive {id}")).collect()),
             stats: CanOpenStats::default(),
@@ -506,7 +503,6 @@ impl Master {
 
     /// Cycle k's frames: every drive's RPDO1, then the SYNC.
     fn frames(&mut self, k: u64, out: &mut Vec<Frame>) {
-        self.cycle = k;
         for i in 0..self.ids.len() {
             let (id, t) = (self.ids[i], if self.ending { 0 } else { self.targets[i] });
             let cw = self.controlword(k, i);
@@ -531,16 +527,17 @@ impl Master {
         self.ids.iter().zip(&self.tpdo1).filter(|(_, b)| !**b).map(|(id, _)| format!("TPDO1 of drive {id}")).collect()
     }
 
-    /// The angles of this cycle: lockstep, only a complete set is used. Each statusword that
-    /// came is a report to the fault watch: in fault, or (while a reset is under way) not yet
-    /// back in operation enabled.
-    fn take(&mut self, lockstep: bool) -> Vec<Option<f64>> {
+    /// The angles of cycle `k`: lockstep, only a complete set is used. Each statusword that
+    /// came is a report to the fault watch, as of cycle `k` (in real time the TPDO1s answer the
+    /// last SYNC, which a catch-up may have sent a few cycles before): in fault, or (while a
+    /// reset is under way) not yet back in operation enabled.
+    fn take(&mut self, k: u64, lockstep: bool) -> Vec<Option<f64>> {
         for i in (0..self.ids.len()).filter(|&i| self.tpdo1[i]) {
             let (sw, code) = (self.statuswords[i], self.emcy_codes[i]);
             let state = State::of_statusword(sw);
             let faulted =
                 state == Some(State::Fault) || (self.faults.recovering(i) && state != Some(State::OperationEnabled));
-            self.faults.report(self.cycle, i, faulted, || match code {
+            self.faults.report(k, i, faulted, || match code {
                 0 => format!("statusword {sw:#06x}"),
                 c => format!("statusword {sw:#06x}, EMCY {c:#06x}"),
             });
@@ -764,6 +761,7 @@ impl Port {
     /// The FMU's inputs from the port this cycle, and (robot) the drives' status.
     pub fn take(
         &mut self,
+        k: u64,
         lockstep: bool,
         late: bool,
         out: &mut Vec<Frame>,
@@ -773,7 +771,7 @@ impl Port {
                 let (v, s) = d.take(late, out);
                 (v, Some(s))
             }
-            Port::Master(m) => (m.take(lockstep), None),
+            Port::Master(m) => (m.take(k, lockstep), None),
         }
     }
 
@@ -875,22 +873,22 @@ mod tests {
         m.intake(&f(0x082, &[0x50, 0x82, 0x11, 0, 0, 0, 0, 0]));
         tpdo1(&mut m, 0, State::OperationEnabled);
         tpdo1(&mut m, 1, State::Fault);
-        m.take(true);
+        m.take(0, true);
         assert_eq!(controlwords(&mut m, 1), [CW_ENABLE_OPERATION, CW_FAULT_RESET]);
         // the reset's answer is late: bit 7 goes back to 0, so that the next reset is an edge
         tpdo1(&mut m, 1, State::Fault);
-        m.take(false);
+        m.take(0, false);
         assert_eq!(controlwords(&mut m, 2)[1], CW_DISABLE_VOLTAGE);
-        m.take(false);
+        m.take(0, false);
         assert_eq!(controlwords(&mut m, 3)[1], CW_FAULT_RESET);
         for (state, cw) in [(State::SwitchOnDisabled, CW_SHUTDOWN), (State::ReadyToSwitchOn, CW_ENABLE_OPERATION)] {
             tpdo1(&mut m, 1, state);
-            m.take(false);
+            m.take(0, false);
             assert!(m.faults.recovering(1), "{state:?} is not running yet");
             assert_eq!(controlwords(&mut m, 4)[1], cw, "from {state:?}");
         }
         tpdo1(&mut m, 1, State::OperationEnabled);
-        m.take(false);
+        m.take(0, false);
         let s = m.faults.stats();
         assert_eq!((s.faults, s.acknowledged, s.recovered, s.first_fault_cycle), (1, 1, 1, Some(0)));
         assert_eq!(controlwords(&mut m, 5), [CW_ENABLE_OPERATION; 2]);
@@ -901,7 +899,7 @@ mod tests {
         for policy in [OnDriveFault::Stop, OnDriveFault::Continue] {
             let mut m = Master::new(&setup(), policy);
             tpdo1(&mut m, 0, State::Fault);
-            m.take(true);
+            m.take(0, true);
             assert_eq!(controlwords(&mut m, 1), [cia402::CW_ENABLE_OPERATION; 2], "{policy:?}");
             let stop = m.faults.stop();
             assert_eq!(stop.is_some(), policy == OnDriveFault::Stop, "{policy:?}: {stop:?}");

@@ -230,3 +230,35 @@ impl<B: Bus> Bus for Outage<B> {
         self.inner.name()
     }
 }
+
+/// Fault injection: a bus whose node stalls for `stall` inside its send of the `at`-th `trigger`
+/// frame (as a host that stops the process), and which records when each `trigger` frame
+/// went out.
+pub struct Stall<B: Bus> {
+    pub inner: B,
+    pub trigger: u32,
+    pub at: u64,
+    pub stall: Duration,
+    pub sent: std::sync::Arc<std::sync::Mutex<Vec<std::time::Instant>>>,
+}
+
+impl<B: Bus> Bus for Stall<B> {
+    fn send(&mut self, frame: &can_bridge::bus::Frame) -> std::io::Result<()> {
+        if frame.id == self.trigger {
+            let mut sent = self.sent.lock().unwrap();
+            if sent.len() as u64 + 1 == self.at {
+                std::thread::sleep(self.stall);
+            }
+            sent.push(std::time::Instant::now());
+        }
+        self.inner.send(frame)
+    }
+
+    fn recv(&mut self, timeout: Option<Duration>) -> std::io::Result<Option<can_bridge::bus::Received>> {
+        self.inner.recv(timeout)
+    }
+
+    fn name(&self) -> &str {
+        self.inner.name()
+    }
+}
