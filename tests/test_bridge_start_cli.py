@@ -7,7 +7,8 @@ Criteria (written before the first run): a controller started 1 s before its rob
 robot's value (with CANopen drives the angles are the positions the master reads by SDO at its
 start-up), it runs all its cycles and exits 0. Before, it stepped on its inputs' start values
 until the robot came. A controller whose robot never comes exits 1 after ``--timeout`` with one
-line naming the robot and the missing messages.
+line naming the robot and the missing messages. ``--start now`` gives the old start back (a
+bench test of the bus without sensors); lockstep refuses the option.
 """
 
 from __future__ import annotations
@@ -61,3 +62,24 @@ def test_a_controller_whose_robot_never_comes_exits_1_after_its_timeout(tmp_path
     last = p.stderr.strip().splitlines()[-1]
     assert last.startswith("can-bridge: real-time start: no whole set of frames from Robot within 1.0 s; missing "), last
     assert "Posture" in last and "--timeout" in last, last
+
+
+def test_start_now_runs_a_controller_without_its_robot_and_lockstep_refuses_it(tmp_path, fmus):
+    # `--start now` is the old start (a bench test of the bus without sensors): the cycles run
+    # at once, on the inputs' start values (no value in the log's first row)
+    require_bridge_and_unshare()
+    ctrl = [
+        str(BRIDGE), "controller", "--fmu", str(fmus["controller"]), "--bus", "udp_multicast",
+        "--mode", "realtime", "--duration", "0.5", "--start", "now",
+        "--log", str(tmp_path / "c.csv"), "--summary", str(tmp_path / "c.json"),
+    ]  # fmt: skip
+    p = run_in_netns(f"{quote(ctrl)}", timeout=60)
+    assert p.returncode == 0, p.stderr
+    summary = json.loads((tmp_path / "c.json").read_text())
+    assert summary["cycles"] == 50 and summary["start_wait_s"] < 0.5, summary
+    first = next(csv.DictReader((tmp_path / "c.csv").open()))
+    assert first["body.height"] == "" and first["leg[1].thigh.angle"] == "", first
+    lockstep = [*ctrl[:7], "lockstep", *ctrl[8:]]
+    p = run_in_netns(f"{quote(lockstep)}", timeout=60)
+    last = p.stderr.strip().splitlines()[-1]
+    assert p.returncode == 1 and "--start applies in real time" in last, p.stderr

@@ -15,7 +15,7 @@ use can_bridge::fmu::Fmu;
 use can_bridge::launch;
 use can_bridge::mapping::{self, Mapping, Resolved};
 use can_bridge::node::{Node, RunConfig};
-use can_bridge::pacing::Mode;
+use can_bridge::pacing::{Mode, Start};
 use can_bridge::protocol::RoleKind;
 use can_bridge::sensor_loss::{self, OnSensorLoss, SensorLoss};
 use can_bridge::transport::{Freshness, Inbox, Intake};
@@ -151,6 +151,11 @@ struct RunArgs {
     /// robot (default 2, the shipped drivers' watchdog).
     #[arg(long)]
     sensor_timeout: Option<u64>,
+    /// Real time: start the clock once the peer's first whole set of frames has come (peer:
+    /// the controller's default, it waits for its robot at most --timeout) or at once (now: the
+    /// robot's and the gateway's default).
+    #[arg(long, value_enum)]
+    start: Option<Start>,
 }
 
 #[derive(Args)]
@@ -343,6 +348,12 @@ fn run(kind: &str, a: RunArgs) -> Result<(), String> {
         stop: Some(stop_on_signals()),
         on_drive_fault,
         sensor_loss,
+        start: match (a.start, a.mode) {
+            (Some(_), Mode::Lockstep) => {
+                return Err("--start applies in real time (in lockstep every cycle waits for the other node)".into());
+            }
+            (s, _) => s,
+        },
     };
     let node = Node::new(&db, p.resolved, p.fmu, bus, cfg, mapping.driver)?;
     let summary = node.run()?;

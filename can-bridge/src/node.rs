@@ -25,7 +25,7 @@ use crate::drive_fault::OnDriveFault;
 use crate::fmu::Fmu;
 use crate::log::CsvLog;
 use crate::mapping::{DriverConfig, Resolved, Variable};
-use crate::pacing::{self, Mode, Pacing, StopFlag, stopping};
+use crate::pacing::{self, Mode, Pacing, Start, StopFlag, stopping};
 use crate::role::{self, Inputs, Role};
 use crate::sensor_loss::SensorLoss;
 use crate::stats::Summary;
@@ -52,6 +52,8 @@ pub struct RunConfig {
     /// Controller, real time: what to do when the robot's sensor frames stop
     /// ([`crate::sensor_loss`]).
     pub sensor_loss: SensorLoss,
+    /// Real time: when the clock starts (`None`: the role's default, [`Role::waits_for_peer`]).
+    pub start: Option<Start>,
 }
 
 /// The FMU's values of one cycle: mapped outputs (tx links), recorded variables, inputs (rx
@@ -85,7 +87,7 @@ impl<'a> Node<'a> {
         cfg: RunConfig,
         driver: Option<DriverConfig>,
     ) -> Result<Node<'a>, String> {
-        let pacing = pacing::new(cfg.mode, cfg.period, cfg.timeout, cfg.stop);
+        let pacing = pacing::new(cfg.mode, cfg.period, cfg.timeout, cfg.stop, cfg.start);
         let port = Port::new(&res, driver, cfg.on_drive_fault);
         let transport = Transport::new(db, &res, bus, pacing.freshness(), port)?;
         let unplaceable = transport.inbox.unplaceable_senders();

@@ -33,6 +33,18 @@ pub enum Mode {
     Realtime,
 }
 
+/// When a real-time node's clock starts (`--start`; default: the role's,
+/// [`Role::waits_for_peer`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum Start {
+    /// Once a whole set of the peer's frames has come (at most `--timeout`), half a period
+    /// after it.
+    Peer,
+    /// As soon as the FMU is loaded (and the CANopen start-up done).
+    Now,
+}
+
 /// Lockstep start-up: how often the frames of cycles 0 and 1 are repeated while waiting.
 const STARTUP_REPEAT: Duration = Duration::from_millis(50);
 /// How often a waiting node looks at the stop flag.
@@ -100,10 +112,10 @@ pub trait Pacing {
 }
 
 /// The pacing of `mode`.
-pub fn new(mode: Mode, period: f64, timeout: Duration, stop: StopFlag) -> Box<dyn Pacing> {
+pub fn new(mode: Mode, period: f64, timeout: Duration, stop: StopFlag, start: Option<Start>) -> Box<dyn Pacing> {
     match mode {
         Mode::Lockstep => Box::new(Lockstep::new(period, timeout, stop)),
-        Mode::Realtime => Box::new(Realtime::new(period, timeout, stop)),
+        Mode::Realtime => Box::new(Realtime::new(period, timeout, stop, start)),
     }
 }
 
@@ -227,7 +239,9 @@ pub struct Realtime {
     /// The current cycle is [late](KeptTime::begin).
     late: bool,
     kept_time: KeptTime,
-    /// The start: the longest wait for the peer, and the stop flag.
+    /// The start: when (`None`: the role's choice), the longest wait for the peer, and the
+    /// stop flag.
+    start: Option<Start>,
     timeout: Duration,
     stop: StopFlag,
     /// When the last set went out, and the catch-up cycles whose set did not
@@ -262,7 +276,7 @@ impl KeptTime {
 }
 
 impl Realtime {
-    pub fn new(period: f64, timeout: Duration, stop: StopFlag) -> Realtime {
+    pub fn new(period: f64, timeout: Duration, stop: StopFlag, start: Option<Start>) -> Realtime {
         Realtime {
             period,
             wall0: Instant::now(),
@@ -270,6 +284,7 @@ impl Realtime {
             deadline_misses: 0,
             late: false,
             kept_time: KeptTime { period: Duration::from_secs_f64(period), last: None },
+            start,
             timeout,
             stop,
             last_send: None,
@@ -320,7 +335,8 @@ impl Pacing for Realtime {
     /// either may be late or early by up to half a period before a set is missed (the largest
     /// margin both ways); and the answer reaches the peer half a period after its set.
     fn start(&mut self, tp: &mut Transport, role: &dyn Role) -> Result<Option<Instant>, String> {
-        self.wall0 = if role.waits_for_peer() {
+        let peer = self.start.map_or(role.waits_for_peer(), |s| s == Start::Peer);
+        self.wall0 = if peer {
             let Some(at) = self.await_peer(tp)? else { return Ok(None) };
             at + Duration::from_secs_f64(0.5 * self.period)
         } else {

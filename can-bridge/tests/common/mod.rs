@@ -116,6 +116,7 @@ pub fn run_paced(
         stop: None,
         on_drive_fault: pace.on_drive_fault,
         sensor_loss: pace.sensor_loss,
+        start: None,
     };
     let summary = Node::new(db, p.resolved, p.fmu, Box::new(bus), cfg, m.driver)?.run()?;
     Ok(Run { summary, log: Table::read(&log) })
