@@ -60,7 +60,8 @@ def test_a_controller_whose_robot_never_comes_exits_1_after_its_timeout(tmp_path
     p = run_in_netns(f"{quote(ctrl)}", timeout=60)
     assert p.returncode == 1 and time.monotonic() - began < 10, p.stderr
     last = p.stderr.strip().splitlines()[-1]
-    assert last.startswith("can-bridge: real-time start: no whole set of frames from Robot within 1.0 s; missing "), last
+    head = "can-bridge: real-time start: no whole set of frames from Robot within 1.0 s; missing "
+    assert last.startswith(head), last
     assert "Posture" in last and "--timeout" in last, last
 
 
