@@ -23,16 +23,7 @@ fn a_controllers_end_disables_the_drivers_without_a_fault() {
     // every drive is disabled at zero current. Before, the drives faulted 2 periods after it.
     for canopen in [false, true] {
         let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
-        let db = Database::hexapod();
-        let dir = tempfile::tempdir().unwrap();
-        let hub = InProcessHub::new();
-        let (c_map, r_map) = maps(canopen);
-        let (c_bus, r_bus) = (hub.endpoint("controller"), hub.endpoint("robot"));
-        let (c, r) = std::thread::scope(|s| {
-            let r = s.spawn(|| run_node_with(&db, "robot", r_map, r_bus, Mode::Realtime, 2.0, dir.path()));
-            let c = s.spawn(|| run_node_with(&db, "controller", c_map, c_bus, Mode::Realtime, 1.0, dir.path()));
-            (c.join().unwrap().unwrap(), r.join().unwrap().unwrap())
-        });
+        let (c, r) = pair(canopen, 1.0, 2.0, std::time::Duration::ZERO);
         assert_eq!(c.summary.cycles, 100, "canopen {canopen}");
         assert_eq!(r.summary.first_watchdog_fault_cycle, None, "canopen {canopen}: {:?}", r.summary);
         assert!(r.log.col("driver.watchdog_fault").iter().all(|&f| f == 0.0), "canopen {canopen}");
@@ -73,6 +64,22 @@ fn the_drivers_trip_within_two_periods_when_the_controller_falls_silent() {
             assert!(t.latency_samples > 20, "{t:?}");
         }
     }
+}
+
+/// The shipped pair in real time over the in-process bus, the controller for `c_seconds` and
+/// the robot for `r_seconds`, started `robot_after` after the controller.
+fn pair(canopen: bool, c_seconds: f64, r_seconds: f64, robot_after: std::time::Duration) -> (common::Run, common::Run) {
+    let db = Database::hexapod();
+    let dir = tempfile::tempdir().unwrap();
+    let hub = InProcessHub::new();
+    let (c_map, r_map) = maps(canopen);
+    let (c_bus, r_bus) = (hub.endpoint("controller"), hub.endpoint("robot"));
+    std::thread::scope(|s| {
+        let c = s.spawn(|| run_node_with(&db, "controller", c_map, c_bus, Mode::Realtime, c_seconds, dir.path()));
+        std::thread::sleep(robot_after);
+        let r = s.spawn(|| run_node_with(&db, "robot", r_map, r_bus, Mode::Realtime, r_seconds, dir.path()));
+        (c.join().unwrap().unwrap(), r.join().unwrap().unwrap())
+    })
 }
 
 /// The shipped mappings of the controller and the robot.
@@ -276,17 +283,7 @@ fn a_controller_started_before_its_robot_waits_for_the_robots_frames() {
     // half a period (measured mean 5.3 ms of 10); the criterion is below 0.8 of a period.
     for canopen in [false, true] {
         let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
-        let db = Database::hexapod();
-        let dir = tempfile::tempdir().unwrap();
-        let hub = InProcessHub::new();
-        let (c_map, r_map) = maps(canopen);
-        let (c_bus, r_bus) = (hub.endpoint("controller"), hub.endpoint("robot"));
-        let (c, r) = std::thread::scope(|s| {
-            let c = s.spawn(|| run_node_with(&db, "controller", c_map, c_bus, Mode::Realtime, 1.0, dir.path()));
-            std::thread::sleep(std::time::Duration::from_millis(500));
-            let r = s.spawn(|| run_node_with(&db, "robot", r_map, r_bus, Mode::Realtime, 1.2, dir.path()));
-            (c.join().unwrap().unwrap(), r.join().unwrap().unwrap())
-        });
+        let (c, r) = pair(canopen, 1.0, 1.2, std::time::Duration::from_millis(500));
         assert!(c.summary.start_wait_s >= 0.45, "canopen {canopen}: {}", c.summary.start_wait_s);
         assert_eq!(c.summary.cycles, 100, "canopen {canopen}");
         let held = c.summary.held_sensor_cycles.as_ref().unwrap();
