@@ -512,6 +512,31 @@ def test_the_drivers_fault_and_zero_the_currents_within_two_periods_of_a_stopped
     assert isinstance(t["deadline_misses"], int)
 
 
+def test_a_controller_started_first_sends_nothing_until_its_robot_is_on_the_bus(bridge, mock_fmus, tmp_path, db):
+    """The real-time start on a kernel bus: the controller (mock FMU, 0.1 s periods) is started
+    3 s before its robot. Criteria (written before the first run): on vcan0, seen by python-can,
+    no Heartbeat comes before the robot's first DriverStatus; the controller runs all its 20
+    cycles and exits 0, its summary's start wait is at least 2.5 s, and its log's first row holds
+    a value in every input."""
+    lis = Listener(BUS)
+    rt = ["--mode", "realtime", "--period", "0.1"]
+    ctrl = start(bridge, "controller", mock_fmus["controller"], tmp_path, *rt, "--duration", "2")
+    time.sleep(3)
+    robot = start(bridge, "robot", mock_fmus["plant"], tmp_path, *rt, "--duration", "4")
+    cs = finish(ctrl, tmp_path, "controller", timeout=120)
+    rs = finish(robot, tmp_path, "robot", timeout=120)
+    frames = lis.stop()
+    ids = [f.arbitration_id for f in frames]
+    heartbeat, status = db.get_message_by_name("Heartbeat").frame_id, db.get_message_by_name("DriverStatus").frame_id
+    assert status in ids and heartbeat in ids, set(ids)
+    assert ids.index(status) < ids.index(heartbeat), "a heartbeat before the robot's first status"
+    assert cs["cycles"] == 20 and cs["start_wait_s"] >= 2.5, cs
+    assert rs["first_watchdog_fault_cycle"] is None, rs
+    log = read_log(tmp_path / "controller.csv")
+    inputs = [n for n in log if n.endswith(".angle") or n.startswith("body.") or n.endswith(".force")]
+    assert inputs and all(np.isfinite(log[n][0]) for n in inputs), {n: log[n][0] for n in inputs}
+
+
 def run_with_a_stall(bridge, mock_fmus, out, stalled, *extra, period=0.1, stall=1.0):
     """The pair in real time on vcan0 (mock FMUs, 0.1 s periods; the robot runs 60 s, the
     controller 8 s with `extra`), with the `stalled` process ("controller" or "robot") stopped
