@@ -1,4 +1,4 @@
-"""The real-time start through the command line: a controller does not run its control law before
+"""The real-time start (and end) through the command line: a controller does not run its control law before
 its robot's sensor frames come. Over python-can's udp_multicast bus in a private network
 namespace (as ``tests/test_udp_multicast.py``), both drive protocols.
 
@@ -8,7 +8,8 @@ robot's value (with CANopen drives the angles are the positions the master reads
 start-up), it runs all its cycles and exits 0. Before, it stepped on its inputs' start values
 until the robot came. A controller whose robot never comes exits 1 after ``--timeout`` with one
 line naming the robot and the missing messages. ``--start now`` gives the old start back (a
-bench test of the bus without sensors); lockstep refuses the option.
+bench test of the bus without sensors); lockstep refuses the option. And the end: a robot run
+with ``--end-with-controller`` ends with its controller's run.
 """
 
 from __future__ import annotations
@@ -84,3 +85,42 @@ def test_start_now_runs_a_controller_without_its_robot_and_lockstep_refuses_it(t
     p = run_in_netns(f"{quote(lockstep)}", timeout=60)
     last = p.stderr.strip().splitlines()[-1]
     assert p.returncode == 1 and "--start applies in real time" in last, p.stderr
+
+
+@pytest.mark.parametrize("drives", ["dbc", "canopen"])
+def test_a_robot_run_with_end_with_controller_ends_with_its_controller(tmp_path, fmus, drives):
+    # Criterion (written before the first run): a robot given 30 s and --end-with-controller
+    # beside a controller run for 2 s ends cleanly (exit 0, one line saying so) at the cycle the
+    # controller's last set came, within 1 s of the controller's 200 cycles
+    require_bridge_and_unshare()
+    common = ["--bus", "udp_multicast", "--mode", "realtime", "--drives", drives]
+    robot = [
+        str(BRIDGE), "robot", "--fmu", str(fmus["plant"]), *common, "--duration", "30", "--end-with-controller",
+        "--summary", str(tmp_path / "r.json"),
+    ]  # fmt: skip
+    ctrl = [str(BRIDGE), "controller", "--fmu", str(fmus["controller"]), *common, "--duration", "2"]
+    script = (
+        f"{quote(robot)} 2> {tmp_path}/r.err & r=$!; {quote(ctrl)} 2> {tmp_path}/c.err; echo $? > {tmp_path}/c.rc; "
+        f"wait $r; echo $? > {tmp_path}/r.rc; exit 0"
+    )
+    p = run_in_netns(script, timeout=60)
+    assert p.returncode == 0, p.stderr
+    err = (tmp_path / "r.err").read_text()
+    assert (tmp_path / "c.rc").read_text().strip() == "0", (tmp_path / "c.err").read_text()
+    assert (tmp_path / "r.rc").read_text().strip() == "0", err
+    summary = json.loads((tmp_path / "r.json").read_text())
+    assert summary["ended_with_peer"] and summary["cycles"] == summary["controller_ended_at"], summary
+    assert 200 <= summary["cycles"] <= 300, summary
+    assert "this run ends with it (--end-with-controller)" in err, err
+
+
+def test_end_with_controller_is_the_robots_and_real_time_only(tmp_path, fmus):
+    require_bridge_and_unshare()
+    base = ["--bus", "udp_multicast", "--duration", "1", "--end-with-controller"]
+    for role, fmu, mode, message in [
+        ("controller", fmus["controller"], "realtime", "--end-with-controller is the robot's, not the controller's"),
+        ("robot", fmus["plant"], "lockstep", "--end-with-controller applies in real time"),
+    ]:
+        cmd = [str(BRIDGE), role, "--fmu", str(fmu), *base, "--mode", mode]
+        p = run_in_netns(quote(cmd), timeout=60)
+        assert p.returncode == 1 and message in p.stderr.strip().splitlines()[-1], p.stderr

@@ -163,7 +163,8 @@ def run(tmp_path_factory, fmus):
 def test_the_master_starts_every_drive_by_nmt_and_sdo(run):
     log = run["log"]
     # a reset of communication (answered by boot-ups), then the start of all nodes
-    assert log["nmt"][0] == [0x82, 0] and log["nmt"][-1] == [0x01, 0]
+    # and, at the controller's end, the stop of all nodes
+    assert log["nmt"][0] == [0x82, 0] and log["nmt"][-2:] == [[0x01, 0], [0x02, 0]]
     for nid in range(1, 19):
         # python-canopen's SDO server took: the SYNC counter, the mode, RPDO1's and TPDO1's
         # mappings by CiA 301's procedure (invalid, count 0, entries, count, valid), the enable

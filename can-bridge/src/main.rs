@@ -156,6 +156,11 @@ struct RunArgs {
     /// robot's and the gateway's default).
     #[arg(long, value_enum)]
     start: Option<Start>,
+    /// Robot, real time: end the run when the controller's run ends (its last set: DBC, the
+    /// heartbeat's run_ends; CANopen, the NMT stop of every drive), cleanly, exit 0;
+    /// --duration still bounds it.
+    #[arg(long)]
+    end_with_controller: bool,
 }
 
 #[derive(Args)]
@@ -348,6 +353,14 @@ fn run(kind: &str, a: RunArgs) -> Result<(), String> {
         stop: Some(stop_on_signals()),
         on_drive_fault,
         sensor_loss,
+        end_with_peer: match (kind, a.end_with_controller, a.mode) {
+            (_, false, _) => false,
+            ("robot", true, Mode::Realtime) => true,
+            ("robot", true, Mode::Lockstep) => {
+                return Err("--end-with-controller applies in real time (in lockstep the pair ends together)".into());
+            }
+            (_, true, _) => return Err(format!("--end-with-controller is the robot's, not the {kind}'s")),
+        },
         start: match (a.start, a.mode) {
             (Some(_), Mode::Lockstep) => {
                 return Err("--start applies in real time (in lockstep every cycle waits for the other node)".into());
@@ -387,6 +400,12 @@ fn run(kind: &str, a: RunArgs) -> Result<(), String> {
             ))
             .unwrap_or_default()
     );
+    if summary.ended_with_peer {
+        eprintln!(
+            "can-bridge {kind}: the controller's run ended at cycle {}: this run ends with it (--end-with-controller)",
+            summary.cycles
+        );
+    }
     if summary.stopped_early {
         eprintln!("can-bridge {kind}: stopped by a signal after {} cycles", summary.cycles);
     }

@@ -54,6 +54,8 @@ pub struct RunConfig {
     pub sensor_loss: SensorLoss,
     /// Real time: when the clock starts (`None`: the role's default, [`Role::waits_for_peer`]).
     pub start: Option<Start>,
+    /// Robot: end the run when the controller's last set comes (`--end-with-controller`).
+    pub end_with_peer: bool,
 }
 
 /// The FMU's values of one cycle: mapped outputs (tx links), recorded variables, inputs (rx
@@ -106,7 +108,7 @@ impl<'a> Node<'a> {
                 record_vars.push(fmu.any_variable(name)?.0);
             }
         }
-        let role = role::new(&res, driver, cfg.on_drive_fault, cfg.sensor_loss)?;
+        let role = role::new(&res, driver, cfg.on_drive_fault, cfg.sensor_loss, cfg.end_with_peer)?;
         Ok(Node {
             node: res.node.clone(),
             out_vars: res.tx.iter().map(|l| l.variable.clone()).chain(res.port_outputs()).collect(),
@@ -218,6 +220,14 @@ impl<'a> Node<'a> {
                 return Ok(k);
             };
             self.role.apply(k, &rx, &mut v.inputs);
+            if self.role.peer_ended() {
+                // the peer's run ended and this one ends with it, here: as at the end of a run,
+                // the log's last row is the outputs at t_k
+                s.ended_with_peer = true;
+                v.inputs.clear();
+                write_row(log, t, v, self.role.as_ref(), true)?;
+                return Ok(k);
+            }
             if self.role.stop_reason().or_else(|| self.transport.stop_reason()).is_some() {
                 // a drive's fault under --on-drive-fault stop, or a lost robot under
                 // --on-sensor-loss stop: the FMU does not step on it; the

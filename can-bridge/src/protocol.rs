@@ -10,6 +10,8 @@ use serde::Deserialize;
 pub const CYCLE: &str = "cycle";
 /// Heartbeat: the drivers may apply current.
 pub const ENABLE: &str = "enable";
+/// Heartbeat: 1 in the controller's last set, sent when its run ends (enable is 0 with it).
+pub const RUN_ENDS: &str = "run_ends";
 /// Heartbeat: low 16 bits of the `robot_cycle` of the sensor set the commands were computed
 /// from ([`NO_SENSOR_CYCLE`]: none yet).
 pub const SENSOR_CYCLE: &str = "sensor_cycle";
@@ -59,7 +61,8 @@ const fn optional(name: &'static str) -> RoleSignal {
     RoleSignal { name, required: false }
 }
 
-const CONTROLLER_SENDS: &[RoleSignal] = &[required(CYCLE), required(ENABLE), required(SENSOR_CYCLE)];
+const CONTROLLER_SENDS: &[RoleSignal] =
+    &[required(CYCLE), required(ENABLE), required(SENSOR_CYCLE), optional(RUN_ENDS)];
 const CONTROLLER_READS: &[RoleSignal] = &[optional(ROBOT_CYCLE), optional(WATCHDOG_FAULT)];
 const ROBOT_SENDS: &[RoleSignal] = &[
     required(ROBOT_CYCLE),
@@ -68,7 +71,7 @@ const ROBOT_SENDS: &[RoleSignal] = &[
     optional(CURRENT_LIMITED),
     optional(MISSED_PERIODS),
 ];
-const ROBOT_READS: &[RoleSignal] = &[required(CYCLE), required(ENABLE), optional(SENSOR_CYCLE)];
+const ROBOT_READS: &[RoleSignal] = &[required(CYCLE), required(ENABLE), optional(SENSOR_CYCLE), optional(RUN_ENDS)];
 /// With CANopen drives the heartbeat and the driver status are the drives' (NMT, SYNC,
 /// controlword, statusword): the DBC side keeps only the robot's cycle, the sensor frames'
 /// freshness reference.

@@ -103,6 +103,11 @@ pub struct Summary {
     /// (CANopen drives booted and configured) and, for a real-time node that waits for its
     /// peer ([`crate::role::Role::waits_for_peer`]), the wait for the peer's first frames.
     pub start_wait_s: f64,
+    /// Robot: the cycle in which the controller's last set came (its run ended), if it did.
+    pub controller_ended_at: Option<u64>,
+    /// The run ended with its peer's ([`crate::role::Role::peer_ended`]: the robot under
+    /// `--end-with-controller`).
+    pub ended_with_peer: bool,
     pub messages: BTreeMap<String, MessageStats>,
     pub rejected_total: u64,
     /// Frames with an identifier outside this node's receive set.

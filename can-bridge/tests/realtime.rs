@@ -10,7 +10,7 @@ use can_bridge::drive_fault::OnDriveFault;
 use can_bridge::mapping;
 use can_bridge::pacing::Mode;
 use can_bridge::sensor_loss::{OnSensorLoss, SensorLoss};
-use common::{Outage, Pace, run_node_with, run_paced};
+use common::{Outage, Pace, run_paced};
 
 /// Held by each test for its whole run (the test harness runs tests on parallel threads).
 static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
@@ -26,6 +26,9 @@ fn a_controllers_end_disables_the_drivers_without_a_fault() {
         let (c, r) = pair(canopen, 1.0, 2.0, std::time::Duration::ZERO);
         assert_eq!(c.summary.cycles, 100, "canopen {canopen}");
         assert_eq!(r.summary.first_watchdog_fault_cycle, None, "canopen {canopen}: {:?}", r.summary);
+        // the robot saw the controller's last set, and ran on (no --end-with-controller)
+        let ended = r.summary.controller_ended_at.expect("the controller's end was seen");
+        assert!(ended >= 100 && !r.summary.ended_with_peer && r.summary.cycles == 200, "{:?}", r.summary);
         assert!(r.log.col("driver.watchdog_fault").iter().all(|&f| f == 0.0), "canopen {canopen}");
         let end = r.log.rows - 1;
         let disabled = r.log.col("driver.disabled");
@@ -44,14 +47,22 @@ fn the_drivers_trip_within_two_periods_when_the_controller_falls_silent() {
         let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
         let (c, r) =
             outage(canopen, OnDriveFault::default(), OnSensorLoss::default(), 1.0, Lost::Controller, 41..u64::MAX);
-        let (_, r) = (c.unwrap(), r.unwrap());
+        let (c, r) = (c.unwrap(), r.unwrap());
         let fault = r.log.col("driver.watchdog_fault");
         let first = fault.iter().position(|&f| f == 1.0).expect("the watchdog tripped");
         let missed = r.log.col("driver.missed_periods");
         // the last period with a valid command set, then at most 2 periods to the fault
         let last_ok = missed[..first].iter().rposition(|&m| m == 0.0).unwrap();
         assert!(first - last_ok <= 2, "canopen {canopen}: fault at row {first}, last command at row {last_ok}");
-        assert!(last_ok.abs_diff(40) <= 5, "canopen {canopen}: commands stopped at robot row {last_ok}");
+        // the controller's cycle 40 is the robot's 40 + its lead: the controller's clock starts
+        // after its start-up (CANopen: boot-up and SDO configuration) and the robot's first
+        // frames, so the lead is up to its start wait, and 5 periods either way for the two FMUs'
+        // load times (the bound before the start waited)
+        let lead = (c.summary.start_wait_s / 0.01).ceil() as usize;
+        assert!(
+            last_ok + 5 >= 40 && last_ok <= 40 + lead + 5,
+            "canopen {canopen}: commands stopped at robot row {last_ok} (lead up to {lead})"
+        );
         let end = r.log.rows - 1;
         assert!(fault[first..end].iter().all(|&f| f == 1.0), "canopen {canopen}: latched");
         assert_eq!(rows_at_zero_current(&r, first..end), end - first, "canopen {canopen}: zero current in fault");
@@ -69,15 +80,20 @@ fn the_drivers_trip_within_two_periods_when_the_controller_falls_silent() {
 /// The shipped pair in real time over the in-process bus, the controller for `c_seconds` and
 /// the robot for `r_seconds`, started `robot_after` after the controller.
 fn pair(canopen: bool, c_seconds: f64, r_seconds: f64, robot_after: std::time::Duration) -> (common::Run, common::Run) {
+    pair_paced(canopen, Pace::new(Mode::Realtime, c_seconds), Pace::new(Mode::Realtime, r_seconds), robot_after)
+}
+
+/// [`pair`] with each side's pacing.
+fn pair_paced(canopen: bool, c: Pace, r: Pace, robot_after: std::time::Duration) -> (common::Run, common::Run) {
     let db = Database::hexapod();
     let dir = tempfile::tempdir().unwrap();
     let hub = InProcessHub::new();
     let (c_map, r_map) = maps(canopen);
     let (c_bus, r_bus) = (hub.endpoint("controller"), hub.endpoint("robot"));
     std::thread::scope(|s| {
-        let c = s.spawn(|| run_node_with(&db, "controller", c_map, c_bus, Mode::Realtime, c_seconds, dir.path()));
+        let c = s.spawn(|| run_paced(&db, "controller", c_map, c_bus, c, dir.path()));
         std::thread::sleep(robot_after);
-        let r = s.spawn(|| run_node_with(&db, "robot", r_map, r_bus, Mode::Realtime, r_seconds, dir.path()));
+        let r = s.spawn(|| run_paced(&db, "robot", r_map, r_bus, r, dir.path()));
         (c.join().unwrap().unwrap(), r.join().unwrap().unwrap())
     })
 }
@@ -358,4 +374,25 @@ fn after_a_stall_the_catch_up_sends_at_most_one_set_per_period() {
     let t = c.summary.timing.as_ref().unwrap();
     assert!(t.sets_not_sent >= 20, "{t:?}");
     assert_eq!(sent.len() as u64, 100 - t.sets_not_sent + 1, "one heartbeat per sent cycle and the last set");
+}
+
+#[test]
+fn with_end_with_controller_the_robot_ends_when_its_controllers_run_ends() {
+    // Criterion (written before the run): a robot run for 3 s with --end-with-controller beside
+    // a controller run for 1 s ends cleanly (no error, `ended_with_peer`) at the cycle its
+    // controller's last set came (DBC: the heartbeat's run_ends; CANopen: every drive NMT
+    // stopped), which is after the controller's 100 cycles and long before the robot's 300
+    // (within 10 cycles of the 100: the two clocks start within a few periods); its drives
+    // never fault.
+    for canopen in [false, true] {
+        let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+        let robot = Pace { end_with_peer: true, ..Pace::new(Mode::Realtime, 3.0) };
+        let (c, r) = pair_paced(canopen, Pace::new(Mode::Realtime, 1.0), robot, std::time::Duration::ZERO);
+        assert_eq!(c.summary.cycles, 100, "canopen {canopen}");
+        let ended = r.summary.controller_ended_at.expect("the controller's end was seen");
+        assert!(r.summary.ended_with_peer && r.summary.cycles == ended, "canopen {canopen}: {:?}", r.summary);
+        assert!((100..110).contains(&ended), "canopen {canopen}: ended at robot cycle {ended}");
+        assert_eq!(r.summary.first_watchdog_fault_cycle, None, "canopen {canopen}");
+        assert_eq!(r.log.rows as u64, ended + 1, "canopen {canopen}: every cycle run and the outputs at its end");
+    }
 }

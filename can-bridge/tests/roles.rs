@@ -46,7 +46,7 @@ fn pair<'a>(
     let c_tp = Transport::new(db, c_res, Box::new(hub.endpoint("c")), Freshness::Lockstep, None).unwrap();
     let r_tp = Transport::new(db, r_res, Box::new(hub.endpoint("r")), Freshness::Lockstep, None).unwrap();
     let c = ControllerRole::new(c_res, OnDriveFault::default(), SensorLoss::default()).unwrap();
-    let r = RobotRole::new(r_res, DriverConfig { current_limit: 10.0, watchdog_periods }).unwrap();
+    let r = RobotRole::new(r_res, DriverConfig { current_limit: 10.0, watchdog_periods }, false).unwrap();
     (c_tp, r_tp, c, r)
 }
 

@@ -67,6 +67,8 @@ pub struct DriveReport {
     pub limited: bool,
     /// Consecutive periods without an RPDO (while enabled).
     pub missed_periods: u32,
+    /// NMT stopped.
+    pub stopped: bool,
 }
 
 #[derive(Debug, Clone)]
@@ -226,6 +228,7 @@ impl DriveNode {
             enabled: self.machine.enabled(),
             limited: self.limited,
             missed_periods: self.missed,
+            stopped: self.state == NmtState::Stopped,
         }
     }
 

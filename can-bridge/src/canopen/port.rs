@@ -68,15 +68,19 @@ pub struct DrivesStatus {
     pub disabled: bool,
     pub limited: bool,
     pub missed_periods: u32,
+    /// Every drive is NMT stopped (the master's last frames stop them).
+    pub stopped: bool,
 }
 
 impl DrivesStatus {
     fn of(reports: impl Iterator<Item = DriveReport>) -> DrivesStatus {
-        reports.fold(DrivesStatus::default(), |a, r| DrivesStatus {
+        let all = DrivesStatus { stopped: true, ..DrivesStatus::default() };
+        reports.fold(all, |a, r| DrivesStatus {
             fault: a.fault || r.fault,
             disabled: a.disabled || !r.enabled,
             limited: a.limited || r.limited,
             missed_periods: a.missed_periods.max(r.missed_periods),
+            stopped: a.stopped && r.stopped,
         })
     }
 }
@@ -501,7 +505,8 @@ impl Master {
         }
     }
 
-    /// Cycle k's frames: every drive's RPDO1, then the SYNC.
+    /// Cycle k's frames: every drive's RPDO1, then the SYNC; at the end (the last set) an NMT
+    /// stop of all nodes after them: the PDO exchange is over.
     fn frames(&mut self, k: u64, out: &mut Vec<Frame>) {
         for i in 0..self.ids.len() {
             let (id, t) = (self.ids[i], if self.ending { 0 } else { self.targets[i] });
@@ -516,6 +521,9 @@ impl Master {
             });
         }
         out.push(Frame { id: SYNC_COB, extended: false, fd: false, data: vec![sync_counter(k)] });
+        if self.ending {
+            out.push(Frame { id: NMT_COB, extended: false, fd: false, data: vec![0x02, 0] });
+        }
     }
 
     /// Every drive's TPDO1 of the cycle has come (TPDO2, every tenth SYNC, feeds no input).

@@ -19,6 +19,8 @@ struct Heartbeat {
     cycle: TxSignal,
     enable: TxSignal,
     sensor_cycle: TxSignal,
+    /// The last set says the run ends (when the layout has the signal).
+    run_ends: Option<TxSignal>,
 }
 
 pub struct ControllerRole {
@@ -49,6 +51,7 @@ impl ControllerRole {
                 cycle: tx(protocol::CYCLE)?,
                 enable: tx(protocol::ENABLE)?,
                 sensor_cycle: tx(protocol::SENSOR_CYCLE)?,
+                run_ends: TxSignal::role(res, protocol::RUN_ENDS),
             }),
         };
         let watchdog_fault = RxSignal::role(res, protocol::WATCHDOG_FAULT);
@@ -82,6 +85,9 @@ impl Role for ControllerRole {
             });
         tx.set(h.enable, f64::from(u8::from(peer_seen && !acknowledging && !self.ending)));
         tx.set(h.sensor_cycle, self.last_sensor_cycle.map_or(NO_SENSOR_CYCLE, |c| (c & 0xFFFF) as f64));
+        if let Some(at) = h.run_ends {
+            tx.set(at, f64::from(u8::from(self.ending)));
+        }
     }
 
     fn apply(&mut self, k: u64, rx: &RxSet, inputs: &mut Inputs) {

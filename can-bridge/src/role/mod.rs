@@ -144,6 +144,12 @@ pub trait Role {
         false
     }
 
+    /// The peer's run has ended and this one ends with it, at this cycle (the robot under
+    /// `--end-with-controller`, once its controller's last set came): a normal end.
+    fn peer_ended(&self) -> bool {
+        false
+    }
+
     /// Why the run is to end now (a drive's fault under `--on-drive-fault stop`, a lost robot
     /// under `--on-sensor-loss stop`), if it is.
     fn stop_reason(&self) -> Option<&str> {
@@ -158,11 +164,12 @@ pub fn new(
     driver: Option<DriverConfig>,
     on_fault: OnDriveFault,
     sensor_loss: SensorLoss,
+    end_with_controller: bool,
 ) -> Result<Box<dyn Role>, String> {
     Ok(match (res.role, driver) {
         (RoleKind::Plain, _) => Box::new(Gateway),
         (RoleKind::Controller, _) => Box::new(ControllerRole::new(res, on_fault, sensor_loss)?),
-        (RoleKind::Robot, Some(d)) => Box::new(RobotRole::new(res, d)?),
+        (RoleKind::Robot, Some(d)) => Box::new(RobotRole::new(res, d, end_with_controller)?),
         (RoleKind::Robot, None) => return Err("role robot needs driver settings".into()),
     })
 }

@@ -56,10 +56,15 @@ pub struct RobotRole {
     current_limited_periods: u64,
     /// Commands of this cycle, one per rx link (kept to save allocating each cycle).
     commands: Vec<f64>,
+    /// `--end-with-controller`: the run ends when the controller's last set comes (DBC: its
+    /// heartbeat's `run_ends`; CANopen: every drive NMT stopped), at that cycle.
+    end_with_controller: bool,
+    run_ends: Option<RxSignal>,
+    controller_ended_at: Option<u64>,
 }
 
 impl RobotRole {
-    pub fn new(res: &Resolved, driver: DriverConfig) -> Result<RobotRole, String> {
+    pub fn new(res: &Resolved, driver: DriverConfig, end_with_controller: bool) -> Result<RobotRole, String> {
         let tx = |name| needed(TxSignal::role(res, name), res, name);
         let rx = |name| needed(RxSignal::role(res, name), res, name);
         let side = if res.drives.is_some() {
@@ -78,6 +83,14 @@ impl RobotRole {
                 sensor_cycle: RxSignal::role(res, protocol::SENSOR_CYCLE),
             }
         };
+        let run_ends = RxSignal::role(res, protocol::RUN_ENDS);
+        if end_with_controller && res.drives.is_none() && run_ends.is_none() {
+            return Err(format!(
+                "--end-with-controller needs the heartbeat's '{}' signal, which {} does not map",
+                protocol::RUN_ENDS,
+                res.node
+            ));
+        }
         Ok(RobotRole {
             side,
             robot_cycle: tx(protocol::ROBOT_CYCLE)?,
@@ -88,6 +101,9 @@ impl RobotRole {
             first_watchdog_fault_cycle: None,
             current_limited_periods: 0,
             commands: vec![0.0; res.rx.len() + res.port_inputs().len()],
+            end_with_controller,
+            run_ends,
+            controller_ended_at: None,
         })
     }
 
@@ -130,6 +146,9 @@ impl RobotRole {
             }
         }
         let enable = rx.get(enable).is_some_and(|e| e != 0.0);
+        if valid && self.run_ends.and_then(|at| rx.get(at)).is_some_and(|e| e != 0.0) {
+            self.controller_ended_at.get_or_insert(k);
+        }
         for (c, v) in self.commands.iter_mut().zip(&rx.data) {
             *c = v.unwrap_or(0.0);
         }
@@ -179,6 +198,9 @@ impl Role for RobotRole {
                         current_limited: d.limited,
                         missed_periods: d.missed_periods,
                     };
+                    if d.stopped {
+                        self.controller_ended_at.get_or_insert(k);
+                    }
                 }
                 for (c, v) in self.commands.iter_mut().zip(&rx.data) {
                     *c = v.unwrap_or(0.0);
@@ -212,6 +234,10 @@ impl Role for RobotRole {
         true
     }
 
+    fn peer_ended(&self) -> bool {
+        self.end_with_controller && self.controller_ended_at.is_some()
+    }
+
     fn log_columns(&self) -> &'static [&'static str] {
         &LOG_COLUMNS
     }
@@ -225,6 +251,7 @@ impl Role for RobotRole {
         s.watchdog_fault_periods = self.watchdog_fault_periods;
         s.first_watchdog_fault_cycle = self.first_watchdog_fault_cycle;
         s.current_limited_periods = self.current_limited_periods;
+        s.controller_ended_at = self.controller_ended_at;
         if let Some(t) = &mut s.timing {
             let l = self.latencies.spread();
             t.latency_samples = self.latencies.len() as u64;

@@ -78,6 +78,8 @@ pub struct Pace {
     pub on_drive_fault: OnDriveFault,
     /// The controller's answer to a robot whose frames stop (real time).
     pub sensor_loss: SensorLoss,
+    /// The robot ends with its controller (`--end-with-controller`).
+    pub end_with_peer: bool,
 }
 
 impl Pace {
@@ -89,6 +91,7 @@ impl Pace {
             timeout: TIMEOUT,
             on_drive_fault: OnDriveFault::Stop,
             sensor_loss: SensorLoss::default(),
+            end_with_peer: false,
         }
     }
 }
@@ -117,6 +120,7 @@ pub fn run_paced(
         on_drive_fault: pace.on_drive_fault,
         sensor_loss: pace.sensor_loss,
         start: None,
+        end_with_peer: pace.end_with_peer,
     };
     let summary = Node::new(db, p.resolved, p.fmu, Box::new(bus), cfg, m.driver)?.run()?;
     Ok(Run { summary, log: Table::read(&log) })
