@@ -454,7 +454,12 @@ def test_the_drivers_fault_and_zero_the_currents_within_two_periods_of_a_stopped
         lis = Listener(BUS)
         rt = ["--mode", "realtime", "--period", str(period)]
         robot = start(bridge, "robot", mock_fmus["plant"], out, *rt, "--duration", "120")
-        ctrl = start(bridge, "controller", mock_fmus["controller"], out, *rt, "--duration", "120")
+        # --on-sensor-loss continue: a guest run stopped the controller at its 7th cycle once
+        # (not traced; see the start test), and the controller's policy is not this test's
+        # subject: the drivers' watchdog after its death is
+        ctrl = start(
+            bridge, "controller", mock_fmus["controller"], out, *rt, "--duration", "120", "--on-sensor-loss", "continue"
+        )
 
         def seen(frame_id, until=lambda f: True, lis=lis):
             return [f for f in list(lis.frames) if f.arbitration_id == frame_id and until(f)]
@@ -525,7 +530,12 @@ def test_a_controller_started_first_sends_nothing_until_its_robot_is_on_the_bus(
     in 1-4 s: the wait is the 3 s less the controller's load plus the robot's, 2.1 s in a run.)"""
     lis = Listener(BUS)
     rt = ["--mode", "realtime", "--period", "0.1"]
-    ctrl = start(bridge, "controller", mock_fmus["controller"], tmp_path, *rt, "--duration", "2")
+    # --on-sensor-loss continue: in the guest the controller stopped on a "lost robot" at its
+    # cycles 4..=5 once (the robot's first periods in the emulated CPU, not traced); that
+    # policy is not this test's subject
+    ctrl = start(
+        bridge, "controller", mock_fmus["controller"], tmp_path, *rt, "--duration", "2", "--on-sensor-loss", "continue"
+    )
     time.sleep(3)
     robot = start(bridge, "robot", mock_fmus["plant"], tmp_path, *rt, "--duration", "4")
     cs = finish(ctrl, tmp_path, "controller", timeout=120)
