@@ -211,8 +211,7 @@ impl<'a> Node<'a> {
             self.pacing.tick(k, &mut self.transport)?;
             let t = k as f64 * h;
             if k == n {
-                v.inputs.clear();
-                write_row(log, t, v, self.role.as_ref(), true)?;
+                last_row(log, t, v, self.role.as_ref())?;
                 return Ok(k);
             }
             let Some(rx) = self.pacing.before_step(k, &v.outputs, &mut self.transport, self.role.as_mut())? else {
@@ -220,21 +219,15 @@ impl<'a> Node<'a> {
                 return Ok(k);
             };
             self.role.apply(k, &rx, &mut v.inputs);
-            if self.role.peer_ended() {
-                // the peer's run ended and this one ends with it, here: as at the end of a run,
-                // the log's last row is the outputs at t_k
-                s.ended_with_peer = true;
-                v.inputs.clear();
-                write_row(log, t, v, self.role.as_ref(), true)?;
-                return Ok(k);
-            }
-            if self.role.stop_reason().or_else(|| self.transport.stop_reason()).is_some() {
-                // a drive's fault under --on-drive-fault stop, or a lost robot under
-                // --on-sensor-loss stop: the FMU does not step on it; the
-                // log's last row is the outputs at t_k, as at the end of a run (the summary
-                // carries the message; the caller ends with it)
-                v.inputs.clear();
-                write_row(log, t, v, self.role.as_ref(), true)?;
+            let peer_ended = self.role.peer_ended();
+            if peer_ended || self.role.stop_reason().or_else(|| self.transport.stop_reason()).is_some() {
+                // the peer's run ended and this one ends with it (--end-with-controller), or a
+                // drive's fault under --on-drive-fault stop, or a lost robot under
+                // --on-sensor-loss stop: the FMU does not step on it; the log's last row is the
+                // outputs at t_k, as at the end of a run (a stop's message is in the summary;
+                // the caller ends with it)
+                s.ended_with_peer = peer_ended;
+                last_row(log, t, v, self.role.as_ref())?;
                 return Ok(k);
             }
             self.set_inputs(&v.inputs)?;
@@ -247,6 +240,12 @@ impl<'a> Node<'a> {
         }
         Ok(n)
     }
+}
+
+/// The run's last log row, at `t`: the outputs there, no inputs.
+fn last_row(log: &mut Option<CsvLog>, t: f64, v: &mut Values, role: &dyn Role) -> Result<(), String> {
+    v.inputs.clear();
+    write_row(log, t, v, role, true)
 }
 
 /// The log row of time `t`: inputs, outputs, recorded variables, the role's values.

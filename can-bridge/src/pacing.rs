@@ -390,7 +390,7 @@ impl Pacing for Realtime {
     fn after_step(&mut self, k: u64, outputs: &[f64], tp: &mut Transport, role: &mut dyn Role) -> Result<(), String> {
         let next_tick = self.at((k + 1) as f64 * self.period);
         let now = Instant::now();
-        let period = Duration::from_secs_f64(self.period);
+        let period = self.kept_time.period;
         if self.late && now > next_tick && self.last_send.is_some_and(|t| now.duration_since(t) < period) {
             self.sets_not_sent += 1;
         } else {
